@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.25)
+project(PeriSIF VERSION 0.1.0 LANGUAGES C CXX)
+
+# Release by default: every speed figure this project reports comes from an optimised build.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(PERISIF_WITH_DEALII "Build the deal.II finite-element references" ON)
+option(PERISIF_NATIVE "Tune for the build machine (-march=native)" ON)
+
+# -fno-math-errno lets g++ vectorise sqrt in the bond loops; -ffast-math is deliberately NOT used:
+# it would let the compiler drop the NaN/Inf checks that stop a diverging run.
+add_compile_options(-Wall -Wextra -fno-math-errno)
+if(PERISIF_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+find_package(OpenMP REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOLegacy)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+
+# Provenance compiled into every program and written into every result.json.
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE PERISIF_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+execute_process(COMMAND git status --porcelain --untracked-files=no WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE PERISIF_GIT_DIRTY OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT PERISIF_GIT_COMMIT)
+  set(PERISIF_GIT_COMMIT "unknown")
+elseif(PERISIF_GIT_DIRTY)
+  string(APPEND PERISIF_GIT_COMMIT "-dirty")
+endif()
+configure_file(cmake/build_info.hpp.in ${CMAKE_BINARY_DIR}/generated/perisif/build_info.hpp @ONLY)
+
+enable_testing()
+include(cmake/PerisifTesting.cmake)
+
+add_subdirectory(reference)
+add_subdirectory(solver)
+add_subdirectory(verification)
+add_subdirectory(benchmarks)

@@ -1,0 +1,125 @@
+#pragma once
+// Shared deal.II machinery of the two references (internal header: only the deal.II translation
+// units fem_common.cpp, static_crack.cpp and elastodynamics.cpp include it).
+//
+//  - the slit mesh: a tensor grid cut along the crack with create_triangulation;
+//  - boundary bookkeeping: which boundary faces a scene load acts on;
+//  - the plane elasticity cell matrix and stress;
+//  - the interaction integral with Williams auxiliary fields (static and dynamic);
+//  - field output (displacement, stress tensor, von Mises).
+#include "fem_problem.hpp"
+
+#include <deal.II/base/point.h>
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/base/symmetric_tensor.h>
+#include <deal.II/base/tensor.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/grid/tria.h>
+#include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/full_matrix.h>
+#include <deal.II/lac/vector.h>
+
+#include <string>
+#include <vector>
+
+namespace perisif::fem {
+
+/// Boundary ids set by make_slit_rectangle (kept by every refinement).
+namespace boundary_id {
+inline constexpr dealii::types::boundary_id left = 0, right = 1, bottom = 2, top = 3,
+                                            crack_upper = 4, crack_lower = 5;
+}
+
+/// The slit rectangle as a coarse mesh of (near-)square cells of edge ≈ cell_size: a tensor
+/// grid with lines through the crack plane and the tip, whose vertices on the crack line
+/// (left edge up to, not including, the tip) are duplicated: cells below the crack use the
+/// copies, cells above the originals, so the two faces are independent and the tip vertex is
+/// shared. (GridGenerator::merge_triangulations would merge the copies and close the crack.)
+void make_slit_rectangle(dealii::Triangulation<2>& tria, const SlitRectangle& g, double cell_size);
+
+/// Geometric refinement toward `tip`: cycle k refines every cell that comes closer than
+/// radius / 2^k to the tip, so each cycle halves the tip cells and keeps the number of cells
+/// across each annulus roughly constant.
+void refine_towards(dealii::Triangulation<2>& tria, const dealii::Point<2>& tip, unsigned cycles,
+                    double radius);
+
+/// Tolerance for "lies on" tests: a billionth of the body size.
+double geometric_tolerance(const SlitRectangle& g);
+
+/// Is this boundary face part of the body face (axis, sign), e.g. (1, +1) = the edge y = y0 + Ly?
+bool on_body_face(const dealii::Point<2>& face_center, const SlitRectangle& g, int axis, int sign);
+
+/// Boundary faces a traction load acts on: on its body face, centre inside its region.
+template <class FaceIterator>
+bool traction_acts_on(const FaceIterator& face, const SlitRectangle& g, const TractionLoad& load) {
+    const auto c = face->center();
+    return on_body_face(c, g, load.face_axis, load.face_sign) &&
+           load.region.contains({c[0], c[1]}, geometric_tolerance(g));
+}
+
+/// Assemble ∫ t·v ds of one traction load at unit profile into `rhs` (through `constraints`).
+void assemble_traction(const dealii::DoFHandler<2>& dof, const SlitRectangle& g,
+                       const TractionLoad& load, const dealii::AffineConstraints<double>& constraints,
+                       dealii::Vector<double>& rhs);
+
+/// The degrees of freedom a Dirichlet load constrains: the selected component(s) on every
+/// boundary face lying wholly inside its region (crack faces excluded).
+std::vector<dealii::types::global_dof_index>
+dirichlet_dofs(const dealii::DoFHandler<2>& dof, const SlitRectangle& g, const DirichletLoad& load);
+
+/// The global dof of `component` at the vertex at point p (throws if no vertex lies there).
+dealii::types::global_dof_index vertex_dof(const dealii::DoFHandler<2>& dof,
+                                           const dealii::Point<2>& p, unsigned component,
+                                           double tol);
+
+/// σ from the displacement gradient under the scene's 2D assumption.
+dealii::SymmetricTensor<2, 2> stress(const dealii::Tensor<2, 2>& grad_u, const ElasticMaterial& m);
+
+/// The element stiffness ∫ ε(φ_i) : C : ε(φ_j) dA on the cell fe_values was reinitialised on.
+void cell_stiffness(const dealii::FEValues<2>& fe_values, const ElasticMaterial& m,
+                    dealii::FullMatrix<double>& cell_matrix);
+
+/// Interaction integral with Williams auxiliary fields (physics.md §7) and the domain J integral
+/// over the rings of one crack tip. The q function of each ring is the Q1 interpolant of the
+/// square plateau (1 inside (1 − w) r, 0 outside r, linear between, in the crack frame), made
+/// conforming across hanging nodes; on every cell it is smooth, so Gauss quadrature integrates
+/// the (regular) integrand on the annulus accurately.
+///
+///   I = ∫ [σ_ij u^aux_i,1 + σ^aux_ij u_i,1 − σ_kl ε^aux_kl δ_1j] q_,j dA  + ∫ ρ ü_i u^aux_i,1 q dA
+///   J = ∫ [σ_ij u_i,1 − W δ_1j] q_,j dA + ∫ ρ ü_i u_i,1 q dA
+///
+/// The inertia terms (dynamic, stationary crack) are included when an acceleration is given.
+/// Traction-free crack faces are assumed (the face terms vanish). K = E' I / 2 for unit
+/// auxiliary K; J = (K_I² + K_II²)/E'.
+class InteractionIntegral {
+public:
+    InteractionIntegral(const dealii::DoFHandler<2>& dof, const ElasticMaterial& material,
+                        const dealii::Point<2>& tip, const dealii::Tensor<1, 2>& crack_direction,
+                        const Rings& rings);
+    std::vector<RingResult> evaluate(const dealii::Vector<double>& u,
+                                     const dealii::Vector<double>* acceleration = nullptr) const;
+
+private:
+    const dealii::DoFHandler<2>& dof_;
+    ElasticMaterial material_;
+    dealii::Point<2> tip_;
+    dealii::Tensor<2, 2> to_local_; ///< rows: the crack-frame axes e1, e2
+    Rings rings_;
+    dealii::FE_Q<2> fe_q_;
+    dealii::DoFHandler<2> q_dof_;
+    std::vector<dealii::Vector<double>> q_;  ///< one q per ring
+    using CellPair = std::pair<dealii::DoFHandler<2>::active_cell_iterator,
+                               dealii::DoFHandler<2>::active_cell_iterator>;
+    std::vector<std::vector<CellPair>> cells_; ///< (u cell, q cell) where q > 0, per ring
+};
+
+/// One .vtu of displacement, the stress tensor, σ_zz and von Mises (cell patches at the element
+/// degree, so the Q2 fields are not flattened to Q1).
+void write_fields(const std::filesystem::path& file, const dealii::DoFHandler<2>& dof,
+                  const dealii::Vector<double>& u, const ElasticMaterial& material,
+                  const dealii::Vector<double>* velocity = nullptr, double time = 0,
+                  unsigned cycle = 0);
+
+} // namespace perisif::fem

@@ -1,0 +1,228 @@
+#pragma once
+// The deal.II references seen from outside: plain parameter structs in, plain result structs
+// out. Nothing here includes deal.II, so the programs' main(), the scene adapter and the tests
+// compile quickly; the finite-element work lives in fem_common.cpp, static_crack.cpp and
+// elastodynamics.cpp.
+//
+// Both references solve the same body: the rectangle [x0, x0 + Lx] × [y0, y0 + Ly] with one
+// zero-width slit running from the left edge (x = x0) along y = crack_y to the tip at
+// x = x0 + crack_length. That covers the edge-crack plate (cases.md §1) and the Kalthoff–Winkler
+// half model (cases.md §2); scene_adapter.cpp rejects any other notch.
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace perisif::fem {
+
+using Point2 = std::array<double, 2>;
+
+/// Isotropic linear elasticity under the 2D assumption of the scene.
+struct ElasticMaterial {
+    double E = 0, nu = 0, rho = 0;
+    bool plane_stress = false;
+
+    double mu() const { return E / (2 * (1 + nu)); }
+    /// The Lamé λ of the 2D constitutive law: λ (plane strain) or 2λμ/(λ + 2μ) (plane stress).
+    double lambda_2d() const {
+        const double lambda = E * nu / ((1 + nu) * (1 - 2 * nu));
+        return plane_stress ? 2 * lambda * mu() / (lambda + 2 * mu()) : lambda;
+    }
+    double kappa() const { return plane_stress ? (3 - nu) / (1 + nu) : 3 - 4 * nu; }
+    double E_prime() const { return plane_stress ? E : E / (1 - nu * nu); }
+    /// Dilatational wave speed of the 2D problem, sqrt((λ_2d + 2μ)/ρ).
+    double c_d() const { return std::sqrt((lambda_2d() + 2 * mu()) / rho); }
+};
+
+struct SlitRectangle {
+    double x0 = 0, y0 = 0, Lx = 0, Ly = 0;
+    double crack_y = 0;      ///< height of the slit
+    double crack_length = 0; ///< from the left edge to the tip
+    Point2 tip() const { return {x0 + crack_length, crack_y}; }
+};
+
+/// A part of the boundary, chosen like the scene's particle sets: a box or a half-plane.
+struct Region {
+    enum class Kind { Box, HalfPlane } kind = Kind::Box;
+    Point2 min{}, max{};     ///< box corners
+    Point2 point{}, normal{}; ///< half-plane: (x − point)·normal >= 0
+    bool contains(const Point2& p, double tol) const {
+        if (kind == Kind::Box)
+            return p[0] >= min[0] - tol && p[0] <= max[0] + tol && p[1] >= min[1] - tol &&
+                   p[1] <= max[1] + tol;
+        return (p[0] - point[0]) * normal[0] + (p[1] - point[1]) * normal[1] >= -tol;
+    }
+};
+
+using TimeProfile = std::function<double(double)>;
+
+/// Traction t_component = value × profile(t) on the part of body face (face_axis, face_sign)
+/// whose boundary faces have their centres inside `region`.
+struct TractionLoad {
+    std::string set;
+    Region region;
+    int face_axis = 1, face_sign = 1;
+    int component = 1;
+    double value = 0; ///< Pa
+    TimeProfile profile = [](double) { return 1.0; };
+};
+
+/// A Dirichlet condition on the boundary faces lying wholly inside `region`:
+/// symmetry (u_component = 0), fixed (u = 0) or a prescribed velocity
+/// (u̇_component = value × profile(t); dynamic runs only).
+struct DirichletLoad {
+    enum class Kind { Symmetry, Fixed, Velocity } kind = Kind::Symmetry;
+    std::string set;
+    Region region;
+    int component = 1;
+    double value = 0;
+    TimeProfile profile = [](double) { return 1.0; };
+};
+
+/// The near-tip domains of the interaction integral: q = 1 inside the square of half-width
+/// (1 − ring_width)·r, q = 0 outside the square of half-width r (r = contour side / 2).
+struct Rings {
+    std::vector<double> sides; ///< 2r, m (the scene's [jintegral] contours)
+    double ring_width = 0.5;   ///< fraction of r over which q falls from 1 to 0
+};
+
+/// What every run writes and where.
+struct RunOutput {
+    std::filesystem::path dir;  ///< empty: write nothing (tests)
+    bool write_fields = true;   ///< .vtu of displacement, stress, von Mises
+    bool verbose = true;        ///< progress on stdout
+};
+
+// ----------------------------------------------------------------------------------------------
+// Static edge crack (quasi-static, linear: one solve per mesh level at load factor 1).
+
+struct StaticOptions {
+    unsigned degree = 2;
+    double coarse_cell = 0.01;           ///< target edge of the coarse cells, m
+    std::vector<unsigned> levels{0, 1, 2}; ///< global refinements, one solve each
+    unsigned tip_refinements = 6;        ///< local refinement cycles around the tip
+    double tip_radius = 0.02;            ///< radius refined by the first cycle (halved each cycle), m
+    enum class LinearSolver { Direct, CG } linear_solver = LinearSolver::Direct;
+    double cg_tolerance = 1e-12; ///< relative residual
+};
+
+struct StaticProblem {
+    std::string name;
+    SlitRectangle geometry;
+    ElasticMaterial material;
+    std::vector<TractionLoad> tractions;
+    std::vector<DirichletLoad> dirichlet; ///< empty: the minimal rigid-body gauge is used
+    Rings rings;
+    double sigma_nominal = 0; ///< σ of F = K_I / (σ sqrt(π a))
+};
+
+struct RingResult {
+    double side = 0;        ///< 2r, m
+    double K_I = 0, K_II = 0; ///< interaction integral, Pa m^½
+    double J = 0;           ///< domain J integral, J/m²
+    double K_from_J = 0;    ///< sqrt(E' J), Pa m^½
+};
+
+struct StaticLevelResult {
+    unsigned level = 0;
+    unsigned n_cells = 0, n_dofs = 0;
+    double h_min = 0, h_max = 0; ///< smallest and largest cell diameter, m
+    std::vector<RingResult> rings;
+    double K_I = 0;         ///< mean over the rings
+    double K_II = 0;
+    double ring_spread = 0; ///< (max − min)/|mean| of K_I over the rings
+    double F = 0;           ///< K_I / (σ sqrt(π a))
+    double reaction = 0;    ///< |force| carried by the gauge constraints / |applied force|
+    double seconds = 0;     ///< wall time of this level
+};
+
+struct StaticResult {
+    std::vector<StaticLevelResult> levels;
+    double seconds = 0;
+    unsigned threads = 1;
+};
+
+StaticResult solve_static_crack(const StaticProblem& problem, const StaticOptions& options,
+                                const RunOutput& output);
+
+// ----------------------------------------------------------------------------------------------
+// Elastodynamic stationary crack (Kalthoff–Winkler).
+
+struct DynamicOptions {
+    unsigned degree = 2;
+    std::vector<double> cell_sizes{2e-3, 1e-3, 5e-4}; ///< uniform meshes of the study, m
+    double end_time = 30e-6;
+    double sample_interval = 0.1e-6; ///< K(t) is evaluated on this grid; Δt divides it
+    double dt_safety = 0.9;          ///< fraction of the element (Irons) stability bound
+    bool dt_halving = true;          ///< rerun the finest mesh with Δt/2
+    std::vector<double> report_times{20e-6, 25e-6};
+    double field_interval = 0; ///< s between .vtu frames of the finest run (0: last frame only)
+};
+
+struct DynamicProblem {
+    std::string name;
+    SlitRectangle geometry;
+    ElasticMaterial material;
+    std::vector<TractionLoad> tractions;
+    std::vector<DirichletLoad> dirichlet;
+    Rings rings;
+};
+
+struct DynamicRunResult {
+    std::string label;
+    double h = 0, dt = 0, dt_stable = 0;
+    unsigned n_cells = 0, n_dofs = 0;
+    unsigned long n_steps = 0;
+    std::vector<double> t;
+    /// [ring][sample]
+    std::vector<std::vector<double>> K_I, K_II, J;
+    std::vector<double> kinetic, strain, work; ///< energies per unit thickness, J/m
+    double seconds = 0;
+    /// Ring-mean K at the report times (linear interpolation in the sample grid).
+    std::vector<double> K_I_at, K_II_at;
+};
+
+struct DynamicResult {
+    std::vector<DynamicRunResult> runs; ///< the mesh levels, then the Δt/2 run
+    std::vector<double> report_times;
+    double seconds = 0;
+    unsigned threads = 1;
+};
+
+DynamicResult solve_elastodynamic_crack(const DynamicProblem& problem, const DynamicOptions& options,
+                                        const RunOutput& output);
+
+// ----------------------------------------------------------------------------------------------
+// Check of the interaction integral on an imposed exact field (unit test, no solve).
+
+struct ExactFieldCheck {
+    double K_I = 1e6, K_II = 0.5e6;
+    ElasticMaterial material{30.2e9, 0.25, 2500, false};
+    double half_width = 0.05;  ///< the square patch around the tip
+    unsigned cells_per_side = 8; ///< coarse cells across the patch
+    unsigned refinements = 2;
+    unsigned degree = 2;
+    std::vector<double> ring_sides{0.02, 0.04, 0.06};
+    /// false: interpolate the Williams displacement everywhere; true: impose it on the outer
+    /// boundary only and solve the static problem inside (tests the assembly too).
+    bool solve = false;
+};
+std::vector<RingResult> check_exact_williams_field(const ExactFieldCheck& check);
+
+// ----------------------------------------------------------------------------------------------
+// History files: history.h5 (HDF5, written through deal.II's wrapper of the HDF5 library that
+// deal.II links, so the programs never load two HDF5 builds).
+
+void write_history(const std::filesystem::path& file, const StaticResult& result);
+void write_history(const std::filesystem::path& file, const DynamicResult& result);
+
+/// deal.II's worker threads (TBB): limit them (0: deal.II's default, all cores) and read back.
+void set_thread_limit(unsigned n);
+unsigned n_threads();
+
+/// Tada's edge-crack factor for a long strip (Tada, Paris & Irwin 2000), a/W = alpha.
+double tada_edge_crack_F(double alpha);
+
+} // namespace perisif::fem

@@ -1,0 +1,1 @@
+# FEM tests (being written)

@@ -1,0 +1,79 @@
+// perisif: the command-line program. Exit status 0 on success, 1 when a run fails numerically
+// or a campaign check fails, 2 on bad input (scene, --set, output directory).
+#include <cstdio>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "app/run.hpp"
+#include "io/run_dir.hpp"
+#include "perisif/build_info.hpp"
+
+namespace {
+
+std::vector<perisif::Override> parse_overrides(const std::vector<std::string>& sets) {
+    std::vector<perisif::Override> out;
+    for (const auto& s : sets) {
+        const auto eq = s.find('=');
+        if (eq == std::string::npos || eq == 0)
+            throw perisif::SceneError("--set", 0, s, "expected section.key=value");
+        out.push_back({s.substr(0, eq), s.substr(eq + 1)});
+    }
+    return out;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"PeriSIF: peridynamic stress intensity factors, verified.\n"
+                 "Runs LPS peridynamic scenes (2D plane strain or 3D periodic slab) with the dynamic "
+                 "J-integral and writes result.json, history.h5 and ParaView fields."};
+    app.set_version_flag("--version", fmt::format("perisif {} (commit {}, {} build, {})", perisif::build_info::version,
+                                                  perisif::build_info::git_commit, perisif::build_info::build_type,
+                                                  perisif::build_info::compiler));
+    app.require_subcommand(1);
+
+    perisif::RunOptions ro;
+    std::vector<std::string> sets;
+    std::string scene, out;
+    auto* run = app.add_subcommand("run", "Run one scene file and write its run directory");
+    run->add_option("scene", scene, "Scene file (TOML; see docs/scene-format.md)")->required();
+    run->add_option("--set", sets, "Override a scene key, e.g. --set material.E=2.1e11 (repeatable)");
+    run->add_option("--out", out, "Run directory (default runs/<scene name>); written as DIR.partial-PID "
+                                  "and renamed when complete");
+    run->add_option("--threads", ro.threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)")
+        ->check(CLI::Range(1, 1024));
+    run->add_flag("--quiet", ro.quiet, "No progress output");
+    run->add_flag("--force", ro.force, "Replace an existing completed run directory (only once the new run is complete)");
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e) == 0 ? 0 : 2;
+    }
+
+    try {
+        if (*run) {
+            ro.scene_file = scene;
+            ro.out_dir = out;
+            ro.overrides = parse_overrides(sets);
+            const perisif::RunSummary s = perisif::run_scene(ro);
+            if (!s.ok) {
+                fmt::print(stderr, "perisif: run failed: {} (result.json in {})\n", s.failure, s.dir.string());
+                return 1;
+            }
+            return 0;
+        }
+    } catch (const perisif::SceneError& e) {
+        fmt::print(stderr, "perisif: error: {}\n", e.what());
+        return 2;
+    } catch (const perisif::io::RunDirError& e) {
+        fmt::print(stderr, "perisif: error: {}\n", e.what());
+        return 2;
+    } catch (const std::exception& e) {
+        fmt::print(stderr, "perisif: internal error: {}\n", e.what());
+        return 3;
+    }
+    return 0;
+}

@@ -1,0 +1,421 @@
+#include "app/run.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <unistd.h>
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include "fracture/fracture.hpp"
+#include "integrate/integrate.hpp"
+#include "io/atomic_file.hpp"
+#include "io/history.hpp"
+#include "io/json_result.hpp"
+#include "io/run_dir.hpp"
+#include "io/vtk_fields.hpp"
+#include "jintegral/jintegral.hpp"
+#include "loads/loads.hpp"
+#include "lps/kernel.hpp"
+#include "perisif/build_info.hpp"
+
+namespace perisif {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// Progress on stderr: one refreshed line on a terminal, sparse plain lines otherwise.
+class Progress {
+public:
+    explicit Progress(bool quiet) : quiet_(quiet), tty_(isatty(fileno(stderr))) {}
+    void update(long step, long total, double time, double rate) {
+        if (quiet_) return;
+        const auto now = Clock::now();
+        const double since = std::chrono::duration<double>(now - last_).count();
+        if (since < (tty_ ? 0.25 : 10.0) && step != total) return;
+        last_ = now;
+        const double frac = total > 0 ? double(step) / total : 0;
+        const double elapsed = std::chrono::duration<double>(now - start_).count();
+        const double eta = frac > 0 ? elapsed * (1 - frac) / frac : 0;
+        fmt::print(stderr, "{}step {}/{}  t = {:.4g} s  {:5.1f} %  ETA {:.0f} s  {:.3g} particle-steps/s{}",
+                   tty_ ? "\r" : "", step, total, time, 100 * frac, eta, rate, tty_ ? "   " : "\n");
+        if (tty_ && step == total) fmt::print(stderr, "\n");
+    }
+    void line(const std::string& s) {
+        if (!quiet_) fmt::print(stderr, "{}\n", s);
+    }
+
+private:
+    bool quiet_, tty_;
+    Clock::time_point start_ = Clock::now(), last_ = Clock::time_point{};
+};
+
+std::array<double, 6> at(const std::array<Field, 6>& s, std::size_t i) {
+    return {s[0][i], s[1][i], s[2][i], s[3][i], s[4][i], s[5][i]};
+}
+
+/// One field frame of the requested fields (deleted particles left out).
+io::FieldFrame make_frame(const Model& m, const Scene& scene, const std::array<double, 2>& tip) {
+    io::FieldFrame fr;
+    fr.time = m.time;
+    std::vector<std::size_t> ids;
+    for (std::size_t i = 0; i < m.size(); ++i)
+        if (m.exists[i]) ids.push_back(i);
+    for (std::size_t i : ids) fr.points.push_back(m.lat.position(i));
+    auto want = [&](const char* f) {
+        return std::find(scene.output.fields.begin(), scene.output.fields.end(), f) != scene.output.fields.end();
+    };
+    auto vec = [&](const VecField& v) {
+        std::vector<std::array<double, 3>> out;
+        for (std::size_t i : ids) out.push_back({v[0][i], v[1][i], v[2][i]});
+        return out;
+    };
+    if (want("displacement")) fr.vectors.push_back({"displacement", vec(m.u)});
+    if (want("velocity")) fr.vectors.push_back({"velocity", vec(m.v)});
+    if (want("damage")) {
+        Field phi;
+        fracture::damage(m, phi);
+        io::FieldFrame::Scalar s{"damage", {}};
+        for (std::size_t i : ids) s.v.push_back(phi[i]);
+        fr.scalars.push_back(std::move(s));
+    }
+    if (want("bond_ratio")) {
+        io::FieldFrame::Scalar s{"bond_ratio", {}};
+        std::vector<int> intact(m.size(), 0);
+        const std::size_t N = m.size();
+        for (std::size_t k = 0; k < m.stencil.offsets.size(); ++k)
+            for (std::size_t i = 0; i < N; ++i) intact[i] += m.bond[k * N + i];
+        for (std::size_t i : ids) s.v.push_back(double(intact[i]) / double(m.stencil.offsets.size()));
+        fr.scalars.push_back(std::move(s));
+    }
+    if (want("stress") || want("von_mises") || want("pressure") || want("hoop_stress")) {
+        std::array<Field, 6> sig;
+        lps::partial_stress(m, sig);
+        if (want("stress")) {
+            io::FieldFrame::Tensor t{"stress", {}};
+            for (std::size_t i : ids) t.v.push_back(at(sig, i));
+            fr.tensors.push_back(std::move(t));
+        }
+        io::FieldFrame::Scalar vm{"von_mises", {}}, p{"pressure", {}}, hoop{"hoop_stress", {}};
+        for (std::size_t i : ids) {
+            const auto s = at(sig, i);
+            const double pr = -(s[0] + s[1] + s[2]) / 3;
+            const double j2 = (std::pow(s[0] - s[1], 2) + std::pow(s[1] - s[2], 2) + std::pow(s[2] - s[0], 2)) / 6 +
+                              s[3] * s[3] + s[4] * s[4] + s[5] * s[5];
+            vm.v.push_back(std::sqrt(3 * j2));
+            p.v.push_back(pr);
+            // σ_θθ about the tip: e_θ = (−sin θ, cos θ).
+            const auto x = m.lat.position(i);
+            const double th = std::atan2(x[1] - tip[1], x[0] - tip[0]);
+            const double c = std::cos(th), sn = std::sin(th);
+            hoop.v.push_back(s[0] * sn * sn + s[1] * c * c - 2 * s[3] * sn * c);
+        }
+        if (want("von_mises")) fr.scalars.push_back(std::move(vm));
+        if (want("pressure")) fr.scalars.push_back(std::move(p));
+        if (want("hoop_stress")) fr.scalars.push_back(std::move(hoop));
+    }
+    return fr;
+}
+
+/// Writes fields/frame_NNNN.vtu and refreshes fields.pvd.
+struct FieldWriter {
+    const io::RunDirectory& dir;
+    std::vector<io::PvdEntry> entries;
+    void write(const Model& m, const Scene& scene, const std::array<double, 2>& tip) {
+        const std::string name = fmt::format("fields/frame_{:05d}.vtu", entries.size());
+        std::filesystem::create_directories(dir.file("fields"));
+        io::write_vtu(dir.file(name), make_frame(m, scene, tip));
+        entries.push_back({m.time, name});
+        io::write_pvd(dir.file("fields.pvd"), entries);
+    }
+};
+
+/// The history's columns and one row of them.
+struct HistoryRecorder {
+    io::History h;
+    std::size_t n_contours = 0;
+    explicit HistoryRecorder(const Scene& scene) {
+        h.add_column("step", "1");
+        h.add_column("time", "s");
+        h.add_column("load_factor", "1");
+        h.add_column("energy/kinetic", "J");
+        h.add_column("energy/strain", "J");
+        h.add_column("energy/external_work", "J");
+        h.add_column("energy/dissipated", "J");
+        h.add_column("bonds_broken", "1");
+        h.add_column("fire/iterations", "1");
+        h.add_column("fire/residual", "1");
+        h.add_column("fire/converged", "1");
+        if (scene.jintegral.enabled) {
+            n_contours = scene.jintegral.contours.size();
+            h.add_column("tip/x", "m");
+            h.add_column("tip/y", "m");
+            h.add_column("tip/found", "1");
+            h.add_column("tip/angle", "rad");
+            h.add_column("tip/speed", "m/s");
+            h.add_column("tip/length", "m");
+            h.add_column("tip/branched", "1");
+            for (std::size_t c = 0; c < n_contours; ++c) {
+                const std::string p = fmt::format("J/contour{}/", c);
+                for (const char* k : {"J1", "J2", "G"}) h.add_column(p + k, "J/m^2");
+                h.add_column(p + "K_I", "Pa m^0.5");
+                h.add_column(p + "K_II", "Pa m^0.5");
+                h.add_column(p + "area_term", "J/m^2");
+                h.add_column(p + "valid", "1");
+            }
+        }
+    }
+    void record_j(const jint::Evaluation& e) {
+        h.set("tip/x", e.tip.position[0]);
+        h.set("tip/y", e.tip.position[1]);
+        h.set("tip/found", e.tip.found);
+        h.set("tip/angle", e.tip.angle);
+        h.set("tip/speed", e.tip.speed);
+        h.set("tip/length", e.tip.length);
+        h.set("tip/branched", e.tip.branched);
+        for (std::size_t c = 0; c < e.contours.size() && c < n_contours; ++c) {
+            const auto& r = e.contours[c];
+            const std::string p = fmt::format("J/contour{}/", c);
+            h.set(p + "J1", r.J1);
+            h.set(p + "J2", r.J2);
+            h.set(p + "G", r.G);
+            h.set(p + "K_I", r.K_I);
+            h.set(p + "K_II", r.K_II);
+            h.set(p + "area_term", r.area_term);
+            h.set(p + "valid", r.valid);
+        }
+    }
+};
+
+nlohmann::json j_summary(const std::vector<jint::Evaluation>& hist, const Scene& scene) {
+    nlohmann::json out = nlohmann::json::object();
+    if (hist.empty()) return out;
+    const auto& last = hist.back();
+    out["tip"] = {{"x", last.tip.position[0]}, {"y", last.tip.position[1]}, {"found", last.tip.found},
+                  {"angle_deg", last.tip.angle * 180 / M_PI}, {"speed", last.tip.speed},
+                  {"length", last.tip.length}, {"branched", last.tip.branched}};
+    nlohmann::json contours = nlohmann::json::array();
+    for (std::size_t c = 0; c < last.contours.size(); ++c)
+        contours.push_back({{"side", scene.jintegral.contours[c]},
+                            {"K_I", last.contours[c].K_I},
+                            {"K_II", last.contours[c].K_II},
+                            {"J1", last.contours[c].J1},
+                            {"valid", last.contours[c].valid}});
+    out["last"] = contours;
+    return out;
+}
+
+std::atomic<int> g_signal{0};
+extern "C" void on_signal(int sig) { g_signal = sig; }
+
+} // namespace
+
+RunSummary run_scene(const RunOptions& opt) {
+    const auto t_start = Clock::now();
+    Scene scene = load_scene(opt.scene_file, opt.overrides);
+    const std::filesystem::path out = opt.out_dir.empty() ? std::filesystem::path("runs") / scene.info.name : opt.out_dir;
+    io::RunDirectory dir(out, opt.force); // refuses an unwritable or completed DIR before any work
+    if (opt.threads > 0) omp_set_num_threads(opt.threads);
+    const int threads = omp_get_max_threads();
+    Progress progress(opt.quiet);
+
+    Model model = build_model(scene);
+    LoadSet loads = bind_loads(model, scene);
+    const bool quasi_static = scene.solver.mode == Solver::Mode::QuasiStatic;
+    if (quasi_static && loads.has_velocity)
+        throw SceneError(scene.file, 0, "load", "a prescribed velocity has no meaning in a quasi-static run; "
+                                                "use traction, pressure, fixed or symmetry loads");
+
+    const StableStep limit = stable_time_step(model, loads);
+    double dt = scene.solver.safety * limit.dt_limit;
+    if (scene.solver.dt) {
+        dt = *scene.solver.dt;
+        if (dt > limit.dt_limit * scene.solver.safety)
+            throw SceneError(scene.file, 0, "solver.dt",
+                             fmt::format("Δt = {:.4g} s exceeds safety × the stable limit = {} × {:.4g} s "
+                                         "(largest eigenvalue {:.4g} 1/s², {} power iterations); the run "
+                                         "would blow up", dt, scene.solver.safety, limit.dt_limit,
+                                         limit.lambda_max, limit.iterations));
+    }
+    progress.line(fmt::format("perisif: {} — {}D, {}×{}×{} lattice, {} particles, {} offsets, {} bonds; "
+                              "stable Δt limit {:.4g} s ({} power iterations), Δt = {:.4g} s; {} threads",
+                              scene.info.name, model.dim(), model.lat.nx, model.lat.ny, model.lat.nz,
+                              model.size(), model.stencil.offsets.size(), model.bond_count(), limit.dt_limit,
+                              limit.iterations, dt, threads));
+
+    io::write_file_atomic(dir.file("scene.resolved.toml"), scene.resolved_toml);
+    HistoryRecorder rec(scene);
+    FieldWriter fields{dir, {}};
+    std::optional<jint::Evaluator> jeval;
+    if (scene.jintegral.enabled) jeval.emplace(model, scene);
+    std::array<double, 2> tip{scene.geometry.origin[0], scene.geometry.origin[1]};
+    if (const Notch* n = scene.find_notch(scene.jintegral.notch)) tip = n->end;
+
+    auto prev_int = std::signal(SIGINT, on_signal);
+    auto prev_term = std::signal(SIGTERM, on_signal);
+    g_signal = 0;
+
+    std::string failure;
+    long steps_done = 0;
+    double load_factor = 0;
+    Verlet verlet(model, loads, dt);
+    long total_steps = 0;
+    const auto t_loop = Clock::now();
+    auto evaluate_j = [&]() {
+        if (!jeval) return;
+        const jint::Evaluation e = jeval->evaluate(model, model.time);
+        rec.record_j(e);
+        if (e.tip.found) tip = e.tip.position;
+    };
+    auto record = [&](double factor, const FireResult* fr) {
+        const Energies en{lps::total_kinetic_energy(model), lps::total_strain_energy(model), verlet.external_work()};
+        rec.h.set("step", double(model.step));
+        rec.h.set("time", model.time);
+        rec.h.set("load_factor", factor);
+        rec.h.set("energy/kinetic", en.kinetic);
+        rec.h.set("energy/strain", en.strain);
+        rec.h.set("energy/external_work", en.external_work);
+        rec.h.set("energy/dissipated", en.dissipated());
+        rec.h.set("bonds_broken", double(model.bonds_broken));
+        if (fr) {
+            rec.h.set("fire/iterations", double(fr->iterations));
+            rec.h.set("fire/residual", fr->residual);
+            rec.h.set("fire/converged", fr->converged);
+        }
+        evaluate_j();
+        rec.h.end_row();
+    };
+    nlohmann::json qs = nlohmann::json::array();
+
+    if (!quasi_static) {
+        total_steps = scene.solver.steps > 0 ? scene.solver.steps : long(std::ceil(scene.solver.end_time / dt - 1e-9));
+        verlet.initialize();
+        record(1.0, nullptr);
+        fields.write(model, scene, tip);
+        // Energy bound: the total energy may not exceed the external work by more than this
+        // (stated in result.json); a blow-up shows here before it overflows.
+        for (long s = 1; s <= total_steps; ++s) {
+            if (!verlet.step()) {
+                failure = fmt::format("NaN or Inf in the velocity at step {} (t = {:.6g} s); Δt = {:.4g} s "
+                                      "against a computed limit of {:.4g} s — likely an unstable time step "
+                                      "or a load too large for the lattice", model.step, model.time, dt, limit.dt_limit);
+                break;
+            }
+            steps_done = s;
+            if (s % scene.output.history_interval == 0 ||
+                (jeval && s % scene.jintegral.interval == 0) || s == total_steps)
+                record(1.0, nullptr);
+            if ((scene.output.field_interval > 0 && s % scene.output.field_interval == 0) || s == total_steps)
+                fields.write(model, scene, tip);
+            const double rate = double(s) * model.size() /
+                                std::chrono::duration<double>(Clock::now() - t_loop).count();
+            progress.update(s, total_steps, model.time, rate);
+            if (g_signal) {
+                failure = fmt::format("interrupted by signal {} at step {}", int(g_signal), model.step);
+                break;
+            }
+        }
+    } else {
+        FireSettings fs;
+        fs.dt = dt;
+        fs.tolerance = scene.solver.fire_tolerance;
+        fs.max_iterations = scene.solver.fire_max_iterations;
+        total_steps = scene.solver.load_steps;
+        record(0.0, nullptr);
+        for (long s = 1; s <= total_steps; ++s) {
+            load_factor = s * scene.solver.load_increment;
+            loads.body_force(model, 0.0, load_factor);
+            const long broken_before = model.bonds_broken;
+            const FireResult fr = fire_minimize(model, loads, fs);
+            model.step = s;
+            steps_done = s;
+            record(load_factor, &fr);
+            qs.push_back({{"load_factor", load_factor}, {"fire_iterations", fr.iterations},
+                          {"residual", fr.residual}, {"converged", fr.converged},
+                          {"bonds_broken", model.bonds_broken - broken_before}});
+            if ((scene.output.field_interval > 0 && s % scene.output.field_interval == 0) || s == total_steps)
+                fields.write(model, scene, tip);
+            progress.line(fmt::format("load step {}/{}: factor {:.4g}, FIRE {} iterations, residual {:.3g}{}, "
+                                      "{} bonds broken", s, total_steps, load_factor, fr.iterations, fr.residual,
+                                      fr.converged ? "" : " (NOT converged)", model.bonds_broken - broken_before));
+            if (!fr.finite) {
+                failure = fmt::format("NaN or Inf during FIRE at load step {}", s);
+                break;
+            }
+            if (scene.solver.stop_at_initiation && jeval && !jeval->history().empty()) {
+                const auto& e = jeval->history().back();
+                if (e.tip.found && e.tip.length >= model.lat.dx) {
+                    progress.line(fmt::format("crack initiated at load step {} (tip advanced {:.3g} m)", s,
+                                              e.tip.length));
+                    if (s < total_steps) fields.write(model, scene, tip);
+                    break;
+                }
+            }
+            if (g_signal) {
+                failure = fmt::format("interrupted by signal {} at load step {}", int(g_signal), s);
+                break;
+            }
+        }
+    }
+    std::signal(SIGINT, prev_int);
+    std::signal(SIGTERM, prev_term);
+
+    const double wall = std::chrono::duration<double>(Clock::now() - t_start).count();
+    const double loop = std::chrono::duration<double>(Clock::now() - t_loop).count();
+    const double bonds = double(model.bond_count());
+    const long force_evals = quasi_static ? -1 : steps_done;
+    rec.h.set_attribute("scene", scene.info.name);
+    rec.h.set_attribute("git_commit", build_info::git_commit);
+    rec.h.write_h5(dir.file("history.h5"));
+
+    const Energies en = verlet.energies();
+    nlohmann::json r;
+    r["scene"] = scene.info.name;
+    r["status"] = failure.empty() ? "completed" : (g_signal ? "interrupted" : "failed");
+    if (!failure.empty()) r["failure"] = failure;
+    r["provenance"] = io::Provenance::collect(threads, build_info::git_commit, build_info::build_type,
+                                              build_info::compiler);
+    r["model"] = {{"dimension", model.dim()},
+                  {"nx", model.lat.nx}, {"ny", model.lat.ny}, {"nz", model.lat.nz},
+                  {"dx", model.lat.dx}, {"delta", scene.discretization.delta}, {"m", scene.discretization.m},
+                  {"particles", model.size()}, {"offsets", model.stencil.offsets.size()},
+                  {"bonds_initial", bonds + double(model.bonds_broken)}, {"bonds", bonds},
+                  {"body_size", {model.lat.nx * model.lat.dx, model.lat.ny * model.lat.dx}}};
+    r["time_step"] = {{"dt", dt}, {"dt_limit", limit.dt_limit}, {"safety", scene.solver.safety},
+                      {"lambda_max", limit.lambda_max}, {"power_iterations", limit.iterations}};
+    r["steps"] = steps_done;
+    r["time"] = model.time;
+    r["wall_time_s"] = wall;
+    r["loop_time_s"] = loop;
+    r["threads"] = threads;
+    if (force_evals > 0 && loop > 0) {
+        r["particle_steps_per_s"] = double(model.size()) * force_evals / loop;
+        r["bond_updates_per_s"] = bonds * force_evals / loop;
+    }
+    r["peak_rss_bytes"] = io::peak_rss_bytes();
+    r["energy"] = {{"kinetic", en.kinetic}, {"strain", en.strain}, {"external_work", en.external_work},
+                   {"dissipated", en.dissipated()}};
+    r["bonds_broken"] = model.bonds_broken;
+    if (quasi_static) r["load_steps"] = qs;
+    if (jeval) r["jintegral"] = j_summary(jeval->history(), scene);
+    io::write_json_atomic(dir.file("result.json"), r);
+
+    RunSummary sum;
+    sum.ok = failure.empty();
+    sum.failure = failure;
+    sum.result = r;
+    if (sum.ok) {
+        dir.commit();
+        sum.dir = dir.target();
+    } else {
+        sum.dir = dir.commit_failed();
+    }
+    progress.line(fmt::format("perisif: {} {} in {:.2f} s → {}", scene.info.name, r["status"].get<std::string>(),
+                              wall, sum.dir.string()));
+    return sum;
+}
+
+} // namespace perisif

@@ -1,0 +1,244 @@
+#include "integrate/integrate.hpp"
+
+#include <cmath>
+
+#include "lps/kernel.hpp"
+
+namespace perisif {
+
+StableStep stable_time_step(Model& m, const LoadSet& loads, int max_iterations, double tolerance) {
+    const std::size_t N = m.size();
+    const int D = m.dim();
+    const VecField u_saved = m.u;
+    const bool frac = m.fracture;
+    m.fracture = false;
+    // Start from the lattice checkerboard (close to the highest mode) plus a deterministic
+    // perturbation so that every mode is present.
+    VecField x;
+    uint64_t seed = 0x9E3779B97F4A7C15ull;
+    for (int c = 0; c < 3; ++c) x[c].assign(N, 0.0);
+    for (std::size_t i = 0; i < N; ++i) {
+        const int ix = int(i % m.lat.nx), iy = int((i / m.lat.nx) % m.lat.ny),
+                  iz = int(i / (std::size_t(m.lat.nx) * m.lat.ny));
+        const double sign = ((ix + iy + iz) % 2) ? -1.0 : 1.0;
+        for (int c = 0; c < D; ++c) {
+            seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+            const double r = double(seed >> 11) / double(1ull << 53) - 0.5;
+            x[c][i] = m.exists[i] ? sign + 0.1 * r : 0.0;
+        }
+    }
+    loads.zero_constrained(x);
+    auto norm = [&](const VecField& a) {
+        double s = 0;
+        for (int c = 0; c < D; ++c)
+            for (double v : a[c]) s += v * v;
+        return std::sqrt(s);
+    };
+    StableStep out;
+    double lambda_prev = 0;
+    for (int it = 1; it <= max_iterations; ++it) {
+        const double nx = norm(x);
+        for (int c = 0; c < D; ++c)
+            for (double& v : x[c]) v /= nx;
+        // A x ≈ −f(ε x)/(ε ρ): the force is linear in u to O(ε²) at ε ≪ dx.
+        const double eps = 1e-7 * m.lat.dx;
+        for (int c = 0; c < 3; ++c)
+            for (std::size_t i = 0; i < N; ++i) m.u[c][i] = eps * x[c][i];
+        lps::evaluate(m);
+        VecField y;
+        double rq = 0;
+        for (int c = 0; c < 3; ++c) {
+            y[c].assign(N, 0.0);
+            if (c < D)
+                for (std::size_t i = 0; i < N; ++i) y[c][i] = -m.f[c][i] / (eps * m.rho);
+        }
+        loads.zero_constrained(y);
+        for (int c = 0; c < D; ++c)
+            for (std::size_t i = 0; i < N; ++i) rq += x[c][i] * y[c][i];
+        out.iterations = it;
+        out.rel_change = std::abs(rq - lambda_prev) / std::abs(rq);
+        out.lambda_max = rq;
+        x = std::move(y);
+        if (it > 10 && out.rel_change < tolerance) break;
+        lambda_prev = rq;
+    }
+    m.u = u_saved;
+    m.fracture = frac;
+    lps::evaluate(m); // restore θ and f of the saved state (no bond breaks: fracture was off)
+    m.fracture = frac;
+    out.dt_limit = 2.0 / std::sqrt(out.lambda_max);
+    return out;
+}
+
+Verlet::Verlet(Model& m, const LoadSet& loads, double dt) : m_(m), loads_(loads), dt_(dt) {
+    // Only particles with a body force or a prescribed component do external work.
+    std::vector<uint8_t> tracked(m.size(), 0);
+    for (std::size_t i = 0; i < m.size(); ++i)
+        tracked[i] = loads.constrained[0][i] | loads.constrained[1][i] | loads.constrained[2][i];
+    for (const auto& bl : loads.loads)
+        if (!bl.unit_force.empty())
+            for (std::size_t p : bl.particles) tracked[p] = 1;
+    for (std::size_t i = 0; i < m.size(); ++i)
+        if (tracked[i]) tracked_.push_back(i);
+    old_.resize(tracked_.size());
+}
+
+void Verlet::initialize() {
+    loads_.prescribe_velocity(m_, m_.time);
+    loads_.body_force(m_, m_.time);
+    broken_ = lps::evaluate(m_);
+}
+
+bool Verlet::step() {
+    Model& m = m_;
+    const std::size_t N = m.size();
+    const int D = m.dim();
+    const double h = 0.5 * dt_, inv_rho = 1.0 / m.rho, V = m.lat.volume;
+
+    for (std::size_t q = 0; q < tracked_.size(); ++q) {
+        const std::size_t i = tracked_[q];
+        for (int c = 0; c < D; ++c)
+            old_[q].u[c] = m.u[c][i], old_[q].v[c] = m.v[c][i], old_[q].f[c] = m.f[c][i],
+            old_[q].b[c] = m.b[c][i];
+    }
+
+    // The update order of a step (physics.md §4):
+    // 1. half kick with a(t); 2. prescribed velocities at t + Δt/2; 3. drift u += Δt v;
+    // 4. loads and forces at t + Δt; 5. half kick with a(t + Δt); 6. prescribed velocities at t + Δt.
+    for (int c = 0; c < D; ++c) {
+        double* v = m.v[c].data();
+        const double* f = m.f[c].data();
+        const double* b = m.b[c].data();
+#pragma omp parallel for schedule(static)
+        for (std::size_t i = 0; i < N; ++i) v[i] += h * (f[i] + b[i]) * inv_rho;
+    }
+    loads_.prescribe_velocity(m, m.time + h);
+    for (int c = 0; c < D; ++c) {
+        const double* v = m.v[c].data();
+        double* u = m.u[c].data();
+#pragma omp parallel for schedule(static)
+        for (std::size_t i = 0; i < N; ++i) u[i] += dt_ * v[i];
+    }
+    m.time += dt_;
+    ++m.step;
+    loads_.body_force(m, m.time);
+    broken_ = lps::evaluate(m);
+    bool finite = true;
+    for (int c = 0; c < D; ++c) {
+        double* v = m.v[c].data();
+        const double* f = m.f[c].data();
+        const double* b = m.b[c].data();
+        bool ok = true;
+#pragma omp parallel for schedule(static) reduction(&& : ok)
+        for (std::size_t i = 0; i < N; ++i) {
+            v[i] += h * (f[i] + b[i]) * inv_rho;
+            ok = ok && std::isfinite(v[i]);
+        }
+        finite = finite && ok;
+    }
+    loads_.prescribe_velocity(m, m.time);
+
+    // External work: body forces by the trapezoidal rule, and constraint forces, whose work is
+    // the kinetic energy they add minus the work of the internal and body forces on them.
+    double w = 0;
+    for (std::size_t q = 0; q < tracked_.size(); ++q) {
+        const std::size_t i = tracked_[q];
+        for (int c = 0; c < D; ++c) {
+            const double du = m.u[c][i] - old_[q].u[c];
+            w += 0.5 * (old_[q].b[c] + m.b[c][i]) * du;
+            if (loads_.constrained[c][i])
+                w += 0.5 * m.rho * (m.v[c][i] * m.v[c][i] - old_[q].v[c] * old_[q].v[c]) -
+                     0.5 * (old_[q].f[c] + old_[q].b[c] + m.f[c][i] + m.b[c][i]) * du;
+        }
+    }
+    work_ += w * V;
+    return finite;
+}
+
+Energies Verlet::energies() const {
+    return {lps::total_kinetic_energy(m_), lps::total_strain_energy(m_), work_};
+}
+
+FireResult fire_minimize(Model& m, const LoadSet& loads, const FireSettings& s) {
+    const std::size_t N = m.size();
+    const int D = m.dim();
+    const double inv_rho = 1.0 / m.rho;
+    FireResult r;
+    double dt = s.dt, alpha = s.alpha0;
+    const double dt_max = s.dt_max_factor * s.dt, dt_min = s.dt_min_factor * s.dt;
+    long n_pos = 0;
+    for (int c = 0; c < 3; ++c) std::fill(m.v[c].begin(), m.v[c].end(), 0.0);
+    double load_scale = 0;
+    for (int c = 0; c < D; ++c)
+        for (double b : m.b[c]) load_scale = std::max(load_scale, std::abs(b));
+    r.bonds_broken += lps::evaluate(m);
+    VecField F;
+    for (int c = 0; c < 3; ++c) F[c].assign(N, 0.0);
+    auto total_force = [&]() {
+        double fmax = 0;
+        for (int c = 0; c < D; ++c)
+            for (std::size_t i = 0; i < N; ++i) F[c][i] = m.f[c][i] + m.b[c][i];
+        loads.zero_constrained(F);
+        for (int c = 0; c < D; ++c)
+            for (std::size_t i = 0; i < N; ++i) fmax = std::max(fmax, std::abs(F[c][i]));
+        return fmax;
+    };
+    double fmax = total_force();
+    for (long it = 0; it < s.max_iterations; ++it) {
+        r.residual = load_scale > 0 ? fmax / load_scale : fmax;
+        if (!std::isfinite(fmax)) {
+            r.finite = false;
+            break;
+        }
+        if (r.residual <= s.tolerance) {
+            r.converged = true;
+            break;
+        }
+        double P = 0;
+        for (int c = 0; c < D; ++c)
+            for (std::size_t i = 0; i < N; ++i) P += F[c][i] * m.v[c][i];
+        if (P > 0) {
+            if (++n_pos > s.delay) {
+                dt = std::min(dt * s.dt_grow, dt_max);
+                alpha *= s.alpha_shrink;
+            }
+        } else {
+            n_pos = 0;
+            if (it >= s.delay) { // initial delay: no shrinking during the first steps
+                dt = std::max(dt * s.dt_shrink, dt_min);
+                alpha = s.alpha0;
+            }
+            for (int c = 0; c < D; ++c) // half step back, then stop
+                for (std::size_t i = 0; i < N; ++i) {
+                    m.u[c][i] -= 0.5 * dt * m.v[c][i];
+                    m.v[c][i] = 0;
+                }
+        }
+        // Semi-implicit Euler, then FIRE's velocity mixing toward the force direction.
+        double vnorm = 0, fnorm = 0;
+        for (int c = 0; c < D; ++c)
+            for (std::size_t i = 0; i < N; ++i) {
+                m.v[c][i] += dt * F[c][i] * inv_rho;
+                vnorm += m.v[c][i] * m.v[c][i];
+                fnorm += F[c][i] * F[c][i];
+            }
+        const double mix = fnorm > 0 ? alpha * std::sqrt(vnorm / fnorm) : 0.0;
+        for (int c = 0; c < D; ++c)
+            for (std::size_t i = 0; i < N; ++i) {
+                m.v[c][i] = (1 - alpha) * m.v[c][i] + mix * F[c][i];
+                m.u[c][i] += dt * m.v[c][i];
+            }
+        r.bonds_broken += lps::evaluate(m);
+        fmax = total_force();
+        r.iterations = it + 1;
+    }
+    if (r.converged || !r.finite) {
+    } else {
+        r.residual = load_scale > 0 ? fmax / load_scale : fmax;
+        r.converged = r.residual <= s.tolerance;
+    }
+    for (int c = 0; c < 3; ++c) std::fill(m.v[c].begin(), m.v[c].end(), 0.0);
+    return r;
+}
+
+} // namespace perisif

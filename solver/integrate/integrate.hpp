@@ -1,0 +1,79 @@
+#pragma once
+// Time integration: the stable step from the operator itself, velocity Verlet for dynamics and
+// FIRE 2.0 for quasi-static load steps. The update order of a step is written once, here.
+#include <string>
+
+#include "loads/loads.hpp"
+#include "lps/model.hpp"
+
+namespace perisif {
+
+/// Largest eigenvalue of the linearised acceleration operator A = −(1/ρ) ∂f/∂u (free degrees of
+/// freedom only) by power iteration with the Rayleigh quotient, which approaches λ_max from
+/// below; Δt_limit = 2 / sqrt(λ_max) (physics.md §4). The model's state is restored.
+struct StableStep {
+    double dt_limit = 0;
+    double lambda_max = 0;
+    int iterations = 0;
+    double rel_change = 0; ///< last relative change of the Rayleigh quotient
+};
+StableStep stable_time_step(Model& m, const LoadSet& loads, int max_iterations = 400,
+                            double tolerance = 1e-7);
+
+/// Energies since the start of the run (J, or J per unit thickness in 2D).
+struct Energies {
+    double kinetic = 0, strain = 0, external_work = 0;
+    /// external_work − kinetic − strain: the energy taken by broken bonds (with fracture) plus
+    /// the integration error (without it, this is the energy error).
+    double dissipated() const { return external_work - kinetic - strain; }
+};
+
+/// Velocity Verlet (physics.md §4) with prescribed velocities, body forces and the external
+/// work they do. One call of step() advances one Δt.
+class Verlet {
+public:
+    Verlet(Model& m, const LoadSet& loads, double dt);
+    /// Forces and loads at the current time (call once before the first step).
+    void initialize();
+    /// Advances one step; returns false if a NaN or Inf appeared (the state is then invalid).
+    bool step();
+    double dt() const { return dt_; }
+    double external_work() const { return work_; }
+    Energies energies() const;
+    long bonds_broken_last_step() const { return broken_; }
+
+private:
+    Model& m_;
+    const LoadSet& loads_;
+    double dt_;
+    double work_ = 0;
+    long broken_ = 0;
+    struct Old {
+        double u[3], v[3], f[3], b[3];
+    };
+    std::vector<std::size_t> tracked_; ///< particles with a body force or a prescribed component
+    std::vector<Old> old_;             ///< their state at the start of the step
+};
+
+/// FIRE 2.0 (Guénolé et al. 2020) with LAMMPS' min_style fire defaults (physics.md §4):
+/// semi-implicit Euler, delaystep 20, dtgrow 1.1, dtshrink 0.5, α0 0.25, αshrink 0.99,
+/// Δt_max = 10 Δt, Δt_min = 0.02 Δt, half step back, initial delay.
+struct FireSettings {
+    double dt = 0; ///< the stable dynamic step
+    double tolerance = 1e-5; ///< converged when max|f + b| <= tolerance × max|b|
+    long max_iterations = 20000;
+    int delay = 20;
+    double dt_grow = 1.1, dt_shrink = 0.5, alpha0 = 0.25, alpha_shrink = 0.99;
+    double dt_max_factor = 10, dt_min_factor = 0.02;
+};
+struct FireResult {
+    bool converged = false;
+    long iterations = 0;
+    double residual = 0; ///< max|f + b| / max|b| at the end
+    long bonds_broken = 0;
+    bool finite = true;
+};
+/// Minimises the energy at the loads currently in m.b (constrained components held).
+FireResult fire_minimize(Model& m, const LoadSet& loads, const FireSettings& s);
+
+} // namespace perisif

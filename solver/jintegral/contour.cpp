@@ -1,0 +1,347 @@
+// The J-integral over a square contour (the paper's Eqs. 6, 10–14; physics.md §6):
+//   J_k = ∫_Γ [(W + κ) n_k − σ_ij n_j u_i,k] dΓ + ∫_Γc± (W + κ) n_k dΓ
+//         + ∫_Ω [ρ ü_i u_i,k − ρ u̇_i u̇_i,k] dΩ
+// with P_kj = (W + κ) δ_kj − σ_ij u_i,k and div P_k = ρ u̇_i u̇_i,k − ρ ü_i u_i,k (from
+// σ_ij,j = ρ ü_i): the area term enters with the sign opposite to div P. The paper prints
+// "+ρ u̇ u̇_,k"; the steady moving-crack test decides (tests/test_jintegral.cpp).
+//
+// Quadrature. The lattice-aligned square is snapped to the nearest particle columns and rows
+// (ties outward), so each side is a line of particles: trapezoidal weights dx (dx/2 at the
+// corners, which belong to two sides with their two normals). Every particle carries its own
+// fields, formed from its own intact bonds, so a side that crosses the crack never bridges it:
+// the two particles next to the crack are on their own faces, each with a segment of dx that
+// ends at the crack line. The area term uses the 2D trapezoidal weights (dx², dx²/2 on the
+// sides, dx²/4 at the corners). The faces Γc± are sampled by the particles nearest to the crack
+// line (straight from the tip along the crack angle) on each side, one per lattice line crossed.
+#include <cmath>
+#include <limits>
+
+#include "analytical/analytical.hpp"
+#include "jintegral/jintegral.hpp"
+
+namespace perisif::jint {
+namespace {
+
+struct SiteValues {
+    double W = 0, kin = 0;
+    double s[3] = {0, 0, 0}; ///< σ xx yy xy
+    double g[4] = {0, 0, 0, 0};
+    double gv[4] = {0, 0, 0, 0};
+    double v[2] = {0, 0}, a[2] = {0, 0};
+    double u[2] = {0, 0};
+};
+
+SiteValues values(const Model& m, const ParticleFields& f, std::size_t p, std::size_t l) {
+    SiteValues s;
+    s.W = f.W[l];
+    s.kin = f.kinetic[l];
+    s.s[0] = f.stress[0][l];
+    s.s[1] = f.stress[1][l];
+    s.s[2] = f.stress[3][l];
+    for (int c = 0; c < 4; ++c) {
+        s.g[c] = f.grad_u[c][l];
+        s.gv[c] = f.grad_v[c][l];
+    }
+    for (int c = 0; c < 2; ++c) {
+        s.v[c] = m.v[c][p];
+        s.a[c] = f.accel[c][l];
+        s.u[c] = m.u[c][p];
+    }
+    return s;
+}
+
+/// (W + κ) n_k − σ_ij n_j u_i,k for k = 1, 2.
+std::array<double, 2> contour_integrand(const SiteValues& s, std::array<double, 2> n, bool inertia) {
+    const double t[2] = {s.s[0] * n[0] + s.s[2] * n[1], s.s[2] * n[0] + s.s[1] * n[1]};
+    const double e = s.W + (inertia ? s.kin : 0.0);
+    std::array<double, 2> F;
+    for (int k = 0; k < 2; ++k) F[k] = e * n[k] - (t[0] * s.g[0 + k] + t[1] * s.g[2 + k]);
+    return F;
+}
+
+/// ρ ü_i u_i,k ∓ ρ u̇_i u̇_i,k (− derived, + the paper's print).
+std::array<double, 2> area_integrand(const Model& m, const SiteValues& s, bool paper_sign) {
+    const double sg = paper_sign ? 1.0 : -1.0;
+    std::array<double, 2> H;
+    for (int k = 0; k < 2; ++k)
+        H[k] = m.rho * (s.a[0] * s.g[0 + k] + s.a[1] * s.g[2 + k]) +
+               sg * m.rho * (s.v[0] * s.gv[0 + k] + s.v[1] * s.gv[2 + k]);
+    return H;
+}
+
+/// Lattice coordinates: site i sits at origin + (i + ½) dx.
+struct Grid {
+    const Lattice& lat;
+    double c(double x, int axis) const { return (x - lat.origin[axis]) / lat.dx - 0.5; }
+    double x(int i, int axis) const { return lat.origin[axis] + (i + 0.5) * lat.dx; }
+};
+
+/// The crack faces behind the tip inside the square (crack-axis s ∈ [−r_face, 0)): for every
+/// lattice line across the crack (columns when the crack runs closer to x, rows otherwise),
+/// the existing particle nearest to the crack line on each side.
+struct FaceSite {
+    std::size_t p = 0, l = 0; ///< lattice and window index
+    double d = std::numeric_limits<double>::infinity(); ///< distance from the crack line, m
+};
+struct FacePair {
+    FaceSite up[2], lo[2];            ///< nearest and next-nearest on each side
+    double s = 0;                     ///< distance behind the tip (> 0), m
+    double weight = 0;                ///< crack length this line stands for, m
+    bool on_side = false;             ///< the lattice line is a side of the square
+};
+
+std::vector<FacePair> face_pairs(const Model& m, const ParticleFields& f, const CrackFrame& fr,
+                                 const int lo[2], const int hi[2], double r, bool rotated,
+                                 double search) {
+    const Grid g{m.lat};
+    const double e[2] = {std::cos(fr.angle), std::sin(fr.angle)};
+    const double n[2] = {-e[1], e[0]};
+    const int a = std::abs(e[0]) >= std::abs(e[1]) ? 0 : 1, b = 1 - a;
+    const double dx = m.lat.dx;
+    const int k = f.window.k0;
+    std::vector<FacePair> out;
+    for (int q = lo[a]; q <= hi[a]; ++q) {
+        // Where the crack line (tip − s e) meets this lattice line.
+        const double s = (fr.tip[a] - g.x(q, a)) / e[a];
+        if (!(s > 0)) continue;
+        const double Yb = fr.tip[b] - s * e[b];
+        if (g.c(Yb, b) < lo[b] - 0.5 || g.c(Yb, b) > hi[b] + 0.5) continue; // left the square
+        if (rotated && s > r + 1e-9 * dx) continue;
+        FacePair fp{};
+        const int c0 = std::max(lo[b], int(std::floor(g.c(Yb - search, b))));
+        const int c1 = std::min(hi[b], int(std::ceil(g.c(Yb + search, b))));
+        for (int c = c0; c <= c1; ++c) {
+            const int ij[2] = {a == 0 ? q : c, a == 0 ? c : q};
+            const std::size_t p = m.lat.index(ij[0], ij[1], k);
+            if (!m.exists[p]) continue;
+            const auto x = m.lat.position(p);
+            const double dn = (x[0] - fr.tip[0]) * n[0] + (x[1] - fr.tip[1]) * n[1];
+            FaceSite* side = dn > 0 ? fp.up : fp.lo;
+            const FaceSite fs{p, f.window.local(ij[0], ij[1], k), std::abs(dn)};
+            if (fs.d < side[0].d) {
+                side[1] = side[0];
+                side[0] = fs;
+            } else if (fs.d < side[1].d) {
+                side[1] = fs;
+            }
+        }
+        if (!std::isfinite(fp.up[0].d) || !std::isfinite(fp.lo[0].d)) continue;
+        fp.s = s;
+        fp.weight = dx / std::abs(e[a]);
+        // The line that is the contour's own side counts half (trapezoid, as on Γ and in Ω).
+        fp.on_side = rotated ? s > r - 0.5 * fp.weight : (q == lo[a] || q == hi[a]);
+        out.push_back(fp);
+    }
+    return out;
+}
+
+analytical::Material analytical_material(const Model& m) {
+    const double K = m.elastic.K, mu = m.elastic.mu;
+    const double E = 9 * K * mu / (3 * K + mu), nu = (3 * K - 2 * mu) / (2 * (3 * K + mu));
+    return {{E, nu, m.plane_strain}, m.rho};
+}
+
+int sgn(double x) { return x < 0 ? -1 : 1; }
+
+} // namespace
+
+ModeSplit split_modes(const Model& m, double J1c, double J2c, std::array<double, 2> opening,
+                      double speed, double moving_fraction) {
+    ModeSplit out;
+    const analytical::Material mat = analytical_material(m);
+    const analytical::WaveSpeeds ws = analytical::wave_speeds(mat);
+    if (std::abs(speed) > moving_fraction * ws.c_s) {
+        // Nishioka–Atluri: J_1' = (A_I K_I² + A_II K_II²)/(2μ) with K_I : K_II from the face
+        // jump, Δu_2' = (4 A_I/μ) √(r/2π) K_I, Δu_1' = (4 A_II/μ) √(r/2π) K_II (Freund 1990).
+        // A tip speed at or above c_R is a tracking artefact: the relations are taken at 0.99 c_R.
+        const double v = std::min(std::abs(speed), 0.99 * ws.c_R);
+        const auto fn = analytical::moving_crack_functions(mat, v);
+        const double a = opening[1] / fn.A_I, b = opening[0] / fn.A_II;
+        const double den = fn.A_I * a * a + fn.A_II * b * b;
+        const double c = den > 0 ? std::sqrt(2 * m.elastic.mu * std::max(J1c, 0.0) / den) : 0.0;
+        out.K_I = c * a;
+        out.K_II = c * b;
+        out.moving = true;
+        return out;
+    }
+    // Stationary: (K_I + K_II)² = E'(J_1' − J_2'), (K_I − K_II)² = E'(J_1' + J_2'); the
+    // jump Δu' ∝ (K_II, K_I) with one factor, so K_I ± K_II has the sign of Δu_2' ± Δu_1'.
+    const double Ep = m.elastic.E_prime;
+    const double sum = sgn(opening[1] + opening[0]) * std::sqrt(std::max(Ep * (J1c - J2c), 0.0));
+    const double dif = sgn(opening[1] - opening[0]) * std::sqrt(std::max(Ep * (J1c + J2c), 0.0));
+    out.K_I = 0.5 * (sum + dif);
+    out.K_II = 0.5 * (sum - dif);
+    return out;
+}
+
+ContourResult evaluate_contour(const Model& m, const ParticleFields& f, const CrackFrame& fr,
+                               double side, const ContourOptions& opt) {
+    ContourResult res;
+    res.side = side;
+    const Lattice& lat = m.lat;
+    const Grid g{lat};
+    const double dx = lat.dx, r = 0.5 * side, delta = horizon_reach(m);
+    const int R = int(std::ceil(delta / dx - 1e-9));
+    const int k = f.window.k0;
+    const double ct = std::cos(fr.angle), st = std::sin(fr.angle);
+
+    // Lines snapped to particle columns/rows, ties outward.
+    int lo[2], hi[2];
+    for (int a = 0; a < 2; ++a) {
+        lo[a] = int(std::ceil(g.c(fr.tip[a] - r, a) - 0.5 - 1e-9));
+        hi[a] = int(std::floor(g.c(fr.tip[a] + r, a) + 0.5 + 1e-9));
+    }
+    const int nl[2] = {lat.nx, lat.ny};
+    if (opt.align_with_crack) {
+        // The rotated square's bounding box, for the checks below.
+        const double h = r * (std::abs(ct) + std::abs(st));
+        for (int a = 0; a < 2; ++a) {
+            lo[a] = int(std::floor(g.c(fr.tip[a] - h, a)));
+            hi[a] = int(std::ceil(g.c(fr.tip[a] + h, a)));
+        }
+    }
+    res.side_used = 0.5 * ((hi[0] - lo[0]) + (hi[1] - lo[1])) * dx;
+    for (int a = 0; a < 2; ++a)
+        if (lo[a] - R < 0 || hi[a] + R > nl[a] - 1) {
+            res.invalid_reason = "the contour (with a margin δ) leaves the body";
+            return res;
+        }
+    if (!f.window.contains(lo[0], lo[1], k) || !f.window.contains(hi[0], hi[1], k)) {
+        res.invalid_reason = "the fields' window does not cover the contour";
+        return res;
+    }
+    auto site = [&](int i, int j, std::size_t& p, std::size_t& l) {
+        p = lat.index(i, j, k);
+        l = f.window.local(i, j, k);
+        return m.exists[p] != 0;
+    };
+
+    double J[2] = {0, 0}, A[2] = {0, 0};
+    if (!opt.align_with_crack) {
+        // Γ: four lines of particles, trapezoidal weights.
+        struct Side {
+            int fixed_axis, fixed;
+            std::array<double, 2> n;
+        };
+        const Side sides[4] = {{1, lo[1], {0, -1}}, {0, hi[0], {1, 0}}, {1, hi[1], {0, 1}}, {0, lo[0], {-1, 0}}};
+        for (const Side& sd : sides) {
+            const int run = 1 - sd.fixed_axis;
+            for (int q = lo[run]; q <= hi[run]; ++q) {
+                const int i = sd.fixed_axis == 0 ? sd.fixed : q, j = sd.fixed_axis == 0 ? q : sd.fixed;
+                std::size_t p, l;
+                if (!site(i, j, p, l)) continue;
+                const double w = (q == lo[run] || q == hi[run]) ? 0.5 * dx : dx;
+                const auto F = contour_integrand(values(m, f, p, l), sd.n, opt.inertia);
+                J[0] += w * F[0];
+                J[1] += w * F[1];
+            }
+        }
+        // Ω: trapezoidal weights over the enclosed particles.
+        if (opt.inertia)
+            for (int j = lo[1]; j <= hi[1]; ++j)
+                for (int i = lo[0]; i <= hi[0]; ++i) {
+                    std::size_t p, l;
+                    if (!site(i, j, p, l)) continue;
+                    const double w = dx * dx * ((i == lo[0] || i == hi[0]) ? 0.5 : 1.0) *
+                                     ((j == lo[1] || j == hi[1]) ? 0.5 : 1.0);
+                    const auto H = area_integrand(m, values(m, f, p, l), opt.paper_area_sign);
+                    A[0] += w * H[0];
+                    A[1] += w * H[1];
+                }
+    } else {
+        // The square in crack axes, sampled at spacing ≈ dx by the particle whose cell holds
+        // the sample point (nearest-site interpolation).
+        const int ns = std::max(2, int(std::ceil(side / dx - 1e-9)));
+        const double h = side / ns;
+        const double corners[4][2] = {{-r, -r}, {r, -r}, {r, r}, {-r, r}};
+        const std::array<double, 2> normals[4] = {{0, -1}, {1, 0}, {0, 1}, {-1, 0}};
+        for (int sd = 0; sd < 4; ++sd) {
+            const double* c0 = corners[sd];
+            const double* c1 = corners[(sd + 1) % 4];
+            const std::array<double, 2> nl_ = normals[sd];
+            const std::array<double, 2> n = {ct * nl_[0] - st * nl_[1], st * nl_[0] + ct * nl_[1]};
+            for (int q = 0; q <= ns; ++q) {
+                const double t = double(q) / ns;
+                const double xl = c0[0] + t * (c1[0] - c0[0]), yl = c0[1] + t * (c1[1] - c0[1]);
+                const double x = fr.tip[0] + ct * xl - st * yl, y = fr.tip[1] + st * xl + ct * yl;
+                const int i = int(std::lround(g.c(x, 0))), j = int(std::lround(g.c(y, 1)));
+                std::size_t p, l;
+                if (!site(i, j, p, l)) continue;
+                const double w = (q == 0 || q == ns) ? 0.5 * h : h;
+                const auto F = contour_integrand(values(m, f, p, l), n, opt.inertia);
+                J[0] += w * F[0];
+                J[1] += w * F[1];
+            }
+        }
+        if (opt.inertia)
+            for (int j = lo[1]; j <= hi[1]; ++j)
+                for (int i = lo[0]; i <= hi[0]; ++i) {
+                    std::size_t p, l;
+                    if (!site(i, j, p, l)) continue;
+                    const double X = g.x(i, 0) - fr.tip[0], Y = g.x(j, 1) - fr.tip[1];
+                    const double xl = ct * X + st * Y, yl = -st * X + ct * Y;
+                    if (std::abs(xl) > r || std::abs(yl) > r) continue;
+                    const auto H = area_integrand(m, values(m, f, p, l), opt.paper_area_sign);
+                    A[0] += dx * dx * H[0];
+                    A[1] += dx * dx * H[1];
+                }
+    }
+
+    // Γc±: (W + κ) n_k on both faces, n the outward normal of Ω (−e2' on the upper face).
+    const auto pairs = face_pairs(m, f, fr, lo, hi, r, opt.align_with_crack, 2 * dx + delta);
+    double Fc[2] = {0, 0};
+    double jump[2] = {0, 0}, jump_all[2] = {0, 0};
+    int n_jump = 0, n_all = 0;
+    const double e2[2] = {-st, ct};
+    for (const FacePair& fp : pairs) {
+        const SiteValues up = values(m, f, fp.up[0].p, fp.up[0].l), dn = values(m, f, fp.lo[0].p, fp.lo[0].l);
+        const double w = fp.weight * (fp.on_side ? 0.5 : 1.0);
+        auto energy = [&](const FaceSite* sd) {
+            const double e0 = f.W[sd[0].l] + (opt.inertia ? f.kinetic[sd[0].l] : 0.0);
+            if (opt.face_rule != 2 && opt.face_rule != 3) return e0;
+            if (!std::isfinite(sd[1].d)) return e0;
+            const double e1 = f.W[sd[1].l] + (opt.inertia ? f.kinetic[sd[1].l] : 0.0);
+            return e0 - sd[0].d * (e1 - e0) / (sd[1].d - sd[0].d);
+        };
+        const double s_min = (opt.face_rule == 3 || opt.face_rule == 4) ? delta : 0.0;
+        if (opt.face_rule != 0 && fp.s >= s_min) {
+            const double eu = energy(fp.up), ed = energy(fp.lo);
+            for (int c = 0; c < 2; ++c) Fc[c] += w * (ed - eu) * e2[c];
+        }
+        // Face jump in crack axes, behind the tip by δ to r (the near-tip particles excluded).
+        const double du[2] = {up.u[0] - dn.u[0], up.u[1] - dn.u[1]};
+        const double dl[2] = {ct * du[0] + st * du[1], -st * du[0] + ct * du[1]};
+        jump_all[0] += dl[0];
+        jump_all[1] += dl[1];
+        ++n_all;
+        if (fp.s >= delta - 1e-9 * dx && fp.s <= r + 1e-9 * dx) {
+            jump[0] += dl[0];
+            jump[1] += dl[1];
+            ++n_jump;
+        }
+    }
+    if (n_jump == 0) {
+        jump[0] = jump_all[0];
+        jump[1] = jump_all[1];
+        n_jump = n_all;
+    }
+    if (n_jump > 0) res.opening = {jump[0] / n_jump, jump[1] / n_jump};
+
+    // The area term enters with +; see the header comment for its sign.
+    res.face_J1 = Fc[0];
+    res.face_J2 = Fc[1];
+    res.J1 = J[0] + Fc[0] + A[0];
+    res.J2 = J[1] + Fc[1] + A[1];
+    res.area_term = A[0];
+    res.J1_crack = ct * res.J1 + st * res.J2;
+    res.J2_crack = -st * res.J1 + ct * res.J2;
+    res.G = res.J1_crack;
+    const ModeSplit ks = split_modes(m, res.J1_crack, res.J2_crack, res.opening, fr.speed, opt.moving_fraction);
+    res.K_I = ks.K_I;
+    res.K_II = ks.K_II;
+    res.moving = ks.moving;
+    res.valid = true;
+    return res;
+}
+
+} // namespace perisif::jint

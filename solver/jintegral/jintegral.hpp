@@ -1,0 +1,174 @@
+#pragma once
+// The peridynamic dynamic J-integral (physics.md §5–6, the paper's Eq. 6): particle fields from
+// bond data, crack-tip tracking, J_1 and J_2 over square contours around the current tip with
+// the crack-face and area terms, and mixed-mode K_I, K_II for stationary and running cracks.
+// Called by the run driver every jintegral.interval steps (or every load step).
+//
+// 2D (plane strain or plane stress). In a 3D slab everything is evaluated on the middle z-layer
+// with the in-plane components (exact for a plane-strain state, which a periodic slab holds):
+// J is then per unit thickness of that layer.
+#include <array>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "lps/model.hpp"
+#include "scene/scene.hpp"
+
+namespace perisif::jint {
+
+/// A box of lattice sites [i0, i1) × [j0, j1) × [k0, k1) in which fields are evaluated; the
+/// fields hold the sites in lattice order (i fastest), so the whole lattice stores them by the
+/// model's own particle index.
+struct Window {
+    int i0 = 0, i1 = 0, j0 = 0, j1 = 0, k0 = 0, k1 = 1;
+    std::size_t size() const { return std::size_t(i1 - i0) * (j1 - j0) * (k1 - k0); }
+    bool contains(int i, int j, int k) const {
+        return i >= i0 && i < i1 && j >= j0 && j < j1 && k >= k0 && k < k1;
+    }
+    std::size_t local(int i, int j, int k) const {
+        return std::size_t(i - i0) + std::size_t(i1 - i0) * ((j - j0) + std::size_t(j1 - j0) * (k - k0));
+    }
+};
+Window whole_lattice(const Lattice& lat);
+/// The sites of one z-layer within the square |x − c|∞ ≤ half_side, clipped to the lattice.
+Window window_around(const Lattice& lat, Vec2 centre, double half_side, int layer);
+/// The z-layer the J-integral uses: 0 in 2D, nz/2 in 3D.
+int evaluation_layer(const Lattice& lat);
+/// The longest bond of the stencil (δ, or just below it for a non-integer m), m.
+double horizon_reach(const Model& m);
+
+/// Particle fields computed on demand from the current state (2D, in-plane components), for the
+/// sites of `window` (index with window.local(i, j, k)); deleted particles hold zeros.
+struct ParticleFields {
+    std::array<Field, 6> stress;      ///< partial stress, xx yy zz xy yz xz
+    std::array<Field, 4> grad_u;      ///< ∂u_a/∂x_b: xx, xy, yx, yy (a = row, b = column)
+    std::array<Field, 4> grad_v;      ///< velocity gradient, same layout
+    Field W;                          ///< strain energy density
+    Field kinetic;                    ///< ½ ρ v·v
+    std::array<Field, 2> accel;       ///< (f + b)/ρ from the last force evaluation
+    Field damage;
+    Field bond_ratio;                 ///< intact bonds / bonds of a bulk particle
+    Window window;                    ///< the sites these fields cover
+};
+
+struct FieldOptions {
+    /// The paper's skin-effect compensation: W and σ of particles near crack faces scaled by
+    /// their bond-count ratio (intact / bulk).
+    bool skin_correction = true;
+};
+/// Every site of the lattice (the writers' use).
+ParticleFields compute_fields(const Model& m, const FieldOptions& opt);
+/// Only the sites of `w` (the J-integral's use: a window around the tip keeps the cost of an
+/// evaluation below that of one time step).
+ParticleFields compute_fields(const Model& m, const FieldOptions& opt, const Window& w);
+
+struct ContourResult {
+    double side = 0;            ///< 2r, m
+    double J1 = 0, J2 = 0;      ///< global axes, J/m²
+    double J1_crack = 0, J2_crack = 0; ///< crack axes
+    double G = 0;               ///< J_1 cos θ + J_2 sin θ
+    double K_I = 0, K_II = 0;   ///< Pa m^½
+    double area_term = 0;       ///< the inertia (area) part of J_1, for the report
+    bool valid = false;
+    std::string invalid_reason; ///< contour leaves the body, crosses another crack, tip lost
+    // Extensions (diagnostics for the tests and the report).
+    double side_used = 0;       ///< the side after snapping the lines to particle rows/columns
+    double face_J1 = 0, face_J2 = 0; ///< the crack-face parts (global axes), included in J1, J2
+    std::array<double, 2> opening{}; ///< mean face jump (Δu_1', Δu_2') in crack axes
+    bool moving = false;        ///< K from the running-crack relations (speed above threshold)
+};
+
+struct TipState {
+    bool found = false;
+    std::array<double, 2> position{};
+    double angle = 0;    ///< crack direction (rad, from +x), fitted over the tip path
+    double speed = 0;    ///< m/s, least-squares slope of the crack length over the fit window
+    double length = 0;   ///< path length from the notch tip, m
+    bool branched = false; ///< a second front has appeared
+};
+
+/// The crack in one evaluation: where the contours go and how fast the tip runs.
+struct CrackFrame {
+    Vec2 tip{};
+    double angle = 0; ///< rad from +x (crack axes: x1' along the crack, x2' normal)
+    double speed = 0; ///< m/s
+};
+
+/// The terms of Eq. 6 that may be switched, for the tests and the reports.
+struct ContourOptions {
+    /// κ in the contour integrand and the area (inertia) term; off gives the static J.
+    bool inertia = true;
+    /// Sign of ρ u̇_i u̇_i,k in the area integrand: derived (physics.md §6) −, or the paper's +.
+    bool paper_area_sign = false;
+    /// Square aligned with the crack axes (sampled by the nearest particle) instead of the lattice.
+    bool align_with_crack = false;
+    /// Running-crack relations (Nishioka–Atluri A_I, A_II) above this fraction of c_s.
+    double moving_fraction = 0.05;
+    int face_rule = 1; // EXPLORATION
+};
+
+/// The J-integral over one square of side `side` centred on frame.tip, from fields whose window
+/// covers the square plus δ. Marks the result invalid when the square (with a margin δ) leaves
+/// the body; the evaluator adds the crack checks.
+ContourResult evaluate_contour(const Model& m, const ParticleFields& f, const CrackFrame& frame,
+                               double side, const ContourOptions& opt);
+
+/// K_I, K_II from crack-axis J components and the face jump (Δu_1', Δu_2') (physics.md §6):
+/// stationary: (K_I ± K_II)² = E'(J_1' ∓ J_2') with the signs of Δu_2' ± Δu_1';
+/// running (speed > opt.moving_fraction c_s): J_1' = (A_I K_I² + A_II K_II²)/(2μ) with
+/// K_II/K_I = (Δu_1'/Δu_2')(A_I/A_II).
+struct ModeSplit {
+    double K_I = 0, K_II = 0;
+    bool moving = false;
+};
+ModeSplit split_modes(const Model& m, double J1c, double J2c, std::array<double, 2> opening,
+                      double speed, double moving_fraction);
+
+/// The tracked crack of one evaluation: the damaged particles connected to the notch tip.
+struct CrackCluster {
+    std::vector<std::size_t> particles; ///< damaged (> threshold), connected to the notch tip
+    std::vector<uint8_t> member;        ///< member[p] = 1 for p in particles (size N)
+    std::vector<uint8_t> damaged;       ///< damaged[p] = 1 for every damaged particle (size N)
+    std::vector<std::array<double, 2>> fronts; ///< the extremities (branch tips)
+};
+
+struct TrackerSettings {
+    double threshold = 0.35;   ///< damage of a crack-face particle (the paper, Ha & Bobaru 2010)
+    Vec2 reference{};          ///< the loading region: the tip is the damaged particle furthest
+    Vec2 notch_tip{};
+    Vec2 notch_direction{1, 0};
+    int layer = 0;
+};
+/// Flood fill over damaged particles (neighbours within 2dx) from those within δ of the notch
+/// tip; fronts are the members that are furthest (geodesically, from the notch tip) within
+/// 2δ of themselves and more than 3δ from the notch tip.
+CrackCluster find_crack(const Model& m, const Field& damage, const TrackerSettings& s);
+
+struct Evaluation {
+    double time = 0;
+    TipState tip;
+    std::vector<ContourResult> contours;
+};
+
+/// Keeps the tip history between evaluations (one tracked crack per evaluator).
+class Evaluator {
+public:
+    Evaluator(const Model& m, const Scene& scene);
+    Evaluation evaluate(const Model& m, double time);
+    const std::vector<Evaluation>& history() const { return history_; }
+    /// Switches for the tests (the scene's skin_correction and align_with_crack are copied in).
+    ContourOptions& contour_options() { return contour_opt_; }
+    FieldOptions& field_options() { return field_opt_; }
+
+private:
+    const Scene& scene_;
+    std::vector<Evaluation> history_;
+    std::array<double, 2> notch_tip_{};
+    std::array<double, 2> notch_direction_{};
+    ContourOptions contour_opt_;
+    FieldOptions field_opt_;
+    std::vector<Vec2> path_; ///< tip path vertices, at least δ apart, from the notch tip
+};
+
+} // namespace perisif::jint

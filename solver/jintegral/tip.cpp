@@ -1,0 +1,323 @@
+// Crack-tip tracking (the paper, §2.2: "the peridynamic particle with damage greater than 0.35
+// that is furthest from the loading region") and the evaluator that keeps the tip history.
+//
+// Only damaged particles connected to the tracked notch count: a flood fill over damaged
+// particles (neighbours within 2dx, which bridges a single undamaged site in a jagged path)
+// from those within δ of the notch tip. The tip is the mean position of the members within
+// dx/2 of the largest distance from the reference point (the two face particles of a crack
+// that runs between lattice rows, so the tip lies on the crack line), or the notch tip itself
+// while no member lies beyond it.
+//
+// Fronts and branching. Geodesic distances g from the notch tip through the cluster (Dijkstra
+// over the same neighbours). A front is a member that has the largest g within 2δ of itself,
+// lies at least 3δ from the notch tip (geodesically) and ahead of it; fronts are therefore
+// more than 2δ apart, and a branched crack is one with two or more fronts. A straight or
+// curved crack has one; damage lumps on the faces shorter than 2δ/sin(angle) do not count.
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <queue>
+
+#include "analytical/analytical.hpp"
+#include "fracture/fracture.hpp"
+#include "jintegral/jintegral.hpp"
+
+namespace perisif::jint {
+
+double horizon_reach(const Model& m) {
+    double r = 0;
+    for (const auto& o : m.stencil.offsets) r = std::max(r, o.length);
+    return r;
+}
+
+namespace {
+
+double dist(Vec2 a, Vec2 b) { return std::hypot(a[0] - b[0], a[1] - b[1]); }
+
+Vec2 pos2(const Lattice& lat, std::size_t p) {
+    const auto x = lat.position(p);
+    return {x[0], x[1]};
+}
+
+/// In-plane lattice offsets with 0 < |d| ≤ radius (in units of dx).
+std::vector<std::array<int, 2>> disc_offsets(double radius) {
+    std::vector<std::array<int, 2>> out;
+    const int R = int(std::floor(radius + 1e-9));
+    for (int dj = -R; dj <= R; ++dj)
+        for (int di = -R; di <= R; ++di)
+            if ((di || dj) && di * di + dj * dj <= radius * radius + 1e-9) out.push_back({di, dj});
+    return out;
+}
+
+} // namespace
+
+CrackCluster find_crack(const Model& m, const Field& damage, const TrackerSettings& s) {
+    const Lattice& lat = m.lat;
+    const std::size_t N = m.size();
+    const double dx = lat.dx, delta = horizon_reach(m);
+    CrackCluster c;
+    c.member.assign(N, 0);
+    c.damaged.assign(N, 0);
+    const int k = s.layer;
+    for (int j = 0; j < lat.ny; ++j)
+        for (int i = 0; i < lat.nx; ++i) {
+            const std::size_t p = lat.index(i, j, k);
+            c.damaged[p] = m.exists[p] && damage[p] > s.threshold;
+        }
+    const auto nbr = disc_offsets(2.0);
+    auto ij = [&](std::size_t p) { return std::array<int, 2>{int(p % lat.nx), int((p / lat.nx) % lat.ny)}; };
+
+    // Dijkstra from the seeds (damaged within δ of the notch tip): membership and g at once.
+    std::vector<double> g(N, std::numeric_limits<double>::infinity());
+    using Item = std::pair<double, std::size_t>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> pq;
+    const int ci = int(std::floor((s.notch_tip[0] - lat.origin[0]) / dx));
+    const int cj = int(std::floor((s.notch_tip[1] - lat.origin[1]) / dx));
+    const int R = int(std::ceil(delta / dx)) + 1;
+    for (int j = std::max(0, cj - R); j <= std::min(lat.ny - 1, cj + R); ++j)
+        for (int i = std::max(0, ci - R); i <= std::min(lat.nx - 1, ci + R); ++i) {
+            const std::size_t p = lat.index(i, j, k);
+            const double d = dist(pos2(lat, p), s.notch_tip);
+            if (c.damaged[p] && d <= delta) {
+                g[p] = d;
+                pq.push({d, p});
+            }
+        }
+    while (!pq.empty()) {
+        const auto [d, p] = pq.top();
+        pq.pop();
+        if (d > g[p] || c.member[p]) continue;
+        c.member[p] = 1;
+        c.particles.push_back(p);
+        const auto a = ij(p);
+        for (const auto& o : nbr) {
+            const int i = a[0] + o[0], j = a[1] + o[1];
+            if (i < 0 || i >= lat.nx || j < 0 || j >= lat.ny) continue;
+            const std::size_t q = lat.index(i, j, k);
+            if (!c.damaged[q] || c.member[q]) continue;
+            const double dq = d + dx * std::hypot(double(o[0]), double(o[1]));
+            if (dq < g[q]) {
+                g[q] = dq;
+                pq.push({dq, q});
+            }
+        }
+    }
+    std::sort(c.particles.begin(), c.particles.end());
+
+    // Fronts: the largest g within 2δ, at least 3δ along the crack, ahead of the notch tip.
+    const auto ball = disc_offsets(2 * delta / dx);
+    for (std::size_t p : c.particles) {
+        const Vec2 x = pos2(lat, p);
+        if (g[p] < 3 * delta) continue;
+        if ((x[0] - s.notch_tip[0]) * s.notch_direction[0] + (x[1] - s.notch_tip[1]) * s.notch_direction[1] < 0)
+            continue;
+        const auto a = ij(p);
+        bool top = true;
+        for (const auto& o : ball) {
+            const int i = a[0] + o[0], j = a[1] + o[1];
+            if (i < 0 || i >= lat.nx || j < 0 || j >= lat.ny) continue;
+            const std::size_t q = lat.index(i, j, k);
+            if (c.member[q] && (g[q] > g[p] || (g[q] == g[p] && q < p))) {
+                top = false;
+                break;
+            }
+        }
+        if (top) c.fronts.push_back(x);
+    }
+    return c;
+}
+
+// ----------------------------------------------------------------------------------- evaluator
+
+Evaluator::Evaluator(const Model& m, const Scene& scene) : scene_(scene) {
+    const Notch* n = scene.find_notch(scene.jintegral.notch);
+    if (!n) throw SceneError(scene.file, 0, "jintegral.notch", "the J-integral needs the notch whose tip it follows");
+    const bool at_end = n->tip_at_end;
+    notch_tip_ = at_end ? n->end : n->start;
+    const Vec2 from = at_end ? n->start : n->end;
+    const double len = dist(notch_tip_, from);
+    notch_direction_ = {(notch_tip_[0] - from[0]) / len, (notch_tip_[1] - from[1]) / len};
+    field_opt_.skin_correction = scene.jintegral.skin_correction;
+    contour_opt_.align_with_crack = scene.jintegral.align_with_crack;
+    path_.push_back(notch_tip_);
+    (void)m;
+}
+
+namespace {
+
+/// Direction of the principal axis of the points (total least squares line fit), oriented
+/// from the first point towards the last.
+double fit_angle(const std::vector<Vec2>& pts) {
+    double cx = 0, cy = 0;
+    for (const auto& p : pts) {
+        cx += p[0];
+        cy += p[1];
+    }
+    cx /= pts.size();
+    cy /= pts.size();
+    double sxx = 0, sxy = 0, syy = 0;
+    for (const auto& p : pts) {
+        sxx += (p[0] - cx) * (p[0] - cx);
+        sxy += (p[0] - cx) * (p[1] - cy);
+        syy += (p[1] - cy) * (p[1] - cy);
+    }
+    double a = 0.5 * std::atan2(2 * sxy, sxx - syy);
+    const double dxp = pts.back()[0] - pts.front()[0], dyp = pts.back()[1] - pts.front()[1];
+    if (std::cos(a) * dxp + std::sin(a) * dyp < 0) a += M_PI;
+    return std::atan2(std::sin(a), std::cos(a));
+}
+
+/// Least-squares slope of y against t; 0 when the times do not spread.
+double slope(const std::vector<std::array<double, 2>>& ty) {
+    if (ty.size() < 2) return 0;
+    double mt = 0, my = 0;
+    for (const auto& p : ty) {
+        mt += p[0];
+        my += p[1];
+    }
+    mt /= ty.size();
+    my /= ty.size();
+    double stt = 0, sty = 0;
+    for (const auto& p : ty) {
+        stt += (p[0] - mt) * (p[0] - mt);
+        sty += (p[0] - mt) * (p[1] - my);
+    }
+    return stt > 0 ? sty / stt : 0.0;
+}
+
+bool segment_hits_box(Vec2 a, Vec2 b, Vec2 lo, Vec2 hi) {
+    // Liang–Barsky clipping of the segment a→b against the box.
+    double t0 = 0, t1 = 1;
+    const double d[2] = {b[0] - a[0], b[1] - a[1]};
+    for (int c = 0; c < 2; ++c) {
+        if (d[c] == 0) {
+            if (a[c] < lo[c] || a[c] > hi[c]) return false;
+            continue;
+        }
+        double ta = (lo[c] - a[c]) / d[c], tb = (hi[c] - a[c]) / d[c];
+        if (ta > tb) std::swap(ta, tb);
+        t0 = std::max(t0, ta);
+        t1 = std::min(t1, tb);
+        if (t0 > t1) return false;
+    }
+    return true;
+}
+
+} // namespace
+
+Evaluation Evaluator::evaluate(const Model& m, double time) {
+    const Lattice& lat = m.lat;
+    const double dx = lat.dx, delta = horizon_reach(m);
+    const int layer = evaluation_layer(lat);
+    Evaluation ev;
+    ev.time = time;
+
+    Field phi;
+    fracture::damage(m, phi);
+    TrackerSettings ts;
+    ts.threshold = scene_.jintegral.damage_threshold;
+    ts.reference = scene_.jintegral.reference_point;
+    ts.notch_tip = notch_tip_;
+    ts.notch_direction = notch_direction_;
+    ts.layer = layer;
+    const CrackCluster cc = find_crack(m, phi, ts);
+
+    // The tip: the members furthest from the loading region, or the notch tip.
+    TipState& tip = ev.tip;
+    tip.found = true;
+    tip.position = notch_tip_;
+    double far = dist(notch_tip_, ts.reference);
+    for (std::size_t p : cc.particles) far = std::max(far, dist(pos2(lat, p), ts.reference));
+    if (far > dist(notch_tip_, ts.reference)) {
+        double sx = 0, sy = 0;
+        int n = 0;
+        for (std::size_t p : cc.particles) {
+            const Vec2 x = pos2(lat, p);
+            if (dist(x, ts.reference) >= far - 0.5 * dx) {
+                sx += x[0];
+                sy += x[1];
+                ++n;
+            }
+        }
+        tip.position = {sx / n, sy / n};
+    }
+    tip.branched = cc.fronts.size() >= 2;
+
+    // Path length: vertices at least δ apart from the notch tip, then the open end.
+    if (dist(tip.position, path_.back()) >= delta) path_.push_back(tip.position);
+    for (std::size_t i = 1; i < path_.size(); ++i) tip.length += dist(path_[i], path_[i - 1]);
+    tip.length += dist(tip.position, path_.back());
+
+    // Angle: line fit of the tip positions within 4δ of the current tip (the notch tip among
+    // them while it is that close); the notch direction until those points spread over δ.
+    {
+        std::vector<Vec2> pts;
+        if (dist(notch_tip_, tip.position) <= 4 * delta) pts.push_back(notch_tip_);
+        for (const auto& e : history_)
+            if (e.tip.length > 0 && dist(e.tip.position, tip.position) <= 4 * delta) pts.push_back(e.tip.position);
+        pts.push_back(tip.position);
+        double spread = 0;
+        for (const auto& p : pts) spread = std::max(spread, dist(p, tip.position));
+        tip.angle = spread >= delta ? fit_angle(pts) : std::atan2(notch_direction_[1], notch_direction_[0]);
+    }
+
+    // Speed: slope of the length over the evaluations of the last τ = 10δ/c_R (the time the
+    // crack needs to cross 10δ at c_R), at least the last three.
+    {
+        const double tau = 10 * delta / m.elastic.c_R;
+        std::vector<std::array<double, 2>> ty;
+        for (std::size_t i = 0; i < history_.size(); ++i) {
+            const auto& e = history_[i];
+            if (e.time >= time - tau || i + 2 >= history_.size()) ty.push_back({e.time, e.tip.length});
+        }
+        ty.push_back({time, tip.length});
+        tip.speed = slope(ty);
+    }
+
+    // Contours: fields on a window that covers the largest square (rotated: its bounding box).
+    double rmax = 0;
+    for (double s : scene_.jintegral.contours) rmax = std::max(rmax, 0.5 * s);
+    const double half = (contour_opt_.align_with_crack ? std::sqrt(2.0) : 1.0) * rmax + 2 * dx;
+    const Window w = window_around(lat, tip.position, half, layer);
+    const ParticleFields f = compute_fields(m, field_opt_, w);
+    CrackFrame frame{tip.position, tip.angle, tip.speed};
+    for (double side : scene_.jintegral.contours) {
+        ContourResult r = evaluate_contour(m, f, frame, side, contour_opt_);
+        if (r.valid) {
+            // Other cracks inside the square: damaged particles not in the tracked crack,
+            // another notch, or a second front of the tracked one.
+            const double h = (contour_opt_.align_with_crack ? std::sqrt(2.0) : 1.0) * 0.5 * side;
+            const Vec2 lo{tip.position[0] - h, tip.position[1] - h}, hi{tip.position[0] + h, tip.position[1] + h};
+            for (int j = w.j0; j < w.j1 && r.valid; ++j)
+                for (int i = w.i0; i < w.i1; ++i) {
+                    const std::size_t p = lat.index(i, j, layer);
+                    const Vec2 x = pos2(lat, p);
+                    if (cc.damaged[p] && !cc.member[p] && x[0] >= lo[0] && x[0] <= hi[0] && x[1] >= lo[1] &&
+                        x[1] <= hi[1]) {
+                        r.valid = false;
+                        r.invalid_reason = "damage not connected to the tracked crack inside the contour";
+                        break;
+                    }
+                }
+            for (const auto& n : scene_.geometry.notches)
+                if (r.valid && n.name != scene_.jintegral.notch && segment_hits_box(n.start, n.end, lo, hi)) {
+                    r.valid = false;
+                    r.invalid_reason = "another notch crosses the contour";
+                }
+            if (r.valid && tip.branched) {
+                int inside = 0;
+                for (const auto& x : cc.fronts)
+                    inside += x[0] >= lo[0] && x[0] <= hi[0] && x[1] >= lo[1] && x[1] <= hi[1];
+                if (inside >= 2) {
+                    r.valid = false;
+                    r.invalid_reason = "two crack fronts inside the contour (branched)";
+                }
+            }
+        }
+        ev.contours.push_back(r);
+    }
+    history_.push_back(ev);
+    return ev;
+}
+
+} // namespace perisif::jint

@@ -1,0 +1,1 @@
+target_sources(perisif_core PRIVATE lattice.cpp)

@@ -1,0 +1,41 @@
+#pragma once
+// The LPS hot loops, all in one place (kernel.cpp). Each pass walks rows of particles; for each
+// stencil offset it runs a contiguous, vectorisable loop over the row (partner = i + shift).
+// Rows are shared among OpenMP threads; every particle's sum is formed in the same order
+// whatever the thread count, so results do not depend on it.
+#include <array>
+
+#include "lps/model.hpp"
+
+namespace perisif::lps {
+
+/// m_i = Σ_j ω x² β V over the intact bonds (physics.md §1); done once, after the notches.
+void weighted_volume(Model& m);
+
+/// Breaks the bonds whose stretch exceeds the critical stretch (if m.fracture; compared as
+/// squared lengths, no sqrt) and computes θ_i and the per-particle force coefficients.
+/// Returns the number of bonds broken (each pair counted twice).
+long bonds_and_dilatation(Model& m);
+
+/// f_i = Σ_j (t_ij + t_ji) M_ij β V (gather form, race-free). Needs bonds_and_dilatation first.
+void internal_force(Model& m);
+
+/// Both passes: the force evaluation of one step. Returns the bonds broken.
+inline long evaluate(Model& m) {
+    const long broken = bonds_and_dilatation(m);
+    internal_force(m);
+    return broken;
+}
+
+/// Strain energy density W_i = (bulk/2) θ² + (g c_dev / 2m) Σ ω (e^d)² β V (physics.md §1).
+void strain_energy(const Model& m, Field& W);
+
+/// Partial stress σ_i = Σ_j t_ij M_ij ⊗ ξ β V (physics.md §5), components xx yy zz xy yz xz;
+/// in 2D plane strain σ_zz = λ θ (plane stress 0).
+void partial_stress(const Model& m, std::array<Field, 6>& sigma);
+
+/// Σ_i W_i V_i and Σ_i ½ ρ v² V_i.
+double total_strain_energy(const Model& m);
+double total_kinetic_energy(const Model& m);
+
+} // namespace perisif::lps

@@ -1,0 +1,59 @@
+#pragma once
+// The state of one peridynamic body: structure-of-arrays per particle, one byte per
+// (offset, particle) for the bond state. Built once from a Scene (build_model), advanced by the
+// integrators, read by the J-integral and the writers. The per-bond maths lives in lps/kernel.cpp.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "lattice/lattice.hpp"
+#include "scene/scene.hpp"
+
+namespace perisif {
+
+using Field = std::vector<double>;
+using VecField = std::array<Field, 3>; ///< x, y, z components (z unused in 2D)
+
+/// LPS constants, pre-folded so that the kernel reads t_ij = ω (A_i x + B_i e^d_i) with
+/// A_i = c_dil θ_i / m_i and B_i = g_i c_dev / m_i (physics.md §1):
+/// 3D: c_dil = 3K, c_dev = 15μ, θ = (3/m) Σ ω x e V;  2D: c_dil = 2κ', c_dev = 8μ, θ = (2/m) Σ ...
+struct LpsConstants {
+    double c_dil = 0, c_dev = 0; ///< see above
+    double theta_norm = 0;       ///< d (3 or 2): θ = (d/m) Σ ω x e V, e^d = e − θ x / d
+    double bulk = 0;             ///< K (3D) or κ' (2D): W = (bulk/2) θ² + ...
+};
+
+struct Model {
+    Lattice lat;
+    Stencil stencil;
+    Elastic elastic{};
+    LpsConstants lps;
+    double rho = 0;
+    bool plane_strain = true; ///< 2D: plane strain (σ_zz = λθ) or plane stress
+
+    // Per particle.
+    std::vector<uint8_t> exists;   ///< 0: deleted (on a notch plane) — no bonds, no output
+    VecField u, v, f, b;           ///< displacement, velocity, internal force density, body force density
+    Field mvol;                    ///< weighted volume m_i (reference family)
+    Field theta;                   ///< dilatation θ_i (last force evaluation)
+    Field coef_dil, coef_dev;      ///< A_i / θ_i factor c_dil/m_i and B_i = g_i c_dev/m_i
+    Field surface_factor;          ///< g_i (surface correction of the deviatoric stiffness)
+    Field s0;                      ///< per-particle critical stretch (∞ for no-fail particles)
+    std::vector<int> bonds0;       ///< bonds in the reference configuration (after the notches)
+    std::vector<uint8_t> bond;     ///< bond[k·N + i]: 1 intact, 0 broken or absent
+
+    double time = 0;
+    long step = 0;
+    long bonds_broken = 0; ///< since the start
+    bool fracture = false; ///< bonds may break
+
+    std::size_t size() const { return lat.size(); }
+    int dim() const { return lat.dim; }
+    std::size_t bond_count() const; ///< intact bonds (each pair counted twice)
+};
+
+/// Lattice, stencil, notches, per-particle constants and the weighted volumes; throws
+/// SceneError for what the scene file could not show (an empty set, a notch that deletes all).
+Model build_model(const Scene& scene);
+
+} // namespace perisif

@@ -1,0 +1,829 @@
+// Scene parsing and validation. Every key is read through a Section, which records what it read
+// (so unknown keys, misspellings and --set overrides that name no key are caught), fills in the
+// default when the key is absent, writes the value into the resolved scene and reports errors
+// as "file:line: key: expected ...".
+#include "scene/scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <set>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+namespace perisif {
+
+SceneError::SceneError(std::string file, int line, std::string key, std::string message)
+    : std::runtime_error(line > 0 ? fmt::format("{}:{}: {}: {}", file, line, key, message)
+                                  : fmt::format("{}: {}: {}", file, key, message)),
+      file_(std::move(file)), key_(std::move(key)), reason_(std::move(message)), line_(line) {}
+
+double Profile::operator()(double t) const {
+    switch (kind) {
+    case Kind::Step: return t >= 0 ? 1.0 : 0.0;
+    case Kind::Ramp: return t > 0 ? t / t0 : 0.0;
+    case Kind::RampHold: return t > 0 ? std::min(t / t0, 1.0) : 0.0;
+    case Kind::Table: {
+        if (t <= table.front()[0]) return table.front()[1];
+        if (t >= table.back()[0]) return table.back()[1];
+        auto it = std::upper_bound(table.begin(), table.end(), t,
+                                   [](double v, const std::array<double, 2>& p) { return v < p[0]; });
+        const auto& b = *it;
+        const auto& a = *(it - 1);
+        return a[1] + (b[1] - a[1]) * (t - a[0]) / (b[0] - a[0]);
+    }
+    }
+    return 0.0;
+}
+
+const ParticleSet* Scene::find_set(const std::string& name) const {
+    for (const auto& s : sets)
+        if (s.name == name) return &s;
+    return nullptr;
+}
+const Notch* Scene::find_notch(const std::string& name) const {
+    for (const auto& n : geometry.notches)
+        if (n.name == name) return &n;
+    return nullptr;
+}
+
+Elastic elastic_constants(const Material& mat, const Discretization& disc) {
+    Elastic c{};
+    const double E = mat.E, nu = mat.nu;
+    c.K = E / (3 * (1 - 2 * nu));
+    c.mu = E / (2 * (1 + nu));
+    c.lambda = E * nu / ((1 + nu) * (1 - 2 * nu));
+    const bool stress = disc.dimension == 2 && disc.plane == Discretization::Plane::Stress;
+    // physics.md §1: plane strain κ' = K + μ/3 = λ + μ; plane stress κ' = E / (2(1 − ν)).
+    c.kappa2d = stress ? E / (2 * (1 - nu)) : c.K + c.mu / 3;
+    c.E_prime = stress ? E : E / (1 - nu * nu);
+    // In-plane P-wave modulus: λ + 2μ (plane strain, 3D) or κ' + μ (plane stress).
+    const double M = stress ? c.kappa2d + c.mu : c.lambda + 2 * c.mu;
+    c.c_d = std::sqrt(M / mat.rho);
+    c.c_s = std::sqrt(c.mu / mat.rho);
+    // Rayleigh speed: root of (2 − ξ)² = 4 sqrt(1 − ξ k) sqrt(1 − ξ), ξ = c²/c_s², k = c_s²/c_d²,
+    // bracketed in (0, 1) and found by bisection (the analytical module tests the same root).
+    const double k = (c.c_s * c.c_s) / (c.c_d * c.c_d);
+    auto f = [k](double xi) {
+        return (2 - xi) * (2 - xi) - 4 * std::sqrt(1 - xi * k) * std::sqrt(1 - xi);
+    };
+    // f(ξ) = −2(1 − k)ξ + O(ξ²) < 0 for small ξ and f(1) = 1 > 0: one root in between.
+    double lo = 1e-6, hi = 1.0;
+    for (int it = 0; it < 200; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (f(mid) < 0 ? lo : hi) = mid;
+    }
+    c.c_R = c.c_s * std::sqrt(0.5 * (lo + hi));
+    return c;
+}
+
+namespace {
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+    std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+        cur[0] = i;
+        for (std::size_t j = 1; j <= b.size(); ++j)
+            cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1,
+                               prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+        std::swap(prev, cur);
+    }
+    return prev[b.size()];
+}
+
+std::string suggestion(const std::string& key, const std::vector<std::string>& known) {
+    std::string best;
+    std::size_t best_d = 3; // suggest only close matches (≤ 2 edits)
+    for (const auto& k : known) {
+        const std::size_t d = edit_distance(key, k);
+        if (d < best_d) best_d = d, best = k;
+    }
+    return best.empty() ? "" : fmt::format(" (did you mean '{}'?)", best);
+}
+
+std::string join(const std::vector<std::string>& v) {
+    std::string s;
+    for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+    return s;
+}
+
+/// Shared state of one parse: the file label, the keys read (for --set checks).
+struct Context {
+    std::string file;
+    std::set<std::string> read_keys;
+    std::map<std::string, std::string> overrides; ///< key path → "--set key=value"
+};
+
+/// One TOML table being read. Keys are read with typed getters; finish() rejects the rest.
+class Section {
+public:
+    Section(Context& ctx, const toml::table* in, toml::table& out, std::string path)
+        : ctx_(ctx), in_(in), out_(out), path_(std::move(path)) {}
+
+    std::string key(const std::string& k) const { return path_.empty() ? k : path_ + "." + k; }
+    int line_of(const std::string& k) const {
+        if (!in_) return 0;
+        const toml::node* n = in_->get(k);
+        return n ? static_cast<int>(n->source().begin.line) : line();
+    }
+    int line() const { return in_ ? static_cast<int>(in_->source().begin.line) : 0; }
+    bool has(const std::string& k) const { return in_ && in_->contains(k); }
+    [[noreturn]] void fail(const std::string& k, const std::string& msg) const {
+        const toml::node* n = in_ ? in_->get(k) : nullptr;
+        const std::string label = override_label(key(k));
+        throw SceneError(ctx_.file, n && label.empty() ? static_cast<int>(n->source().begin.line) : line(),
+                         key(k), label + msg);
+    }
+
+    /// A required key is absent: if an unknown key of this table is a near miss, report that
+    /// (the user misspelt it), else report the missing key.
+    [[noreturn]] void missing(const std::string& k, const std::string& expected) const {
+        if (in_)
+            for (const auto& [name, node] : *in_) {
+                const std::string n(name.str());
+                if (!read_.count(n) && n != k && edit_distance(n, k) <= 2)
+                    throw SceneError(ctx_.file, static_cast<int>(node.source().begin.line), key(n),
+                                     fmt::format("unknown key (did you mean '{}'?)", k));
+            }
+        fail(k, "missing; expected " + expected);
+    }
+    double number(const std::string& k, std::optional<double> def, double lo, double hi,
+                  bool lo_open = false, const char* unit = "") {
+        mark(k);
+        double v;
+        if (!has(k)) {
+            if (!def) missing(k, fmt::format("a number{}", unit_text(unit)));
+            v = *def;
+        } else {
+            const toml::node* n = in_->get(k);
+            if (auto d = n->value_exact<double>()) v = *d;
+            else if (auto i = n->value_exact<int64_t>()) v = static_cast<double>(*i);
+            else fail(k, fmt::format("expected a number{}, got {}", unit_text(unit), type_of(*n)));
+        }
+        if (!std::isfinite(v)) fail(k, fmt::format("expected a finite number, got {}", v));
+        if (v < lo || v > hi || (lo_open && v == lo))
+            fail(k, fmt::format("expected a value in {}{}, {}]{}, got {}", lo_open ? "(" : "[",
+                                fmt_num(lo), fmt_num(hi), unit_text(unit), v));
+        out_.insert_or_assign(k, v);
+        return v;
+    }
+    std::optional<double> optional_number(const std::string& k, double lo, double hi,
+                                          bool lo_open = false, const char* unit = "") {
+        mark(k);
+        if (!has(k)) return std::nullopt;
+        return number(k, std::nullopt, lo, hi, lo_open, unit);
+    }
+    long integer(const std::string& k, std::optional<long> def, long lo, long hi) {
+        mark(k);
+        long v;
+        if (!has(k)) {
+            if (!def) missing(k, "an integer");
+            v = *def;
+        } else {
+            const toml::node* n = in_->get(k);
+            auto i = n->value_exact<int64_t>();
+            if (!i) fail(k, fmt::format("expected an integer, got {}", type_of(*n)));
+            v = static_cast<long>(*i);
+        }
+        if (v < lo || v > hi) fail(k, fmt::format("expected an integer in [{}, {}], got {}", lo, hi, v));
+        out_.insert_or_assign(k, static_cast<int64_t>(v));
+        return v;
+    }
+    bool boolean(const std::string& k, bool def) {
+        mark(k);
+        bool v = def;
+        if (has(k)) {
+            auto b = in_->get(k)->value_exact<bool>();
+            if (!b) fail(k, fmt::format("expected true or false, got {}", type_of(*in_->get(k))));
+            v = *b;
+        }
+        out_.insert_or_assign(k, v);
+        return v;
+    }
+    std::string string(const std::string& k, std::optional<std::string> def) {
+        mark(k);
+        std::string v;
+        if (!has(k)) {
+            if (!def) missing(k, "a string");
+            v = *def;
+        } else {
+            auto s = in_->get(k)->value_exact<std::string>();
+            if (!s) fail(k, fmt::format("expected a string, got {}", type_of(*in_->get(k))));
+            v = *s;
+        }
+        out_.insert_or_assign(k, v);
+        return v;
+    }
+    /// A string from a fixed set of choices, mapped to an enum value.
+    template <class E>
+    E choice(const std::string& k, std::optional<std::string> def,
+             const std::vector<std::pair<std::string, E>>& options) {
+        const std::string v = string(k, def);
+        std::vector<std::string> names;
+        for (const auto& [name, value] : options) {
+            if (name == v) return value;
+            names.push_back(name);
+        }
+        fail(k, fmt::format("expected one of {}, got '{}'{}", join(names), v, suggestion(v, names)));
+    }
+    std::vector<double> numbers(const std::string& k, std::optional<std::vector<double>> def,
+                                std::size_t min_len, std::size_t max_len) {
+        mark(k);
+        std::vector<double> v;
+        if (!has(k)) {
+            if (!def) missing(k, "an array of numbers");
+            v = *def;
+        } else {
+            const toml::array* a = in_->get(k)->as_array();
+            if (!a) fail(k, fmt::format("expected an array of numbers, got {}", type_of(*in_->get(k))));
+            for (const auto& e : *a) {
+                if (auto d = e.value_exact<double>()) v.push_back(*d);
+                else if (auto i = e.value_exact<int64_t>()) v.push_back(static_cast<double>(*i));
+                else fail(k, fmt::format("expected an array of numbers, found {}", type_of(e)));
+                if (!std::isfinite(v.back())) fail(k, "expected finite numbers");
+            }
+        }
+        if (v.size() < min_len || v.size() > max_len)
+            fail(k, min_len == max_len
+                        ? fmt::format("expected {} numbers, got {}", min_len, v.size())
+                        : fmt::format("expected {} to {} numbers, got {}", min_len, max_len, v.size()));
+        toml::array arr;
+        for (double x : v) arr.push_back(x);
+        out_.insert_or_assign(k, std::move(arr));
+        return v;
+    }
+    std::vector<std::string> strings(const std::string& k, std::vector<std::string> def) {
+        mark(k);
+        std::vector<std::string> v = def;
+        if (has(k)) {
+            v.clear();
+            const toml::array* a = in_->get(k)->as_array();
+            if (!a) fail(k, "expected an array of strings");
+            for (const auto& e : *a) {
+                auto s = e.value_exact<std::string>();
+                if (!s) fail(k, fmt::format("expected an array of strings, found {}", type_of(e)));
+                v.push_back(*s);
+            }
+        }
+        toml::array arr;
+        for (const auto& x : v) arr.push_back(x);
+        out_.insert_or_assign(k, std::move(arr));
+        return v;
+    }
+    /// An array of [t, f] pairs (a load's time table).
+    std::vector<std::array<double, 2>> pairs(const std::string& k) {
+        mark(k);
+        std::vector<std::array<double, 2>> v;
+        const toml::array* a = has(k) ? in_->get(k)->as_array() : nullptr;
+        if (!a) fail(k, "missing; expected an array of [t, f] pairs");
+        toml::array out;
+        for (const auto& row : *a) {
+            const toml::array* r = row.as_array();
+            if (!r || r->size() != 2) fail(k, "expected every row to be a pair [t, f]");
+            std::array<double, 2> p{};
+            for (std::size_t i = 0; i < 2; ++i) {
+                if (auto d = (*r)[i].value<double>()) p[i] = *d;
+                else fail(k, "expected numbers in every [t, f] pair");
+                if (!std::isfinite(p[i])) fail(k, "expected finite numbers");
+            }
+            v.push_back(p);
+            out.push_back(toml::array{p[0], p[1]});
+        }
+        out_.insert_or_assign(k, std::move(out));
+        return v;
+    }
+    /// A sub-table (may be absent: then every key takes its default).
+    Section table(const std::string& k) {
+        mark(k);
+        const toml::table* t = nullptr;
+        if (has(k)) {
+            t = in_->get(k)->as_table();
+            if (!t) fail(k, fmt::format("expected a table, got {}", type_of(*in_->get(k))));
+        }
+        auto [it, _] = out_.insert_or_assign(k, toml::table{});
+        return Section(ctx_, t, *it->second.as_table(), key(k));
+    }
+    /// An array of tables ([[load]]); calls fn(Section, index) for each element.
+    template <class F>
+    void each(const std::string& k, F&& fn) {
+        mark(k);
+        toml::array out_arr;
+        if (has(k)) {
+            const toml::array* a = in_->get(k)->as_array();
+            if (!a) fail(k, "expected an array of tables ([[" + key(k) + "]])");
+            for (std::size_t i = 0; i < a->size(); ++i) {
+                const toml::table* t = (*a)[i].as_table();
+                if (!t) fail(k, fmt::format("element {} is not a table", i));
+                out_arr.push_back(toml::table{});
+                Section s(ctx_, t, *out_arr.back().as_table(), fmt::format("{}[{}]", key(k), i));
+                fn(s, i);
+                s.finish();
+            }
+        }
+        out_.insert_or_assign(k, std::move(out_arr));
+    }
+    /// Every key present but never read is an error, with the closest known key suggested.
+    void finish() const {
+        if (!in_) return;
+        for (const auto& [k, node] : *in_) {
+            const std::string name(k.str());
+            if (!read_.count(name)) {
+                std::vector<std::string> known(read_.begin(), read_.end());
+                const std::string label = override_label(key(name));
+                throw SceneError(ctx_.file, label.empty() ? static_cast<int>(node.source().begin.line) : 0,
+                                 key(name),
+                                 fmt::format("{}unknown key{}; known keys here: {}", label,
+                                             suggestion(name, known), join(known)));
+            }
+        }
+    }
+
+private:
+    /// Values set with --set are reported as such, without a file line.
+    std::string override_label(const std::string& full_key) const {
+        auto it = ctx_.overrides.find(full_key);
+        return it == ctx_.overrides.end() ? "" : it->second + ": ";
+    }
+    void mark(const std::string& k) {
+        read_.insert(k);
+        ctx_.read_keys.insert(key(k));
+    }
+    static std::string unit_text(const char* unit) {
+        return unit && *unit ? fmt::format(" ({})", unit) : "";
+    }
+    static std::string fmt_num(double v) {
+        if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+        return fmt::format("{}", v);
+    }
+    static std::string type_of(const toml::node& n) {
+        switch (n.type()) {
+        case toml::node_type::string: return "a string";
+        case toml::node_type::integer: return "an integer";
+        case toml::node_type::floating_point: return "a number";
+        case toml::node_type::boolean: return "a boolean";
+        case toml::node_type::array: return "an array";
+        case toml::node_type::table: return "a table";
+        default: return "a date/time";
+        }
+    }
+
+    Context& ctx_;
+    const toml::table* in_;
+    toml::table& out_;
+    std::string path_;
+    std::set<std::string> read_;
+};
+
+constexpr double inf = std::numeric_limits<double>::infinity();
+
+int axis_of(Section& s, const std::string& k, std::optional<std::string> def, int dim) {
+    const int a = s.choice<int>(k, def, {{"x", 0}, {"y", 1}, {"z", 2}});
+    if (a >= dim) s.fail(k, fmt::format("'{}' is not a direction of a {}D scene", "xyz"[a], dim));
+    return a;
+}
+
+Vec3 vec(const std::vector<double>& v, double fill = 0) {
+    return {v.size() > 0 ? v[0] : fill, v.size() > 1 ? v[1] : fill, v.size() > 2 ? v[2] : fill};
+}
+
+/// Split "a.b[2].c" into path elements; array indices are their own elements.
+struct PathElem {
+    std::string key;
+    std::optional<std::size_t> index;
+};
+std::vector<PathElem> split_path(const std::string& path) {
+    std::vector<PathElem> out;
+    std::stringstream ss(path);
+    std::string part;
+    while (std::getline(ss, part, '.')) {
+        PathElem e;
+        const auto br = part.find('[');
+        if (br != std::string::npos && part.back() == ']') {
+            e.key = part.substr(0, br);
+            e.index = std::stoul(part.substr(br + 1, part.size() - br - 2));
+        } else {
+            e.key = part;
+        }
+        if (e.key.empty()) throw std::invalid_argument("empty key");
+        out.push_back(e);
+    }
+    return out;
+}
+
+void apply_override(toml::table& root, const Override& o, const std::string& file) {
+    const std::string label = "--set " + o.key + "=" + o.value;
+    std::vector<PathElem> path;
+    try {
+        path = split_path(o.key);
+    } catch (const std::exception&) {
+        throw SceneError(file, 0, o.key, fmt::format("{}: malformed key path", label));
+    }
+    toml::table parsed;
+    try {
+        parsed = toml::parse("v = " + o.value, std::string_view(label));
+    } catch (const toml::parse_error&) {
+        // A bare word is taken as a string: --set material.influence=constant.
+        parsed = toml::table{{"v", o.value}};
+    }
+    toml::table* t = &root;
+    for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+        toml::node* n = t->get(path[i].key);
+        if (!n) n = &t->insert_or_assign(path[i].key, toml::table{}).first->second;
+        if (path[i].index) {
+            toml::array* a = n->as_array();
+            if (!a || *path[i].index >= a->size())
+                throw SceneError(file, 0, o.key,
+                                 fmt::format("{}: names no key (no element {} of '{}')", label,
+                                             *path[i].index, path[i].key));
+            n = &(*a)[*path[i].index];
+        }
+        t = n->as_table();
+        if (!t) throw SceneError(file, 0, o.key, fmt::format("{}: '{}' is not a table", label, path[i].key));
+    }
+    t->insert_or_assign(path.back().key, *parsed.get("v"));
+}
+
+void check_box_inside(Section& s, const std::string& k, const Vec2& p, const Geometry& g) {
+    const double tol = 1e-12 * std::max(g.size[0], g.size[1]);
+    for (int a = 0; a < 2; ++a)
+        if (p[a] < g.origin[a] - tol || p[a] > g.origin[a] + g.size[a] + tol)
+            s.fail(k, fmt::format("point ({}, {}) lies outside the body [{}, {}] × [{}, {}]", p[0], p[1],
+                                  g.origin[0], g.origin[0] + g.size[0], g.origin[1],
+                                  g.origin[1] + g.size[1]));
+}
+
+bool segments_cross(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
+    auto orient = [](const Vec2& p, const Vec2& q, const Vec2& r) {
+        return (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0]);
+    };
+    const double d1 = orient(c, d, a), d2 = orient(c, d, b), d3 = orient(a, b, c), d4 = orient(a, b, d);
+    return ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0)) && d1 * d2 < 0 && d3 * d4 < 0;
+}
+
+Scene read(const toml::table& root, const std::string& file, const std::vector<Override>& overrides) {
+    Context ctx{file, {}, {}};
+    for (const auto& o : overrides) ctx.overrides[o.key] = "--set " + o.key + "=" + o.value;
+    toml::table resolved;
+    Section top(ctx, &root, resolved, "");
+    Scene sc;
+    sc.file = file;
+
+    {
+        Section s = top.table("scene");
+        sc.info.name = s.string("name", std::nullopt);
+        sc.info.description = s.string("description", std::string{});
+        s.finish();
+    }
+
+    // Discretisation first: the dimension decides the length of every coordinate array.
+    Discretization& d = sc.discretization;
+    Section sd = top.table("discretization");
+    d.dimension = static_cast<int>(sd.integer("dimension", 2, 2, 3));
+    const std::size_t dim = static_cast<std::size_t>(d.dimension);
+
+    Geometry& g = sc.geometry;
+    {
+        Section s = top.table("geometry");
+        g.size = vec(s.numbers("size", std::nullopt, dim, dim));
+        for (std::size_t a = 0; a < dim; ++a)
+            if (!(g.size[a] > 0)) s.fail("size", "expected positive lengths (m)");
+        g.origin = vec(s.numbers("origin", std::vector<double>(dim, 0.0), dim, dim));
+        s.each("notch", [&](Section& n, std::size_t i) {
+            Notch notch;
+            notch.name = n.string("name", fmt::format("notch{}", i));
+            const auto a = n.numbers("start", std::nullopt, 2, 2);
+            const auto b = n.numbers("end", std::nullopt, 2, 2);
+            notch.start = {a[0], a[1]};
+            notch.end = {b[0], b[1]};
+            check_box_inside(n, "start", notch.start, g);
+            check_box_inside(n, "end", notch.end, g);
+            if (std::hypot(b[0] - a[0], b[1] - a[1]) <= 0) n.fail("end", "the notch has zero length");
+            const std::string tips = n.choice<std::string>(
+                "tips", "end", {{"start", "start"}, {"end", "end"}, {"both", "both"}});
+            notch.tip_at_start = tips != "end";
+            notch.tip_at_end = tips != "start";
+            notch.mode = n.choice<Notch::Mode>("mode", "delete_and_cut",
+                                               {{"delete_and_cut", Notch::Mode::DeleteAndCut},
+                                                {"cut_only", Notch::Mode::CutOnly}});
+            for (const auto& other : g.notches) {
+                if (other.name == notch.name) n.fail("name", "a notch of this name exists already");
+                if (segments_cross(other.start, other.end, notch.start, notch.end))
+                    n.fail("end", fmt::format("notch '{}' crosses notch '{}'", notch.name, other.name));
+            }
+            g.notches.push_back(notch);
+        });
+        s.finish();
+    }
+
+    const double min_size = d.dimension == 2 ? std::min(g.size[0], g.size[1])
+                                              : std::min({g.size[0], g.size[1], g.size[2]});
+    d.dx = sd.number("dx", std::nullopt, 0, inf, true, "m");
+    if (d.dx * 2 > min_size)
+        sd.fail("dx", fmt::format("dx = {} m leaves fewer than 3 particles across the body "
+                                  "(smallest side {} m)", d.dx, min_size));
+    if (sd.has("m") && sd.has("delta"))
+        sd.fail("delta", "give either m (= delta/dx) or delta, not both");
+    if (sd.has("delta")) {
+        d.delta = sd.number("delta", std::nullopt, 0, inf, true, "m");
+        d.m = d.delta / d.dx;
+        if (d.m < 1) sd.fail("delta", fmt::format("delta/dx = {} < 1: the horizon holds no neighbour", d.m));
+    } else {
+        d.m = sd.number("m", 3.0, 1.0, 50.0);
+        d.delta = d.m * d.dx;
+    }
+    if (d.delta >= 0.5 * min_size)
+        sd.fail(sd.has("delta") ? "delta" : "m",
+                fmt::format("horizon {} m is at least half the smallest side ({} m)", d.delta, min_size));
+    d.plane = sd.choice<Discretization::Plane>(
+        "plane", "strain", {{"strain", Discretization::Plane::Strain}, {"stress", Discretization::Plane::Stress}});
+    if (d.dimension == 3) {
+        d.periodic_z = sd.boolean("periodic_z", true);
+        const long derived = std::lround(g.size[2] / d.dx);
+        d.layers_z = static_cast<int>(sd.integer("layers_z", std::max(derived, 1L), 1, 100000));
+        // Offsets reach floor(δ/dx) layers each way; with fewer than 2·floor(δ/dx)+1 layers a
+        // periodic slab would bond a particle to itself or one pair twice.
+        const int reach = static_cast<int>(std::floor(d.m * (1 + 1e-10)));
+        if (d.periodic_z && d.layers_z < 2 * reach + 1)
+            sd.fail("layers_z", fmt::format("a periodic slab needs at least 2·floor(δ/dx)+1 = {} layers so "
+                                            "that no particle bonds to itself, got {}", 2 * reach + 1, d.layers_z));
+    }
+    sd.finish();
+
+    Material& mat = sc.material;
+    {
+        Section s = top.table("material");
+        mat.E = s.number("E", std::nullopt, 0, inf, true, "Pa");
+        mat.nu = s.number("nu", std::nullopt, 0, 0.5, false);
+        if (mat.nu >= 0.5) s.fail("nu", "expected ν < 0.5 (ν = 0.5 is incompressible)");
+        mat.rho = s.number("rho", std::nullopt, 0, inf, true, "kg/m^3");
+        if (s.has("K_f") && s.has("G_c")) s.fail("G_c", "give either K_f or G_c, not both");
+        const double Ep = mat.E / (1 - mat.nu * mat.nu); // plane-strain relation (physics.md §2)
+        if (s.has("G_c")) {
+            mat.G_c = s.number("G_c", std::nullopt, 0, inf, true, "J/m^2");
+            mat.K_f = std::sqrt(mat.G_c * Ep);
+        } else if (s.has("K_f")) {
+            mat.K_f = s.number("K_f", std::nullopt, 0, inf, true, "Pa m^0.5");
+            mat.G_c = mat.K_f * mat.K_f / Ep;
+        }
+        mat.influence = s.choice<Influence>("influence", "inverse_length",
+                                            {{"inverse_length", Influence::InverseLength},
+                                             {"constant", Influence::Constant}});
+        mat.partial_volume = s.choice<PartialVolume>(
+            "partial_volume", "lammps", {{"lammps", PartialVolume::Lammps}, {"none", PartialVolume::None}});
+        mat.surface_correction = s.choice<SurfaceCorrection>(
+            "surface_correction", "none",
+            {{"none", SurfaceCorrection::None}, {"bond_count", SurfaceCorrection::BondCount},
+             {"volume", SurfaceCorrection::Volume}});
+        s.finish();
+    }
+
+    std::vector<std::string> set_names;
+    top.each("set", [&](Section& s, std::size_t) {
+        ParticleSet ps;
+        ps.name = s.string("name", std::nullopt);
+        for (const auto& n : set_names)
+            if (n == ps.name) s.fail("name", fmt::format("a set named '{}' exists already", n));
+        ps.kind = s.choice<ParticleSet::Kind>("kind", std::nullopt,
+                                              {{"box", ParticleSet::Kind::Box},
+                                               {"half_plane", ParticleSet::Kind::HalfPlane},
+                                               {"notch_face", ParticleSet::Kind::NotchFace}});
+        switch (ps.kind) {
+        case ParticleSet::Kind::Box: {
+            const double big = 1e300;
+            ps.min = vec(s.numbers("min", std::vector<double>(dim, -big), dim, dim), -big);
+            ps.max = vec(s.numbers("max", std::vector<double>(dim, big), dim, dim), big);
+            for (std::size_t a = 0; a < dim; ++a) {
+                if (ps.min[a] > ps.max[a]) s.fail("max", "expected max >= min in every direction");
+                if (ps.max[a] < g.origin[a] || ps.min[a] > g.origin[a] + g.size[a])
+                    s.fail("min", "the box does not intersect the body");
+            }
+            break;
+        }
+        case ParticleSet::Kind::HalfPlane: {
+            ps.point = vec(s.numbers("point", std::nullopt, dim, dim));
+            ps.normal = vec(s.numbers("normal", std::nullopt, dim, dim));
+            if (std::hypot(ps.normal[0], ps.normal[1], ps.normal[2]) == 0)
+                s.fail("normal", "expected a non-zero normal");
+            break;
+        }
+        case ParticleSet::Kind::NotchFace: {
+            ps.notch = s.string("notch", std::nullopt);
+            if (!sc.find_notch(ps.notch)) {
+                std::vector<std::string> names;
+                for (const auto& n : g.notches) names.push_back(n.name);
+                s.fail("notch", fmt::format("no notch named '{}'{}", ps.notch, suggestion(ps.notch, names)));
+            }
+            ps.side = s.choice<ParticleSet::Side>("side", "both",
+                                                  {{"upper", ParticleSet::Side::Upper},
+                                                   {"lower", ParticleSet::Side::Lower},
+                                                   {"both", ParticleSet::Side::Both}});
+            if (s.has("range")) {
+                const auto r = s.numbers("range", std::nullopt, 2, 2);
+                const Notch* n = sc.find_notch(ps.notch);
+                const double len = std::hypot(n->end[0] - n->start[0], n->end[1] - n->start[1]);
+                if (r[0] < 0 || r[1] > len * (1 + 1e-12) || r[0] >= r[1])
+                    s.fail("range", fmt::format("expected 0 <= from < to <= notch length {} m", len));
+                ps.range = std::array<double, 2>{r[0], r[1]};
+            }
+            break;
+        }
+        }
+        set_names.push_back(ps.name);
+        sc.sets.push_back(ps);
+    });
+
+    auto check_set = [&](Section& s, const std::string& k, const std::string& name) {
+        if (!sc.find_set(name))
+            s.fail(k, fmt::format("no set named '{}'{}", name, suggestion(name, set_names)));
+    };
+
+    top.each("load", [&](Section& s, std::size_t) {
+        Load l;
+        l.set = s.string("set", std::nullopt);
+        check_set(s, "set", l.set);
+        l.kind = s.choice<Load::Kind>("kind", std::nullopt,
+                                      {{"velocity", Load::Kind::Velocity},
+                                       {"traction", Load::Kind::Traction},
+                                       {"pressure", Load::Kind::Pressure},
+                                       {"symmetry", Load::Kind::Symmetry},
+                                       {"fixed", Load::Kind::Fixed}});
+        const bool needs_value = l.kind == Load::Kind::Velocity || l.kind == Load::Kind::Traction ||
+                                 l.kind == Load::Kind::Pressure;
+        if (l.kind == Load::Kind::Velocity || l.kind == Load::Kind::Traction ||
+            l.kind == Load::Kind::Symmetry)
+            l.component = axis_of(s, "component", std::nullopt, d.dimension);
+        if (needs_value) l.value = s.number("value", std::nullopt, -inf, inf);
+        if (l.kind == Load::Kind::Traction) {
+            const std::string face = s.choice<std::string>(
+                "face", std::nullopt,
+                {{"+x", "+x"}, {"-x", "-x"}, {"+y", "+y"}, {"-y", "-y"}, {"+z", "+z"}, {"-z", "-z"}});
+            l.face_sign = face[0] == '+' ? 1 : -1;
+            l.face_axis = face[1] - 'x';
+            if (l.face_axis >= d.dimension) s.fail("face", "not a face of this body");
+        }
+        if (l.kind == Load::Kind::Pressure && sc.find_set(l.set)->kind != ParticleSet::Kind::NotchFace)
+            s.fail("set", "a pressure load acts on a notch_face set");
+        if (needs_value) {
+            l.profile.kind = s.choice<Profile::Kind>("profile", "step",
+                                                     {{"step", Profile::Kind::Step},
+                                                      {"ramp", Profile::Kind::Ramp},
+                                                      {"ramp_hold", Profile::Kind::RampHold},
+                                                      {"table", Profile::Kind::Table}});
+            if (l.profile.kind == Profile::Kind::Ramp || l.profile.kind == Profile::Kind::RampHold)
+                l.profile.t0 = s.number("t0", std::nullopt, 0, inf, true, "s");
+            if (l.profile.kind == Profile::Kind::Table) {
+                l.profile.table = s.pairs("table");
+                if (l.profile.table.size() < 2) s.fail("table", "expected at least two [t, f] rows");
+                for (std::size_t i = 1; i < l.profile.table.size(); ++i)
+                    if (!(l.profile.table[i][0] > l.profile.table[i - 1][0]))
+                        s.fail("table", fmt::format("times must increase strictly: row {} has t = {} after {}",
+                                                    i, l.profile.table[i][0], l.profile.table[i - 1][0]));
+            }
+        }
+        sc.loads.push_back(l);
+    });
+
+    {
+        Section s = top.table("fracture");
+        Fracture& f = sc.fracture;
+        f.enabled = s.boolean("enabled", false);
+        f.rule = s.choice<StretchRule>("critical_stretch", "paper",
+                                       {{"paper", StretchRule::Paper},
+                                        {"bond_based_2d", StretchRule::BondBased2D},
+                                        {"osb_2d", StretchRule::OSB2D},
+                                        {"osb_3d", StretchRule::OSB3D},
+                                        {"given", StretchRule::Given}});
+        if (f.rule == StretchRule::Given) f.s0 = s.number("s0", std::nullopt, 0, 1, true);
+        else if (f.enabled && !(mat.G_c > 0))
+            s.fail("critical_stretch", "a toughness rule needs material.K_f or material.G_c");
+        f.tip_weakening = s.number("tip_weakening", 1.0, 0, 1, true);
+        f.no_fail_sets = s.strings("no_fail", {});
+        for (const auto& n : f.no_fail_sets) check_set(s, "no_fail", n);
+        s.finish();
+    }
+
+    Solver& so = sc.solver;
+    {
+        Section s = top.table("solver");
+        so.mode = s.choice<Solver::Mode>("mode", "dynamic",
+                                         {{"dynamic", Solver::Mode::Dynamic},
+                                          {"quasi_static", Solver::Mode::QuasiStatic}});
+        so.safety = s.number("safety", 0.7, 0, 2, true);
+        so.dt = s.optional_number("dt", 0, inf, true, "s");
+        if (so.mode == Solver::Mode::Dynamic) {
+            if (s.has("end_time") == s.has("steps"))
+                s.fail(s.has("steps") ? "steps" : "end_time",
+                       "a dynamic run needs exactly one of end_time (s) or steps");
+            if (s.has("end_time")) so.end_time = s.number("end_time", std::nullopt, 0, inf, true, "s");
+            else so.steps = s.integer("steps", std::nullopt, 1, 1000000000L);
+        } else {
+            so.load_increment = s.number("load_increment", std::nullopt, 0, inf, true);
+            so.load_steps = s.integer("load_steps", std::nullopt, 1, 1000000L);
+            so.stop_at_initiation = s.boolean("stop_at_initiation", true);
+            so.fire_tolerance = s.number("fire_tolerance", 1e-6, 0, 1, true);
+            so.fire_max_iterations = s.integer("fire_max_iterations", 20000, 1, 100000000L);
+        }
+        s.finish();
+    }
+
+    {
+        Section s = top.table("jintegral");
+        JIntegral& j = sc.jintegral;
+        j.enabled = s.boolean("enabled", false);
+        if (j.enabled) {
+            j.contours = s.numbers("contours", std::vector<double>{5 * d.delta}, 1, 32);
+            for (double c : j.contours) {
+                if (c < 2 * d.delta)
+                    s.fail("contours", fmt::format("contour side {} m is smaller than 2δ = {} m", c, 2 * d.delta));
+                if (c >= min_size)
+                    s.fail("contours", fmt::format("contour side {} m does not fit in the body (smallest side {} m)",
+                                                   c, min_size));
+            }
+            j.interval = s.integer("interval", 100, 1, 1000000000L);
+            j.damage_threshold = s.number("damage_threshold", 0.35, 0, 1, true);
+            const auto rp = s.numbers("reference_point", std::vector<double>{g.origin[0], g.origin[1]}, 2, 2);
+            j.reference_point = {rp[0], rp[1]};
+            j.skin_correction = s.boolean("skin_correction", true);
+            j.align_with_crack = s.boolean("align_with_crack", false);
+            std::string def = g.notches.empty() ? std::string{} : g.notches.front().name;
+            j.notch = s.string("notch", def);
+            if (!sc.find_notch(j.notch)) s.fail("notch", fmt::format("no notch named '{}'", j.notch));
+        }
+        s.finish();
+    }
+
+    {
+        Section s = top.table("output");
+        Output& o = sc.output;
+        o.field_interval = s.integer("field_interval", 0, 0, 1000000000L);
+        o.history_interval = s.integer("history_interval", 10, 1, 1000000000L);
+        o.checkpoint_interval = s.integer("checkpoint_interval", 0, 0, 1000000000L);
+        const std::vector<std::string> known = {"displacement", "velocity", "damage", "stress",
+                                                "von_mises", "pressure", "hoop_stress", "bond_ratio"};
+        o.fields = s.strings("fields", known);
+        for (const auto& f : o.fields)
+            if (std::find(known.begin(), known.end(), f) == known.end())
+                s.fail("fields", fmt::format("unknown field '{}'{}; known: {}", f, suggestion(f, known), join(known)));
+        s.finish();
+    }
+
+    // Pass-through tables owned by other programs (the deal.II references, the campaign).
+    for (const char* owned : {"fem", "verification"}) {
+        if (const toml::node* n = root.get(owned)) {
+            top.table(owned); // marks the key as known
+            std::ostringstream os;
+            os << *n->as_table();
+            (std::string(owned) == "fem" ? sc.fem_toml : sc.verification_toml) = os.str();
+            resolved.insert_or_assign(owned, *n);
+        }
+    }
+    top.finish();
+
+    // An override must name a key that the reader knows (read or defaulted) or a pass-through.
+    for (const auto& o : overrides) {
+        const std::string first = o.key.substr(0, o.key.find_first_of(".["));
+        if (first == "fem" || first == "verification") continue;
+        std::string normalized = o.key;
+        if (!ctx.read_keys.count(normalized)) {
+            std::vector<std::string> known(ctx.read_keys.begin(), ctx.read_keys.end());
+            throw SceneError(file, 0, o.key,
+                             fmt::format("--set {}={}: names no key of the scene{}", o.key, o.value,
+                                         suggestion(o.key, known)));
+        }
+    }
+
+    std::ostringstream os;
+    os << resolved;
+    sc.resolved_toml = os.str();
+    return sc;
+}
+
+} // namespace
+
+Scene parse_scene(const std::string& text, const std::string& file_label,
+                  const std::vector<Override>& overrides) {
+    toml::table root;
+    try {
+        root = toml::parse(text, std::string_view(file_label));
+    } catch (const toml::parse_error& e) {
+        throw SceneError(file_label, static_cast<int>(e.source().begin.line), "(syntax)",
+                         std::string(e.description()));
+    }
+    for (const auto& o : overrides) apply_override(root, o, file_label);
+    return read(root, file_label, overrides);
+}
+
+Scene load_scene(const std::filesystem::path& file, const std::vector<Override>& overrides) {
+    std::ifstream in(file);
+    if (!in) throw SceneError(file.string(), 0, "(file)", "cannot open the scene file for reading");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return parse_scene(ss.str(), file.string(), overrides);
+}
+
+} // namespace perisif

@@ -1,0 +1,198 @@
+// Time integration: wave speed, energy conservation, the stable time step, 2D vs 3D slab, FIRE.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "integrate/integrate.hpp"
+#include "loads/loads.hpp"
+#include "lps/kernel.hpp"
+#include "test_support.hpp"
+
+namespace perisif {
+namespace {
+
+/// Deterministic noise so that every mode (the highest included) is excited.
+void perturb(Model& m, double amplitude, uint64_t seed) {
+    for (std::size_t i = 0; i < m.size(); ++i)
+        for (int d = 0; d < m.dim(); ++d) {
+            seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+            m.u[d][i] = amplitude * (double(seed >> 11) / double(1ull << 53) - 0.5);
+        }
+}
+
+/// A strip along x, impacted at x = 0 with v0 (a velocity step), lateral motion held on the
+/// long edges so the wave is one-dimensional (plane strain): its front moves at
+/// c_d = sqrt((λ + 2μ)/ρ) (physics.md §6).
+std::string strip_scene(int dim, int nx, int ny, double dx, double v0) {
+    const double L = nx * dx, H = ny * dx;
+    const std::string z = dim == 3 ? ", -1, 1" : "";
+    const std::string zmin = dim == 3 ? ", -1" : "", zmax = dim == 3 ? ", 1" : "";
+    return test::block_scene(dim, nx, ny, 7, dx, 3.0, fmt::format(R"(
+[[set]]
+name = "impact"
+kind = "box"
+min = [-1, -1{}]
+max = [{}, 1{}]
+[[set]]
+name = "edges"
+kind = "half_plane"
+point = [0, {}{}]
+normal = [0, 1{}]
+[[set]]
+name = "bottom"
+kind = "box"
+min = [-1, -1{}]
+max = [1, {}{}]
+[[load]]
+set = "impact"
+kind = "velocity"
+component = "x"
+value = {}
+[[load]]
+set = "edges"
+kind = "symmetry"
+component = "y"
+[[load]]
+set = "bottom"
+kind = "symmetry"
+component = "y"
+[solver]
+steps = 1
+)", zmin, 1.01 * dx, zmax, H - 1.01 * dx, dim == 3 ? ", 0" : "", dim == 3 ? ", 0" : "", zmin, 1.01 * dx, zmax, v0));
+    (void)L;
+    (void)z;
+}
+
+/// Front position: where the centre-line velocity first falls below v0/2 (searching from the
+/// impacted end).
+double front_position(const Model& m, double v0) {
+    const int jy = m.lat.ny / 2;
+    for (int ix = 0; ix < m.lat.nx; ++ix) {
+        const std::size_t i = m.lat.index(ix, jy, 0);
+        if (m.v[0][i] < 0.5 * v0) {
+            if (ix == 0) return 0;
+            const std::size_t p = m.lat.index(ix - 1, jy, 0);
+            const double t = (m.v[0][p] - 0.5 * v0) / (m.v[0][p] - m.v[0][i]);
+            return m.lat.position(p)[0] + t * m.lat.dx;
+        }
+    }
+    return m.lat.nx * m.lat.dx;
+}
+
+double wave_speed(int dim, double& c_d) {
+    const double dx = 1e-3, v0 = 1.0;
+    // 30 rows: the near-surface rows of an LPS strip carry the front faster (measured: 3.9 %
+    // fast at 12 rows, 1.3 % at 30, 0.6 % at 60 — the surface layer's stiffness, not the bulk's).
+    Scene sc = test::scene_from(strip_scene(dim, 300, 30, dx, v0));
+    Model m = build_model(sc);
+    LoadSet loads = bind_loads(m, sc);
+    const StableStep lim = stable_time_step(m, loads);
+    Verlet vv(m, loads, 0.7 * lim.dt_limit);
+    vv.initialize();
+    c_d = m.elastic.c_d;
+    // Two times after the front has formed; the speed is the slope between them (removes the
+    // start-up offset of the step's rise).
+    const double t1 = 0.08 / c_d, t2 = 0.22 / c_d;
+    double x1 = 0;
+    while (m.time < t1) vv.step();
+    x1 = front_position(m, v0);
+    const double tt1 = m.time;
+    while (m.time < t2) vv.step();
+    return (front_position(m, v0) - x1) / (m.time - tt1);
+}
+
+TEST(Dynamics, PWaveSpeedPlaneStrain2D) {
+    double c_d;
+    const double c = wave_speed(2, c_d);
+    // Issue requirement: c_d within 2 % at m = 3 (c_d = 5654.3 m/s for this steel, physics.md §6).
+    EXPECT_NEAR(c_d, 5654.3, 0.1);
+    EXPECT_NEAR(c / c_d, 1.0, 0.02) << "measured " << c << " m/s";
+    std::printf("2D front speed %.1f m/s vs c_d %.1f m/s (%.3f %%)\n", c, c_d, 100 * (c / c_d - 1));
+}
+
+TEST(Dynamics, TwoDimensionalAndPeriodicSlabAgree) {
+    double c2, c3;
+    const double s2 = wave_speed(2, c2), s3 = wave_speed(3, c3);
+    EXPECT_NEAR(c2, c3, 1e-9 * c2);
+    // The issue asks for the same elastic response within 1 %.
+    EXPECT_NEAR(s3 / s2, 1.0, 0.01) << "2D " << s2 << " m/s, 3D slab " << s3 << " m/s";
+    std::printf("front speed 2D %.1f m/s, 3D slab %.1f m/s (%.3f %%)\n", s2, s3, 100 * (s3 / s2 - 1));
+}
+
+struct FreeBlock {
+    Scene scene;
+    Model model;
+    LoadSet loads;
+    explicit FreeBlock(int n)
+        : scene(test::scene_from(test::block_scene(2, n, n, 1, 1e-3, 3.0))), model(build_model(scene)),
+          loads(bind_loads(model, scene)) {}
+};
+
+TEST(Dynamics, EnergyConservedOverTwoThousandSteps) {
+    FreeBlock b(30);
+    // A smooth initial velocity field, no loads.
+    for (std::size_t i = 0; i < b.model.size(); ++i) {
+        const auto x = b.model.lat.position(i);
+        b.model.v[0][i] = 0.1 * std::sin(M_PI * x[0] / 0.03) * std::cos(M_PI * x[1] / 0.03);
+    }
+    const StableStep lim = stable_time_step(b.model, b.loads);
+    Verlet vv(b.model, b.loads, 0.7 * lim.dt_limit);
+    vv.initialize();
+    const double E0 = vv.energies().kinetic;
+    // Drift = the secular change: the mean energy over the last 200 steps against the first
+    // 200. Verlet's energy sampled at whole steps also oscillates, boundedly, by O((ω Δt)²)
+    // (its shadow energy is what it conserves); that oscillation is reported, not drift.
+    double first = 0, last = 0, worst = 0;
+    for (int s = 0; s < 2000; ++s) {
+        ASSERT_TRUE(vv.step());
+        const Energies e = vv.energies();
+        const double E = e.kinetic + e.strain;
+        if (s < 200) first += E / 200;
+        if (s >= 1800) last += E / 200;
+        worst = std::max(worst, std::abs(E - E0) / E0);
+    }
+    const double drift = std::abs(last - first) / E0;
+    EXPECT_LT(drift, 1e-3); // the issue's bound: 0.1 % over 2000 steps at safety 0.7
+    EXPECT_LT(worst, 1e-2); // bounded oscillation (measured 0.44 %; it scales as Δt²)
+    std::printf("2000 steps at 0.7 x limit: drift %.3e, largest excursion %.3e\n", drift, worst);
+}
+
+/// Kinetic energy growth after `steps` at dt = factor × limit, from a noisy start.
+double growth(double factor, int steps) {
+    FreeBlock b(24);
+    perturb(b.model, 1e-9, 11);
+    const StableStep lim = stable_time_step(b.model, b.loads);
+    Verlet vv(b.model, b.loads, factor * lim.dt_limit);
+    vv.initialize();
+    double e0 = 0;
+    for (int s = 0; s < 5; ++s) vv.step();
+    e0 = vv.energies().kinetic + vv.energies().strain;
+    for (int s = 0; s < steps; ++s)
+        if (!vv.step()) return INFINITY;
+    const Energies e = vv.energies();
+    return (e.kinetic + e.strain) / e0;
+}
+
+TEST(Dynamics, StableStepLimitIsSharp) {
+    // Above the computed limit the highest mode grows by |z| > 1 per step (for 1.1×: |z| ≈ 2.4),
+    // below it every mode is bounded.
+    // Bounded at 0.9× means no exponential growth: the energy stays within its O(1) shadow
+    // oscillation (for noise at the top mode, ωΔt = 1.8, that is a factor of a few).
+    EXPECT_GT(growth(1.1, 300), 1e6);
+    EXPECT_LT(growth(0.9, 300), 3.0);
+    EXPECT_LT(growth(0.9, 1000), 3.0);
+}
+
+TEST(Dynamics, StableStepMatchesBondBasedBoundOrder) {
+    FreeBlock b(20);
+    const StableStep lim = stable_time_step(b.model, b.loads);
+    // A sanity bound: the step is below the 1D lattice limit dx / c_d (the highest lattice
+    // frequency of a non-local model is at least that of its nearest-neighbour part).
+    // Order of magnitude only: the sharp check is StableStepLimitIsSharp.
+    EXPECT_LT(lim.dt_limit, 3 * b.model.lat.dx / b.model.elastic.c_d);
+    EXPECT_GT(lim.dt_limit, 0.3 * b.model.lat.dx / b.model.elastic.c_d);
+    EXPECT_LT(lim.rel_change, 1e-6);
+}
+
+} // namespace
+} // namespace perisif

@@ -1,0 +1,74 @@
+// FIRE on a plate under uniform tension against the classical plane-strain strain.
+// Label `shortfall`: measured 0.70 % (ε_xx) and 2.4 % (ε_yy) off on a 120 × 90 plate against the
+// issue's 0.5 % — the free surfaces parallel to the load are stiffer in LPS and carry more of it
+// (see docs/verification-status.md). Kept visible, outside CI, until a surface correction fixes it.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "integrate/integrate.hpp"
+#include "loads/loads.hpp"
+#include "lps/kernel.hpp"
+#include "test_support.hpp"
+
+namespace perisif {
+namespace {
+
+TEST(Fire, PlateUnderTensionMatchesClassicalStrain) {
+    // 2D plane strain plate, traction σ on ±x faces, free elsewhere: ε_xx = σ(1 − ν²)/E,
+    // ε_yy = −σ ν (1 + ν)/E (classical plane strain, uniaxial stress).
+    const int n = 120, ny = 90;
+    const double dx = 1e-3, sigma = 10e6;
+    Scene sc = test::scene_from(test::block_scene(2, n, ny, 1, dx, 3.0, fmt::format(R"(
+[[set]]
+name = "left"
+kind = "box"
+max = [{0}, 1]
+[[set]]
+name = "right"
+kind = "box"
+min = [{1}, -1]
+[[load]]
+set = "left"
+kind = "traction"
+face = "-x"
+component = "x"
+value = {2}
+[[load]]
+set = "right"
+kind = "traction"
+face = "+x"
+component = "x"
+value = {3}
+[solver]
+mode = "quasi_static"
+load_increment = 1.0
+load_steps = 1
+)", 1.01 * dx, (n - 1.01) * dx, -sigma, sigma)));
+    Model m = build_model(sc);
+    LoadSet loads = bind_loads(m, sc);
+    EXPECT_NEAR(loads.loads[1].total_force_per_value, ny * dx, 1e-12); // the edge's length
+    const StableStep lim = stable_time_step(m, loads);
+    loads.body_force(m, 0.0, 1.0);
+    FireSettings fs;
+    fs.dt = 0.7 * lim.dt_limit;
+    fs.tolerance = 1e-6;
+    fs.max_iterations = 200000;
+    const FireResult r = fire_minimize(m, loads, fs);
+    ASSERT_TRUE(r.converged) << "residual " << r.residual << " after " << r.iterations;
+    EXPECT_LE(r.residual, 1e-6);
+    const double E = m.elastic.mu * 2 * 1.3, nu = 0.3;
+    const double exx = sigma * (1 - nu * nu) / E, eyy = -sigma * nu * (1 + nu) / E;
+    // Strain from displacement differences between interior points (away from surfaces by
+    // more than 2δ, where the surface layer's stiffness differs).
+    const int a = n / 4, bx = 3 * n / 4, jy = ny / 2, ya = ny / 4, yb = 3 * ny / 4;
+    const double mx = (m.u[0][m.lat.index(bx, jy, 0)] - m.u[0][m.lat.index(a, jy, 0)]) / ((bx - a) * dx);
+    const double my = (m.u[1][m.lat.index(n / 2, yb, 0)] - m.u[1][m.lat.index(n / 2, ya, 0)]) / ((yb - ya) * dx);
+    EXPECT_NEAR(mx / exx, 1.0, 0.005) << "ε_xx " << mx << " vs " << exx;
+    EXPECT_NEAR(my / eyy, 1.0, 0.005) << "ε_yy " << my << " vs " << eyy;
+    std::printf("FIRE: %ld iterations, residual %.2e; eps_xx err %.3f %%, eps_yy err %.3f %%\n", r.iterations,
+                r.residual, 100 * (mx / exx - 1), 100 * (my / eyy - 1));
+}
+
+} // namespace
+} // namespace perisif

@@ -1,0 +1,175 @@
+// LPS kernel: patch tests (homogeneous strain, rigid motion), the partial stress, the stencil
+// counts and the thread independence of the force (physics.md §1, §5).
+#include <cmath>
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include "lps/kernel.hpp"
+#include "test_support.hpp"
+
+namespace perisif {
+namespace {
+
+/// Interior particles: the whole horizon (plus one spacing) lies inside the box.
+bool interior(const Model& m, std::size_t i, double margin) {
+    const auto x = m.lat.position(i);
+    for (int a = 0; a < m.dim(); ++a) {
+        const int n = a == 0 ? m.lat.nx : a == 1 ? m.lat.ny : m.lat.nz;
+        if (a == 2 && m.lat.periodic_z) continue;
+        if (x[a] - m.lat.origin[a] < margin || m.lat.origin[a] + n * m.lat.dx - x[a] < margin) return false;
+    }
+    return true;
+}
+
+struct Strain {
+    double e[3][3];
+};
+
+void impose(Model& m, const Strain& s) {
+    for (std::size_t i = 0; i < m.size(); ++i) {
+        const auto x = m.lat.position(i);
+        for (int a = 0; a < 3; ++a) {
+            m.u[a][i] = 0;
+            for (int b = 0; b < m.dim(); ++b) m.u[a][i] += s.e[a][b] * x[b];
+        }
+    }
+}
+
+/// Classical linear elasticity (plane strain in 2D: ε_zz = 0).
+void classical(const Model& m, const Strain& s, double sigma[3][3], double& W) {
+    const double lam = m.elastic.lambda, mu = m.elastic.mu;
+    double tr = 0;
+    for (int a = 0; a < m.dim(); ++a) tr += s.e[a][a];
+    W = 0;
+    for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) {
+            const double eab = (a < m.dim() && b < m.dim()) ? 0.5 * (s.e[a][b] + s.e[b][a]) : 0.0;
+            sigma[a][b] = (a == b ? lam * tr : 0.0) + 2 * mu * eab;
+            W += 0.5 * sigma[a][b] * eab;
+        }
+}
+
+struct PatchCase {
+    int dim;
+    double m;
+};
+
+class PatchTest : public ::testing::TestWithParam<PatchCase> {};
+
+TEST_P(PatchTest, HomogeneousStrainGivesClassicalFields) {
+    const auto pc = GetParam();
+    const int n = pc.dim == 2 ? 30 : 18;
+    const double dx = 1e-3;
+    // 3D without periodicity: a homogeneous ε_zz or ε_xz is not periodic in z.
+    Model m = build_model(test::scene_from(test::block_scene(pc.dim, n, n, n, dx, pc.m, "", "", false)));
+    // Small strains (1e-6): the bond stretch is linear in ε to ~1e-12 relative.
+    const Strain s{{{1.0e-6, 0.4e-6, 0.3e-6}, {0.4e-6, -0.5e-6, 0.2e-6}, {0.3e-6, 0.2e-6, pc.dim == 3 ? 0.7e-6 : 0.0}}};
+    impose(m, s);
+    lps::evaluate(m);
+    Field W;
+    lps::strain_energy(m, W);
+    std::array<Field, 6> sig;
+    lps::partial_stress(m, sig);
+    double sc[3][3], Wc;
+    classical(m, s, sc, Wc);
+    const double tr = s.e[0][0] + s.e[1][1] + (pc.dim == 3 ? s.e[2][2] : 0.0);
+    // Interior: the particle's partners have full families too (2δ from every surface).
+    const double margin = 2 * m.stencil.offsets.back().length + dx;
+    const double smax = std::abs(sc[0][0]) + std::abs(sc[1][1]) + std::abs(sc[0][1]);
+    const double fscale = smax / dx; // force density of a stress σ varying over one spacing
+    int checked = 0;
+    double worst_W = 0, worst_s = 0;
+    for (std::size_t i = 0; i < m.size(); ++i) {
+        if (!interior(m, i, margin)) continue;
+        ++checked;
+        // θ = tr ε exactly: the lattice's second moment Σ ω ξ⊗ξ β V is isotropic (= m/d I).
+        // (1e-5: the bond stretch is nonlinear in ε at O(ε) = 1e-6 relative.)
+        EXPECT_NEAR(m.theta[i], tr, 1e-5 * std::abs(tr));
+        // Net force zero to round-off: the bonds ±ξ cancel in pairs under a homogeneous field.
+        for (int a = 0; a < pc.dim; ++a) EXPECT_NEAR(m.f[a][i], 0.0, 1e-8 * fscale);
+        worst_W = std::max(worst_W, std::abs(W[i] / Wc - 1));
+        const int idx[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {1, 2}, {0, 2}};
+        for (int c = 0; c < 6; ++c)
+            worst_s = std::max(worst_s, std::abs(sig[c][i] - sc[idx[c][0]][idx[c][1]]) / smax);
+    }
+    EXPECT_GT(checked, 10);
+    // W and σ depend on the lattice's fourth moment, which is isotropic on a continuum family
+    // (physics.md §1) but not on a lattice: with LAMMPS' partial volumes the anisotropy
+    // Σξx⁴/(3Σξx²ξy²) is 0.993 at m = 3 (2D) — a per-cent level deviatoric error is the
+    // lattice's, not the kernel's. The bound 3 % would catch any wrong constant (a factor
+    // 15 vs 8, or K vs κ', changes W by > 10 %).
+    EXPECT_LT(worst_W, 0.03) << "strain energy vs classical";
+    EXPECT_LT(worst_s, 0.03) << "partial stress vs classical";
+    RecordProperty("worst_W_rel_error", std::to_string(worst_W));
+    RecordProperty("worst_stress_rel_error", std::to_string(worst_s));
+    std::printf("dim %d m %.1f: worst |W/W_classical - 1| = %.3e, worst stress error = %.3e\n", pc.dim, pc.m,
+                worst_W, worst_s);
+}
+
+TEST_P(PatchTest, RigidMotionGivesZeroForce) {
+    const auto pc = GetParam();
+    const int n = pc.dim == 2 ? 20 : 12;
+    const double dx = 1e-3;
+    Model m = build_model(test::scene_from(test::block_scene(pc.dim, n, n, n, dx, pc.m)));
+    // A finite rotation (0.3 rad about z) plus a translation: exact rigid motion, every bond
+    // keeps its length, so every force is zero to round-off — surfaces included.
+    const double a = 0.3, c = std::cos(a), s = std::sin(a);
+    for (std::size_t i = 0; i < m.size(); ++i) {
+        const auto x = m.lat.position(i);
+        m.u[0][i] = (c - 1) * x[0] - s * x[1] + 1e-3;
+        m.u[1][i] = s * x[0] + (c - 1) * x[1] - 2e-3;
+    }
+    lps::evaluate(m);
+    const double scale = m.elastic.K * 1e-3 / dx; // a 0.1 % strain's force density
+    for (std::size_t i = 0; i < m.size(); ++i) {
+        EXPECT_NEAR(m.theta[i], 0.0, 1e-12);
+        for (int d = 0; d < pc.dim; ++d) ASSERT_NEAR(m.f[d][i], 0.0, 1e-9 * scale) << "particle " << i;
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Dims, PatchTest,
+                         ::testing::Values(PatchCase{2, 3.0}, PatchCase{2, 4.0}, PatchCase{3, 3.0}));
+
+TEST(Stencil, NeighbourCounts) {
+    // physics.md §1: 28 offsets in 2D and 122 in 3D for δ = 3 dx (and any δ in [3, √10) dx).
+    Model m2 = build_model(test::scene_from(test::block_scene(2, 10, 10, 1, 1e-3, 3.0)));
+    EXPECT_EQ(m2.stencil.offsets.size(), 28u);
+    Model m3 = build_model(test::scene_from(test::block_scene(3, 10, 10, 7, 1e-3, 3.0001)));
+    EXPECT_EQ(m3.stencil.offsets.size(), 122u);
+    for (std::size_t k = 0; k < m3.stencil.offsets.size(); ++k)
+        EXPECT_EQ(m3.stencil.opposite[m3.stencil.opposite[k]], int(k));
+}
+
+TEST(Kernel, WeightedVolumeMatchesLatticeSum) {
+    // Interior m_i = Σ ω x² β V over the stencil; with ω = 1/x and no partial volumes the
+    // continuum value is 2πδ³/3 (physics.md §1); the lattice sum approaches it within a few %.
+    Model m = build_model(test::scene_from(
+        test::block_scene(2, 30, 30, 1, 1e-3, 6.0, "", "partial_volume = \"none\"\nsurface_correction = \"none\"")));
+    const std::size_t c = m.lat.index(15, 15, 0);
+    double sum = 0;
+    for (const auto& o : m.stencil.offsets) sum += o.omega * o.length * o.length * m.lat.volume;
+    EXPECT_DOUBLE_EQ(m.mvol[c], sum);
+    const double delta = 6e-3;
+    EXPECT_NEAR(m.mvol[c] / (2 * M_PI * delta * delta * delta / 3), 1.0, 0.05);
+}
+
+TEST(Kernel, OneAndTwoThreadsAgree) {
+    Model a = build_model(test::scene_from(test::block_scene(2, 40, 30, 1, 1e-3, 3.0)));
+    uint64_t seed = 42;
+    for (std::size_t i = 0; i < a.size(); ++i)
+        for (int d = 0; d < 2; ++d) {
+            seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+            a.u[d][i] = 1e-6 * (double(seed >> 11) / double(1ull << 53) - 0.5);
+        }
+    Model b = a;
+    omp_set_num_threads(1);
+    lps::evaluate(a);
+    omp_set_num_threads(2);
+    lps::evaluate(b);
+    for (std::size_t i = 0; i < a.size(); ++i)
+        for (int d = 0; d < 2; ++d) ASSERT_EQ(a.f[d][i], b.f[d][i]); // same summation order: bitwise
+}
+
+} // namespace
+} // namespace perisif
