@@ -56,8 +56,21 @@ int main(int argc, char** argv) {
         lps::evaluate(m);
         jint::CrackFrame fr{{tip, n * dx / 2}, 0, 0};
         const double Jex = (KK[0]*KK[0]+KK[1]*KK[1])/Ep, J2ex = -2*KK[0]*KK[1]/Ep;
-        for (int skin : {0, 1}) {
-            const auto F = jint::compute_fields(m, {bool(skin)});
+        for (int skin : {0, 1, 2}) {
+            auto F = jint::compute_fields(m, {bool(skin == 1)});
+            if (skin == 2) {
+                const double mu = m.elastic.mu, lam = m.elastic.lambda;
+                for (std::size_t p = 0; p < m.size(); ++p) {
+                    auto x = m.lat.position(p);
+                    auto t = pa::williams_field(crack, {x[0], x[1]});
+                    double g[4] = {t.grad_u.xx + T * (1 - nu * nu) / E, t.grad_u.xy, t.grad_u.yx, t.grad_u.yy - T * nu * (1 + nu) / E};
+                    F.grad_u[0][p] = g[0]; F.grad_u[1][p] = g[1]; F.grad_u[2][p] = g[2]; F.grad_u[3][p] = g[3];
+                    const double ex = g[0], ey = g[3], exy = 0.5 * (g[1] + g[2]);
+                    F.stress[0][p] = lam * (ex + ey) + 2 * mu * ex; F.stress[1][p] = lam * (ex + ey) + 2 * mu * ey; F.stress[3][p] = 2 * mu * exy;
+                    F.W[p] = 0.5 * (F.stress[0][p] * ex + F.stress[1][p] * ey + 2 * F.stress[3][p] * exy + lam * (ex+ey) * 0);
+                    // plane strain W: 0.5 sigma:eps (eps_zz = 0)
+                }
+            }
             for (int rule : {0, 1, 2, 3, 4}) {
                 std::string line = fmt::format("K=({:.1f},{:.1f}) skin={} rule={} ", KK[0]/1e6, KK[1]/1e6, skin, rule);
                 for (double side : {15 * dx, 30 * dx, 60 * dx}) {
