@@ -25,7 +25,6 @@ json edge_crack_json(const StaticSetup& setup, const StaticResult& result) {
     const StaticProblem& p = setup.problem;
     const SlitRectangle& g = p.geometry;
     const double alpha = g.crack_length / g.Lx;
-    const double root_pi_a = std::sqrt(std::numbers::pi * g.crack_length);
     json j;
     j["case"] = "static_crack";
     j["geometry"] = {{"origin", {g.x0, g.y0}}, {"size", {g.Lx, g.Ly}}, {"crack_y", g.crack_y},

@@ -504,6 +504,7 @@ std::vector<RingResult> check_exact_williams_field(const ExactFieldCheck& c) {
     Triangulation<2> tria;
     make_slit_rectangle(tria, g, 2 * c.half_width / c.cells_per_side);
     tria.refine_global(c.refinements);
+    refine_towards(tria, Point<2>(0, 0), c.tip_refinements, c.half_width / 4);
     const FESystem<2> fe(FE_Q<2>(QGaussLobatto<1>(c.degree + 1)), 2);
     DoFHandler<2> dof(tria);
     dof.distribute_dofs(fe);
@@ -532,9 +533,15 @@ std::vector<RingResult> check_exact_williams_field(const ExactFieldCheck& c) {
         }
     }
 
+    AffineConstraints<double> hanging;
+    DoFTools::make_hanging_node_constraints(dof, hanging);
+    hanging.close();
+    hanging.distribute(u); // the conforming interpolant
+
     if (c.solve) {
         // Keep the exact values on the outer boundary only; solve K u = 0 inside.
         AffineConstraints<double> constraints;
+        DoFTools::make_hanging_node_constraints(dof, constraints);
         for (const auto& cell : dof.active_cell_iterators())
             for (const auto f : cell->face_indices()) {
                 const auto face = cell->face(f);

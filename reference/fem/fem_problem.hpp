@@ -203,6 +203,7 @@ struct ExactFieldCheck {
     double half_width = 0.05;  ///< the square patch around the tip
     unsigned cells_per_side = 8; ///< coarse cells across the patch
     unsigned refinements = 2;
+    unsigned tip_refinements = 0; ///< geometric cycles toward the tip (refine_towards)
     unsigned degree = 2;
     std::vector<double> ring_sides{0.02, 0.04, 0.06};
     /// false: interpolate the Williams displacement everywhere; true: impose it on the outer

@@ -86,7 +86,7 @@ int program_main(int argc, char** argv, const Program& program) {
     app.add_flag("--force", force, "recompute even when --out or the cache holds this scene's result");
     app.add_option("--threads", threads, "worker threads (0: all cores)");
     app.add_flag("--no-fields", no_fields, "skip the .vtu field output");
-    app.add_flag("--quiet", quiet, "no progress output");
+    app.add_flag("--quiet", quiet, "no progress tables (the one-line status is always printed)");
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -110,13 +110,13 @@ int program_main(int argc, char** argv, const Program& program) {
         const fs::path cached = cache_dir.empty() ? fs::path{} : fs::path(cache_dir) / (program.name + "-" + hash);
 
         if (!force && up_to_date(out, hash)) {
-            if (!quiet) std::printf("%s: up to date (%s, scene hash %s)\n", program.name.c_str(),
-                                    (out / "result.json").c_str(), hash.c_str());
+            std::printf("%s: up to date (%s, scene hash %s)\n", program.name.c_str(),
+                        (out / "result.json").c_str(), hash.c_str());
             return 0;
         }
         if (!force && !cached.empty() && up_to_date(cached, hash)) {
             copy_tree(cached, out);
-            if (!quiet) std::printf("%s: taken from the cache %s\n", program.name.c_str(), cached.c_str());
+            std::printf("%s: taken from the cache %s\n", program.name.c_str(), cached.c_str());
             return 0;
         }
 
@@ -145,7 +145,7 @@ int program_main(int argc, char** argv, const Program& program) {
         j.update(result);
         write_atomically(out / "result.json", j.dump(2) + "\n");
         if (!cached.empty()) copy_tree(out, cached);
-        if (!quiet) std::printf("%s: wrote %s\n", program.name.c_str(), (out / "result.json").c_str());
+        std::printf("%s: wrote %s\n", program.name.c_str(), (out / "result.json").c_str());
         return 0;
     } catch (const SceneError& e) {
         std::fprintf(stderr, "%s\n", e.what());

@@ -32,8 +32,13 @@ public:
             const toml::table original = toml::parse_file(scene.file);
             if (const toml::table* t = original["fem"].as_table()) {
                 table_line_ = static_cast<int>(t->source().begin.line);
-                for (const auto& [k, node] : *t)
-                    lines_[std::string(k.str())] = static_cast<int>(node.source().begin.line);
+                // A key's line counts only while its value is still the file's: a value set by
+                // --set has no line (reported as line 0).
+                for (const auto& [k, node] : *t) {
+                    const toml::node* now = table_.get(k.str());
+                    if (now && text_of(*now) == text_of(node))
+                        lines_[std::string(k.str())] = static_cast<int>(node.source().begin.line);
+                }
             }
         } catch (const std::exception&) {
             // No readable file (a scene parsed from a string): report without line numbers.
@@ -42,7 +47,8 @@ public:
 
     [[noreturn]] void fail(const std::string& k, const std::string& what) const {
         const auto it = lines_.find(k);
-        throw SceneError(file_, it != lines_.end() ? it->second : table_line_, "fem." + k, what);
+        const int line = it != lines_.end() ? it->second : has(k) ? 0 : table_line_;
+        throw SceneError(file_, line, "fem." + k, what);
     }
     bool has(const std::string& k) const { return table_.contains(k); }
 
@@ -121,6 +127,11 @@ public:
     }
 
 private:
+    static std::string text_of(const toml::node& n) {
+        std::ostringstream os;
+        n.visit([&os](const auto& x) { os << x; });
+        return os.str();
+    }
     void check_range(const std::string& k, double v, double lo, double hi, bool lo_open) const {
         if (!std::isfinite(v) || v < lo || v > hi || (lo_open && v == lo))
             fail(k, fmt::format("expected a value in {}{}, {}], got {}", lo_open ? "(" : "[", lo,

@@ -13,6 +13,7 @@
 #include "fracture/fracture.hpp"
 #include "integrate/integrate.hpp"
 #include "io/atomic_file.hpp"
+#include "io/h5_file.hpp"
 #include "io/history.hpp"
 #include "io/json_result.hpp"
 #include "io/run_dir.hpp"
@@ -208,6 +209,32 @@ nlohmann::json j_summary(const std::vector<jint::Evaluation>& hist, const Scene&
     return out;
 }
 
+/// Positions, displacement and damage of every existing particle at the end (for damage maps
+/// and crack paths in the report, without parsing the .vtu).
+void write_final_state(const Model& m, const std::filesystem::path& path) {
+    std::vector<double> x, y, z, ux, uy, uz, dmg;
+    Field phi;
+    fracture::damage(m, phi);
+    for (std::size_t i = 0; i < m.size(); ++i) {
+        if (!m.exists[i]) continue;
+        const auto p = m.lat.position(i);
+        x.push_back(p[0]), y.push_back(p[1]), z.push_back(p[2]);
+        ux.push_back(m.u[0][i]), uy.push_back(m.u[1][i]), uz.push_back(m.u[2][i]);
+        dmg.push_back(phi[i]);
+    }
+    io::H5Writer w(path);
+    w.write_dataset("x", x);
+    w.write_dataset("y", y);
+    w.write_dataset("z", z);
+    w.write_dataset("ux", ux);
+    w.write_dataset("uy", uy);
+    w.write_dataset("uz", uz);
+    w.write_dataset("damage", dmg);
+    w.write_attribute("/", "time", m.time);
+    w.write_attribute("/", "dx", m.lat.dx);
+    w.commit();
+}
+
 std::atomic<int> g_signal{0};
 extern "C" void on_signal(int sig) { g_signal = sig; }
 
@@ -367,6 +394,7 @@ RunSummary run_scene(const RunOptions& opt) {
     const double loop = std::chrono::duration<double>(Clock::now() - t_loop).count();
     const double bonds = double(model.bond_count());
     const long force_evals = quasi_static ? -1 : steps_done;
+    write_final_state(model, dir.file("final_state.h5"));
     rec.h.set_attribute("scene", scene.info.name);
     rec.h.set_attribute("git_commit", build_info::git_commit);
     rec.h.write_h5(dir.file("history.h5"));

@@ -7,6 +7,7 @@
 namespace perisif {
 
 StableStep stable_time_step(Model& m, const LoadSet& loads, int max_iterations, double tolerance) {
+    // Cost: one force evaluation per iteration (typically 30–100 at the default tolerance).
     const std::size_t N = m.size();
     const int D = m.dim();
     const VecField u_saved = m.u;

@@ -18,7 +18,7 @@ struct StableStep {
     double rel_change = 0; ///< last relative change of the Rayleigh quotient
 };
 StableStep stable_time_step(Model& m, const LoadSet& loads, int max_iterations = 400,
-                            double tolerance = 1e-7);
+                            double tolerance = 1e-6);
 
 /// Energies since the start of the run (J, or J per unit thickness in 2D).
 struct Energies {

@@ -2,7 +2,3 @@
 target_sources(perisif_core PRIVATE fields.cpp tip.cpp contour.cpp)
 
 perisif_add_test(NAME test_jintegral LABELS unit SOURCES tests/test_jintegral.cpp LIBS perisif_core)
-
-# TEMPORARY exploration program (removed before hand-over).
-add_executable(jint_explore explore.cpp)
-target_link_libraries(jint_explore PRIVATE perisif_core)

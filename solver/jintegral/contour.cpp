@@ -1,9 +1,10 @@
 // The J-integral over a square contour (the paper's Eqs. 6, 10–14; physics.md §6):
 //   J_k = ∫_Γ [(W + κ) n_k − σ_ij n_j u_i,k] dΓ + ∫_Γc± (W + κ) n_k dΓ
-//         + ∫_Ω [ρ ü_i u_i,k − ρ u̇_i u̇_i,k] dΩ
+//         + ∫_{Ω−Ω_ε} [ρ ü_i u_i,k − ρ u̇_i u̇_i,k] dΩ
 // with P_kj = (W + κ) δ_kj − σ_ij u_i,k and div P_k = ρ u̇_i u̇_i,k − ρ ü_i u_i,k (from
 // σ_ij,j = ρ ü_i): the area term enters with the sign opposite to div P. The paper prints
-// "+ρ u̇ u̇_,k"; the steady moving-crack test decides (tests/test_jintegral.cpp).
+// "+ρ u̇ u̇_,k"; the steady moving-crack test decides for the derived sign (for a steady field
+// u̇ = −V u,1 and ü = V² u,11, so the derived integrand vanishes and the printed one does not).
 //
 // Quadrature. The lattice-aligned square is snapped to the nearest particle columns and rows
 // (ties outward), so each side is a line of particles: trapezoidal weights dx (dx/2 at the
@@ -11,8 +12,18 @@
 // fields, formed from its own intact bonds, so a side that crosses the crack never bridges it:
 // the two particles next to the crack are on their own faces, each with a segment of dx that
 // ends at the crack line. The area term uses the 2D trapezoidal weights (dx², dx²/2 on the
-// sides, dx²/4 at the corners). The faces Γc± are sampled by the particles nearest to the crack
-// line (straight from the tip along the crack angle) on each side, one per lattice line crossed.
+// sides, dx²/4 at the corners) and leaves out Ω_ε, the particles within δ of the tip (see
+// ContourOptions::area_exclusion). The faces Γc± are sampled by the particles nearest to the
+// crack line (straight from the tip along the crack angle) on each side, one per lattice line
+// crossed, with the crack length per line as weight.
+//
+// J_2 and the faces. Those face particles sit dx/2 off the faces. Near the tip the mode-I
+// field's terms at the angle π − dx/2s multiply the mode-II ones: a spurious K_I K_II part
+// ∫ h/(s² + h²) ds (h = dx/2) that does not shrink with dx (+17 % of J in J_2 for
+// K_II/K_I = 0.5, in the tests). Leaving the face term out instead is exact only without a
+// T-stress (whose face term ∝ T K_II √r is real). Hence K is separated by the face jump
+// (ModeSeparation::Opening), J_1' (face-free for a straight crack) giving the magnitude, and
+// J_2 is reported as computed.
 #include <cmath>
 #include <limits>
 
@@ -51,11 +62,13 @@ SiteValues values(const Model& m, const ParticleFields& f, std::size_t p, std::s
 }
 
 /// (W + κ) n_k − σ_ij n_j u_i,k for k = 1, 2.
-std::array<double, 2> contour_integrand(const SiteValues& s, std::array<double, 2> n, bool inertia) {
+std::array<double, 2> contour_integrand(const SiteValues& s, std::array<double, 2> n,
+                                        bool inertia) {
     const double t[2] = {s.s[0] * n[0] + s.s[2] * n[1], s.s[2] * n[0] + s.s[1] * n[1]};
     const double e = s.W + (inertia ? s.kin : 0.0);
     std::array<double, 2> F;
-    for (int k = 0; k < 2; ++k) F[k] = e * n[k] - (t[0] * s.g[0 + k] + t[1] * s.g[2 + k]);
+    for (int k = 0; k < 2; ++k)
+        F[k] = e * n[k] - (t[0] * s.g[0 + k] + t[1] * s.g[2 + k]);
     return F;
 }
 
@@ -80,14 +93,14 @@ struct Grid {
 /// lattice line across the crack (columns when the crack runs closer to x, rows otherwise),
 /// the existing particle nearest to the crack line on each side.
 struct FaceSite {
-    std::size_t p = 0, l = 0; ///< lattice and window index
+    std::size_t p = 0, l = 0;                           ///< lattice and window index
     double d = std::numeric_limits<double>::infinity(); ///< distance from the crack line, m
 };
 struct FacePair {
-    FaceSite up[2], lo[2];            ///< nearest and next-nearest on each side
-    double s = 0;                     ///< distance behind the tip (> 0), m
-    double weight = 0;                ///< crack length this line stands for, m
-    bool on_side = false;             ///< the lattice line is a side of the square
+    FaceSite up, lo;      ///< the particle nearest to the crack line on each side
+    double s = 0;         ///< distance behind the tip (> 0), m
+    double weight = 0;    ///< crack length this line stands for, m
+    bool on_side = false; ///< the lattice line is a side of the square
 };
 
 std::vector<FacePair> face_pairs(const Model& m, const ParticleFields& f, const CrackFrame& fr,
@@ -116,16 +129,11 @@ std::vector<FacePair> face_pairs(const Model& m, const ParticleFields& f, const 
             if (!m.exists[p]) continue;
             const auto x = m.lat.position(p);
             const double dn = (x[0] - fr.tip[0]) * n[0] + (x[1] - fr.tip[1]) * n[1];
-            FaceSite* side = dn > 0 ? fp.up : fp.lo;
-            const FaceSite fs{p, f.window.local(ij[0], ij[1], k), std::abs(dn)};
-            if (fs.d < side[0].d) {
-                side[1] = side[0];
-                side[0] = fs;
-            } else if (fs.d < side[1].d) {
-                side[1] = fs;
-            }
+            if (std::abs(dn) < 1e-9 * dx) continue; // on the crack line: on neither face
+            FaceSite& side = dn > 0 ? fp.up : fp.lo;
+            if (std::abs(dn) < side.d) side = {p, f.window.local(ij[0], ij[1], k), std::abs(dn)};
         }
-        if (!std::isfinite(fp.up[0].d) || !std::isfinite(fp.lo[0].d)) continue;
+        if (!std::isfinite(fp.up.d) || !std::isfinite(fp.lo.d)) continue;
         fp.s = s;
         fp.weight = dx / std::abs(e[a]);
         // The line that is the contour's own side counts half (trapezoid, as on Γ and in Ω).
@@ -141,36 +149,48 @@ analytical::Material analytical_material(const Model& m) {
     return {{E, nu, m.plane_strain}, m.rho};
 }
 
-int sgn(double x) { return x < 0 ? -1 : 1; }
+int sgn(double x) {
+    return x < 0 ? -1 : 1;
+}
 
 } // namespace
 
 ModeSplit split_modes(const Model& m, double J1c, double J2c, std::array<double, 2> opening,
-                      double speed, double moving_fraction) {
+                      double speed, const ContourOptions& opt) {
     ModeSplit out;
     const analytical::Material mat = analytical_material(m);
     const analytical::WaveSpeeds ws = analytical::wave_speeds(mat);
-    if (std::abs(speed) > moving_fraction * ws.c_s) {
-        // Nishioka–Atluri: J_1' = (A_I K_I² + A_II K_II²)/(2μ) with K_I : K_II from the face
-        // jump, Δu_2' = (4 A_I/μ) √(r/2π) K_I, Δu_1' = (4 A_II/μ) √(r/2π) K_II (Freund 1990).
+    out.moving = std::abs(speed) > opt.moving_fraction * ws.c_s;
+    if (!out.moving && opt.separation == ModeSeparation::J2) {
+        // (K_I + K_II)² = E'(J_1' − J_2'), (K_I − K_II)² = E'(J_1' + J_2'); the jump is
+        // Δu' = ((κ+1)/μ) √(r/2π) (K_II, K_I), so K_I ± K_II has the sign of Δu_2' ± Δu_1'.
+        const double Ep = m.elastic.E_prime;
+        const double sum =
+            sgn(opening[1] + opening[0]) * std::sqrt(std::max(Ep * (J1c - J2c), 0.0));
+        const double dif =
+            sgn(opening[1] - opening[0]) * std::sqrt(std::max(Ep * (J1c + J2c), 0.0));
+        out.K_I = 0.5 * (sum + dif);
+        out.K_II = 0.5 * (sum - dif);
+        return out;
+    }
+    // J_1' = (A_I K_I² + A_II K_II²)/(2μ) and the jump Δu_2' = (4 A_I/μ) √(r/2π) K_I,
+    // Δu_1' = (4 A_II/μ) √(r/2π) K_II (Freund 1990 §4.3; Nishioka & Atluri 1983): with
+    // a = Δu_2'/A_I, b = Δu_1'/A_II, (K_I, K_II) = c (a, b) and c² = 2μ J_1'/(A_I a² + A_II b²).
+    // Stationary: A_I = A_II (any common value cancels: J_1' = (K_I² + K_II²)/E').
+    double AI = 1, AII = 1, two_mu = m.elastic.E_prime;
+    if (out.moving) {
         // A tip speed at or above c_R is a tracking artefact: the relations are taken at 0.99 c_R.
         const double v = std::min(std::abs(speed), 0.99 * ws.c_R);
         const auto fn = analytical::moving_crack_functions(mat, v);
-        const double a = opening[1] / fn.A_I, b = opening[0] / fn.A_II;
-        const double den = fn.A_I * a * a + fn.A_II * b * b;
-        const double c = den > 0 ? std::sqrt(2 * m.elastic.mu * std::max(J1c, 0.0) / den) : 0.0;
-        out.K_I = c * a;
-        out.K_II = c * b;
-        out.moving = true;
-        return out;
+        AI = fn.A_I;
+        AII = fn.A_II;
+        two_mu = 2 * m.elastic.mu;
     }
-    // Stationary: (K_I + K_II)² = E'(J_1' − J_2'), (K_I − K_II)² = E'(J_1' + J_2'); the
-    // jump Δu' ∝ (K_II, K_I) with one factor, so K_I ± K_II has the sign of Δu_2' ± Δu_1'.
-    const double Ep = m.elastic.E_prime;
-    const double sum = sgn(opening[1] + opening[0]) * std::sqrt(std::max(Ep * (J1c - J2c), 0.0));
-    const double dif = sgn(opening[1] - opening[0]) * std::sqrt(std::max(Ep * (J1c + J2c), 0.0));
-    out.K_I = 0.5 * (sum + dif);
-    out.K_II = 0.5 * (sum - dif);
+    const double a = opening[1] / AI, b = opening[0] / AII;
+    const double den = AI * a * a + AII * b * b;
+    const double c = den > 0 ? std::sqrt(two_mu * std::max(J1c, 0.0) / den) : 0.0;
+    out.K_I = c * a;
+    out.K_II = c * b;
     return out;
 }
 
@@ -223,11 +243,13 @@ ContourResult evaluate_contour(const Model& m, const ParticleFields& f, const Cr
             int fixed_axis, fixed;
             std::array<double, 2> n;
         };
-        const Side sides[4] = {{1, lo[1], {0, -1}}, {0, hi[0], {1, 0}}, {1, hi[1], {0, 1}}, {0, lo[0], {-1, 0}}};
+        const Side sides[4] = {
+            {1, lo[1], {0, -1}}, {0, hi[0], {1, 0}}, {1, hi[1], {0, 1}}, {0, lo[0], {-1, 0}}};
         for (const Side& sd : sides) {
             const int run = 1 - sd.fixed_axis;
             for (int q = lo[run]; q <= hi[run]; ++q) {
-                const int i = sd.fixed_axis == 0 ? sd.fixed : q, j = sd.fixed_axis == 0 ? q : sd.fixed;
+                const int i = sd.fixed_axis == 0 ? sd.fixed : q,
+                          j = sd.fixed_axis == 0 ? q : sd.fixed;
                 std::size_t p, l;
                 if (!site(i, j, p, l)) continue;
                 const double w = (q == lo[run] || q == hi[run]) ? 0.5 * dx : dx;
@@ -242,6 +264,9 @@ ContourResult evaluate_contour(const Model& m, const ParticleFields& f, const Cr
                 for (int i = lo[0]; i <= hi[0]; ++i) {
                     std::size_t p, l;
                     if (!site(i, j, p, l)) continue;
+                    if (std::hypot(g.x(i, 0) - fr.tip[0], g.x(j, 1) - fr.tip[1]) <
+                        opt.area_exclusion * delta)
+                        continue;
                     const double w = dx * dx * ((i == lo[0] || i == hi[0]) ? 0.5 : 1.0) *
                                      ((j == lo[1] || j == hi[1]) ? 0.5 : 1.0);
                     const auto H = area_integrand(m, values(m, f, p, l), opt.paper_area_sign);
@@ -281,6 +306,7 @@ ContourResult evaluate_contour(const Model& m, const ParticleFields& f, const Cr
                     const double X = g.x(i, 0) - fr.tip[0], Y = g.x(j, 1) - fr.tip[1];
                     const double xl = ct * X + st * Y, yl = -st * X + ct * Y;
                     if (std::abs(xl) > r || std::abs(yl) > r) continue;
+                    if (std::hypot(X, Y) < opt.area_exclusion * delta) continue;
                     const auto H = area_integrand(m, values(m, f, p, l), opt.paper_area_sign);
                     A[0] += dx * dx * H[0];
                     A[1] += dx * dx * H[1];
@@ -290,42 +316,37 @@ ContourResult evaluate_contour(const Model& m, const ParticleFields& f, const Cr
     // Γc±: (W + κ) n_k on both faces, n the outward normal of Ω (−e2' on the upper face).
     const auto pairs = face_pairs(m, f, fr, lo, hi, r, opt.align_with_crack, 2 * dx + delta);
     double Fc[2] = {0, 0};
-    double jump[2] = {0, 0}, jump_all[2] = {0, 0};
-    int n_jump = 0, n_all = 0;
+    // Face jump: the mean crack-axis displacement of each face's particles lying δ to r behind
+    // the tip (by their own distance along the crack, so that both faces sample the same
+    // stretch even when the lattice staggers them), upper minus lower.
+    struct FaceMean {
+        double u[2] = {0, 0};
+        int n = 0;
+        void add(const double v[2]) { u[0] += v[0], u[1] += v[1], ++n; }
+    };
+    FaceMean near[2], any[2]; // [0] upper, [1] lower
     const double e2[2] = {-st, ct};
     for (const FacePair& fp : pairs) {
-        const SiteValues up = values(m, f, fp.up[0].p, fp.up[0].l), dn = values(m, f, fp.lo[0].p, fp.lo[0].l);
+        const SiteValues up = values(m, f, fp.up.p, fp.up.l), dn = values(m, f, fp.lo.p, fp.lo.l);
         const double w = fp.weight * (fp.on_side ? 0.5 : 1.0);
-        auto energy = [&](const FaceSite* sd) {
-            const double e0 = f.W[sd[0].l] + (opt.inertia ? f.kinetic[sd[0].l] : 0.0);
-            if (opt.face_rule != 2 && opt.face_rule != 3) return e0;
-            if (!std::isfinite(sd[1].d)) return e0;
-            const double e1 = f.W[sd[1].l] + (opt.inertia ? f.kinetic[sd[1].l] : 0.0);
-            return e0 - sd[0].d * (e1 - e0) / (sd[1].d - sd[0].d);
-        };
-        const double s_min = (opt.face_rule == 3 || opt.face_rule == 4) ? delta : 0.0;
-        if (opt.face_rule != 0 && fp.s >= s_min) {
-            const double eu = energy(fp.up), ed = energy(fp.lo);
-            for (int c = 0; c < 2; ++c) Fc[c] += w * (ed - eu) * e2[c];
-        }
-        // Face jump in crack axes, behind the tip by δ to r (the near-tip particles excluded).
-        const double du[2] = {up.u[0] - dn.u[0], up.u[1] - dn.u[1]};
-        const double dl[2] = {ct * du[0] + st * du[1], -st * du[0] + ct * du[1]};
-        jump_all[0] += dl[0];
-        jump_all[1] += dl[1];
-        ++n_all;
-        if (fp.s >= delta - 1e-9 * dx && fp.s <= r + 1e-9 * dx) {
-            jump[0] += dl[0];
-            jump[1] += dl[1];
-            ++n_jump;
+        const double eu = up.W + (opt.inertia ? up.kin : 0.0),
+                     ed = dn.W + (opt.inertia ? dn.kin : 0.0);
+        for (int c = 0; c < 2; ++c)
+            Fc[c] += w * (ed - eu) * e2[c];
+        for (int side = 0; side < 2; ++side) {
+            const std::size_t p = side == 0 ? fp.up.p : fp.lo.p;
+            const auto x = lat.position(p);
+            const double s_behind = -((x[0] - fr.tip[0]) * ct + (x[1] - fr.tip[1]) * st);
+            const double ul[2] = {ct * m.u[0][p] + st * m.u[1][p],
+                                  -st * m.u[0][p] + ct * m.u[1][p]};
+            any[side].add(ul);
+            if (s_behind >= delta - 1e-9 * dx && s_behind <= r + 1e-9 * dx) near[side].add(ul);
         }
     }
-    if (n_jump == 0) {
-        jump[0] = jump_all[0];
-        jump[1] = jump_all[1];
-        n_jump = n_all;
-    }
-    if (n_jump > 0) res.opening = {jump[0] / n_jump, jump[1] / n_jump};
+    const FaceMean* use = (near[0].n > 0 && near[1].n > 0) ? near : any;
+    if (use[0].n > 0 && use[1].n > 0)
+        for (int c = 0; c < 2; ++c)
+            res.opening[c] = use[0].u[c] / use[0].n - use[1].u[c] / use[1].n;
 
     // The area term enters with +; see the header comment for its sign.
     res.face_J1 = Fc[0];
@@ -336,7 +357,7 @@ ContourResult evaluate_contour(const Model& m, const ParticleFields& f, const Cr
     res.J1_crack = ct * res.J1 + st * res.J2;
     res.J2_crack = -st * res.J1 + ct * res.J2;
     res.G = res.J1_crack;
-    const ModeSplit ks = split_modes(m, res.J1_crack, res.J2_crack, res.opening, fr.speed, opt.moving_fraction);
+    const ModeSplit ks = split_modes(m, res.J1_crack, res.J2_crack, res.opening, fr.speed, opt);
     res.K_I = ks.K_I;
     res.K_II = ks.K_II;
     res.moving = ks.moving;

@@ -12,9 +12,13 @@
 
 namespace perisif::jint {
 
-Window whole_lattice(const Lattice& lat) { return {0, lat.nx, 0, lat.ny, 0, lat.nz}; }
+Window whole_lattice(const Lattice& lat) {
+    return {0, lat.nx, 0, lat.ny, 0, lat.nz};
+}
 
-int evaluation_layer(const Lattice& lat) { return lat.dim == 3 ? lat.nz / 2 : 0; }
+int evaluation_layer(const Lattice& lat) {
+    return lat.dim == 3 ? lat.nz / 2 : 0;
+}
 
 Window window_around(const Lattice& lat, Vec2 c, double half_side, int layer) {
     // Site i sits at origin + (i + ½) dx.
@@ -42,7 +46,7 @@ namespace {
 struct BondSums {
     double sigma[6] = {0, 0, 0, 0, 0, 0};
     double W_dev = 0;
-    double K[3] = {0, 0, 0};  ///< shape tensor xx, xy, yy (symmetric)
+    double K[3] = {0, 0, 0};                           ///< shape tensor xx, xy, yy (symmetric)
     double Nu[4] = {0, 0, 0, 0}, Nv[4] = {0, 0, 0, 0}; ///< Σ ω η⊗ξ β V: xx, xy, yx, yy
     int intact = 0;
 };
@@ -57,8 +61,11 @@ BondSums bond_pass(const Model& m, std::size_t i) {
         const Offset& o = m.stencil.offsets[k];
         std::size_t j = 0;
         partner(m.lat, i, o, j); // an intact bond always has its partner
-        const double eta[3] = {m.u[0][j] - m.u[0][i], m.u[1][j] - m.u[1][i], m.u[2][j] - m.u[2][i]};
-        const double yv[3] = {o.xi[0] + eta[0], o.xi[1] + eta[1], o.xi[2] + eta[2]};
+        // y-vector rounded as the kernel does (ξ + u_j − u_i, left to right): e = y − |ξ|
+        // amplifies any other rounding by |ξ|/e.
+        const double yv[3] = {o.xi[0] + m.u[0][j] - m.u[0][i], o.xi[1] + m.u[1][j] - m.u[1][i],
+                              o.xi[2] + m.u[2][j] - m.u[2][i]};
+        const double eta[2] = {m.u[0][j] - m.u[0][i], m.u[1][j] - m.u[1][i]};
         const double y = std::sqrt(yv[0] * yv[0] + yv[1] * yv[1] + yv[2] * yv[2]);
         const double e = y - o.length, ed = e - th * o.length * inv_d;
         const double t = o.omega * (cdil * th * o.length + cdev * ed);
@@ -90,7 +97,8 @@ void solve_gradient(const double N[4], const double K[3], double G[4]) {
     const double det = K[0] * K[2] - K[1] * K[1];
     const double scale = K[0] * K[2];
     if (!(std::abs(det) > 1e-12 * scale)) {
-        for (int a = 0; a < 4; ++a) G[a] = 0;
+        for (int a = 0; a < 4; ++a)
+            G[a] = 0;
         return;
     }
     const double inv[3] = {K[2] / det, -K[1] / det, K[0] / det};
@@ -110,10 +118,11 @@ ParticleFields compute_fields(const Model& m, const FieldOptions& opt, const Win
     ParticleFields f;
     f.window = w;
     const std::size_t n = w.size();
-    for (auto* group : {&f.stress})
-        for (auto& c : *group) c.assign(n, 0.0);
+    for (auto& c : f.stress)
+        c.assign(n, 0.0);
     for (auto* group : {&f.grad_u, &f.grad_v})
-        for (auto& c : *group) c.assign(n, 0.0);
+        for (auto& c : *group)
+            c.assign(n, 0.0);
     for (auto* c : {&f.W, &f.kinetic, &f.damage, &f.bond_ratio, &f.accel[0], &f.accel[1]})
         c->assign(n, 0.0);
     const double bulk_bonds = double(m.stencil.offsets.size());
@@ -129,19 +138,24 @@ ParticleFields compute_fields(const Model& m, const FieldOptions& opt, const Win
             const double ratio = s.intact / bulk_bonds;
             // The paper's compensation: the particle's elastic response scaled by its bond ratio.
             const double skin = opt.skin_correction ? ratio : 1.0;
-            for (int c = 0; c < 6; ++c) f.stress[c][l] = skin * s.sigma[c];
+            for (int c = 0; c < 6; ++c)
+                f.stress[c][l] = skin * s.sigma[c];
             if (dim == 2) // σ_zz = λ θ in plane strain, 0 in plane stress (as lps::partial_stress)
                 f.stress[2][l] = m.plane_strain ? skin * m.elastic.lambda * m.theta[p] : 0.0;
             f.W[l] = skin * (s.W_dev + 0.5 * m.lps.bulk * m.theta[p] * m.theta[p]);
             double G[4];
             solve_gradient(s.Nu, s.K, G);
-            for (int c = 0; c < 4; ++c) f.grad_u[c][l] = G[c];
+            for (int c = 0; c < 4; ++c)
+                f.grad_u[c][l] = G[c];
             solve_gradient(s.Nv, s.K, G);
-            for (int c = 0; c < 4; ++c) f.grad_v[c][l] = G[c];
+            for (int c = 0; c < 4; ++c)
+                f.grad_v[c][l] = G[c];
             double v2 = 0;
-            for (int c = 0; c < dim; ++c) v2 += m.v[c][p] * m.v[c][p];
+            for (int c = 0; c < dim; ++c)
+                v2 += m.v[c][p] * m.v[c][p];
             f.kinetic[l] = 0.5 * m.rho * v2;
-            for (int c = 0; c < 2; ++c) f.accel[c][l] = (m.f[c][p] + m.b[c][p]) / m.rho;
+            for (int c = 0; c < 2; ++c)
+                f.accel[c][l] = (m.f[c][p] + m.b[c][p]) / m.rho;
             f.damage[l] = m.bonds0[p] > 0 ? 1.0 - double(s.intact) / m.bonds0[p] : 0.0;
             f.bond_ratio[l] = ratio;
         }

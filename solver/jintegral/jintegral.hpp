@@ -9,6 +9,7 @@
 // J is then per unit thickness of that layer.
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -27,7 +28,8 @@ struct Window {
         return i >= i0 && i < i1 && j >= j0 && j < j1 && k >= k0 && k < k1;
     }
     std::size_t local(int i, int j, int k) const {
-        return std::size_t(i - i0) + std::size_t(i1 - i0) * ((j - j0) + std::size_t(j1 - j0) * (k - k0));
+        return std::size_t(i - i0) +
+               std::size_t(i1 - i0) * ((j - j0) + std::size_t(j1 - j0) * (k - k0));
     }
 };
 Window whole_lattice(const Lattice& lat);
@@ -41,20 +43,21 @@ double horizon_reach(const Model& m);
 /// Particle fields computed on demand from the current state (2D, in-plane components), for the
 /// sites of `window` (index with window.local(i, j, k)); deleted particles hold zeros.
 struct ParticleFields {
-    std::array<Field, 6> stress;      ///< partial stress, xx yy zz xy yz xz
-    std::array<Field, 4> grad_u;      ///< ∂u_a/∂x_b: xx, xy, yx, yy (a = row, b = column)
-    std::array<Field, 4> grad_v;      ///< velocity gradient, same layout
-    Field W;                          ///< strain energy density
-    Field kinetic;                    ///< ½ ρ v·v
-    std::array<Field, 2> accel;       ///< (f + b)/ρ from the last force evaluation
+    std::array<Field, 6> stress; ///< partial stress, xx yy zz xy yz xz
+    std::array<Field, 4> grad_u; ///< ∂u_a/∂x_b: xx, xy, yx, yy (a = row, b = column)
+    std::array<Field, 4> grad_v; ///< velocity gradient, same layout
+    Field W;                     ///< strain energy density
+    Field kinetic;               ///< ½ ρ v·v
+    std::array<Field, 2> accel;  ///< (f + b)/ρ from the last force evaluation
     Field damage;
-    Field bond_ratio;                 ///< intact bonds / bonds of a bulk particle
-    Window window;                    ///< the sites these fields cover
+    Field bond_ratio; ///< intact bonds / bonds of a bulk particle
+    Window window;    ///< the sites these fields cover
 };
 
 struct FieldOptions {
     /// The paper's skin-effect compensation: W and σ of particles near crack faces scaled by
-    /// their bond-count ratio (intact / bulk).
+    /// their bond-count ratio (intact / bulk). Tests: without it K_II of a Williams field is
+    /// 3 % high on the 5δ contour, with it 0.4 % low.
     bool skin_correction = true;
 };
 /// Every site of the lattice (the writers' use).
@@ -64,28 +67,32 @@ ParticleFields compute_fields(const Model& m, const FieldOptions& opt);
 ParticleFields compute_fields(const Model& m, const FieldOptions& opt, const Window& w);
 
 struct ContourResult {
-    double side = 0;            ///< 2r, m
-    double J1 = 0, J2 = 0;      ///< global axes, J/m²
+    double side = 0;                   ///< 2r, m
+    double J1 = 0, J2 = 0;             ///< global axes, J/m²
     double J1_crack = 0, J2_crack = 0; ///< crack axes
-    double G = 0;               ///< J_1 cos θ + J_2 sin θ
-    double K_I = 0, K_II = 0;   ///< Pa m^½
-    double area_term = 0;       ///< the inertia (area) part of J_1, for the report
+    double G = 0;                      ///< J_1 cos θ + J_2 sin θ
+    double K_I = 0, K_II = 0;          ///< Pa m^½
+    double area_term = 0;              ///< the inertia (area) part of J_1, for the report
     bool valid = false;
     std::string invalid_reason; ///< contour leaves the body, crosses another crack, tip lost
     // Extensions (diagnostics for the tests and the report).
-    double side_used = 0;       ///< the side after snapping the lines to particle rows/columns
+    double side_used = 0;            ///< the side after snapping the lines to particle rows/columns
     double face_J1 = 0, face_J2 = 0; ///< the crack-face parts (global axes), included in J1, J2
     std::array<double, 2> opening{}; ///< mean face jump (Δu_1', Δu_2') in crack axes
-    bool moving = false;        ///< K from the running-crack relations (speed above threshold)
+    bool moving = false;             ///< K from the running-crack relations (speed above threshold)
 };
 
 struct TipState {
-    bool found = false;
+    bool found = false; ///< a tracked notch exists (the tip is the notch tip until it grows)
     std::array<double, 2> position{};
-    double angle = 0;    ///< crack direction (rad, from +x), fitted over the tip path
-    double speed = 0;    ///< m/s, least-squares slope of the crack length over the fit window
-    double length = 0;   ///< path length from the notch tip, m
-    bool branched = false; ///< a second front has appeared
+    /// Crack direction (rad, from +x): total least-squares line through the tip positions within
+    /// 4δ of the current tip (the notch direction until they spread over δ).
+    double angle = 0;
+    /// m/s: least-squares slope of the length against time over the evaluations of the last
+    /// 10δ/c_R (the time to cross 10δ at c_R), at least the last three.
+    double speed = 0;
+    double length = 0;     ///< path length from the notch tip (vertices ≥ δ apart), m
+    bool branched = false; ///< two or more fronts (find_crack)
 };
 
 /// The crack in one evaluation: where the contours go and how fast the tip runs.
@@ -93,6 +100,17 @@ struct CrackFrame {
     Vec2 tip{};
     double angle = 0; ///< rad from +x (crack axes: x1' along the crack, x2' normal)
     double speed = 0; ///< m/s
+};
+
+/// How K_I and K_II are separated (physics.md §6).
+enum class ModeSeparation {
+    /// J_1' = (A_I K_I² + A_II K_II²)/(2μ) (stationary: A_I = A_II, J_1' = (K_I² + K_II²)/E')
+    /// with K_II/K_I = (Δu_1'/Δu_2')(A_I/A_II) from the face jump: free of J_2', whose
+    /// crack-face term a lattice cannot sample near the tip (see contour.cpp). The default.
+    Opening,
+    /// Stationary: (K_I ± K_II)² = E'(J_1' ∓ J_2'), the signs of K_I ± K_II those of
+    /// Δu_2' ± Δu_1'. Running cracks fall back to Opening (no closed form of A_IV).
+    J2,
 };
 
 /// The terms of Eq. 6 that may be switched, for the tests and the reports.
@@ -103,27 +121,31 @@ struct ContourOptions {
     bool paper_area_sign = false;
     /// Square aligned with the crack axes (sampled by the nearest particle) instead of the lattice.
     bool align_with_crack = false;
-    /// Running-crack relations (Nishioka–Atluri A_I, A_II) above this fraction of c_s.
+    /// Running-crack relations (Nishioka–Atluri A_I, A_II) above this fraction of c_s: at
+    /// 0.05 c_s (ν = 0.3) A_I is 0.18 % above 1 − ν and A_I/A_II 0.09 % above 1, so the static
+    /// relations below it err by < 0.1 % in K.
     double moving_fraction = 0.05;
-    int face_rule = 1; // EXPLORATION
+    ModeSeparation separation = ModeSeparation::Opening;
+    /// Ω_ε of the paper's Eq. 6: particles closer than this many δ to the tip are left out of
+    /// the area term. Its integrand ρ(ü·u,k − u̇·u̇,k) cancels to leading order near the tip
+    /// (exactly for a steady field), but the non-local gradients within δ of the tip do not
+    /// reproduce that cancellation of two r⁻² terms (tests: 29 % of J at 0.6 c_s without it).
+    double area_exclusion = 1.0;
 };
 
 /// The J-integral over one square of side `side` centred on frame.tip, from fields whose window
-/// covers the square plus δ. Marks the result invalid when the square (with a margin δ) leaves
-/// the body; the evaluator adds the crack checks.
+/// covers the square. Marks the result invalid when the square (with a margin δ) leaves the
+/// body or the window; the evaluator adds the crack checks.
 ContourResult evaluate_contour(const Model& m, const ParticleFields& f, const CrackFrame& frame,
                                double side, const ContourOptions& opt);
 
-/// K_I, K_II from crack-axis J components and the face jump (Δu_1', Δu_2') (physics.md §6):
-/// stationary: (K_I ± K_II)² = E'(J_1' ∓ J_2') with the signs of Δu_2' ± Δu_1';
-/// running (speed > opt.moving_fraction c_s): J_1' = (A_I K_I² + A_II K_II²)/(2μ) with
-/// K_II/K_I = (Δu_1'/Δu_2')(A_I/A_II).
+/// K_I, K_II from the crack-axis J components and the face jump (Δu_1', Δu_2') behind the tip.
 struct ModeSplit {
     double K_I = 0, K_II = 0;
-    bool moving = false;
+    bool moving = false; ///< the running-crack relations were used
 };
 ModeSplit split_modes(const Model& m, double J1c, double J2c, std::array<double, 2> opening,
-                      double speed, double moving_fraction);
+                      double speed, const ContourOptions& opt);
 
 /// The tracked crack of one evaluation: the damaged particles connected to the notch tip.
 struct CrackCluster {
@@ -134,16 +156,20 @@ struct CrackCluster {
 };
 
 struct TrackerSettings {
-    double threshold = 0.35;   ///< damage of a crack-face particle (the paper, Ha & Bobaru 2010)
-    Vec2 reference{};          ///< the loading region: the tip is the damaged particle furthest
+    double threshold = 0.35; ///< damage of a crack-face particle (the paper, Ha & Bobaru 2010)
+    Vec2 reference{};        ///< the loading region: the tip is the damaged particle furthest
     Vec2 notch_tip{};
     Vec2 notch_direction{1, 0};
     int layer = 0;
 };
 /// Flood fill over damaged particles (neighbours within 2dx) from those within δ of the notch
-/// tip; fronts are the members that are furthest (geodesically, from the notch tip) within
-/// 2δ of themselves and more than 3δ from the notch tip.
+/// tip, on the layer s.layer. Fronts: the members with the largest geodesic distance from the
+/// notch tip within 2δ of themselves, at least 3δ from it (geodesically) and ahead of it.
 CrackCluster find_crack(const Model& m, const Field& damage, const TrackerSettings& s);
+/// The paper's tip: the member furthest from s.reference, averaged with the members within dx/2
+/// of that distance and 2dx of it (the two face particles of a crack between lattice rows); the
+/// notch tip while no member lies further than it.
+Vec2 locate_tip(const Model& m, const CrackCluster& c, const TrackerSettings& s);
 
 struct Evaluation {
     double time = 0;

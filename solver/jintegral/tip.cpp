@@ -3,10 +3,10 @@
 //
 // Only damaged particles connected to the tracked notch count: a flood fill over damaged
 // particles (neighbours within 2dx, which bridges a single undamaged site in a jagged path)
-// from those within δ of the notch tip. The tip is the mean position of the members within
-// dx/2 of the largest distance from the reference point (the two face particles of a crack
-// that runs between lattice rows, so the tip lies on the crack line), or the notch tip itself
-// while no member lies beyond it.
+// from those within δ of the notch tip. The tip is the furthest member from the reference
+// point, averaged with the members within dx/2 of that distance and 2dx of it (the two face
+// particles of a crack between lattice rows, so the tip lies on the crack line), or the notch
+// tip itself while no member lies beyond it.
 //
 // Fronts and branching. Geodesic distances g from the notch tip through the cluster (Dijkstra
 // over the same neighbours). A front is a member that has the largest g within 2δ of itself,
@@ -26,13 +26,16 @@ namespace perisif::jint {
 
 double horizon_reach(const Model& m) {
     double r = 0;
-    for (const auto& o : m.stencil.offsets) r = std::max(r, o.length);
+    for (const auto& o : m.stencil.offsets)
+        r = std::max(r, o.length);
     return r;
 }
 
 namespace {
 
-double dist(Vec2 a, Vec2 b) { return std::hypot(a[0] - b[0], a[1] - b[1]); }
+double dist(Vec2 a, Vec2 b) {
+    return std::hypot(a[0] - b[0], a[1] - b[1]);
+}
 
 Vec2 pos2(const Lattice& lat, std::size_t p) {
     const auto x = lat.position(p);
@@ -65,7 +68,9 @@ CrackCluster find_crack(const Model& m, const Field& damage, const TrackerSettin
             c.damaged[p] = m.exists[p] && damage[p] > s.threshold;
         }
     const auto nbr = disc_offsets(2.0);
-    auto ij = [&](std::size_t p) { return std::array<int, 2>{int(p % lat.nx), int((p / lat.nx) % lat.ny)}; };
+    auto ij = [&](std::size_t p) {
+        return std::array<int, 2>{int(p % lat.nx), int((p / lat.nx) % lat.ny)};
+    };
 
     // Dijkstra from the seeds (damaged within δ of the notch tip): membership and g at once.
     std::vector<double> g(N, std::numeric_limits<double>::infinity());
@@ -109,7 +114,9 @@ CrackCluster find_crack(const Model& m, const Field& damage, const TrackerSettin
     for (std::size_t p : c.particles) {
         const Vec2 x = pos2(lat, p);
         if (g[p] < 3 * delta) continue;
-        if ((x[0] - s.notch_tip[0]) * s.notch_direction[0] + (x[1] - s.notch_tip[1]) * s.notch_direction[1] < 0)
+        if ((x[0] - s.notch_tip[0]) * s.notch_direction[0] +
+                (x[1] - s.notch_tip[1]) * s.notch_direction[1] <
+            0)
             continue;
         const auto a = ij(p);
         bool top = true;
@@ -127,11 +134,41 @@ CrackCluster find_crack(const Model& m, const Field& damage, const TrackerSettin
     return c;
 }
 
+Vec2 locate_tip(const Model& m, const CrackCluster& c, const TrackerSettings& s) {
+    const Lattice& lat = m.lat;
+    const double dx = lat.dx, d_notch = dist(s.notch_tip, s.reference);
+    double far = d_notch;
+    std::size_t p_far = 0;
+    // Members are in ascending order: the lowest index wins a tie (one branch of a symmetric fork).
+    for (std::size_t p : c.particles) {
+        const double d = dist(pos2(lat, p), s.reference);
+        if (d > far) {
+            far = d;
+            p_far = p;
+        }
+    }
+    if (far <= d_notch) return s.notch_tip;
+    const Vec2 x_far = pos2(lat, p_far);
+    double sx = 0, sy = 0;
+    int n = 0;
+    for (std::size_t p : c.particles) {
+        const Vec2 x = pos2(lat, p);
+        if (dist(x, s.reference) >= far - 0.5 * dx && dist(x, x_far) <= 2 * dx) {
+            sx += x[0];
+            sy += x[1];
+            ++n;
+        }
+    }
+    return {sx / n, sy / n};
+}
+
 // ----------------------------------------------------------------------------------- evaluator
 
 Evaluator::Evaluator(const Model& m, const Scene& scene) : scene_(scene) {
     const Notch* n = scene.find_notch(scene.jintegral.notch);
-    if (!n) throw SceneError(scene.file, 0, "jintegral.notch", "the J-integral needs the notch whose tip it follows");
+    if (!n)
+        throw SceneError(scene.file, 0, "jintegral.notch",
+                         "the J-integral needs the notch whose tip it follows");
     const bool at_end = n->tip_at_end;
     notch_tip_ = at_end ? n->end : n->start;
     const Vec2 from = at_end ? n->start : n->end;
@@ -140,7 +177,11 @@ Evaluator::Evaluator(const Model& m, const Scene& scene) : scene_(scene) {
     field_opt_.skin_correction = scene.jintegral.skin_correction;
     contour_opt_.align_with_crack = scene.jintegral.align_with_crack;
     path_.push_back(notch_tip_);
-    (void)m;
+    // The middle layer stands for the body only when nothing varies along z.
+    if (m.dim() == 3 && !m.lat.periodic_z)
+        throw SceneError(scene.file, 0, "jintegral.enabled",
+                         "the J-integral evaluates the middle layer of a slab periodic in z; "
+                         "set discretization.periodic_z = true or use a 2D scene");
 }
 
 namespace {
@@ -222,30 +263,15 @@ Evaluation Evaluator::evaluate(const Model& m, double time) {
     ts.layer = layer;
     const CrackCluster cc = find_crack(m, phi, ts);
 
-    // The tip: the members furthest from the loading region, or the notch tip.
     TipState& tip = ev.tip;
     tip.found = true;
-    tip.position = notch_tip_;
-    double far = dist(notch_tip_, ts.reference);
-    for (std::size_t p : cc.particles) far = std::max(far, dist(pos2(lat, p), ts.reference));
-    if (far > dist(notch_tip_, ts.reference)) {
-        double sx = 0, sy = 0;
-        int n = 0;
-        for (std::size_t p : cc.particles) {
-            const Vec2 x = pos2(lat, p);
-            if (dist(x, ts.reference) >= far - 0.5 * dx) {
-                sx += x[0];
-                sy += x[1];
-                ++n;
-            }
-        }
-        tip.position = {sx / n, sy / n};
-    }
+    tip.position = locate_tip(m, cc, ts);
     tip.branched = cc.fronts.size() >= 2;
 
     // Path length: vertices at least δ apart from the notch tip, then the open end.
     if (dist(tip.position, path_.back()) >= delta) path_.push_back(tip.position);
-    for (std::size_t i = 1; i < path_.size(); ++i) tip.length += dist(path_[i], path_[i - 1]);
+    for (std::size_t i = 1; i < path_.size(); ++i)
+        tip.length += dist(path_[i], path_[i - 1]);
     tip.length += dist(tip.position, path_.back());
 
     // Angle: line fit of the tip positions within 4δ of the current tip (the notch tip among
@@ -254,11 +280,14 @@ Evaluation Evaluator::evaluate(const Model& m, double time) {
         std::vector<Vec2> pts;
         if (dist(notch_tip_, tip.position) <= 4 * delta) pts.push_back(notch_tip_);
         for (const auto& e : history_)
-            if (e.tip.length > 0 && dist(e.tip.position, tip.position) <= 4 * delta) pts.push_back(e.tip.position);
+            if (e.tip.length > 0 && dist(e.tip.position, tip.position) <= 4 * delta)
+                pts.push_back(e.tip.position);
         pts.push_back(tip.position);
         double spread = 0;
-        for (const auto& p : pts) spread = std::max(spread, dist(p, tip.position));
-        tip.angle = spread >= delta ? fit_angle(pts) : std::atan2(notch_direction_[1], notch_direction_[0]);
+        for (const auto& p : pts)
+            spread = std::max(spread, dist(p, tip.position));
+        tip.angle =
+            spread >= delta ? fit_angle(pts) : std::atan2(notch_direction_[1], notch_direction_[0]);
     }
 
     // Speed: slope of the length over the evaluations of the last τ = 10δ/c_R (the time the
@@ -268,7 +297,8 @@ Evaluation Evaluator::evaluate(const Model& m, double time) {
         std::vector<std::array<double, 2>> ty;
         for (std::size_t i = 0; i < history_.size(); ++i) {
             const auto& e = history_[i];
-            if (e.time >= time - tau || i + 2 >= history_.size()) ty.push_back({e.time, e.tip.length});
+            if (e.time >= time - tau || i + 2 >= history_.size())
+                ty.push_back({e.time, e.tip.length});
         }
         ty.push_back({time, tip.length});
         tip.speed = slope(ty);
@@ -276,7 +306,8 @@ Evaluation Evaluator::evaluate(const Model& m, double time) {
 
     // Contours: fields on a window that covers the largest square (rotated: its bounding box).
     double rmax = 0;
-    for (double s : scene_.jintegral.contours) rmax = std::max(rmax, 0.5 * s);
+    for (double s : scene_.jintegral.contours)
+        rmax = std::max(rmax, 0.5 * s);
     const double half = (contour_opt_.align_with_crack ? std::sqrt(2.0) : 1.0) * rmax + 2 * dx;
     const Window w = window_around(lat, tip.position, half, layer);
     const ParticleFields f = compute_fields(m, field_opt_, w);
@@ -287,20 +318,23 @@ Evaluation Evaluator::evaluate(const Model& m, double time) {
             // Other cracks inside the square: damaged particles not in the tracked crack,
             // another notch, or a second front of the tracked one.
             const double h = (contour_opt_.align_with_crack ? std::sqrt(2.0) : 1.0) * 0.5 * side;
-            const Vec2 lo{tip.position[0] - h, tip.position[1] - h}, hi{tip.position[0] + h, tip.position[1] + h};
+            const Vec2 lo{tip.position[0] - h, tip.position[1] - h},
+                hi{tip.position[0] + h, tip.position[1] + h};
             for (int j = w.j0; j < w.j1 && r.valid; ++j)
                 for (int i = w.i0; i < w.i1; ++i) {
                     const std::size_t p = lat.index(i, j, layer);
                     const Vec2 x = pos2(lat, p);
-                    if (cc.damaged[p] && !cc.member[p] && x[0] >= lo[0] && x[0] <= hi[0] && x[1] >= lo[1] &&
-                        x[1] <= hi[1]) {
+                    if (cc.damaged[p] && !cc.member[p] && x[0] >= lo[0] && x[0] <= hi[0] &&
+                        x[1] >= lo[1] && x[1] <= hi[1]) {
                         r.valid = false;
-                        r.invalid_reason = "damage not connected to the tracked crack inside the contour";
+                        r.invalid_reason =
+                            "damage not connected to the tracked crack inside the contour";
                         break;
                     }
                 }
             for (const auto& n : scene_.geometry.notches)
-                if (r.valid && n.name != scene_.jintegral.notch && segment_hits_box(n.start, n.end, lo, hi)) {
+                if (r.valid && n.name != scene_.jintegral.notch &&
+                    segment_hits_box(n.start, n.end, lo, hi)) {
                     r.valid = false;
                     r.invalid_reason = "another notch crosses the contour";
                 }

@@ -127,7 +127,11 @@ LoadSet bind_loads(const Model& m, const Scene& scene) {
 }
 
 void LoadSet::body_force(Model& m, double t, std::optional<double> factor) const {
-    for (auto& c : m.b) std::fill(c.begin(), c.end(), 0.0);
+    // b is zero away from the loaded sets (never written there): reset only those particles.
+    for (const auto& bl : loads)
+        if (!bl.unit_force.empty())
+            for (std::size_t p : bl.particles)
+                for (int c = 0; c < 3; ++c) m.b[c][p] = 0.0;
     for (const auto& bl : loads) {
         if (bl.unit_force.empty()) continue;
         const double s = bl.load.value * (factor ? *factor : bl.load.profile(t));

@@ -31,6 +31,50 @@ inline bool row_span(const Lattice& lat, const Offset& o, int iy, int iz, RowSpa
 
 inline int rows(const Lattice& lat) { return lat.ny * lat.nz; }
 
+/// The hot passes walk blocks of whole rows. For one offset, the rows of a block with the same
+/// z layer whose partner rows exist form one contiguous particle range [i0, i1) with a constant
+/// partner shift: one long vectorisable loop instead of one short loop per row. The pairs that
+/// wrap across a row end inside that range are dead bonds (their byte is 0 from set-up), so they
+/// contribute 0 × (finite value); i + shift stays inside the arrays by clamping.
+struct Blocks {
+    int rows_per_block, count;
+};
+inline Blocks blocks(const Lattice& lat) {
+    // ~4096 particles a block: its u, f and per-particle coefficients stay in L2.
+    const int rpb = std::max(1, 4096 / std::max(1, lat.nx));
+    return {rpb, (rows(lat) + rpb - 1) / rpb};
+}
+
+template <class Fn>
+inline void for_each_span(const Lattice& lat, const Offset& o, int r0, int r1, Fn&& fn) {
+    const std::ptrdiff_t N = std::ptrdiff_t(lat.size());
+    int r = r0;
+    while (r < r1) {
+        const int iz = r / lat.ny;
+        const int layer_end = std::min(r1, (iz + 1) * lat.ny);
+        int jz = iz + o.dk;
+        bool ok = true;
+        if (jz < 0 || jz >= lat.nz) {
+            ok = lat.periodic_z;
+            jz = (jz + lat.nz) % lat.nz;
+        }
+        if (ok) {
+            // Rows iy with 0 <= iy + dj < ny, within this block and layer.
+            const int base = iz * lat.ny;
+            const int a = std::max(r, base + std::max(0, -o.dj));
+            const int b = std::min(layer_end, base + std::min(lat.ny, lat.ny - o.dj));
+            if (a < b) {
+                const std::ptrdiff_t shift =
+                    (std::ptrdiff_t(o.dj) + std::ptrdiff_t(lat.ny) * (jz - iz)) * lat.nx + o.di;
+                const std::ptrdiff_t i0 = std::max<std::ptrdiff_t>(std::ptrdiff_t(a) * lat.nx, -shift);
+                const std::ptrdiff_t i1 = std::min<std::ptrdiff_t>(std::ptrdiff_t(b) * lat.nx, N - shift);
+                if (i0 < i1) fn(std::size_t(i0), std::size_t(i1), shift);
+            }
+        }
+        r = layer_end;
+    }
+}
+
 } // namespace
 
 void weighted_volume(Model& m) {
@@ -54,6 +98,36 @@ void weighted_volume(Model& m) {
     }
 }
 
+/// The dilatation loop over one span for one offset; with Fracture, bonds past the critical
+/// stretch break first. Branch-free so that g++ vectorises it (bond bytes become 0/1 factors).
+template <int D, bool Fracture>
+static inline long dilatation_span(const Offset& o, std::size_t i0, std::size_t i1, std::ptrdiff_t sh,
+                                   double w, const double* __restrict ux, const double* __restrict uy,
+                                   const double* __restrict uz, const double* __restrict s0,
+                                   uint8_t* __restrict bk, double* __restrict th) {
+    const double xi0 = o.xi[0], xi1 = o.xi[1], xi2 = o.xi[2], x = o.length, x2 = x * x;
+    long broken = 0;
+    for (std::size_t i = i0; i < i1; ++i) {
+        const std::size_t j = std::size_t(std::ptrdiff_t(i) + sh);
+        const double yx = xi0 + ux[j] - ux[i];
+        const double yy = xi1 + uy[j] - uy[i];
+        const double yz = D == 3 ? xi2 + uz[j] - uz[i] : 0.0;
+        const double y2 = yx * yx + yy * yy + (D == 3 ? yz * yz : 0.0);
+        uint8_t alive = bk[i];
+        if constexpr (Fracture) {
+            // Both ends see the same y² bit for bit (ξ and η flip sign exactly), and the
+            // threshold uses min(s0_i, s0_j): the pair breaks on both sides at once.
+            const double sc = std::min(s0[i], s0[j]);
+            const uint8_t keep = y2 <= (1 + sc) * (1 + sc) * x2;
+            broken += alive & (keep ^ 1);
+            alive &= keep;
+            bk[i] = alive;
+        }
+        th[i] += double(alive) * (w * (std::sqrt(y2) - x));
+    }
+    return broken;
+}
+
 template <int D>
 static long bonds_and_dilatation_d(Model& m) {
     const Lattice& lat = m.lat;
@@ -62,47 +136,34 @@ static long bonds_and_dilatation_d(Model& m) {
     const double dnorm = m.lps.theta_norm;
     long broken = 0;
     const bool fracture = m.fracture;
+    const double* ux = m.u[0].data();
+    const double* uy = m.u[1].data();
+    const double* uz = m.u[2].data();
+    const double* s0 = m.s0.data();
+    double* th = m.theta.data();
+    const Blocks bl = blocks(lat);
 #pragma omp parallel for schedule(static) reduction(+ : broken)
-    for (int r = 0; r < rows(lat); ++r) {
-        const int iy = r % lat.ny, iz = r / lat.ny;
-        const std::size_t row = std::size_t(r) * lat.nx;
-        double* th = m.theta.data() + row;
-        for (int ix = 0; ix < lat.nx; ++ix) th[ix] = 0;
-        const double* ux = m.u[0].data();
-        const double* uy = m.u[1].data();
-        const double* uz = m.u[2].data();
-        const double* s0 = m.s0.data();
+    for (int blk = 0; blk < bl.count; ++blk) {
+        const int r0 = blk * bl.rows_per_block, r1 = std::min(rows(lat), r0 + bl.rows_per_block);
+        const std::size_t p0 = std::size_t(r0) * lat.nx, p1 = std::size_t(r1) * lat.nx;
+        for (std::size_t i = p0; i < p1; ++i) th[i] = 0;
         for (std::size_t k = 0; k < m.stencil.offsets.size(); ++k) {
             const Offset& o = m.stencil.offsets[k];
-            RowSpan s;
-            if (!row_span(lat, o, iy, iz, s)) continue;
-            uint8_t* bk = m.bond.data() + k * N + row;
-            const double x = o.length, x2 = x * x;
-            const double w = o.omega * x * o.beta * V;
-            long row_broken = 0;
-            for (int ix = s.lo; ix < s.hi; ++ix) {
-                const std::size_t i = row + ix;
-                const std::size_t j = std::size_t(std::ptrdiff_t(i) + s.shift);
-                const double yx = o.xi[0] + ux[j] - ux[i];
-                const double yy = o.xi[1] + uy[j] - uy[i];
-                const double yz = D == 3 ? o.xi[2] + uz[j] - uz[i] : 0.0;
-                const double y2 = yx * yx + yy * yy + (D == 3 ? yz * yz : 0.0);
-                uint8_t alive = bk[ix];
-                if (fracture) {
-                    // Both ends see the same y² bit for bit (ξ and η flip sign exactly), and
-                    // the threshold uses min(s0_i, s0_j): the pair breaks on both sides at once.
-                    const double sc = std::min(s0[i], s0[j]);
-                    const uint8_t keep = y2 <= (1 + sc) * (1 + sc) * x2;
-                    row_broken += alive & (keep ^ 1);
-                    alive &= keep;
-                    bk[ix] = alive;
-                }
-                th[ix] += alive ? w * (std::sqrt(y2) - x) : 0.0;
-            }
-            broken += row_broken;
+            uint8_t* bk = m.bond.data() + k * N;
+            const double w = o.omega * o.length * o.beta * V;
+            for_each_span(lat, o, r0, r1, [&](std::size_t i0, std::size_t i1, std::ptrdiff_t sh) {
+                broken += fracture ? dilatation_span<D, true>(o, i0, i1, sh, w, ux, uy, uz, s0, bk, th)
+                                   : dilatation_span<D, false>(o, i0, i1, sh, w, ux, uy, uz, s0, bk, th);
+            });
         }
-        const double* mv = m.mvol.data() + row;
-        for (int ix = 0; ix < lat.nx; ++ix) th[ix] = mv[ix] > 0 ? dnorm * th[ix] / mv[ix] : 0.0;
+        const double* mv = m.mvol.data();
+        const double* cdil = m.coef_dil.data();
+        const double* cdev = m.coef_dev.data();
+        double* P = m.coef_force.data();
+        for (std::size_t i = p0; i < p1; ++i) {
+            th[i] = mv[i] > 0 ? dnorm * th[i] / mv[i] : 0.0;
+            P[i] = th[i] * (cdil[i] - cdev[i] / dnorm);
+        }
     }
     m.bonds_broken += broken;
     return broken;
@@ -112,50 +173,63 @@ long bonds_and_dilatation(Model& m) {
     return m.dim() == 3 ? bonds_and_dilatation_d<3>(m) : bonds_and_dilatation_d<2>(m);
 }
 
+/// Per-particle inputs of the force pass.
+struct ForceInputs {
+    const double *ux, *uy, *uz, *P, *cdev;
+    double V;
+};
+
+/// The force loop over one span for one offset (a separate function with restrict pointers so
+/// that g++ vectorises it: inside the OpenMP region it would reload the arrays' pointers).
+template <int D>
+static inline void force_span(const Offset& o, std::size_t i0, std::size_t i1, std::ptrdiff_t sh,
+                              const ForceInputs& in, const uint8_t* __restrict bk, double* __restrict fx,
+                              double* __restrict fy, double* __restrict fz) {
+    const double* __restrict ux = in.ux;
+    const double* __restrict uy = in.uy;
+    const double* __restrict uz = in.uz;
+    const double* __restrict P = in.P;
+    const double* __restrict cdev = in.cdev;
+    const double xi0 = o.xi[0], xi1 = o.xi[1], xi2 = o.xi[2], x = o.length;
+    const double wbv = o.omega * o.beta * in.V;
+    for (std::size_t i = i0; i < i1; ++i) {
+        const std::size_t j = std::size_t(std::ptrdiff_t(i) + sh);
+        const double yx = xi0 + ux[j] - ux[i];
+        const double yy = xi1 + uy[j] - uy[i];
+        const double yz = D == 3 ? xi2 + uz[j] - uz[i] : 0.0;
+        // max(): a dead bond between coincident particles must give 0, not 0·∞.
+        const double y = std::max(std::sqrt(yx * yx + yy * yy + (D == 3 ? yz * yz : 0.0)), 1e-300);
+        const double e = y - x;
+        // t_ij + t_ji = ω [(P_i + P_j) |ξ| + (B_i + B_j) e], each end with its own θ, m, g.
+        const double t = (P[i] + P[j]) * x + (cdev[i] + cdev[j]) * e;
+        const double F = double(bk[i]) * (wbv * t / y);
+        fx[i] += F * yx;
+        fy[i] += F * yy;
+        if constexpr (D == 3) fz[i] += F * yz;
+    }
+}
+
 template <int D>
 static void internal_force_d(Model& m) {
     const Lattice& lat = m.lat;
     const std::size_t N = m.size();
-    const double V = lat.volume;
-    const double inv_d = 1.0 / m.lps.theta_norm;
-    const double* ux = m.u[0].data();
-    const double* uy = m.u[1].data();
-    const double* uz = m.u[2].data();
-    const double* th = m.theta.data();
-    const double* cdil = m.coef_dil.data();
-    const double* cdev = m.coef_dev.data();
+    const ForceInputs in{m.u[0].data(), m.u[1].data(),      m.u[2].data(),
+                         m.coef_force.data(), m.coef_dev.data(), lat.volume};
+    double* fx = m.f[0].data();
+    double* fy = m.f[1].data();
+    double* fz = m.f[2].data();
+    const Blocks bl = blocks(lat);
 #pragma omp parallel for schedule(static)
-    for (int r = 0; r < rows(lat); ++r) {
-        const int iy = r % lat.ny, iz = r / lat.ny;
-        const std::size_t row = std::size_t(r) * lat.nx;
-        double* fx = m.f[0].data() + row;
-        double* fy = m.f[1].data() + row;
-        double* fz = m.f[2].data() + row;
-        for (int ix = 0; ix < lat.nx; ++ix) fx[ix] = fy[ix] = fz[ix] = 0;
+    for (int blk = 0; blk < bl.count; ++blk) {
+        const int r0 = blk * bl.rows_per_block, r1 = std::min(rows(lat), r0 + bl.rows_per_block);
+        for (std::size_t i = std::size_t(r0) * lat.nx; i < std::size_t(r1) * lat.nx; ++i)
+            fx[i] = fy[i] = fz[i] = 0;
         for (std::size_t k = 0; k < m.stencil.offsets.size(); ++k) {
             const Offset& o = m.stencil.offsets[k];
-            RowSpan s;
-            if (!row_span(lat, o, iy, iz, s)) continue;
-            const uint8_t* bk = m.bond.data() + k * N + row;
-            const double x = o.length;
-            const double wbv = o.omega * o.beta * V;
-            const double xd = x * inv_d;
-            for (int ix = s.lo; ix < s.hi; ++ix) {
-                const std::size_t i = row + ix;
-                const std::size_t j = std::size_t(std::ptrdiff_t(i) + s.shift);
-                const double yx = o.xi[0] + ux[j] - ux[i];
-                const double yy = o.xi[1] + uy[j] - uy[i];
-                const double yz = D == 3 ? o.xi[2] + uz[j] - uz[i] : 0.0;
-                const double y = std::sqrt(yx * yx + yy * yy + (D == 3 ? yz * yz : 0.0));
-                const double e = y - x;
-                // t_ij + t_ji with each end's own θ, m and surface factor.
-                const double ti = cdil[i] * th[i] * x + cdev[i] * (e - th[i] * xd);
-                const double tj = cdil[j] * th[j] * x + cdev[j] * (e - th[j] * xd);
-                const double F = bk[ix] ? wbv * (ti + tj) / y : 0.0;
-                fx[ix] += F * yx;
-                fy[ix] += F * yy;
-                if constexpr (D == 3) fz[ix] += F * yz;
-            }
+            const uint8_t* bk = m.bond.data() + k * N;
+            for_each_span(lat, o, r0, r1, [&](std::size_t i0, std::size_t i1, std::ptrdiff_t sh) {
+                force_span<D>(o, i0, i1, sh, in, bk, fx, fy, fz);
+            });
         }
     }
 }

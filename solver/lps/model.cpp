@@ -64,6 +64,7 @@ Model build_model(const Scene& scene) {
         for (auto& c : *f) c.assign(N, 0.0);
     m.mvol.assign(N, 0.0);
     m.theta.assign(N, 0.0);
+    m.coef_force.assign(N, 0.0);
     m.bond.assign(K * N, 0);
     for (std::size_t k = 0; k < K; ++k)
         for (std::size_t i = 0; i < N; ++i) {

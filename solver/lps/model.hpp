@@ -37,6 +37,9 @@ struct Model {
     Field mvol;                    ///< weighted volume m_i (reference family)
     Field theta;                   ///< dilatation θ_i (last force evaluation)
     Field coef_dil, coef_dev;      ///< A_i / θ_i factor c_dil/m_i and B_i = g_i c_dev/m_i
+    /// P_i = θ_i (c_dil/m_i − B_i/d), so that t_ij = ω (P_i |ξ| + B_i e): the force pass reads
+    /// two numbers per partner instead of three (set by bonds_and_dilatation).
+    Field coef_force;
     Field surface_factor;          ///< g_i (surface correction of the deviatoric stiffness)
     Field s0;                      ///< per-particle critical stretch (∞ for no-fail particles)
     std::vector<int> bonds0;       ///< bonds in the reference configuration (after the notches)

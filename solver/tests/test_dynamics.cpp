@@ -7,6 +7,7 @@
 #include "loads/loads.hpp"
 #include "lps/kernel.hpp"
 #include "test_support.hpp"
+#include "wave_support.hpp"
 
 namespace perisif {
 namespace {
@@ -20,103 +21,13 @@ void perturb(Model& m, double amplitude, uint64_t seed) {
         }
 }
 
-/// A strip along x, impacted at x = 0 with v0 (a velocity step), lateral motion held on the
-/// long edges so the wave is one-dimensional (plane strain): its front moves at
-/// c_d = sqrt((λ + 2μ)/ρ) (physics.md §6).
-std::string strip_scene(int dim, int nx, int ny, double dx, double v0) {
-    const double L = nx * dx, H = ny * dx;
-    const std::string z = dim == 3 ? ", -1, 1" : "";
-    const std::string zmin = dim == 3 ? ", -1" : "", zmax = dim == 3 ? ", 1" : "";
-    return test::block_scene(dim, nx, ny, 7, dx, 3.0, fmt::format(R"(
-[[set]]
-name = "impact"
-kind = "box"
-min = [-1, -1{}]
-max = [{}, 1{}]
-[[set]]
-name = "edges"
-kind = "half_plane"
-point = [0, {}{}]
-normal = [0, 1{}]
-[[set]]
-name = "bottom"
-kind = "box"
-min = [-1, -1{}]
-max = [1, {}{}]
-[[load]]
-set = "impact"
-kind = "velocity"
-component = "x"
-value = {}
-[[load]]
-set = "edges"
-kind = "symmetry"
-component = "y"
-[[load]]
-set = "bottom"
-kind = "symmetry"
-component = "y"
-[solver]
-steps = 1
-)", zmin, 1.01 * dx, zmax, H - 1.01 * dx, dim == 3 ? ", 0" : "", dim == 3 ? ", 0" : "", zmin, 1.01 * dx, zmax, v0));
-    (void)L;
-    (void)z;
-}
-
-/// Front position: where the centre-line velocity first falls below v0/2 (searching from the
-/// impacted end).
-double front_position(const Model& m, double v0) {
-    const int jy = m.lat.ny / 2;
-    for (int ix = 0; ix < m.lat.nx; ++ix) {
-        const std::size_t i = m.lat.index(ix, jy, 0);
-        if (m.v[0][i] < 0.5 * v0) {
-            if (ix == 0) return 0;
-            const std::size_t p = m.lat.index(ix - 1, jy, 0);
-            const double t = (m.v[0][p] - 0.5 * v0) / (m.v[0][p] - m.v[0][i]);
-            return m.lat.position(p)[0] + t * m.lat.dx;
-        }
-    }
-    return m.lat.nx * m.lat.dx;
-}
-
-double wave_speed(int dim, double& c_d) {
-    const double dx = 1e-3, v0 = 1.0;
-    // 30 rows: the near-surface rows of an LPS strip carry the front faster (measured: 3.9 %
-    // fast at 12 rows, 1.3 % at 30, 0.6 % at 60 — the surface layer's stiffness, not the bulk's).
-    Scene sc = test::scene_from(strip_scene(dim, 300, 30, dx, v0));
-    Model m = build_model(sc);
-    LoadSet loads = bind_loads(m, sc);
-    const StableStep lim = stable_time_step(m, loads);
-    Verlet vv(m, loads, 0.7 * lim.dt_limit);
-    vv.initialize();
-    c_d = m.elastic.c_d;
-    // Two times after the front has formed; the speed is the slope between them (removes the
-    // start-up offset of the step's rise).
-    const double t1 = 0.08 / c_d, t2 = 0.22 / c_d;
-    double x1 = 0;
-    while (m.time < t1) vv.step();
-    x1 = front_position(m, v0);
-    const double tt1 = m.time;
-    while (m.time < t2) vv.step();
-    return (front_position(m, v0) - x1) / (m.time - tt1);
-}
-
 TEST(Dynamics, PWaveSpeedPlaneStrain2D) {
     double c_d;
-    const double c = wave_speed(2, c_d);
+    const double c = test::wave_speed(2, c_d);
     // Issue requirement: c_d within 2 % at m = 3 (c_d = 5654.3 m/s for this steel, physics.md §6).
     EXPECT_NEAR(c_d, 5654.3, 0.1);
     EXPECT_NEAR(c / c_d, 1.0, 0.02) << "measured " << c << " m/s";
     std::printf("2D front speed %.1f m/s vs c_d %.1f m/s (%.3f %%)\n", c, c_d, 100 * (c / c_d - 1));
-}
-
-TEST(Dynamics, TwoDimensionalAndPeriodicSlabAgree) {
-    double c2, c3;
-    const double s2 = wave_speed(2, c2), s3 = wave_speed(3, c3);
-    EXPECT_NEAR(c2, c3, 1e-9 * c2);
-    // The issue asks for the same elastic response within 1 %.
-    EXPECT_NEAR(s3 / s2, 1.0, 0.01) << "2D " << s2 << " m/s, 3D slab " << s3 << " m/s";
-    std::printf("front speed 2D %.1f m/s, 3D slab %.1f m/s (%.3f %%)\n", s2, s3, 100 * (s3 / s2 - 1));
 }
 
 struct FreeBlock {

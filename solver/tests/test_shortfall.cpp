@@ -1,7 +1,13 @@
-// FIRE on a plate under uniform tension against the classical plane-strain strain.
-// Label `shortfall`: measured 0.70 % (ε_xx) and 2.4 % (ε_yy) off on a 120 × 90 plate against the
-// issue's 0.5 % — the free surfaces parallel to the load are stiffer in LPS and carry more of it
-// (see docs/verification-status.md). Kept visible, outside CI, until a surface correction fixes it.
+// Requirements of issue 3 that the solver does not meet yet (ctest label `shortfall`, outside CI,
+// kept runnable and visible; docs/verification-status.md has the diagnosis):
+// - FIRE on a plate under uniform tension: measured 0.70 % (ε_xx) and 2.4 % (ε_yy) off on a
+//   120 × 90 plate against the issue's 0.5 % — the free surfaces parallel to the load are stiffer
+//   in LPS and carry more of it.
+// - 2D plane strain against the 3D periodic slab: the P-front speeds differ by 2.3 % against the
+//   issue's 1 %; under the same homogeneous in-plane strain the 3D cubic lattice's deviatoric
+//   stress is 5 % off classical (σ_xx 190.2 vs 201.0 kPa at ε = (1, −0.5, 0.4)e-6), the 2D
+//   square lattice's 0.3 % — the cubic lattice's fourth-moment anisotropy with LAMMPS' partial
+//   volumes at m = 3.
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -10,6 +16,7 @@
 #include "loads/loads.hpp"
 #include "lps/kernel.hpp"
 #include "test_support.hpp"
+#include "wave_support.hpp"
 
 namespace perisif {
 namespace {
@@ -68,6 +75,15 @@ load_steps = 1
     EXPECT_NEAR(my / eyy, 1.0, 0.005) << "ε_yy " << my << " vs " << eyy;
     std::printf("FIRE: %ld iterations, residual %.2e; eps_xx err %.3f %%, eps_yy err %.3f %%\n", r.iterations,
                 r.residual, 100 * (mx / exx - 1), 100 * (my / eyy - 1));
+}
+
+TEST(Dynamics, TwoDimensionalAndPeriodicSlabAgree) {
+    double c2, c3;
+    const double s2 = test::wave_speed(2, c2), s3 = test::wave_speed(3, c3);
+    EXPECT_NEAR(c2, c3, 1e-9 * c2);
+    // The issue asks for the same elastic response within 1 %.
+    EXPECT_NEAR(s3 / s2, 1.0, 0.01) << "2D " << s2 << " m/s, 3D slab " << s3 << " m/s";
+    std::printf("front speed 2D %.1f m/s, 3D slab %.1f m/s (%.3f %%)\n", s2, s3, 100 * (s3 / s2 - 1));
 }
 
 } // namespace

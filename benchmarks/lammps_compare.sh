@@ -1,0 +1,159 @@
+#!/usr/bin/env bash
+# The LAMMPS comparison (benchmarks/README.md): the LAMMPS PERI example equivalent
+# (benchmarks/lammps/peri_lps.in) on 1 MPI rank and on $LAMMPS_NP ranks, perisif on the same
+# scene (verification/scenes/lammps_peri_example.toml) with 1 and 2 threads, in one session, and
+# a table of particle-steps/s, bond-updates/s and the perisif/LAMMPS ratios. Then the kinetic-
+# energy cross-check of perisif against the plain scalar reference (perisif_reference_check).
+#
+#   bash benchmarks/lammps_compare.sh            # everything (about 5 minutes on 2 quiet cores)
+#
+# Environment: PERISIF_BUILD (build folder; default build/, else build-bench/), OUT (where the
+# runs and lammps_compare.json go; default $PERISIF_BUILD/lammps_compare), LAMMPS_NP (2),
+# SKIP_REFERENCE=1 (leave out the reference check). Installs Debian's lammps if no LAMMPS binary
+# (lmp, lmp_serial, lmp_stable) is found. Exit status: 0, or 1 if a run or the reference check
+# failed.
+set -euo pipefail
+
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+SCENE="$ROOT/verification/scenes/lammps_peri_example.toml"
+INPUT="$ROOT/benchmarks/lammps/peri_lps.in"
+NP="${LAMMPS_NP:-2}"
+PY=/usr/bin/python3
+
+if [[ -n "${PERISIF_BUILD:-}" ]]; then BUILD="$PERISIF_BUILD"
+elif [[ -x "$ROOT/build/solver/app/perisif" ]]; then BUILD="$ROOT/build"
+else BUILD="$ROOT/build-bench"; fi
+OUT="${OUT:-$BUILD/lammps_compare}"
+PERISIF="$BUILD/solver/app/perisif"
+REFCHECK="$BUILD/benchmarks/perisif_reference_check"
+
+# --- programs --------------------------------------------------------------------------------
+need=()
+[[ -x "$PERISIF" ]] || need+=(perisif)
+[[ "${SKIP_REFERENCE:-0}" == 1 || -x "$REFCHECK" ]] || need+=(perisif_reference_check)
+if ((${#need[@]})); then
+  echo "building ${need[*]} in $BUILD"
+  cmake --build "$BUILD" --target "${need[@]}" -j2
+fi
+
+find_lammps() {
+  for b in lmp lmp_serial lmp_stable; do
+    if command -v "$b" >/dev/null 2>&1; then command -v "$b"; return 0; fi
+  done
+  return 1
+}
+if ! LMP="$(find_lammps)"; then
+  echo "no LAMMPS binary found; Debian's package:"
+  apt-cache policy lammps || true
+  SUDO=""; [[ $(id -u) -eq 0 ]] || SUDO="sudo"
+  if ! apt-cache policy lammps 2>/dev/null | grep -q 'Candidate: [0-9]'; then
+    $SUDO apt-get update   # no package lists yet, or an old one without lammps
+  fi
+  $SUDO apt-get install -y lammps
+  LMP="$(find_lammps)" || { echo "LAMMPS did not install" >&2; exit 1; }
+fi
+"$LMP" -h 2>/dev/null | grep -q 'peri/lps' || { echo "$LMP has no pair_style peri/lps (PERI package)" >&2; exit 1; }
+MPIRUN="$(command -v mpirun || true)"
+
+mkdir -p "$OUT"
+cd "$OUT"
+load() { cut -d' ' -f1-3 /proc/loadavg; }
+LOAD_START="$(load)"
+echo "machine: $(nproc) cores, $(lscpu | sed -n 's/^Model name: *//p'); commit $(git -C "$ROOT" rev-parse --short HEAD)"
+echo "load average at the start: $LOAD_START"
+
+# --- LAMMPS ------------------------------------------------------------------------------------
+status=0
+echo "LAMMPS ($LMP), 1 rank ..."
+"$LMP" -in "$INPUT" -log lammps_np1.log -screen none -echo none || status=1
+if [[ -n "$MPIRUN" && "$NP" -gt 1 ]]; then
+  echo "LAMMPS, $NP MPI ranks ..."
+  "$MPIRUN" --allow-run-as-root --oversubscribe -np "$NP" "$LMP" -in "$INPUT" -log "lammps_np$NP.log" \
+    -screen none -echo none || status=1
+fi
+
+# --- perisif -----------------------------------------------------------------------------------
+for t in 1 2; do
+  echo "perisif, $t thread(s) ..."
+  "$PERISIF" run "$SCENE" --out "$OUT/perisif_t$t" --threads "$t" --quiet --force || status=1
+done
+LOAD_END="$(load)"
+
+# --- the table ---------------------------------------------------------------------------------
+"$PY" - "$OUT" "$NP" "$LOAD_START" "$LOAD_END" <<'EOF' || status=1
+import json, os, re, sys
+out, np_, load_start, load_end = sys.argv[1], int(sys.argv[2]), sys.argv[3], sys.argv[4]
+rows = []
+
+def lammps(log, ranks):
+    if not os.path.exists(log):
+        return None
+    text = open(log).read()
+    m = re.search(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", text)
+    if not m:
+        return None
+    loop, procs, steps, atoms = float(m[1]), int(m[2]), int(m[3]), int(m[4])
+    b = re.search(r"total # of bonds = (\d+)", text)
+    bonds = int(b[1]) if b else None
+    cpu = re.search(r"([0-9.]+)% CPU use", text)
+    return {"code": "LAMMPS peri/lps", "parallel": f"{procs} MPI rank(s)", "cores": procs,
+            "particles": atoms, "bonds": bonds, "steps": steps, "loop_time_s": loop,
+            "particle_steps_per_s": atoms * steps / loop,
+            "bond_updates_per_s": bonds * steps / loop if bonds else None,
+            "cpu_use_percent": float(cpu[1]) if cpu else None}
+
+def perisif(d, threads):
+    p = os.path.join(d, "result.json")
+    if not os.path.exists(p):
+        return None
+    r = json.load(open(p))
+    return {"code": "perisif", "parallel": f"{r['threads']} OpenMP thread(s)", "cores": threads,
+            "particles": r["model"]["particles"], "bonds": r["model"]["bonds"], "steps": r["steps"],
+            "loop_time_s": r["loop_time_s"], "particle_steps_per_s": r.get("particle_steps_per_s"),
+            "bond_updates_per_s": r.get("bond_updates_per_s"), "peak_rss_bytes": r.get("peak_rss_bytes"),
+            "kinetic_energy_J": r["energy"]["kinetic"], "cpu_use_percent": None}
+
+lmp = {1: lammps(os.path.join(out, "lammps_np1.log"), 1)}
+if np_ > 1:
+    lmp[np_] = lammps(os.path.join(out, f"lammps_np{np_}.log"), np_)
+per = {t: perisif(os.path.join(out, f"perisif_t{t}"), t) for t in (1, 2)}
+rows = [r for r in list(lmp.values()) + list(per.values()) if r]
+
+def f(x, fmt="{:.4g}"):
+    return "—" if x is None else fmt.format(x)
+
+print()
+print(f"| code | parallel | particles | bonds | steps | loop time s | particle-steps/s | bond-updates/s | perisif / LAMMPS (same cores) |")
+print("|---|---|---|---|---|---|---|---|---|")
+for r in rows:
+    ratio = None
+    if r["code"] == "perisif":
+        ref = lmp.get(r["cores"])
+        if ref:
+            ratio = r["particle_steps_per_s"] / ref["particle_steps_per_s"]
+            r["ratio_vs_lammps_same_cores"] = ratio
+    print(f"| {r['code']} | {r['parallel']} | {r['particles']} | {f(r['bonds'], '{}')} | {r['steps']} | "
+          f"{f(r['loop_time_s'])} | {f(r['particle_steps_per_s'], '{:.4e}')} | {f(r['bond_updates_per_s'], '{:.4e}')} | "
+          f"{f(ratio, '{:.2f}x')} |")
+if lmp.get(1) and per.get(1) and per[1]["bonds"] != lmp[1]["bonds"]:
+    print(f"NOTE: bond counts differ (perisif {per[1]['bonds']}, LAMMPS {lmp[1]['bonds']})")
+for r in rows:
+    if r.get("cpu_use_percent") is not None and r["cpu_use_percent"] < 90:
+        print(f"NOTE: LAMMPS ({r['parallel']}) reported {r['cpu_use_percent']}% CPU use: the machine was busy")
+print(f"load average: start {load_start}, end {load_end}")
+json.dump({"rows": rows, "load_average_start": load_start, "load_average_end": load_end},
+          open(os.path.join(out, "lammps_compare.json"), "w"), indent=2)
+expected = len(lmp) + len(per)  # every run must have produced its numbers
+if len(rows) < expected:
+    print(f"ERROR: {expected - len(rows)} run(s) produced no result")
+    sys.exit(1)
+EOF
+
+# --- the kinetic-energy cross-check ------------------------------------------------------------
+if [[ "${SKIP_REFERENCE:-0}" != 1 ]]; then
+  echo
+  echo "kinetic energy after 100 steps: perisif against the plain scalar reference"
+  "$REFCHECK" "$SCENE" --result "$OUT/perisif_t1/result.json" || status=1
+fi
+echo "runs and lammps_compare.json in $OUT"
+exit $status

@@ -1,0 +1,42 @@
+#pragma once
+// Shared by the FEM tests: the scene files (one definition of each case, shared with the
+// peridynamic runs) and running the programs as a user would.
+#include "scene/scene.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+namespace perisif::fem::testing {
+
+inline std::string scene_path(const std::string& name) {
+    return std::string(PERISIF_SOURCE_DIR) + "/verification/scenes/" + name;
+}
+
+inline Scene scene(const std::string& name, const std::vector<Override>& overrides = {}) {
+    return load_scene(scene_path(name), overrides);
+}
+
+/// Run a program; returns its exit status, stdout+stderr in `log`.
+inline int run(const std::string& command, std::string* log = nullptr) {
+    const std::filesystem::path out =
+        std::filesystem::temp_directory_path() / ("perisif_fem_test_" + std::to_string(std::rand()) + ".log");
+    const int rc = std::system((command + " > " + out.string() + " 2>&1").c_str());
+    if (log) {
+        std::ifstream in(out);
+        log->assign(std::istreambuf_iterator<char>(in), {});
+    }
+    std::filesystem::remove(out);
+    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+inline nlohmann::json read_json(const std::filesystem::path& file) {
+    std::ifstream in(file);
+    return nlohmann::json::parse(in);
+}
+
+} // namespace perisif::fem::testing
