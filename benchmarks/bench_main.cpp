@@ -2,6 +2,7 @@
 //   --scaling   also register the size-scaling benchmarks (1e4…4e6 particles; a few minutes)
 // The commit, build type, OpenMP threads and the load average at the start are written into the
 // benchmark context (the JSON output's "context"), so every baseline says where it came from.
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -32,6 +33,10 @@ int main(int argc, char** argv) {
     benchmark::AddCustomContext("perisif_compiler", perisif::build_info::compiler);
     benchmark::AddCustomContext("omp_max_threads_default", std::to_string(omp_get_max_threads()));
     benchmark::AddCustomContext("load_average_at_start", perisif::bench::load_average());
+    // On a busy machine libgomp's default spin-waiting at barriers makes 2-thread runs collapse
+    // (README); OMP_WAIT_POLICY=passive avoids that. Recorded so that runs can be compared.
+    const char* wait = std::getenv("OMP_WAIT_POLICY");
+    benchmark::AddCustomContext("OMP_WAIT_POLICY", wait ? wait : "(unset: libgomp default)");
 #ifdef PERISIF_BENCH_JINTEGRAL
     benchmark::AddCustomContext("jintegral_benchmark", "included");
 #else

@@ -65,7 +65,8 @@ def main():
     ctx_n, new = load(args.new)
     for tag, ctx, path in (("baseline", ctx_b, args.baseline), ("new", ctx_n, args.new)):
         print(f"{tag:8s} {path}: commit {ctx.get('perisif_commit', '?')}, {ctx.get('num_cpus', '?')} CPUs, "
-              f"load average {ctx.get('load_average_at_start', '?')}, {ctx.get('date', '?')}")
+              f"load average {ctx.get('load_average_at_start', '?')}, OMP_WAIT_POLICY {ctx.get('OMP_WAIT_POLICY', '?')}, "
+              f"{ctx.get('date', '?')}")
     flagged = []
     width = max((len(n) for n in base.keys() | new.keys()), default=10)
     print(f"\n{'benchmark':{width}s}  {'baseline':>10s}  {'new':>10s}  {'change':>8s}")

@@ -28,12 +28,14 @@ PERISIF="$BUILD/solver/app/perisif"
 REFCHECK="$BUILD/benchmarks/perisif_reference_check"
 
 # --- programs --------------------------------------------------------------------------------
-need=()
-[[ -x "$PERISIF" ]] || need+=(perisif)
-[[ "${SKIP_REFERENCE:-0}" == 1 || -x "$REFCHECK" ]] || need+=(perisif_reference_check)
+# Always the (incremental) build, so that the runs use the sources as they are.
+need=(perisif)
+[[ "${SKIP_REFERENCE:-0}" == 1 ]] || need+=(perisif_reference_check)
 if ((${#need[@]})); then
   echo "building ${need[*]} in $BUILD"
-  cmake --build "$BUILD" --target "${need[@]}" -j2
+  # (the build output goes to a log: shown only when the build fails)
+  cmake --build "$BUILD" --target "${need[@]}" -j2 > "${TMPDIR:-/tmp}/perisif_bench_build.$$.log" 2>&1 ||
+    { tail -40 "${TMPDIR:-/tmp}/perisif_bench_build.$$.log"; exit 1; }
 fi
 
 find_lammps() {
@@ -52,7 +54,8 @@ if ! LMP="$(find_lammps)"; then
   $SUDO apt-get install -y lammps
   LMP="$(find_lammps)" || { echo "LAMMPS did not install" >&2; exit 1; }
 fi
-"$LMP" -h 2>/dev/null | grep -q 'peri/lps' || { echo "$LMP has no pair_style peri/lps (PERI package)" >&2; exit 1; }
+LMP_HELP="$("$LMP" -h 2>&1 || true)"
+grep -q 'peri/lps' <<<"$LMP_HELP" || { echo "$LMP has no pair_style peri/lps (PERI package)" >&2; exit 1; }
 MPIRUN="$(command -v mpirun || true)"
 
 mkdir -p "$OUT"
@@ -132,7 +135,7 @@ for r in rows:
         if ref:
             ratio = r["particle_steps_per_s"] / ref["particle_steps_per_s"]
             r["ratio_vs_lammps_same_cores"] = ratio
-    print(f"| {r['code']} | {r['parallel']} | {r['particles']} | {f(r['bonds'], '{}')} | {r['steps']} | "
+    print(f"| {r['code']} | {r['parallel']} | {r['particles']} | {f(r['bonds'], '{:.0f}')} | {r['steps']} | "
           f"{f(r['loop_time_s'])} | {f(r['particle_steps_per_s'], '{:.4e}')} | {f(r['bond_updates_per_s'], '{:.4e}')} | "
           f"{f(ratio, '{:.2f}x')} |")
 if lmp.get(1) and per.get(1) and per[1]["bonds"] != lmp[1]["bonds"]:

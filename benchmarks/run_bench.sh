@@ -18,7 +18,9 @@ args=()
 for a in "$@"; do
   if [[ "$a" == --baseline ]]; then baseline=1; else args+=("$a"); fi
 done
-cmake --build "$BUILD" --target perisif_bench -j2
+# (the build output goes to a log: shown only when the build fails)
+cmake --build "$BUILD" --target perisif_bench -j2 > "${TMPDIR:-/tmp}/perisif_bench_build.$$.log" 2>&1 ||
+  { tail -40 "${TMPDIR:-/tmp}/perisif_bench_build.$$.log"; exit 1; }
 commit="$(git -C "$ROOT" rev-parse --short HEAD)"
 [[ -z "$(git -C "$ROOT" status --porcelain --untracked-files=no)" ]] || commit="$commit-dirty"
 if ((baseline)); then out="$ROOT/benchmarks/baselines/$commit.json"

@@ -15,7 +15,9 @@ elif [[ -f "$ROOT/build/CMakeCache.txt" ]]; then BUILD="$ROOT/build"
 else BUILD="$ROOT/build-bench"; fi
 OUT="${OUT:-$BUILD/scaling}"
 mkdir -p "$OUT"
-cmake --build "$BUILD" --target perisif_bench perisif_bench_memory -j2
+# (the build output goes to a log: shown only when the build fails)
+cmake --build "$BUILD" --target perisif_bench perisif_bench_memory -j2 > "${TMPDIR:-/tmp}/perisif_bench_build.$$.log" 2>&1 ||
+  { tail -40 "${TMPDIR:-/tmp}/perisif_bench_build.$$.log"; exit 1; }
 echo "machine: $(nproc) cores, $(lscpu | sed -n 's/^Model name: *//p'); commit $(git -C "$ROOT" rev-parse --short HEAD); load average $(cut -d' ' -f1-3 /proc/loadavg)"
 "$BUILD/benchmarks/perisif_bench" --scaling --benchmark_filter='BM_Scaling' \
   --benchmark_out="$OUT/scaling.json" --benchmark_out_format=json

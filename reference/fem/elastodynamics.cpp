@@ -253,7 +253,8 @@ void ExplicitElastodynamics::postprocess(double t) {
 void ExplicitElastodynamics::output_results(double t, unsigned frame) {
     if (output.dir.empty() || !output.write_fields || !spec.write_fields) return;
     const std::string name = spec.label + "_" + Utilities::int_to_string(frame, 4) + ".vtu";
-    write_fields(output.dir / "fields" / name, dof_handler, u, problem.material, &v, t, frame);
+    // Vertex values only: a 0.25 mm frame at Q2 resolution would be 70 MB.
+    write_fields(output.dir / "fields" / name, dof_handler, u, problem.material, 1, &v, t, frame);
     frames.emplace_back(t, name);
     std::ofstream pvd(output.dir / "fields" / (spec.label + ".pvd"));
     DataOutBase::write_pvd_record(pvd, frames);

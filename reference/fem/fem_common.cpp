@@ -384,8 +384,8 @@ private:
 } // namespace
 
 void write_fields(const std::filesystem::path& file, const DoFHandler<2>& dof, const Vector<double>& u,
-                  const ElasticMaterial& material, const Vector<double>* velocity, double time,
-                  unsigned cycle) {
+                  const ElasticMaterial& material, unsigned subdivisions,
+                  const Vector<double>* velocity, double time, unsigned cycle) {
     std::filesystem::create_directories(file.parent_path());
     const StressPostprocessor stress_out(material);
     DataOut<2> data_out;
@@ -398,7 +398,7 @@ void write_fields(const std::filesystem::path& file, const DoFHandler<2>& dof, c
         data_out.add_data_vector(*velocity, std::vector<std::string>(2, "velocity"),
                                  DataOut<2>::type_dof_data, vec);
     data_out.add_data_vector(u, stress_out);
-    data_out.build_patches(dof.get_fe().degree);
+    data_out.build_patches(subdivisions);
     DataOutBase::VtkFlags flags(time, cycle);
     flags.compression_level = DataOutBase::VtkFlags::ZlibCompressionLevel::best_speed;
     data_out.set_flags(flags);

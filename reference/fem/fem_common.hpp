@@ -115,11 +115,12 @@ private:
     std::vector<std::vector<CellPair>> cells_; ///< (u cell, q cell) where q > 0, per ring
 };
 
-/// One .vtu of displacement, the stress tensor, σ_zz and von Mises (cell patches at the element
-/// degree, so the Q2 fields are not flattened to Q1).
+/// One .vtu of displacement (and velocity), the stress tensor, σ_zz and von Mises. Each cell is
+/// written as subdivisions² patches: the element degree keeps the Q2 fields' shape, 1 writes
+/// vertex values only (4× smaller; used for the many frames of the dynamic runs).
 void write_fields(const std::filesystem::path& file, const dealii::DoFHandler<2>& dof,
                   const dealii::Vector<double>& u, const ElasticMaterial& material,
-                  const dealii::Vector<double>* velocity = nullptr, double time = 0,
-                  unsigned cycle = 0);
+                  unsigned subdivisions, const dealii::Vector<double>* velocity = nullptr,
+                  double time = 0, unsigned cycle = 0);
 
 } // namespace perisif::fem

@@ -232,7 +232,7 @@ StaticLevelResult StaticCrackSolver::postprocess(unsigned level) {
 void StaticCrackSolver::output_results(unsigned level) const {
     if (output.dir.empty() || !output.write_fields) return;
     write_fields(output.dir / "fields" / ("level_" + std::to_string(level) + ".vtu"), dof_handler,
-                 solution, problem.material, nullptr, 0, level);
+                 solution, problem.material, fe.degree, nullptr, 0, level);
 }
 
 StaticResult StaticCrackSolver::run() {

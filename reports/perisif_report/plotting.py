@@ -101,3 +101,19 @@ def ref_strings(lines) -> list[str]:
 def finite(a) -> np.ndarray:
     a = np.asarray(a, dtype=float)
     return a[np.isfinite(a)]
+
+
+def tidy_log(ax) -> None:
+    """Log axes spanning at least one decade, labelled at the decades only (a narrow range
+    otherwise fills the axis with overlapping minor labels)."""
+    from matplotlib.ticker import LogLocator, NullFormatter
+
+    for axis, get, set_ in ((ax.xaxis, ax.get_xlim, ax.set_xlim), (ax.yaxis, ax.get_ylim, ax.set_ylim)):
+        if axis.get_scale() != "log":
+            continue
+        lo, hi = get()
+        if lo > 0 and hi > 0 and hi / lo < 10:
+            g = math.sqrt(10 / (hi / lo))
+            set_(lo / g, hi * g)
+        axis.set_major_locator(LogLocator(base=10))
+        axis.set_minor_formatter(NullFormatter())

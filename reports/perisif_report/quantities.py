@@ -84,3 +84,33 @@ def load_axis(run):
     if s:
         return lf * s / 1e6, "applied stress σ (MPa)", 1e6
     return lf, "load factor", 1.0
+
+
+def _loads_signature(scene: dict) -> list:
+    out = []
+    for l in scene.get("load", []) or []:
+        v = l.get("value")
+        out.append((l.get("kind"), l.get("component"), round(float(v), 9) if v is not None else None,
+                    l.get("profile", "step"), l.get("t0")))
+    return sorted(out, key=str)
+
+
+def _geometry_signature(scene: dict) -> tuple:
+    g = scene.get("geometry") or {}
+    notches = tuple((tuple(n.get("start", [])), tuple(n.get("end", []))) for n in g.get("notch", []) or [])
+    return tuple(g.get("size", [])), tuple(g.get("origin", [0.0, 0.0])), notches
+
+
+def same_problem(a, b, loads: bool = True) -> tuple:
+    """(True, "") when runs a and b solve the same geometry (and loads), else (False, why).
+    Used before drawing one run as the reference of another: a crack-path run (16.5 m/s) must
+    not be compared with the 200 MPa SIF reference of the same case."""
+    if not a.scene or not b.scene:
+        return True, ""  # nothing to compare: trust the case name
+    if _geometry_signature(a.scene) != _geometry_signature(b.scene):
+        return False, "its geometry differs"
+    if loads and _loads_signature(a.scene) != _loads_signature(b.scene):
+        def show(s):
+            return ", ".join(f"{k} {v:g}" if v is not None else str(k) for k, _, v, _, _ in s if k not in ("symmetry", "fixed"))
+        return False, f"its loads differ ({show(_loads_signature(b.scene))} there, {show(_loads_signature(a.scene))} here)"
+    return True, ""

@@ -38,6 +38,7 @@ class Line:
     origin: Optional[tuple] = None
     style: str = "--"
     is_paper: bool = False  # the paper's number: a comparison, never a tolerance
+    from_summary: bool = False  # passed in summary.json "reference_lines"
 
 
 @dataclass
@@ -279,5 +280,6 @@ def lines_from_summary(entries: list, case: str) -> list:
         q = e.get("quantity", "K_I_vs_sigma")
         kind = e.get("kind") or ("slope" if q == "K_I_vs_sigma" else "hline")
         out.append(Line(str(e.get("label", q)), str(e.get("source", "summary.json")), kind,
-                        float(e["value"]), q, style="-", is_paper=bool(e.get("paper", False))))
+                        float(e["value"]), q, style="-", is_paper=bool(e.get("paper", False)),
+                        from_summary=True))
     return out

@@ -79,6 +79,20 @@ def load_builtin_figures() -> None:
     _loaded = True
 
 
+def load_figure_module(path: str) -> None:
+    """Import a Python file that registers more builders (cli --figures)."""
+    import importlib.util
+    import os
+
+    load_builtin_figures()
+    name = "perisif_report_extra_" + "".join(c if c.isalnum() else "_" for c in os.path.abspath(path))
+    spec = importlib.util.spec_from_file_location(name, path)
+    if spec is None or spec.loader is None:
+        raise ImportError(f"cannot load {path}")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+
+
 def _select(builders: list, case: Optional[str], accept) -> list[Builder]:
     case = canonical_case(case)
     chosen: dict[str, Builder] = {}

@@ -9,6 +9,7 @@
 #include "app/run.hpp"
 #include "io/run_dir.hpp"
 #include "perisif/build_info.hpp"
+#include "verification/cases/campaign.hpp"
 
 namespace {
 
@@ -47,6 +48,26 @@ int main(int argc, char** argv) {
     run->add_flag("--quiet", ro.quiet, "No progress output");
     run->add_flag("--force", ro.force, "Replace an existing completed run directory (only once the new run is complete)");
 
+    perisif::verification::CampaignOptions co;
+    std::string level, campaign_out;
+    auto* campaign = app.add_subcommand("campaign", "Run a verification campaign: every case's runs (resumable: "
+                                                    "completed runs are skipped), checks, summary.json, report");
+    campaign->add_option("level", level, "quick (coarse, ≤ 10 min on 2 cores) or full (the paper's studies)")
+        ->required()
+        ->check(CLI::IsMember({"quick", "full"}));
+    campaign->add_option("--out", campaign_out, "Campaign directory (default runs/campaign-<level>)");
+    campaign->add_option("--threads", co.threads, "OpenMP threads")->check(CLI::Range(1, 1024));
+    campaign->add_option("--case", co.only, "Only these cases (repeatable)");
+    bool no_report = false;
+    campaign->add_flag("--no-report", no_report, "Skip the HTML report");
+    campaign->add_flag("--quiet", co.quiet, "Only the summary");
+
+    std::vector<std::string> report_inputs;
+    std::string report_out = "report";
+    auto* report = app.add_subcommand("report", "Rebuild the HTML report from existing run or campaign directories");
+    report->add_option("dirs", report_inputs, "Run or campaign directories")->required();
+    report->add_option("--out", report_out, "Report directory (index.html + figures + summary.md)");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -64,6 +85,16 @@ int main(int argc, char** argv) {
                 return 1;
             }
             return 0;
+        }
+        if (*campaign) {
+            co.level = level == "quick" ? perisif::verification::Level::Quick : perisif::verification::Level::Full;
+            co.out = campaign_out;
+            co.report = !no_report;
+            return perisif::verification::run_campaign(co);
+        }
+        if (*report) {
+            std::vector<std::filesystem::path> in(report_inputs.begin(), report_inputs.end());
+            return perisif::verification::make_report(report_out, in);
         }
     } catch (const perisif::SceneError& e) {
         fmt::print(stderr, "perisif: error: {}\n", e.what());

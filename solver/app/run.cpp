@@ -263,12 +263,12 @@ RunSummary run_scene(const RunOptions& opt) {
         if (dt > limit.dt_limit * scene.solver.safety)
             throw SceneError(scene.file, 0, "solver.dt",
                              fmt::format("Δt = {:.4g} s exceeds safety × the stable limit = {} × {:.4g} s "
-                                         "(largest eigenvalue {:.4g} 1/s², {} power iterations); the run "
+                                         "(largest eigenvalue {:.4g} 1/s², {} Lanczos iterations); the run "
                                          "would blow up", dt, scene.solver.safety, limit.dt_limit,
                                          limit.lambda_max, limit.iterations));
     }
     progress.line(fmt::format("perisif: {} — {}D, {}×{}×{} lattice, {} particles, {} offsets, {} bonds; "
-                              "stable Δt limit {:.4g} s ({} power iterations), Δt = {:.4g} s; {} threads",
+                              "stable Δt limit {:.4g} s ({} Lanczos iterations), Δt = {:.4g} s; {} threads",
                               scene.info.name, model.dim(), model.lat.nx, model.lat.ny, model.lat.nz,
                               model.size(), model.stencil.offsets.size(), model.bond_count(), limit.dt_limit,
                               limit.iterations, dt, threads));
@@ -413,7 +413,7 @@ RunSummary run_scene(const RunOptions& opt) {
                   {"bonds_initial", bonds + double(model.bonds_broken)}, {"bonds", bonds},
                   {"body_size", {model.lat.nx * model.lat.dx, model.lat.ny * model.lat.dx}}};
     r["time_step"] = {{"dt", dt}, {"dt_limit", limit.dt_limit}, {"safety", scene.solver.safety},
-                      {"lambda_max", limit.lambda_max}, {"power_iterations", limit.iterations}};
+                      {"lambda_max", limit.lambda_max}, {"lanczos_iterations", limit.iterations}};
     r["steps"] = steps_done;
     r["time"] = model.time;
     r["wall_time_s"] = wall;

@@ -2,22 +2,45 @@
 
 #include <cmath>
 
+#include <Eigen/Eigenvalues>
+
 #include "lps/kernel.hpp"
 
 namespace perisif {
 
 StableStep stable_time_step(Model& m, const LoadSet& loads, int max_iterations, double tolerance) {
-    // Cost: one force evaluation per iteration (typically 30–100 at the default tolerance).
+    // Lanczos on the linearised operator: its largest Ritz value approaches λ_max from below, in
+    // far fewer operator applications (each one force evaluation) than plain power iteration.
     const std::size_t N = m.size();
     const int D = m.dim();
     const VecField u_saved = m.u;
     const bool frac = m.fracture;
     m.fracture = false;
+    auto dot = [&](const VecField& a, const VecField& b) {
+        double s = 0;
+        for (int c = 0; c < D; ++c)
+            for (std::size_t i = 0; i < N; ++i) s += a[c][i] * b[c][i];
+        return s;
+    };
+    // A x ≈ −f(ε x)/(ε ρ): the force is linear in u to O(ε²) at ε ≪ dx.
+    auto apply = [&](const VecField& x, VecField& y) {
+        const double nx = std::sqrt(dot(x, x));
+        const double eps = 1e-7 * m.lat.dx / nx;
+        for (int c = 0; c < 3; ++c)
+            for (std::size_t i = 0; i < N; ++i) m.u[c][i] = eps * x[c][i];
+        lps::evaluate(m);
+        for (int c = 0; c < 3; ++c) {
+            y[c].assign(N, 0.0);
+            if (c < D)
+                for (std::size_t i = 0; i < N; ++i) y[c][i] = -m.f[c][i] / (eps * m.rho);
+        }
+        loads.zero_constrained(y);
+    };
     // Start from the lattice checkerboard (close to the highest mode) plus a deterministic
     // perturbation so that every mode is present.
-    VecField x;
+    VecField q, q_prev, w;
     uint64_t seed = 0x9E3779B97F4A7C15ull;
-    for (int c = 0; c < 3; ++c) x[c].assign(N, 0.0);
+    for (int c = 0; c < 3; ++c) q[c].assign(N, 0.0), q_prev[c].assign(N, 0.0);
     for (std::size_t i = 0; i < N; ++i) {
         const int ix = int(i % m.lat.nx), iy = int((i / m.lat.nx) % m.lat.ny),
                   iz = int(i / (std::size_t(m.lat.nx) * m.lat.ny));
@@ -25,47 +48,45 @@ StableStep stable_time_step(Model& m, const LoadSet& loads, int max_iterations, 
         for (int c = 0; c < D; ++c) {
             seed = seed * 6364136223846793005ull + 1442695040888963407ull;
             const double r = double(seed >> 11) / double(1ull << 53) - 0.5;
-            x[c][i] = m.exists[i] ? sign + 0.1 * r : 0.0;
+            q[c][i] = m.exists[i] ? sign + 0.1 * r : 0.0;
         }
     }
-    loads.zero_constrained(x);
-    auto norm = [&](const VecField& a) {
-        double s = 0;
-        for (int c = 0; c < D; ++c)
-            for (double v : a[c]) s += v * v;
-        return std::sqrt(s);
-    };
+    loads.zero_constrained(q);
+    const double n0 = std::sqrt(dot(q, q));
+    for (int c = 0; c < D; ++c)
+        for (double& v : q[c]) v /= n0;
+    std::vector<double> alpha, beta;
     StableStep out;
-    double lambda_prev = 0;
+    double prev = 0;
     for (int it = 1; it <= max_iterations; ++it) {
-        const double nx = norm(x);
+        apply(q, w);
+        const double a = dot(w, q);
+        alpha.push_back(a);
+        const double b_prev = beta.empty() ? 0.0 : beta.back();
         for (int c = 0; c < D; ++c)
-            for (double& v : x[c]) v /= nx;
-        // A x ≈ −f(ε x)/(ε ρ): the force is linear in u to O(ε²) at ε ≪ dx.
-        const double eps = 1e-7 * m.lat.dx;
-        for (int c = 0; c < 3; ++c)
-            for (std::size_t i = 0; i < N; ++i) m.u[c][i] = eps * x[c][i];
-        lps::evaluate(m);
-        VecField y;
-        double rq = 0;
-        for (int c = 0; c < 3; ++c) {
-            y[c].assign(N, 0.0);
-            if (c < D)
-                for (std::size_t i = 0; i < N; ++i) y[c][i] = -m.f[c][i] / (eps * m.rho);
+            for (std::size_t i = 0; i < N; ++i) w[c][i] -= a * q[c][i] + b_prev * q_prev[c][i];
+        // Largest eigenvalue of the tridiagonal T_k.
+        const int k = int(alpha.size());
+        Eigen::MatrixXd T = Eigen::MatrixXd::Zero(k, k);
+        for (int i = 0; i < k; ++i) {
+            T(i, i) = alpha[i];
+            if (i + 1 < k) T(i, i + 1) = T(i + 1, i) = beta[i];
         }
-        loads.zero_constrained(y);
-        for (int c = 0; c < D; ++c)
-            for (std::size_t i = 0; i < N; ++i) rq += x[c][i] * y[c][i];
+        const double ritz = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(T, Eigen::EigenvaluesOnly).eigenvalues()(k - 1);
         out.iterations = it;
-        out.rel_change = std::abs(rq - lambda_prev) / std::abs(rq);
-        out.lambda_max = rq;
-        x = std::move(y);
-        if (it > 10 && out.rel_change < tolerance) break;
-        lambda_prev = rq;
+        out.lambda_max = ritz;
+        out.rel_change = std::abs(ritz - prev) / std::abs(ritz);
+        if (it > 5 && out.rel_change < tolerance) break;
+        prev = ritz;
+        const double b = std::sqrt(dot(w, w));
+        if (b < 1e-14 * std::abs(ritz)) break; // invariant subspace: T_k's spectrum is exact
+        beta.push_back(b);
+        std::swap(q_prev, q);
+        for (int c = 0; c < D; ++c)
+            for (std::size_t i = 0; i < N; ++i) q[c][i] = w[c][i] / b;
     }
     m.u = u_saved;
-    m.fracture = frac;
-    lps::evaluate(m); // restore θ and f of the saved state (no bond breaks: fracture was off)
+    lps::evaluate(m); // restore θ and f of the saved state (no bond breaks: fracture is off)
     m.fracture = frac;
     out.dt_limit = 2.0 / std::sqrt(out.lambda_max);
     return out;

@@ -9,16 +9,17 @@
 namespace perisif {
 
 /// Largest eigenvalue of the linearised acceleration operator A = −(1/ρ) ∂f/∂u (free degrees of
-/// freedom only) by power iteration with the Rayleigh quotient, which approaches λ_max from
-/// below; Δt_limit = 2 / sqrt(λ_max) (physics.md §4). The model's state is restored.
+/// freedom only) by Lanczos iteration (A is symmetric: it derives from the strain energy); the
+/// largest Ritz value approaches λ_max from below. Δt_limit = 2 / sqrt(λ_max) (physics.md §4).
+/// The model's state is restored.
 struct StableStep {
     double dt_limit = 0;
     double lambda_max = 0;
     int iterations = 0;
     double rel_change = 0; ///< last relative change of the Rayleigh quotient
 };
-StableStep stable_time_step(Model& m, const LoadSet& loads, int max_iterations = 400,
-                            double tolerance = 1e-6);
+StableStep stable_time_step(Model& m, const LoadSet& loads, int max_iterations = 200,
+                            double tolerance = 1e-7);
 
 /// Energies since the start of the run (J, or J per unit thickness in 2D).
 struct Energies {

@@ -86,7 +86,10 @@ LoadSet bind_loads(const Model& m, const Scene& scene) {
             for (std::size_t p : bl.particles) {
                 const int idx[3] = {int(p % m.lat.nx), int((p / m.lat.nx) % m.lat.ny),
                                     int(p / (std::size_t(m.lat.nx) * m.lat.ny))};
-                const int a = (l.face_axis + 1) % 3, b = (l.face_axis + 2) % 3;
+                // The directions tangent to the face: the other in-plane axis in 2D, the other
+                // two in 3D.
+                const int a = m.dim() == 2 ? 1 - l.face_axis : (l.face_axis + 1) % 3;
+                const int b = (l.face_axis + 2) % 3;
                 columns.insert({idx[a], m.dim() == 3 ? idx[b] : 0});
             }
             const double measure = double(columns.size()) * (m.dim() == 3 ? dx * dx : dx);

@@ -715,19 +715,27 @@ Scene read(const toml::table& root, const std::string& file, const std::vector<O
                                           {"quasi_static", Solver::Mode::QuasiStatic}});
         so.safety = s.number("safety", 0.7, 0, 2, true);
         so.dt = s.optional_number("dt", 0, inf, true, "s");
-        if (so.mode == Solver::Mode::Dynamic) {
-            if (s.has("end_time") == s.has("steps"))
-                s.fail(s.has("steps") ? "steps" : "end_time",
-                       "a dynamic run needs exactly one of end_time (s) or steps");
+        // One scene can serve both modes (--set solver.mode=...): the other mode's keys are
+        // accepted and ignored.
+        const bool dynamic = so.mode == Solver::Mode::Dynamic;
+        if (dynamic && s.has("end_time") == s.has("steps"))
+            s.fail(s.has("steps") ? "steps" : "end_time", "a dynamic run needs exactly one of end_time (s) or steps");
+        if (s.has("end_time") || dynamic) {
             if (s.has("end_time")) so.end_time = s.number("end_time", std::nullopt, 0, inf, true, "s");
             else so.steps = s.integer("steps", std::nullopt, 1, 1000000000L);
-        } else {
+        } else if (s.has("steps")) {
+            so.steps = s.integer("steps", std::nullopt, 1, 1000000000L);
+        }
+        if (!dynamic) {
             so.load_increment = s.number("load_increment", std::nullopt, 0, inf, true);
             so.load_steps = s.integer("load_steps", std::nullopt, 1, 1000000L);
-            so.stop_at_initiation = s.boolean("stop_at_initiation", true);
-            so.fire_tolerance = s.number("fire_tolerance", 1e-6, 0, 1, true);
-            so.fire_max_iterations = s.integer("fire_max_iterations", 20000, 1, 100000000L);
+        } else {
+            if (s.has("load_increment")) so.load_increment = s.number("load_increment", std::nullopt, 0, inf, true);
+            if (s.has("load_steps")) so.load_steps = s.integer("load_steps", std::nullopt, 1, 1000000L);
         }
+        so.stop_at_initiation = s.boolean("stop_at_initiation", true);
+        so.fire_tolerance = s.number("fire_tolerance", 1e-6, 0, 1, true);
+        so.fire_max_iterations = s.integer("fire_max_iterations", 20000, 1, 100000000L);
         s.finish();
     }
 
@@ -740,9 +748,9 @@ Scene read(const toml::table& root, const std::string& file, const std::vector<O
             for (double c : j.contours) {
                 if (c < 2 * d.delta)
                     s.fail("contours", fmt::format("contour side {} m is smaller than 2δ = {} m", c, 2 * d.delta));
-                if (c >= min_size)
-                    s.fail("contours", fmt::format("contour side {} m does not fit in the body (smallest side {} m)",
-                                                   c, min_size));
+                if (c >= std::min(g.size[0], g.size[1])) // in plane: a 3D slab may be thin in z
+                    s.fail("contours", fmt::format("contour side {} m does not fit in the body (smallest in-plane "
+                                                   "side {} m)", c, std::min(g.size[0], g.size[1])));
             }
             j.interval = s.integer("interval", 100, 1, 1000000000L);
             j.damage_threshold = s.number("damage_threshold", 0.35, 0, 1, true);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "fracture/fracture.hpp"
+#include "loads/loads.hpp"
 #include "lps/kernel.hpp"
 #include "test_support.hpp"
 
@@ -83,6 +84,46 @@ TEST(Fracture, OverstretchedBondsBreakOnBothSidesAndTipIsWeakened) {
             if (!partner(m.lat, i, m.stencil.offsets[k], j)) continue;
             // Symmetry: the pair is broken from both ends or from neither.
             EXPECT_EQ(m.bond[k * N + i], m.bond[m.stencil.opposite[k] * N + j]);
+        }
+}
+
+TEST(Loads, TractionTotalForceOnEveryFace) {
+    // Total force = value × the face length (2D) or area (3D) covered by the set (loads.hpp).
+    for (int dim : {2, 3})
+        for (const char* face : {"+x", "-x", "+y", "-y"}) {
+            const int axis = face[1] - 'x';
+            const bool plus = face[0] == '+';
+            const double L = 0.02, H = 0.012, T = 0.009; // 20 × 12 (× 9) particles at dx = 1 mm
+            std::string mn = dim == 2 ? "[-1, -1]" : "[-1, -1, -1]", mx = dim == 2 ? "[1, 1]" : "[1, 1, 1]";
+            const double edge = axis == 0 ? (plus ? L - 0.0009 : 0.0009) : (plus ? H - 0.0009 : 0.0009);
+            std::string lo = axis == 0 ? fmt::format("{}", plus ? edge : -1.0) : "-1";
+            std::string hi = axis == 0 ? fmt::format("{}", plus ? 1.0 : edge) : "1";
+            std::string lo2 = axis == 1 ? fmt::format("{}", plus ? edge : -1.0) : "-1";
+            std::string hi2 = axis == 1 ? fmt::format("{}", plus ? 1.0 : edge) : "1";
+            const std::string z = dim == 3 ? ", -1" : "", z2 = dim == 3 ? ", 1" : "";
+            const std::string text = test::block_scene(dim, 20, 12, 9, 1e-3, 3.0, fmt::format(R"(
+[[set]]
+name = "face"
+kind = "box"
+min = [{}, {}{}]
+max = [{}, {}{}]
+[[load]]
+set = "face"
+kind = "traction"
+face = "{}"
+component = "y"
+value = 1.0
+)", lo, lo2, z, hi, hi2, z2, face));
+            const Scene sc = test::scene_from(text);
+            Model m = build_model(sc);
+            const LoadSet ls = bind_loads(m, sc);
+            const double length = axis == 0 ? H : L;
+            const double expected = dim == 2 ? length : length * T;
+            EXPECT_NEAR(ls.loads[0].total_force_per_value, expected, 1e-12) << dim << "D face " << face;
+            ls.body_force(m, 0.0, 1.0);
+            double total = 0;
+            for (std::size_t i = 0; i < m.size(); ++i) total += m.b[1][i] * m.lat.volume;
+            EXPECT_NEAR(total, expected, 1e-12) << dim << "D face " << face;
         }
 }
 

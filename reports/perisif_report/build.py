@@ -1,0 +1,124 @@
+"""Running the figure builders: the context they see, saving PNG + SVG, and the caption's
+provenance line (scene, resolution, commit) that every figure carries."""
+from __future__ import annotations
+
+import os
+import traceback
+from dataclasses import dataclass, field
+from typing import Optional
+
+from . import plotting as P
+from .references import canonical_case, for_case, lines_from_summary
+from .registry import builders_for_case, builders_for_run
+
+
+@dataclass
+class FigureRecord:
+    key: str  # "<run key>/<name>" or "<case>/<name>"
+    name: str
+    title: str
+    caption: str  # what it shows
+    provenance: str  # scene, resolution, commit
+    files: dict  # {"png": rel path, "svg": rel path}
+    scope: str  # "run" | "campaign"
+    case: Optional[str]
+    run: object = None
+    references: list = field(default_factory=list)
+    notes: list = field(default_factory=list)
+
+    @property
+    def anchor(self) -> str:
+        return "fig-" + file_stem(self.key)
+
+
+def file_stem(key: str) -> str:
+    return "".join(ch if ch.isalnum() or ch in "-_." else "_" for ch in key.replace("/", "__"))
+
+
+class Context:
+    """What a builder may use: every input, the reference lines of a run's case (with those passed
+    in summary.json), and the checks of a case."""
+
+    def __init__(self, inputs, out_dir: str):
+        self.inputs = inputs
+        self.out_dir = out_dir
+        self.figures: list[FigureRecord] = []
+        self.errors: list[str] = []
+        self._summary_lines = []
+        for c in inputs.campaigns:
+            self._summary_lines += list(c.summary.get("reference_lines", []) or [])
+        self._refs = {}
+
+    def refs(self, run):
+        if run.key not in self._refs:
+            self._refs[run.key] = for_case(run.case, run, lines_from_summary(self._summary_lines, run.case))
+        return self._refs[run.key]
+
+    def checks_of_case(self, case):
+        return [ch for c in self.inputs.campaigns for ch in c.checks if canonical_case(ch.get("case")) == canonical_case(case)]
+
+    # -----------------------------------------------------------------------------------------
+    def _save(self, plot, key):
+        os.makedirs(os.path.join(self.out_dir, "figures"), exist_ok=True)
+        stem = file_stem(key)
+        files = {}
+        for ext in ("png", "svg"):
+            rel = f"figures/{stem}.{ext}"
+            plot.fig.savefig(os.path.join(self.out_dir, rel), format=ext, metadata={"Date": None} if ext == "svg" else None)
+            files[ext] = rel
+        P.close(plot.fig)
+        return files
+
+    def _run_builder(self, b, key, args, provenance, scope, case, run=None):
+        try:
+            plot = b.fn(self, *args)
+        except Exception as e:  # one broken builder must not lose the rest of the report
+            P.plt.close("all")
+            tb = traceback.extract_tb(e.__traceback__)[-1]
+            self.errors.append(f"figure {key}: {type(e).__name__}: {e} ({os.path.basename(tb.filename)}:{tb.lineno})")
+            return
+        if plot is None:
+            return
+        try:
+            files = self._save(plot, key)
+        except Exception as e:
+            P.plt.close("all")
+            self.errors.append(f"figure {key}: saving failed: {type(e).__name__}: {e}")
+            return
+        self.figures.append(FigureRecord(key=key, name=b.key, title=plot.title, caption=plot.caption,
+                                         provenance=provenance, files=files, scope=scope, case=case, run=run,
+                                         references=list(plot.references), notes=list(plot.notes)))
+
+    def build_all(self):
+        # Campaign figures, once per case (entries of every campaign given).
+        by_case: dict = {}
+        for c in self.inputs.campaigns:
+            for e in c.entries:
+                by_case.setdefault(canonical_case(e.case), []).append(e)
+        for case, entries in sorted(by_case.items()):
+            commits = sorted({str(c.summary.get("git_commit", "?")) for c in self.inputs.campaigns})
+            prov = f"Case {case}; {len(entries)} runs; campaign commit {', '.join(commits)}."
+            for b in builders_for_case(case, entries):
+                self._run_builder(b, f"{case}/{b.key}", (case, entries), prov, "campaign", case)
+        for run in self.inputs.runs:
+            if not run.result:
+                continue
+            prov = f"Scene {run.scene_name()} (run {run.name}); {run.resolution()}; commit {run.commit}"
+            if not run.ok:
+                prov += f"; run status {run.status.upper()}"
+            prov += "."
+            for b in builders_for_run(run):
+                self._run_builder(b, f"{run.key}/{b.key}", (run,), prov, "run", canonical_case(run.case), run)
+        return self.figures
+
+    def find_figure(self, key: Optional[str], run=None) -> Optional[FigureRecord]:
+        """A check's "figure": a full key, or a figure name of the check's run or case."""
+        if not key:
+            return None
+        for f in self.figures:
+            if f.key == key:
+                return f
+        for f in self.figures:
+            if run is not None and f.run is run and f.name == key:
+                return f
+        return None
