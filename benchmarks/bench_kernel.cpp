@@ -217,6 +217,7 @@ void BM_ApplyNotch(benchmark::State& st) {
     const double bonds = double(m.bond_count());
     fracture::NotchStats ns;
     std::uint64_t allocs = 0;
+    const Meter meter; // for cpu_share only (the untimed restores are inside its window)
     for (auto _ : st) {
         st.PauseTiming();
         std::copy(bond0.begin(), bond0.end(), m.bond.begin());
@@ -233,6 +234,7 @@ void BM_ApplyNotch(benchmark::State& st) {
     st.counters["bonds_cut"] = double(ns.bonds_cut);
     st.counters["deleted"] = double(ns.deleted);
     st.counters["allocs_per_iter"] = double(allocs) / iters;
+    st.counters["cpu_share"] = meter.cpu_share(1);
     st.SetLabel(fmt::format("edge_crack notch N={} bonds={} (serial)", m.size(), bonds));
 }
 

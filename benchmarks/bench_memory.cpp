@@ -1,12 +1,12 @@
 // perisif_bench_memory: memory per particle, one process per size (so each peak is its own).
 //   perisif_bench_memory DIM SIDE [M [STEPS [THREADS]]]
 // builds the benchmark block (bench_support.hpp: SIDE × SIDE, × 7 periodic layers in 3D, horizon
-// M·dx), binds its load, runs STEPS velocity-Verlet steps, then one stable-time-step power
-// iteration pass (which holds three extra vector fields while it runs, as every `perisif run`
-// does before its loop), and prints one JSON line:
+// M·dx), binds its load, runs STEPS velocity-Verlet steps, then stable_time_step with 3
+// iterations (it holds extra vector fields while it runs, as every `perisif run` does before
+// its loop), and prints one JSON line:
 //   vmhwm_base_bytes      peak RSS before the model exists (program, libraries, OpenMP)
 //   vmhwm_steps_bytes     peak RSS after the Verlet steps (model + loads + integrator)
-//   vmhwm_bytes           peak RSS at the end (with the power iteration)
+//   vmhwm_bytes           peak RSS at the end (with the stable-time-step computation)
 //   bytes_per_particle    vmhwm_bytes / particles (the whole process)
 //   model_bytes_per_particle (vmhwm_steps_bytes − vmhwm_base_bytes) / particles
 //   particle_steps_per_s  of the Verlet steps (one process, one size: a cross-check of the
@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
         }
     const double loop = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double hwm_steps = bench::proc_status_bytes("VmHWM");
-    stable_time_step(m, loads, 3); // the allocation pattern of the real power iteration, 3 rounds
+    stable_time_step(m, loads, 3); // the allocation pattern of the real computation, 3 rounds
     const double hwm = bench::proc_status_bytes("VmHWM");
     const double N = double(m.size());
     nlohmann::json r = {{"dim", dim}, {"nx", m.lat.nx}, {"ny", m.lat.ny}, {"nz", m.lat.nz}, {"m", mh},

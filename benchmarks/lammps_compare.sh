@@ -34,7 +34,10 @@ need=(perisif)
 if ((${#need[@]})); then
   echo "building ${need[*]} in $BUILD"
   # (the build output goes to a log: shown only when the build fails)
-  cmake --build "$BUILD" --target "${need[@]}" -j2 > "${TMPDIR:-/tmp}/perisif_bench_build.$$.log" 2>&1 ||
+  # Re-configure first: the commit compiled into the programs (build_info.hpp) is taken at
+  # configure time and would otherwise go stale when HEAD moves.
+  cmake -S "$ROOT" -B "$BUILD" > "${TMPDIR:-/tmp}/perisif_bench_build.$$.log" 2>&1 &&
+    cmake --build "$BUILD" --target "${need[@]}" -j2 >> "${TMPDIR:-/tmp}/perisif_bench_build.$$.log" 2>&1 ||
     { tail -40 "${TMPDIR:-/tmp}/perisif_bench_build.$$.log"; exit 1; }
 fi
 
@@ -78,7 +81,12 @@ fi
 # --- perisif -----------------------------------------------------------------------------------
 for t in 1 2; do
   echo "perisif, $t thread(s) ..."
-  "$PERISIF" run "$SCENE" --out "$OUT/perisif_t$t" --threads "$t" --quiet --force || status=1
+  # bash's `time` gives the whole run's wall, user and system time: its CPU share tells whether
+  # perisif had its cores (as LAMMPS' "% CPU use" does for LAMMPS).
+  TIMEFORMAT='%R %U %S'
+  { time "$PERISIF" run "$SCENE" --out "$OUT/perisif_t$t" --threads "$t" --quiet --force \
+      2>"$OUT/perisif_t$t.err" || status=1; } 2>"$OUT/perisif_t$t.time"
+  cat "$OUT/perisif_t$t.err" >&2
 done
 LOAD_END="$(load)"
 
@@ -110,11 +118,17 @@ def perisif(d, threads):
     if not os.path.exists(p):
         return None
     r = json.load(open(p))
+    cpu = None
+    try:  # "real user sys" of the whole run (bash time), for its CPU share
+        real, user, sys_ = map(float, open(d + ".time").read().split()[-3:])
+        cpu = 100.0 * (user + sys_) / (real * threads)
+    except (OSError, ValueError):
+        pass
     return {"code": "perisif", "parallel": f"{r['threads']} OpenMP thread(s)", "cores": threads,
             "particles": r["model"]["particles"], "bonds": r["model"]["bonds"], "steps": r["steps"],
             "loop_time_s": r["loop_time_s"], "particle_steps_per_s": r.get("particle_steps_per_s"),
             "bond_updates_per_s": r.get("bond_updates_per_s"), "peak_rss_bytes": r.get("peak_rss_bytes"),
-            "kinetic_energy_J": r["energy"]["kinetic"], "cpu_use_percent": None}
+            "kinetic_energy_J": r["energy"]["kinetic"], "cpu_use_percent": cpu}
 
 lmp = {1: lammps(os.path.join(out, "lammps_np1.log"), 1)}
 if np_ > 1:
@@ -126,23 +140,28 @@ def f(x, fmt="{:.4g}"):
     return "—" if x is None else fmt.format(x)
 
 print()
-print(f"| code | parallel | particles | bonds | steps | loop time s | particle-steps/s | bond-updates/s | perisif / LAMMPS (same cores) |")
-print("|---|---|---|---|---|---|---|---|---|")
+print(f"| code | parallel | particles | bonds | steps | loop time s | particle-steps/s | bond-updates/s | CPU use | "
+      f"perisif / LAMMPS (same cores) | the same per CPU second |")
+print("|---|---|---|---|---|---|---|---|---|---|---|")
 for r in rows:
-    ratio = None
+    ratio = cpu_ratio = None
     if r["code"] == "perisif":
         ref = lmp.get(r["cores"])
         if ref:
             ratio = r["particle_steps_per_s"] / ref["particle_steps_per_s"]
             r["ratio_vs_lammps_same_cores"] = ratio
+            # Each rate over its own CPU share: the ratio had both codes had their cores.
+            if r.get("cpu_use_percent") and ref.get("cpu_use_percent"):
+                cpu_ratio = ratio * ref["cpu_use_percent"] / r["cpu_use_percent"]
+                r["ratio_vs_lammps_per_cpu_second"] = cpu_ratio
     print(f"| {r['code']} | {r['parallel']} | {r['particles']} | {f(r['bonds'], '{:.0f}')} | {r['steps']} | "
           f"{f(r['loop_time_s'])} | {f(r['particle_steps_per_s'], '{:.4e}')} | {f(r['bond_updates_per_s'], '{:.4e}')} | "
-          f"{f(ratio, '{:.2f}x')} |")
+          f"{f(r['cpu_use_percent'], '{:.0f} %')} | {f(ratio, '{:.2f}x')} | {f(cpu_ratio, '{:.2f}x')} |")
 if lmp.get(1) and per.get(1) and per[1]["bonds"] != lmp[1]["bonds"]:
     print(f"NOTE: bond counts differ (perisif {per[1]['bonds']}, LAMMPS {lmp[1]['bonds']})")
 for r in rows:
     if r.get("cpu_use_percent") is not None and r["cpu_use_percent"] < 90:
-        print(f"NOTE: LAMMPS ({r['parallel']}) reported {r['cpu_use_percent']}% CPU use: the machine was busy")
+        print(f"NOTE: {r['code']} ({r['parallel']}) had {r['cpu_use_percent']:.0f} % CPU use: the machine was busy")
 print(f"load average: start {load_start}, end {load_end}")
 json.dump({"rows": rows, "load_average_start": load_start, "load_average_end": load_end},
           open(os.path.join(out, "lammps_compare.json"), "w"), indent=2)

@@ -19,7 +19,10 @@ for a in "$@"; do
   if [[ "$a" == --baseline ]]; then baseline=1; else args+=("$a"); fi
 done
 # (the build output goes to a log: shown only when the build fails)
-cmake --build "$BUILD" --target perisif_bench -j2 > "${TMPDIR:-/tmp}/perisif_bench_build.$$.log" 2>&1 ||
+# Re-configure first: the commit compiled into the programs (build_info.hpp) is taken at
+# configure time and would otherwise go stale when HEAD moves.
+cmake -S "$ROOT" -B "$BUILD" > "${TMPDIR:-/tmp}/perisif_bench_build.$$.log" 2>&1 &&
+cmake --build "$BUILD" --target perisif_bench -j2 >> "${TMPDIR:-/tmp}/perisif_bench_build.$$.log" 2>&1 ||
   { tail -40 "${TMPDIR:-/tmp}/perisif_bench_build.$$.log"; exit 1; }
 commit="$(git -C "$ROOT" rev-parse --short HEAD)"
 [[ -z "$(git -C "$ROOT" status --porcelain --untracked-files=no)" ]] || commit="$commit-dirty"

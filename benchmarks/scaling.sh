@@ -16,7 +16,10 @@ else BUILD="$ROOT/build-bench"; fi
 OUT="${OUT:-$BUILD/scaling}"
 mkdir -p "$OUT"
 # (the build output goes to a log: shown only when the build fails)
-cmake --build "$BUILD" --target perisif_bench perisif_bench_memory -j2 > "${TMPDIR:-/tmp}/perisif_bench_build.$$.log" 2>&1 ||
+# Re-configure first: the commit compiled into the programs (build_info.hpp) is taken at
+# configure time and would otherwise go stale when HEAD moves.
+cmake -S "$ROOT" -B "$BUILD" > "${TMPDIR:-/tmp}/perisif_bench_build.$$.log" 2>&1 &&
+cmake --build "$BUILD" --target perisif_bench perisif_bench_memory -j2 >> "${TMPDIR:-/tmp}/perisif_bench_build.$$.log" 2>&1 ||
   { tail -40 "${TMPDIR:-/tmp}/perisif_bench_build.$$.log"; exit 1; }
 echo "machine: $(nproc) cores, $(lscpu | sed -n 's/^Model name: *//p'); commit $(git -C "$ROOT" rev-parse --short HEAD); load average $(cut -d' ' -f1-3 /proc/loadavg)"
 "$BUILD/benchmarks/perisif_bench" --scaling --benchmark_filter='BM_Scaling' \

@@ -12,6 +12,10 @@
 //  - Lumped mass from Gauss–Lobatto quadrature on the Gauss–Lobatto nodes of the Q2 element (as
 //    step-48): the nodal quadrature makes the mass diagonal with positive entries; it keeps the
 //    element's order of accuracy for waves.
+//  - K u by a matrix-free operator (deal.II MatrixFree/FEEvaluation, sum factorisation and SIMD
+//    across cells, as step-37/step-48) instead of an assembled sparse matrix: the product is the
+//    whole cost of a time step, and streaming a 40M-entry matrix through memory every step was
+//    several times slower than recomputing the cell integrals.
 //  - Uniform meshes (no local tip refinement): the stable step is set by the smallest cell, and a
 //    uniform mesh scatters no spurious waves at refinement interfaces. The smallest ring
 //    (2r = 3.75 mm) still spans several cells at the study's finer levels.
@@ -25,11 +29,11 @@
 #include <deal.II/base/multithread_info.h>
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_system.h>
+#include <deal.II/fe/mapping_q1.h>
 #include <deal.II/grid/grid_tools.h>
-#include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/lapack_full_matrix.h>
-#include <deal.II/lac/sparse_matrix.h>
-#include <deal.II/lac/sparsity_pattern.h>
+#include <deal.II/matrix_free/fe_evaluation.h>
+#include <deal.II/matrix_free/matrix_free.h>
 #include <deal.II/numerics/data_out.h>
 
 #include <chrono>
@@ -47,6 +51,53 @@ using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) {
     return std::chrono::duration<double>(Clock::now() - t0).count();
 }
+
+/// K u without a matrix: ∫ σ(u_h) : ε(φ_i) dA cell by cell, with the element degree as a template
+/// parameter so that FEEvaluation can use sum factorisation (degrees 1–4 are instantiated).
+class ElasticityOperator {
+public:
+    void reinit(const DoFHandler<2>& dof, const ElasticMaterial& material) {
+        lambda_ = material.lambda_2d();
+        mu_ = material.mu();
+        degree_ = dof.get_fe().degree;
+        typename MatrixFree<2, double>::AdditionalData data;
+        data.mapping_update_flags = update_gradients | update_JxW_values;
+        AffineConstraints<double> none;
+        none.close();
+        matrix_free_.reinit(MappingQ1<2>(), dof, none, QGauss<1>(degree_ + 1), data);
+    }
+    void vmult(Vector<double>& dst, const Vector<double>& src) const {
+        switch (degree_) {
+        case 1: matrix_free_.cell_loop(&ElasticityOperator::apply<1>, this, dst, src, true); break;
+        case 2: matrix_free_.cell_loop(&ElasticityOperator::apply<2>, this, dst, src, true); break;
+        case 3: matrix_free_.cell_loop(&ElasticityOperator::apply<3>, this, dst, src, true); break;
+        case 4: matrix_free_.cell_loop(&ElasticityOperator::apply<4>, this, dst, src, true); break;
+        default: throw std::invalid_argument("ElasticityOperator: degree 1 to 4 only");
+        }
+    }
+
+private:
+    template <int degree>
+    void apply(const MatrixFree<2, double>& data, Vector<double>& dst, const Vector<double>& src,
+               const std::pair<unsigned, unsigned>& cells) const {
+        FEEvaluation<2, degree, degree + 1, 2, double> phi(data);
+        for (unsigned cell = cells.first; cell < cells.second; ++cell) {
+            phi.reinit(cell);
+            phi.gather_evaluate(src, EvaluationFlags::gradients);
+            for (const unsigned q : phi.quadrature_point_indices()) {
+                const auto eps = phi.get_symmetric_gradient(q);
+                phi.submit_symmetric_gradient(lambda_ * trace(eps) * unit_symmetric_tensor<2>() +
+                                                  2 * mu_ * eps,
+                                              q);
+            }
+            phi.integrate_scatter(EvaluationFlags::gradients, dst);
+        }
+    }
+
+    MatrixFree<2, double> matrix_free_;
+    double lambda_ = 0, mu_ = 0;
+    unsigned degree_ = 2;
+};
 
 /// One run of the study: a uniform mesh of cell size h and a time step dt_factor × the chosen one.
 struct RunSpec {
@@ -84,8 +135,7 @@ private:
     const FESystem<2> fe;
     DoFHandler<2> dof_handler;
 
-    SparsityPattern sparsity_pattern;
-    SparseMatrix<double> stiffness_matrix;
+    ElasticityOperator stiffness;
     Vector<double> lumped_mass, inverse_mass;
     std::vector<Vector<double>> traction_vectors; ///< one per traction load, at unit profile
 
@@ -117,10 +167,7 @@ void ExplicitElastodynamics::make_grid() {
 
 void ExplicitElastodynamics::setup_system() {
     dof_handler.distribute_dofs(fe);
-    DynamicSparsityPattern dsp(dof_handler.n_dofs());
-    DoFTools::make_sparsity_pattern(dof_handler, dsp);
-    sparsity_pattern.copy_from(dsp);
-    stiffness_matrix.reinit(sparsity_pattern);
+    stiffness.reinit(dof_handler, problem.material);
     for (Vector<double>* x : {&lumped_mass, &inverse_mass, &u, &v, &a, &f, &Ku})
         x->reinit(dof_handler.n_dofs());
 
@@ -135,34 +182,29 @@ void ExplicitElastodynamics::setup_system() {
     const Point2 tip = problem.geometry.tip();
     integral = std::make_unique<InteractionIntegral>(dof_handler, problem.material,
                                                      Point<2>(tip[0], tip[1]),
-                                                     Tensor<1, 2>({1.0, 0.0}), problem.rings);
+                                                     Tensor<1, 2>({1.0, 0.0}), problem.rings,
+                                                     true);
 }
 
+// The stiffness is applied matrix-free (ElasticityOperator); what is assembled here is the lumped
+// mass and one load vector per traction.
 void ExplicitElastodynamics::assemble_system() {
-    const QGauss<2> quadrature(fe.degree + 1);
     // Nodal (Gauss–Lobatto) quadrature: φ_i(x_q) = δ_iq, so the mass is diagonal.
     const QGaussLobatto<2> nodal_quadrature(fe.degree + 1);
-    FEValues<2> fe_values(fe, quadrature, update_gradients | update_JxW_values);
     FEValues<2> mass_values(fe, nodal_quadrature, update_values | update_JxW_values);
     const unsigned n = fe.n_dofs_per_cell();
-    FullMatrix<double> cell_matrix(n, n);
     Vector<double> cell_mass(n);
     std::vector<types::global_dof_index> dofs(n);
     const double rho = problem.material.rho;
     for (const auto& cell : dof_handler.active_cell_iterators()) {
-        fe_values.reinit(cell);
         mass_values.reinit(cell);
-        cell_stiffness(fe_values, problem.material, cell_matrix);
         cell_mass = 0;
         for (unsigned i = 0; i < n; ++i)
             for (const unsigned q : mass_values.quadrature_point_indices())
                 cell_mass(i) += rho * mass_values.shape_value(i, q) * mass_values.shape_value(i, q) *
                                 mass_values.JxW(q);
         cell->get_dof_indices(dofs);
-        for (unsigned i = 0; i < n; ++i) {
-            lumped_mass(dofs[i]) += cell_mass(i);
-            for (unsigned j = 0; j < n; ++j) stiffness_matrix.add(dofs[i], dofs[j], cell_matrix(i, j));
-        }
+        for (unsigned i = 0; i < n; ++i) lumped_mass(dofs[i]) += cell_mass(i);
     }
     for (unsigned i = 0; i < lumped_mass.size(); ++i) inverse_mass(i) = 1.0 / lumped_mass(i);
 
@@ -226,7 +268,7 @@ void ExplicitElastodynamics::impose_velocities(double t) {
 
 void ExplicitElastodynamics::accelerations(double t) {
     external_force(t, f);
-    stiffness_matrix.vmult(Ku, u);
+    stiffness.vmult(Ku, u);
     for (unsigned i = 0; i < a.size(); ++i) a(i) = inverse_mass(i) * (f(i) - Ku(i));
     for (const auto i : fixed_dofs) a(i) = 0;
     // A prescribed velocity that is piecewise constant in time has no acceleration; the support

@@ -235,94 +235,122 @@ private:
 
 InteractionIntegral::InteractionIntegral(const DoFHandler<2>& dof, const ElasticMaterial& material,
                                          const Point<2>& tip, const Tensor<1, 2>& direction,
-                                         const Rings& rings)
-    : dof_(dof), material_(material), tip_(tip), rings_(rings), fe_q_(1) {
+                                         const Rings& rings, bool with_inertia)
+    : dof_(dof), material_(material), rings_(rings), with_inertia_(with_inertia),
+      // Two orders above the element's own rule: the auxiliary fields are not polynomials.
+      quadrature_(dof.get_fe().degree + 3) {
     const Tensor<1, 2> e1 = direction / direction.norm();
     to_local_[0][0] = e1[0];
     to_local_[0][1] = e1[1];
     to_local_[1][0] = -e1[1];
     to_local_[1][1] = e1[0];
+    const Tensor<2, 2>& R = to_local_;
 
-    q_dof_.reinit(dof.get_triangulation());
-    q_dof_.distribute_dofs(fe_q_);
+    const FE_Q<2> fe_q(1);
+    DoFHandler<2> q_dof(dof.get_triangulation());
+    q_dof.distribute_dofs(fe_q);
     AffineConstraints<double> hanging;
-    DoFTools::make_hanging_node_constraints(q_dof_, hanging);
+    DoFTools::make_hanging_node_constraints(q_dof, hanging);
     hanging.close();
+    FEValues<2> qv(fe_q, quadrature_,
+                   update_values | update_gradients | update_quadrature_points | update_JxW_values);
+    const unsigned nq = quadrature_.size();
+    std::vector<double> q_value(nq);
+    std::vector<Tensor<1, 2>> grad_q(nq);
+    std::vector<types::global_dof_index> dofs(fe_q.n_dofs_per_cell());
+    const double mu = material.mu(), kappa = material.kappa();
+
     for (const double side : rings.sides) {
         const double r = side / 2;
-        Vector<double> q(q_dof_.n_dofs());
-        VectorTools::interpolate(q_dof_, Plateau(tip, to_local_, r, (1 - rings.ring_width) * r), q);
+        Vector<double> q(q_dof.n_dofs());
+        VectorTools::interpolate(q_dof, Plateau(tip, R, r, (1 - rings.ring_width) * r), q);
         hanging.distribute(q);
-        // Both handlers share the triangulation, so they walk the same cells in step.
-        std::vector<CellPair> cells;
-        std::vector<types::global_dof_index> dofs(fe_q_.n_dofs_per_cell());
+        // Cells that contribute: q varies on them (the q_,j terms), or, with the inertia term,
+        // q > 0. Both handlers share the triangulation, so they walk the same cells in step.
+        Ring ring;
         auto cell = dof.begin_active();
-        for (const auto& qcell : q_dof_.active_cell_iterators()) {
+        for (const auto& qcell : q_dof.active_cell_iterators()) {
             qcell->get_dof_indices(dofs);
-            double qmax = 0;
-            for (const auto i : dofs) qmax = std::max(qmax, q(i));
-            if (qmax > 0) cells.emplace_back(cell, qcell);
+            double qmin = 1, qmax = 0;
+            for (const auto i : dofs) qmin = std::min(qmin, q(i)), qmax = std::max(qmax, q(i));
+            if (qmax > 0 && (with_inertia || qmin < qmax)) {
+                ring.cells.push_back(cell);
+                // The auxiliary fields, q and the weights at this cell's quadrature points do not
+                // change during a run: computed once.
+                qv.reinit(qcell);
+                qv.get_function_values(q, q_value);
+                qv.get_function_gradients(q, grad_q);
+                for (unsigned p = 0; p < nq; ++p) {
+                    AuxPoint a;
+                    const Tensor<1, 2> x = R * (qv.quadrature_point(p) - tip);
+                    const Tensor<1, 2> dq = R * grad_q[p];
+                    a.JxW = qv.JxW(p);
+                    a.q = q_value[p];
+                    a.dq[0] = dq[0];
+                    a.dq[1] = dq[1];
+                    for (unsigned m = 0; m < 2; ++m) {
+                        const auto aux = williams::field(m == 0 ? williams::Mode::I : williams::Mode::II,
+                                                         {x[0], x[1]}, mu, kappa);
+                        for (unsigned i = 0; i < 2; ++i) {
+                            a.du1[m][i] = aux.grad[i][0];
+                            for (unsigned j = 0; j < 2; ++j) {
+                                a.eps[m][i][j] = 0.5 * (aux.grad[i][j] + aux.grad[j][i]);
+                                a.sigma[m][i][j] = aux.stress[i][j];
+                            }
+                        }
+                    }
+                    ring.points.push_back(a);
+                }
+            }
             ++cell;
         }
-        q_.push_back(std::move(q));
-        cells_.push_back(std::move(cells));
+        rings_data_.push_back(std::move(ring));
     }
 }
 
 std::vector<RingResult> InteractionIntegral::evaluate(const Vector<double>& u,
                                                       const Vector<double>* acceleration) const {
+    if (acceleration && !with_inertia_)
+        throw std::logic_error("InteractionIntegral: built without the inertia term's cells");
     const FiniteElement<2>& fe = dof_.get_fe();
-    // Two orders above the element's own rule: the auxiliary fields are not polynomials.
-    const QGauss<2> quadrature(fe.degree + 3);
-    FEValues<2> fv(fe, quadrature, update_values | update_gradients | update_quadrature_points |
-                                       update_JxW_values);
-    FEValues<2> qv(fe_q_, quadrature, update_values | update_gradients);
+    FEValues<2> fv(fe, quadrature_, update_values | update_gradients);
     const FEValuesExtractors::Vector displacement(0);
-    const unsigned nq = quadrature.size();
+    const unsigned nq = quadrature_.size();
     std::vector<Tensor<2, 2>> grad(nq);
-    std::vector<Tensor<1, 2>> acc(nq), grad_q(nq);
-    std::vector<double> q_value(nq);
+    std::vector<Tensor<1, 2>> acc(nq);
     const Tensor<2, 2>& R = to_local_;
     const Tensor<2, 2> Rt = transpose(R);
-    const double mu = material_.mu(), kappa = material_.kappa(), rho = material_.rho;
-    const double Ep = material_.E_prime();
+    const double rho = material_.rho, Ep = material_.E_prime();
 
     std::vector<RingResult> out;
-    for (unsigned k = 0; k < q_.size(); ++k) {
+    for (unsigned k = 0; k < rings_data_.size(); ++k) {
+        const Ring& ring = rings_data_[k];
         double I[2] = {0, 0}, J = 0;
-        for (const auto& [cell, qcell] : cells_[k]) {
-            fv.reinit(cell);
-            qv.reinit(qcell);
+        for (unsigned c = 0; c < ring.cells.size(); ++c) {
+            fv.reinit(ring.cells[c]);
             fv[displacement].get_function_gradients(u, grad);
             if (acceleration) fv[displacement].get_function_values(*acceleration, acc);
-            qv.get_function_values(q_[k], q_value);
-            qv.get_function_gradients(q_[k], grad_q);
             for (unsigned p = 0; p < nq; ++p) {
+                const AuxPoint& x = ring.points[c * nq + p];
                 // Everything in the crack frame: x1 along the crack, x2 normal to it.
-                const Tensor<1, 2> x = R * (fv.quadrature_point(p) - tip_);
                 const Tensor<2, 2> G = R * grad[p] * Rt;
                 const SymmetricTensor<2, 2> sigma = stress(G, material_);
-                const Tensor<1, 2> dq = R * grad_q[p];
                 const Tensor<1, 2> a = acceleration ? Tensor<1, 2>(R * acc[p]) : Tensor<1, 2>();
-                const double w = fv.JxW(p);
                 const double W = 0.5 * (sigma * symmetrize(G));
-                double jp = -W * dq[0] + rho * (a[0] * G[0][0] + a[1] * G[1][0]) * q_value[p];
+                double jp = -W * x.dq[0] + rho * (a[0] * G[0][0] + a[1] * G[1][0]) * x.q;
                 for (unsigned i = 0; i < 2; ++i)
-                    for (unsigned j = 0; j < 2; ++j) jp += sigma[i][j] * G[i][0] * dq[j];
-                J += jp * w;
+                    for (unsigned j = 0; j < 2; ++j) jp += sigma[i][j] * G[i][0] * x.dq[j];
+                J += jp * x.JxW;
                 for (unsigned m = 0; m < 2; ++m) {
-                    const auto aux = williams::field(m == 0 ? williams::Mode::I : williams::Mode::II,
-                                                     {x[0], x[1]}, mu, kappa);
                     double W12 = 0, ip = 0;
                     for (unsigned i = 0; i < 2; ++i)
                         for (unsigned j = 0; j < 2; ++j) {
-                            const double eps_aux = 0.5 * (aux.grad[i][j] + aux.grad[j][i]);
-                            W12 += sigma[i][j] * eps_aux;
-                            ip += (sigma[i][j] * aux.grad[i][0] + aux.stress[i][j] * G[i][0]) * dq[j];
+                            W12 += sigma[i][j] * x.eps[m][i][j];
+                            ip += (sigma[i][j] * x.du1[m][i] + x.sigma[m][i][j] * G[i][0]) * x.dq[j];
                         }
-                    ip -= W12 * dq[0];
-                    ip += rho * (a[0] * aux.grad[0][0] + a[1] * aux.grad[1][0]) * q_value[p];
-                    I[m] += ip * w;
+                    ip -= W12 * x.dq[0];
+                    ip += rho * (a[0] * x.du1[m][0] + a[1] * x.du1[m][1]) * x.q;
+                    I[m] += ip * x.JxW;
                 }
             }
         }
@@ -581,7 +609,8 @@ std::vector<RingResult> check_exact_williams_field(const ExactFieldCheck& c) {
     }
 
     Rings rings{c.ring_sides, 0.5};
-    InteractionIntegral integral(dof, c.material, Point<2>(0, 0), Tensor<1, 2>({1.0, 0.0}), rings);
+    InteractionIntegral integral(dof, c.material, Point<2>(0, 0), Tensor<1, 2>({1.0, 0.0}), rings,
+                                 false);
     return integral.evaluate(u);
 }
 

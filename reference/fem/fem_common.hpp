@@ -95,24 +95,34 @@ void cell_stiffness(const dealii::FEValues<2>& fe_values, const ElasticMaterial&
 /// auxiliary K; J = (K_I² + K_II²)/E'.
 class InteractionIntegral {
 public:
+    /// with_inertia: keep every cell where q > 0 (the dynamic term ∫ ρ ü u^aux_,1 q dA needs
+    /// them); otherwise only the cells where q varies.
     InteractionIntegral(const dealii::DoFHandler<2>& dof, const ElasticMaterial& material,
                         const dealii::Point<2>& tip, const dealii::Tensor<1, 2>& crack_direction,
-                        const Rings& rings);
+                        const Rings& rings, bool with_inertia);
     std::vector<RingResult> evaluate(const dealii::Vector<double>& u,
                                      const dealii::Vector<double>* acceleration = nullptr) const;
 
 private:
+    /// What does not change during a run, at one quadrature point (crack frame).
+    struct AuxPoint {
+        double JxW, q, dq[2];
+        double du1[2][2];      ///< [mode][i]: u^aux_i,1
+        double eps[2][2][2];   ///< [mode]: ε^aux
+        double sigma[2][2][2]; ///< [mode]: σ^aux
+    };
+    struct Ring {
+        std::vector<dealii::DoFHandler<2>::active_cell_iterator> cells;
+        std::vector<AuxPoint> points; ///< cells × quadrature points
+    };
+
     const dealii::DoFHandler<2>& dof_;
     ElasticMaterial material_;
-    dealii::Point<2> tip_;
     dealii::Tensor<2, 2> to_local_; ///< rows: the crack-frame axes e1, e2
     Rings rings_;
-    dealii::FE_Q<2> fe_q_;
-    dealii::DoFHandler<2> q_dof_;
-    std::vector<dealii::Vector<double>> q_;  ///< one q per ring
-    using CellPair = std::pair<dealii::DoFHandler<2>::active_cell_iterator,
-                               dealii::DoFHandler<2>::active_cell_iterator>;
-    std::vector<std::vector<CellPair>> cells_; ///< (u cell, q cell) where q > 0, per ring
+    bool with_inertia_;
+    dealii::QGauss<2> quadrature_;
+    std::vector<Ring> rings_data_;
 };
 
 /// One .vtu of displacement (and velocity), the stress tensor, σ_zz and von Mises. Each cell is

@@ -16,7 +16,7 @@ namespace perisif::fem {
 
 /// Bumped whenever a change to the FEM code changes its numbers: part of the scene hash, so
 /// cached results of older code are not reused.
-inline constexpr const char* fem_version = "1";
+inline constexpr const char* fem_version = "2";
 
 /// A validated run: calling it solves and returns the case's results (result.json body); it may
 /// write fields and history.h5 into RunOutput::dir.

@@ -212,7 +212,7 @@ StaticLevelResult StaticCrackSolver::postprocess(unsigned level) {
 
     const Point2 tip = problem.geometry.tip();
     const InteractionIntegral integral(dof_handler, problem.material, Point<2>(tip[0], tip[1]),
-                                       Tensor<1, 2>({1.0, 0.0}), problem.rings);
+                                       Tensor<1, 2>({1.0, 0.0}), problem.rings, false);
     r.rings = integral.evaluate(solution);
     double lo = r.rings.front().K_I, hi = lo, sum = 0, sum2 = 0;
     for (const auto& ring : r.rings) {

@@ -9,7 +9,7 @@ from typing import Optional
 
 from . import plotting as P
 from .references import canonical_case, for_case, lines_from_summary
-from .registry import builders_for_case, builders_for_run
+from .registry import builders_for_case, builders_for_run, figure_name
 
 
 @dataclass
@@ -90,6 +90,15 @@ class Context:
                                          references=list(plot.references), notes=list(plot.notes)))
 
     def build_all(self):
+        import warnings
+
+        with warnings.catch_warnings():
+            # All-NaN columns (an invalid contour, a failed run) are expected input: the figures
+            # leave them out; numpy's warnings about them would only be noise.
+            warnings.simplefilter("ignore", RuntimeWarning)
+            return self._build_all()
+
+    def _build_all(self):
         # Campaign figures, once per case (entries of every campaign given).
         by_case: dict = {}
         for c in self.inputs.campaigns:
@@ -111,14 +120,20 @@ class Context:
                 self._run_builder(b, f"{run.key}/{b.key}", (run,), prov, "run", canonical_case(run.case), run)
         return self.figures
 
-    def find_figure(self, key: Optional[str], run=None) -> Optional[FigureRecord]:
-        """A check's "figure": a full key, or a figure name of the check's run or case."""
+    def find_figure(self, key: Optional[str], run=None, case: Optional[str] = None) -> Optional[FigureRecord]:
+        """A check's "figure": a full key ("<run key>/<name>", "<case>/<name>"), or a figure name
+        (registry.FIGURE_ALIASES applied) of the check's run, else of its case's campaign figures."""
         if not key:
             return None
         for f in self.figures:
-            if f.key == key:
+            if f.key == key or f.key.lower() == key.lower():
                 return f
+        name = figure_name(key)
+        if run is not None:
+            for f in self.figures:
+                if f.run is run and f.name.lower() == name:
+                    return f
         for f in self.figures:
-            if run is not None and f.run is run and f.name == key:
+            if f.scope == "campaign" and f.case == canonical_case(case) and f.name.lower() == name:
                 return f
         return None

@@ -14,10 +14,9 @@ import time
 from html.parser import HTMLParser
 from urllib.parse import unquote, urlparse
 
-from .build import Context
 from .inputs import InputError, gather
-from .registry import load_figure_module, registered
-from .render import build_model, write_html, write_markdown
+
+# The plotting side (matplotlib) is imported only once the inputs are known to be good.
 
 
 class _Refs(HTMLParser):
@@ -80,6 +79,8 @@ def main(argv=None) -> int:
     ap.add_argument("--quiet", action="store_true")
     a = ap.parse_args(argv)
 
+    from .registry import load_figure_module, registered
+
     for path in a.figures:
         try:
             load_figure_module(path)
@@ -101,6 +102,9 @@ def main(argv=None) -> int:
     except InputError as e:
         print(f"perisif_report.py: error: {e}", file=sys.stderr)
         return 2
+    from .build import Context
+    from .render import build_model, write_html, write_markdown
+
     out = os.path.abspath(a.out)
     os.makedirs(os.path.join(out, "figures"), exist_ok=True)
     for f in os.listdir(os.path.join(out, "figures")):  # no stale figure of an earlier report survives

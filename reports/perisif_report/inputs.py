@@ -135,9 +135,11 @@ class CampaignRun:
     size: Optional[float]
     wall_time_s: Optional[float]
     threads: Optional[int]
-    error: Optional[float]
+    error: Optional[float]  # relative error against the reference (numeric "error" or "rel_error")
     level: Optional[object]
     raw: dict
+    failure: str = ""  # a string "error" (what the campaign runner writes when the run failed)
+    ok: Optional[bool] = None
 
 
 @dataclass
@@ -213,6 +215,9 @@ def read_history(path: str, problems: list) -> Optional[History]:
                 u = d.attrs.get("unit", "")
                 h.units[n] = u.decode() if isinstance(u, bytes) else str(u)
                 h.order.append(n)
+            if not any(len(v) for v in h.columns.values()):
+                problems.append("history.h5 has no rows")
+                return None
             return h
     except OSError as e:
         problems.append(f"unreadable history.h5: {e}")
@@ -313,12 +318,22 @@ def load_campaign(path: str) -> Campaign:
         s = json.load(f)
     entries = []
     for r in s.get("runs", []):
+        method = str(r.get("method", "pd"))
+        err = r.get("error")
+        rel = _num(r.get("rel_error")) if r.get("rel_error") is not None else (
+            _num(err) if isinstance(err, (int, float)) and not isinstance(err, bool) else None)
+        failure = err if isinstance(err, str) else ""
+        dx, m = _num(r.get("dx")), _num(r.get("m"))
+        if method == "fem":  # the runner writes dx = m = 0 for the FEM programs
+            dx = dx or None
+            m = m or None
         entries.append(CampaignRun(
             name=str(r.get("name", r.get("dir", "?"))), case=str(r.get("case", "?")),
-            method=str(r.get("method", "pd")), dir=os.path.normpath(os.path.join(cdir, str(r.get("dir", "")))),
-            dx=_num(r.get("dx")), m=_num(r.get("m")), size=_num(r.get("size")),
-            wall_time_s=_num(r.get("wall_time_s")), threads=r.get("threads"), error=_num(r.get("error")),
-            level=r.get("level", r.get("label")), raw=r))
+            method=method, dir=os.path.normpath(os.path.join(cdir, str(r.get("dir", "")))),
+            dx=dx, m=m, size=_num(r.get("size")),
+            wall_time_s=_num(r.get("wall_time_s")), threads=r.get("threads"), error=rel,
+            level=r.get("level", r.get("label")), raw=r, failure=failure,
+            ok=r.get("ok") if isinstance(r.get("ok"), bool) else None))
     return Campaign(path=cdir, summary=s, checks=list(s.get("checks", [])), entries=entries,
                     example_fixture=bool(s.get("example_fixture", False)))
 
@@ -372,7 +387,7 @@ def gather(args: list[str]) -> Inputs:
             for e in c.entries:
                 by_dir.setdefault(os.path.realpath(e.dir), []).append(e)
             for ch in c.checks:
-                if ch.get("run_dir"):
+                if ch.get("run_dir"):  # "" when the check belongs to no single run
                     d = os.path.normpath(os.path.join(c.path, ch["run_dir"]))
                     by_dir.setdefault(os.path.realpath(d), [])
             for d, es in by_dir.items():
@@ -383,6 +398,8 @@ def gather(args: list[str]) -> Inputs:
             if not os.path.exists(os.path.join(a, "result.json")):
                 raise InputError(f"{a}: neither a run directory (result.json) nor a campaign (summary.json)")
             add(a)
+        elif os.path.exists(a):
+            raise InputError(f"{a}: neither a run directory, a campaign directory nor a summary.json")
         else:
             raise InputError(f"{a}: no such file or directory")
     return inp

@@ -104,16 +104,17 @@ def finite(a) -> np.ndarray:
 
 
 def tidy_log(ax) -> None:
-    """Log axes spanning at least one decade, labelled at the decades only (a narrow range
-    otherwise fills the axis with overlapping minor labels)."""
-    from matplotlib.ticker import LogLocator, NullFormatter
-
+    """Log axes spanning at least one decade (a narrower range fills the axis with overlapping
+    minor labels; over one decade matplotlib labels a readable subset of them)."""
     for axis, get, set_ in ((ax.xaxis, ax.get_xlim, ax.set_xlim), (ax.yaxis, ax.get_ylim, ax.set_ylim)):
         if axis.get_scale() != "log":
             continue
         lo, hi = get()
         if lo > 0 and hi > 0 and hi / lo < 10:
-            g = math.sqrt(10 / (hi / lo))
+            g = math.sqrt(10.5 / (hi / lo))
             set_(lo / g, hi * g)
-        axis.set_major_locator(LogLocator(base=10))
-        axis.set_minor_formatter(NullFormatter())
+            lo, hi = get()
+        if lo > 0 and hi / lo < 100:  # under two decades: label some minor ticks too
+            from matplotlib.ticker import LogFormatterSciNotation
+
+            axis.set_minor_formatter(LogFormatterSciNotation(labelOnlyBase=False, minor_thresholds=(2, 0.5)))

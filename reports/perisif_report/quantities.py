@@ -43,7 +43,8 @@ def crack_length(run) -> Optional[float]:
     notches = (run.scene.get("geometry") or {}).get("notch") or []
     if notches:
         n = notches[0]
-        return math.dist(n["start"][:2], n["end"][:2])
+        length = math.dist(n["start"][:2], n["end"][:2])
+        return 0.5 * length if n.get("tips") == "both" else length  # a centre crack: its half-length
     g = run.result.get("geometry") or {}
     return float(g["a"]) if "a" in g else None
 
@@ -76,13 +77,22 @@ def initiation_index(run) -> Optional[int]:
     return None
 
 
+def pressure_loaded(run) -> bool:
+    kinds = {l.get("kind") for l in run.scene.get("load", []) or []}
+    return "pressure" in kinds and "traction" not in kinds
+
+
+def fracture_enabled(run) -> bool:
+    return bool((run.scene.get("fracture") or {}).get("enabled", True))
+
+
 def load_axis(run):
-    """(x values, label, factor-to-SI) of the quasi-static load axis: σ in MPa where the scene has
-    a traction, else the load factor."""
+    """(x values, label, factor-to-SI) of the quasi-static load axis: σ (or the crack-face
+    pressure p) in MPa where the scene has one, else the load factor."""
     lf = run.history.get("load_factor")
     s = sigma_nominal(run)
     if s:
-        return lf * s / 1e6, "applied stress σ (MPa)", 1e6
+        return lf * s / 1e6, ("crack-face pressure p (MPa)" if pressure_loaded(run) else "applied stress σ (MPa)"), 1e6
     return lf, "load factor", 1.0
 
 

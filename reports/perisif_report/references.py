@@ -214,11 +214,13 @@ def refs_kalthoff_winkler(run) -> CaseReferences:
     return c
 
 
-def refs_crack_face_pressure(run) -> CaseReferences:
+def refs_pressurized_crack(run) -> CaseReferences:
     """Crack-face pressure and loading rate (cases.md section 3; paper section 4)."""
-    c = CaseReferences("crack_face_pressure")
+    c = CaseReferences("pressurized_crack")
     factor = centre_crack_partial_pressure_factor(1.5, 0.75)
     c.lines += [
+        Line(f"static K_I = {factor:.4f} p m^½", "2p√(a/π) arcsin(b/a), a = 1.5 m, b = 0.75 m (cases.md §3)",
+             "slope", factor, "K_I_vs_sigma", style="-."),
         Line("paper (t0 = 10 ms): K_Icr = 1.53 MPa√m", "paper section 4", "hline", 1.53 * MPA, "K_I",
              style="--", is_paper=True),
         Line("paper (t0 = 10 ms): running K_Id ≈ 1.35 MPa√m", "paper section 4", "hline", 1.35 * MPA,
@@ -241,12 +243,14 @@ CASES: dict[str, Callable] = {
     "edge_crack": refs_edge_crack,
     "edge_crack_long_strip": refs_edge_crack_long_strip,
     "kalthoff_winkler": refs_kalthoff_winkler,
-    "crack_face_pressure": refs_crack_face_pressure,
+    # The crack-path scene (16.5 m/s); in a campaign its runs belong to case kalthoff_winkler.
+    "kalthoff_winkler_impact": refs_kalthoff_winkler,
+    "pressurized_crack": refs_pressurized_crack,
 }
 
-# Other names the campaign may give the same case.
-ALIASES = {"kalthoff": "kalthoff_winkler", "pressurized_crack": "crack_face_pressure",
-           "crack_pressure": "crack_face_pressure"}
+# Other names for the same case (the campaign's case names are the keys of CASES).
+ALIASES = {"kalthoff": "kalthoff_winkler", "crack_face_pressure": "pressurized_crack",
+           "crack_pressure": "pressurized_crack"}
 
 
 def register_case(name: str, fn: Callable) -> None:

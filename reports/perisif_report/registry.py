@@ -43,6 +43,22 @@ class Builder:
     order: int
 
 
+# Figure names the campaign runner (verification/cases/cases.cpp) writes in checks[].figure,
+# mapped to the names of the builders here. Matching is also case-insensitive.
+FIGURE_ALIASES = {
+    "edge_crack_K_vs_load": "k_vs_load",
+    "kalthoff_damage": "damage",
+    "kalthoff_K_t": "k_vs_time",
+    "pressurized_K_t": "k_vs_time",
+    "K_t": "k_vs_time",
+    "K_vs_load": "k_vs_load",
+}
+
+
+def figure_name(name: str) -> str:
+    return FIGURE_ALIASES.get(name, name).lower()
+
+
 _RUN: list[Builder] = []
 _CAMPAIGN: list[Builder] = []
 _loaded = False
@@ -105,14 +121,25 @@ def _select(builders: list, case: Optional[str], accept) -> list[Builder]:
     return sorted(chosen.values(), key=lambda b: (b.order, b.key))
 
 
+def _accepts(b: Builder, *args) -> bool:
+    """b.when(*args); a `when` that raises (odd input) means the figure does not apply — the
+    builder itself would fail on the same data."""
+    if b.when is None:
+        return True
+    try:
+        return bool(b.when(*args))
+    except Exception:
+        return False
+
+
 def builders_for_run(run) -> list[Builder]:
     load_builtin_figures()
-    return _select(_RUN, run.case, lambda b: b.when is None or b.when(run))
+    return _select(_RUN, run.case, lambda b: _accepts(b, run))
 
 
 def builders_for_case(case: str, entries: list) -> list[Builder]:
     load_builtin_figures()
-    return _select(_CAMPAIGN, case, lambda b: b.when is None or b.when(case, entries))
+    return _select(_CAMPAIGN, case, lambda b: _accepts(b, case, entries))
 
 
 def registered() -> dict:

@@ -48,6 +48,39 @@ def fmt_num(v) -> str:
     return str(v)
 
 
+def tolerance_text(tol, kind: Optional[str], ref) -> str:
+    """The tolerance as the check applies it (checks[].tolerance_kind, default relative)."""
+    if tol is None:
+        return "—"
+    kind = (kind or "").lower()
+    try:
+        t = float(tol)
+    except (TypeError, ValueError):
+        return fmt_num(tol)
+    if kind == "relative":
+        return f"± {t * 100:.3g} % (relative)"
+    if kind == "absolute":
+        return f"± {fmt_num(t)} (absolute)"
+    if kind == "band":
+        try:
+            r = float(ref)
+            return f"band [{fmt_num(r - t)}, {fmt_num(r + t)}]"
+        except (TypeError, ValueError):
+            return f"band ± {fmt_num(t)}"
+    if kind == "upper":
+        return f"≤ {fmt_num(t if ref is None else ref)} (upper bound)"
+    if kind == "lower":
+        return f"≥ {fmt_num(t if ref is None else ref)} (lower bound)"
+    return fmt_num(t)
+
+
+def deviation(value, ref, kind: Optional[str]) -> Optional[float]:
+    """Relative deviation, for the checks where it means something (not bounds or bands)."""
+    if (kind or "relative").lower() not in ("relative", "absolute"):
+        return None
+    return rel_dev(value, ref)
+
+
 def rel_dev(value, ref) -> Optional[float]:
     try:
         v, r = float(value), float(ref)
@@ -78,6 +111,8 @@ class CheckRow:
     run_dir: Optional[str]  # absolute
     run: object
     unit: str = ""
+    kind: str = ""
+    note: str = ""
 
 
 @dataclass
@@ -98,9 +133,9 @@ def build_model(inputs, ctx, out_dir) -> Model:
     m = Model(title=title, out_dir=out_dir, inputs=inputs, ctx=ctx)
     for c in inputs.campaigns:
         for ch in c.checks:
-            rd = os.path.normpath(os.path.join(c.path, ch["run_dir"])) if ch.get("run_dir") else None
+            rd = os.path.normpath(os.path.join(c.path, str(ch["run_dir"]))) if ch.get("run_dir") else None
             run = inputs.run_at(rd) if rd else None
-            fig = ctx.find_figure(ch.get("figure"), run)
+            fig = ctx.find_figure(ch.get("figure"), run, ch.get("case"))
             if ch.get("figure") and fig is None:
                 m.missing.append(f"check {ch.get('name')}: figure '{ch.get('figure')}' was not produced")
             if rd and not os.path.isdir(rd):
@@ -110,8 +145,9 @@ def build_model(inputs, ctx, out_dir) -> Model:
                 reference=ch.get("reference"), source=str(ch.get("reference_source", "")),
                 tolerance=ch.get("tolerance"), reason=str(ch.get("tolerance_reason", "")),
                 passed=ch.get("pass") if isinstance(ch.get("pass"), bool) else None,
-                deviation=rel_dev(ch.get("value"), ch.get("reference")), figure=fig, figure_key=ch.get("figure"),
-                run_dir=rd, run=run, unit=str(ch.get("unit", ""))))
+                deviation=deviation(ch.get("value"), ch.get("reference"), ch.get("tolerance_kind")), figure=fig,
+                figure_key=ch.get("figure") or None, run_dir=rd, run=run, unit=str(ch.get("unit", "")),
+                kind=str(ch.get("tolerance_kind", "") or ""), note=str(ch.get("note", "") or "")))
     for c in inputs.campaigns:
         for e in c.entries:
             if not os.path.isdir(e.dir):
@@ -202,10 +238,12 @@ def _check_table_html(m: Model) -> str:
             run = "—"
         unit = f" {_e(c.unit)}" if c.unit else ""
         dev = f"{c.deviation * 100:+.3g} %" if c.deviation is not None else "—"
-        h.append(f"<tr><td>{_e(c.name)}</td><td>{_e(c.case)}</td><td class=num>{_e(fmt_num(c.value))}{unit}</td>"
+        note = f"<br><span class=small>{_e(c.note)}</span>" if c.note else ""
+        h.append(f"<tr><td>{_e(c.name)}{note}</td><td>{_e(c.case)}</td><td class=num>{_e(fmt_num(c.value))}{unit}</td>"
                  f"<td><span class=num>{_e(fmt_num(c.reference))}{unit}</span><br><span class=small>{_e(c.source)}</span></td>"
                  f"<td class=num>{dev}</td>"
-                 f"<td><span class=num>{_e(fmt_num(c.tolerance))}</span><br><span class=small>{_e(c.reason)}</span></td>"
+                 f"<td><span class=num>{_e(tolerance_text(c.tolerance, c.kind, c.reference))}</span><br>"
+                 f"<span class=small>{_e(c.reason)}</span></td>"
                  f"<td class={cls}>{word}</td><td>{fig}</td><td>{run}</td></tr>")
     h.append("</table>")
     return "\n".join(h)
@@ -237,13 +275,16 @@ def _entries_table_html(m: Model) -> str:
     if not rows:
         return ""
     h = ["<h3>Campaign runs (summary.json)</h3><table><tr><th>name</th><th>case</th><th>method</th><th>Δx</th>"
-         "<th>m</th><th>level</th><th>size</th><th>wall time (s)</th><th>threads</th><th>rel. error</th></tr>"]
+         "<th>m</th><th>level</th><th>size</th><th>wall time (s)</th><th>threads</th><th>rel. error</th>"
+         "<th>failure</th></tr>"]
     for e in rows:
+        bad = e.ok is False or bool(e.failure)
         h.append(f"<tr><td>{_e(e.name)}</td><td>{_e(e.case)}</td><td>{_e(e.method)}</td>"
                  f"<td class=num>{_e(fmt_length(e.dx) if e.dx is not None else '—')}</td><td class=num>{_e(fmt_num(e.m))}</td>"
                  f"<td>{_e(e.level if e.level is not None else '—')}</td><td class=num>{_e(fmt_num(e.size))}</td>"
                  f"<td class=num>{_e(fmt_num(e.wall_time_s))}</td><td class=num>{_e(fmt_num(e.threads))}</td>"
-                 f"<td class=num>{_e(f'{e.error:+.3e}' if e.error is not None else '—')}</td></tr>")
+                 f"<td class=num>{_e(f'{e.error:+.3e}' if e.error is not None else '—')}</td>"
+                 f"<td{' class=fail' if bad else ''}>{_e(e.failure or ('not ok' if e.ok is False else ''))}</td></tr>")
     h.append("</table>")
     return "\n".join(h)
 
@@ -354,8 +395,10 @@ def write_markdown(m: Model) -> str:
             fig = f"[{_md(c.figure.title)}]({c.figure.files['png']})" if c.figure else (f"missing: {_md(c.figure_key)}" if c.figure_key else "—")
             run = f"[{_md(os.path.basename(c.run_dir))}]({_rel(c.run_dir, m.out_dir)}/)" if c.run_dir else "—"
             dev = f"{c.deviation * 100:+.3g} %" if c.deviation is not None else "—"
-            L.append(f"| {_md(c.name)} | {_md(c.case)} | {_md(fmt_num(c.value))} | {_md(fmt_num(c.reference))} | "
-                     f"{_md(c.source)} | {dev} | {_md(fmt_num(c.tolerance))} | {_md(c.reason)} | {word} | {fig} | {run} |")
+            name = c.name + (f" ({c.note})" if c.note else "")
+            L.append(f"| {_md(name)} | {_md(c.case)} | {_md(fmt_num(c.value))} | {_md(fmt_num(c.reference))} | "
+                     f"{_md(c.source)} | {dev} | {_md(tolerance_text(c.tolerance, c.kind, c.reference))} | "
+                     f"{_md(c.reason)} | {word} | {fig} | {run} |")
     else:
         L.append("No checks (no campaign summary given).")
     L += ["", "## Provenance", "", "| | |", "|---|---|"]

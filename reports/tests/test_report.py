@@ -9,6 +9,7 @@ campaign reports/examples/campaign_quick/summary.json, runs the generator and ch
 the Markdown, the figure files and --check. The numbers are synthetic: they test plumbing only.
 """
 import contextlib
+import html
 import io
 import json
 import math
@@ -134,7 +135,7 @@ def write_final_state(path, w, h, dx, crack=None):
         f.attrs["dx"] = dx
 
 
-def make_pd_quasi_static(d, dx=0.0025, m=3, steps=12, F=1.39, status="completed", files=True):
+def make_pd_quasi_static(d, dx=0.0025, m=3, steps=12, F=1.39, status="completed", files=True, with_steps=True):
     os.makedirs(d)
     with open(os.path.join(d, "scene.resolved.toml"), "w") as f:
         f.write(EDGE_SCENE.format(dx=dx, m=m))
@@ -168,7 +169,7 @@ def make_pd_quasi_static(d, dx=0.0025, m=3, steps=12, F=1.39, status="completed"
               "steps": steps, "time": 0.0, "wall_time_s": 12.5, "loop_time_s": 12.0, "threads": 2,
               "particle_steps_per_s": 1e7, "bond_updates_per_s": 1e8, "peak_rss_bytes": 5e7,
               "energy": {"kinetic": 0.0, "strain": 0.1, "external_work": 0.1, "dissipated": 0.0},
-              "bonds_broken": 10, "load_steps": load_steps,
+              "bonds_broken": 10, "load_steps": load_steps if with_steps else [],
               "jintegral": {"tip": {"x": 0.04, "y": 0.1, "found": True}, "last": [
                   {"side": s, "K_I": 1.0, "K_II": 0.0, "J1": 1.0, "valid": True} for s in (0.02, 0.04, 0.06)]}}
     if status != "completed":
@@ -239,8 +240,10 @@ def make_fem_dynamic(d):
         f.write(KW_SCENE)
     t = np.linspace(0, 30e-6, 31)
     on = np.clip((t - 8.8e-6) / 20e-6, 0, None)
-    runs = []
-    for label, h, dt in (("h1", 1e-3, 4e-8), ("h0.5", 5e-4, 2e-8), ("h0.5_dt2", 5e-4, 1e-8)):
+    runs, conv = [], []
+    for j, (label, h, dt) in enumerate((("h1", 1e-3, 4e-8), ("h0.5", 5e-4, 2e-8), ("h0.5_dt2", 5e-4, 1e-8))):
+        conv.append({"label": label, "h": h, "dt": dt, "n_dofs": int(4e4 / h * 1e-3), "seconds": 9.1 * 4**j,
+                     "K_I": [-3e6, -2e6], "K_II": [-1.0e8 * (1 + 0.02 / 4**j), -1.2e8]})
         runs.append({"label": label, "h": h, "dt": dt, "dt_stable": 2 * dt, "n_cells": 1000, "n_dofs": int(4e4 / h * 1e-3),
                      "n_steps": 1000, "seconds": 9.1, "energy_balance_error": 1e-5, "t": t.tolist(),
                      "K_I": [(-3e6 * on * (1 + 0.01 * r)).tolist() for r in range(3)],
@@ -248,7 +251,7 @@ def make_fem_dynamic(d):
     result = {"program": "perisif_fem_kalthoff", "status": "ok", "scene": "kalthoff_winkler", "git_commit": "34a12625aa2e",
               "build_type": "Release", "compiler": "GNU 12.2.0", "threads": 2, "wall_time_s": 80.0,
               "case": "elastodynamic_crack", "geometry": {"a": 0.05}, "fem": {"degree": 2, "dt_halving": True},
-              "report_times": [20e-6, 25e-6], "runs": runs, "convergence": [],
+              "report_times": [20e-6, 25e-6], "runs": runs, "convergence": conv,
               "final": {"label": "h0.5", "K_II_change_from_previous_mesh": [0.01, 0.02], "K_II_change_with_dt_half": [1e-4, 2e-4]}}
     with open(os.path.join(d, "result.json"), "w") as f:
         json.dump(result, f)
@@ -261,7 +264,8 @@ def build_campaign(root):
     shutil.copy(FIXTURE, os.path.join(c, "summary.json"))
     make_pd_quasi_static(os.path.join(c, "runs", "edge_crack_dx2.5_m3"))
     # Two runs with result.json and scene only (keeps the test fast; the report must cope).
-    make_pd_quasi_static(os.path.join(c, "runs", "edge_crack_dx1.25_m3"), dx=0.00125, F=1.385, steps=6, files=False)
+    make_pd_quasi_static(os.path.join(c, "runs", "edge_crack_dx1.25_m3"), dx=0.00125, F=1.385, steps=6, files=False,
+                         with_steps=False)
     make_pd_quasi_static(os.path.join(c, "runs", "edge_crack_dx2.5_m4"), m=4, steps=5, status="failed", files=False)
     make_fem_static(os.path.join(c, "runs", "fem_edge_crack"))
     make_pd_dynamic(os.path.join(c, "runs", "kalthoff_dx1_m3"))
@@ -294,6 +298,10 @@ class ReferenceValues(unittest.TestCase):
 
 
 class Generator(unittest.TestCase):
+    def assertIn(self, member, container, msg=None):  # noqa: N802 (without printing the whole page)
+        if member not in container:
+            self.fail(msg or f"{member!r} not found in the report")
+
     @classmethod
     def setUpClass(cls):
         cls.tmp = tempfile.mkdtemp(prefix="perisif_report_test_")
@@ -317,18 +325,24 @@ class Generator(unittest.TestCase):
         with open(FIXTURE) as f:
             checks = json.load(f)["checks"]
         for ch in checks:
-            self.assertIn(f"<td>{ch['name']}</td>", self.html)
-            self.assertIn(f"| {ch['name']} |", self.md)
+            self.assertTrue(f"<td>{html.escape(ch['name'], quote=True)}" in self.html, ch["name"])
+            self.assertTrue(f"| {ch['name'].replace('|', chr(92) + '|')}" in self.md, ch["name"])
         self.assertEqual(self.html.count("<td class=pass>PASS</td>"), sum(c["pass"] for c in checks))
         self.assertEqual(self.html.count("<td class=fail>FAIL</td>"), sum(not c["pass"] for c in checks))
         self.assertIn("5 of 6 checks pass, 1 fail", self.html)
+        # tolerance kinds as the campaign runner writes them
+        self.assertIn("± 3 % (relative)", self.html)
+        self.assertIn("≤ 0.02 (upper bound)", self.html)
+        self.assertIn("band [63, 72]", self.html)
+        # a failed run's message (a string runs[].error) is shown, not taken as an accuracy
+        self.assertIn("NaN or Inf during FIRE at load step 5", self.html)
         self.assertIn("EXAMPLE FIXTURE", self.html)
         self.assertIn("EXAMPLE FIXTURE", self.md)
 
     def test_provenance(self):
-        for s in ("34a12625aa2e", "2026-12-14T14:00:00Z", "vm (Intel(R) Xeon(R) Processor, 2 cores)", "Release",
+        for s in ("34a12625aa2e", "2026-12-14T14:00:00Z", "Intel(R) Xeon(R) Processor (vm)", "Release",
                   "GNU 12.2.0"):
-            self.assertIn(s, self.html)
+            self.assertTrue(s in self.html, s)
 
     def test_figures_exist(self):
         keys = ["edge_crack/accuracy_cost", "kalthoff_winkler/accuracy_cost",
@@ -346,7 +360,9 @@ class Generator(unittest.TestCase):
 
     def test_links(self):
         # the check's figure link goes to the figure's anchor, the run link to its directory
-        self.assertIn('href="#fig-edge_crack_dx2.5_m3__k_vs_load"', self.html)
+        self.assertIn('href="#fig-edge_crack_dx2.5_m3__k_vs_load"', self.html)  # "edge_crack_K_vs_load"
+        self.assertIn('href="#fig-kalthoff_dx1_m3__k_vs_time"', self.html)  # "kalthoff_K_t"
+        self.assertIn('href="#fig-kalthoff_dx1_m3__damage"', self.html)  # "kalthoff_damage"
         self.assertIn('href="#fig-edge_crack__accuracy_cost"', self.html)
         self.assertIn('href="../campaign/runs/kalthoff_dx1_m3/"', self.html)
 
@@ -358,6 +374,9 @@ class Generator(unittest.TestCase):
         self.assertIn("deal.II F = 1.4012", self.html)  # from the FEM run directory
         self.assertIn("paper: 1725 m/s", self.html)
         self.assertIn("status FAILED", self.html)  # the failed run is shown as such
+        # deal.II points of the accuracy chart come from the FEM run's levels
+        self.assertIn("deal.II fem_edge_crack: F against the finest level", self.html)
+        self.assertIn("deal.II fem_kalthoff: K_II at the first report time against the finest mesh", self.html)
 
     def test_self_contained(self):
         self.assertNotIn("http://", self.html.replace("http://www.w3.org", ""))

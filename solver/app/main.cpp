@@ -39,7 +39,10 @@ int main(int argc, char** argv) {
     std::vector<std::string> sets;
     std::string scene, out;
     auto* run = app.add_subcommand("run", "Run one scene file and write its run directory");
-    run->add_option("scene", scene, "Scene file (TOML; see docs/scene-format.md)")->required();
+    std::string restart;
+    run->add_option("scene", scene, "Scene file (TOML; see docs/scene-format.md)");
+    run->add_option("--restart", restart, "Continue the interrupted run in DIR from its checkpoint.h5")
+        ->excludes(run->get_option("scene"));
     run->add_option("--set", sets, "Override a scene key, e.g. --set material.E=2.1e11 (repeatable)");
     run->add_option("--out", out, "Run directory (default runs/<scene name>); written as DIR.partial-PID "
                                   "and renamed when complete");
@@ -76,8 +79,11 @@ int main(int argc, char** argv) {
 
     try {
         if (*run) {
+            if (scene.empty() && restart.empty())
+                throw perisif::SceneError("(command line)", 0, "scene", "give a scene file or --restart DIR");
             ro.scene_file = scene;
             ro.out_dir = out;
+            ro.restart = restart;
             ro.overrides = parse_overrides(sets);
             const perisif::RunSummary s = perisif::run_scene(ro);
             if (!s.ok) {

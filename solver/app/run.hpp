@@ -20,6 +20,11 @@ struct RunOptions {
     int threads = 0;               ///< 0: OpenMP's default
     bool quiet = false;
     bool force = false;            ///< replace an existing completed run directory
+    /// Continue the interrupted run in this directory from its checkpoint.h5 (the scene is its
+    /// scene.resolved.toml; scene_file and overrides are not used).
+    std::filesystem::path restart;
+    /// Test hook: behave as if interrupted by a signal after this step (0: never).
+    long stop_after_step = 0;
 };
 
 /// What a run returns to its caller (the same numbers are in result.json).

@@ -263,4 +263,65 @@ FireResult fire_minimize(Model& m, const LoadSet& loads, const FireSettings& s) 
     return r;
 }
 
+PredictorResult linear_predictor(Model& m, const LoadSet& loads, double tolerance, int max_iterations) {
+    const std::size_t N = m.size();
+    const int D = m.dim();
+    const bool frac = m.fracture;
+    m.fracture = false; // the predictor must not break bonds
+    auto dot = [&](const VecField& a, const VecField& b) {
+        double s = 0;
+        for (int c = 0; c < D; ++c)
+            for (std::size_t i = 0; i < N; ++i) s += a[c][i] * b[c][i];
+        return s;
+    };
+    VecField x = m.u, r, p, Ap;
+    auto apply = [&](const VecField& v, VecField& out) { // out = K v = −f(ε v)/ε
+        double nv = std::sqrt(dot(v, v));
+        const double eps = nv > 0 ? 1e-7 * m.lat.dx * std::sqrt(double(N)) / nv : 1.0;
+        for (int c = 0; c < 3; ++c)
+            for (std::size_t i = 0; i < N; ++i) m.u[c][i] = eps * v[c][i];
+        lps::evaluate(m);
+        for (int c = 0; c < 3; ++c) {
+            out[c].assign(N, 0.0);
+            if (c < D)
+                for (std::size_t i = 0; i < N; ++i) out[c][i] = -m.f[c][i] / eps;
+        }
+        loads.zero_constrained(out);
+    };
+    // r = b − K x
+    apply(x, Ap);
+    for (int c = 0; c < 3; ++c) {
+        r[c].assign(N, 0.0);
+        if (c < D)
+            for (std::size_t i = 0; i < N; ++i) r[c][i] = m.b[c][i] - Ap[c][i];
+    }
+    loads.zero_constrained(r);
+    VecField bvec = m.b;
+    loads.zero_constrained(bvec);
+    const double bnorm = std::sqrt(dot(bvec, bvec));
+    PredictorResult out;
+    p = r;
+    double rr = dot(r, r);
+    for (int it = 0; it < max_iterations && bnorm > 0; ++it) {
+        out.relative_residual = std::sqrt(rr) / bnorm;
+        if (out.relative_residual <= tolerance) break;
+        apply(p, Ap);
+        const double pAp = dot(p, Ap);
+        if (!(pAp > 0)) break; // a zero-energy direction (rigid motion): stop here
+        const double alpha = rr / pAp;
+        for (int c = 0; c < D; ++c)
+            for (std::size_t i = 0; i < N; ++i) x[c][i] += alpha * p[c][i], r[c][i] -= alpha * Ap[c][i];
+        const double rr_new = dot(r, r);
+        const double beta = rr_new / rr;
+        rr = rr_new;
+        for (int c = 0; c < D; ++c)
+            for (std::size_t i = 0; i < N; ++i) p[c][i] = r[c][i] + beta * p[c][i];
+        out.iterations = it + 1;
+    }
+    m.u = x;
+    lps::evaluate(m);
+    m.fracture = frac;
+    return out;
+}
+
 } // namespace perisif

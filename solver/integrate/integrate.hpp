@@ -40,6 +40,7 @@ public:
     bool step();
     double dt() const { return dt_; }
     double external_work() const { return work_; }
+    void set_external_work(double w) { work_ = w; } ///< restart from a checkpoint
     Energies energies() const;
     long bonds_broken_last_step() const { return broken_; }
 
@@ -76,5 +77,15 @@ struct FireResult {
 };
 /// Minimises the energy at the loads currently in m.b (constrained components held).
 FireResult fire_minimize(Model& m, const LoadSet& loads, const FireSettings& s);
+
+/// The linear-elastic predictor of a quasi-static step: conjugate gradients on K u = b with the
+/// operator linearised about the undeformed state (matrix-free: one force evaluation per
+/// iteration, bonds as they are now), from the current u. FIRE then corrects the nonlinear part
+/// (large rotations, bond breaking) from a start that is already close. Returns iterations.
+struct PredictorResult {
+    int iterations = 0;
+    double relative_residual = 0;
+};
+PredictorResult linear_predictor(Model& m, const LoadSet& loads, double tolerance = 1e-6, int max_iterations = 5000);
 
 } // namespace perisif

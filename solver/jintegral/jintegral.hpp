@@ -183,6 +183,10 @@ public:
     Evaluator(const Model& m, const Scene& scene);
     Evaluation evaluate(const Model& m, double time);
     const std::vector<Evaluation>& history() const { return history_; }
+    /// Checkpoint support: the tip path and the tip history, which the angle, speed and length
+    /// of later evaluations read (the contours of past evaluations are not kept).
+    std::vector<double> save_state() const;
+    void restore_state(const std::vector<double>& state);
     /// Switches for the tests (the scene's skin_correction and align_with_crack are copied in).
     ContourOptions& contour_options() { return contour_opt_; }
     FieldOptions& field_options() { return field_opt_; }

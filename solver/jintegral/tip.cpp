@@ -354,4 +354,43 @@ Evaluation Evaluator::evaluate(const Model& m, double time) {
     return ev;
 }
 
+std::vector<double> Evaluator::save_state() const {
+    // Flat layout: n_path, (x, y)…, n_hist, (time, found, x, y, angle, speed, length, branched)…
+    std::vector<double> s{double(path_.size())};
+    for (const auto& p : path_) s.insert(s.end(), {p[0], p[1]});
+    s.push_back(double(history_.size()));
+    for (const auto& e : history_)
+        s.insert(s.end(), {e.time, double(e.tip.found), e.tip.position[0], e.tip.position[1], e.tip.angle,
+                           e.tip.speed, e.tip.length, double(e.tip.branched)});
+    return s;
+}
+
+void Evaluator::restore_state(const std::vector<double>& s) {
+    std::size_t k = 0;
+    auto next = [&]() {
+        if (k >= s.size()) throw std::runtime_error("J-integral checkpoint state is truncated");
+        return s[k++];
+    };
+    path_.clear();
+    const std::size_t np = std::size_t(next());
+    for (std::size_t i = 0; i < np; ++i) {
+        const double x = next(), y = next();
+        path_.push_back({x, y});
+    }
+    history_.clear();
+    const std::size_t nh = std::size_t(next());
+    for (std::size_t i = 0; i < nh; ++i) {
+        Evaluation e;
+        e.time = next();
+        e.tip.found = next() != 0;
+        e.tip.position[0] = next();
+        e.tip.position[1] = next();
+        e.tip.angle = next();
+        e.tip.speed = next();
+        e.tip.length = next();
+        e.tip.branched = next() != 0;
+        history_.push_back(e);
+    }
+}
+
 } // namespace perisif::jint

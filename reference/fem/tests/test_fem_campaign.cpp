@@ -66,8 +66,8 @@ TEST(FemCampaign, KalthoffWinklerIsConvergedInMeshAndTimeStep) {
     for (const auto& row : j.at("convergence"))
         for (const auto& s : row.at("K_II_ring_spread")) EXPECT_LT(s.get<double>(), 2e-3);
     // The values the CI test compares its 1 mm mesh with (test_kalthoff.cpp, README.md).
-    EXPECT_NEAR(fin.at("K_II")[0].get<double>() / -2.365e7, 1.0, 2e-3);
-    EXPECT_NEAR(fin.at("K_II")[1].get<double>() / -3.354e7, 1.0, 2e-3);
+    EXPECT_NEAR(fin.at("K_II")[0].get<double>() / -2.3646e7, 1.0, 2e-4);
+    EXPECT_NEAR(fin.at("K_II")[1].get<double>() / -3.3518e7, 1.0, 2e-4);
 }
 
 } // namespace

@@ -61,14 +61,14 @@ void mode_two_dominates_and_the_faces_close(const CoarseRun& c) {
     // cases.md §2 / paper §3.2: K_I < 0 (faces pressed together), K_II dominates. With the crack
     // frame x1 = +x (towards the tip), x2 = +y, the impacted strip below the notch moves in +x
     // relative to the plate above: K_II < 0. Converged values (README.md, campaign run on the
-    // 0.25 mm mesh): K_II(20 µs) = -2.365e7, K_II(25 µs) = -3.354e7 Pa m^½; this mesh measured
-    // within 0.1 % of them, 1 % is the CI tolerance.
+    // 0.25 mm mesh): K_II(20 µs) = -2.3646e7, K_II(25 µs) = -3.3518e7 Pa m^½; this mesh measured
+    // within 0.04 % of them, 1 % is the CI tolerance.
     const std::size_t i20 = c.sample_at(20e-6), i25 = c.sample_at(25e-6);
     EXPECT_LT(c.mean(c.run.K_I, i20), 0.0);
     EXPECT_LT(c.mean(c.run.K_II, i20), 0.0);
     EXPECT_GT(std::abs(c.mean(c.run.K_II, i20)), 2 * std::abs(c.mean(c.run.K_I, i20)));
-    EXPECT_NEAR(c.mean(c.run.K_II, i20) / -2.365e7, 1.0, 1e-2);
-    EXPECT_NEAR(c.mean(c.run.K_II, i25) / -3.354e7, 1.0, 1e-2);
+    EXPECT_NEAR(c.mean(c.run.K_II, i20) / -2.3646e7, 1.0, 1e-2);
+    EXPECT_NEAR(c.mean(c.run.K_II, i25) / -3.3518e7, 1.0, 1e-2);
 }
 
 void energy_is_conserved(const CoarseRun& c) {

@@ -7,11 +7,17 @@ import math
 import numpy as np
 
 from .. import plotting as P
-from ..quantities import initial_tip
+from ..quantities import fracture_enabled, initial_tip
 from ..registry import Plot, run_figure
 
 
-@run_figure("damage", when=lambda run: run.kind == "pd" and run.final_state is not None, order=25)
+def _has_damage(run):
+    if run.kind != "pd" or run.final_state is None:
+        return False
+    return fracture_enabled(run) or float(np.nanmax(run.final_state["damage"], initial=0.0)) > 0
+
+
+@run_figure("damage", when=_has_damage, order=25)
 def damage_map(ctx, run):
     fs = run.final_state
     x, y, d = fs["x"], fs["y"], fs["damage"]

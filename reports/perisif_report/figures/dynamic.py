@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import plotting as P
-from ..quantities import contour_label, initiation_index, load_axis, same_problem
+from ..quantities import contour_label, fracture_enabled, initiation_index, load_axis, same_problem
 from ..registry import Plot, run_figure
 
 
@@ -110,8 +110,12 @@ def _pressure_history(run, t):
 
 
 def _has_tip(run):
+    """A dynamic run whose crack may move (a stationary-crack SIF run has nothing to show)."""
     h = run.history
-    return run.kind == "pd" and h is not None and h.has("tip/x") and not run.quasi_static
+    if not (run.kind == "pd" and h is not None and h.has("tip/x") and not run.quasi_static):
+        return False
+    moved = h.has("tip/length") and np.nanmax(np.abs(h.get("tip/length"))) > 0
+    return moved or fracture_enabled(run)
 
 
 @run_figure("crack_tip", when=_has_tip, order=20)

@@ -7,7 +7,8 @@ import math
 import numpy as np
 
 from .. import plotting as P
-from ..quantities import contour_label, crack_length, initiation_index, load_axis, same_problem, sigma_nominal
+from ..quantities import (contour_label, crack_length, initiation_index, load_axis, pressure_loaded, same_problem,
+                          sigma_nominal)
 from ..registry import Plot, run_figure
 
 
@@ -59,15 +60,19 @@ def k_vs_load(ctx, run):
     x, xlabel, _ = load_axis(run)
     sigma = sigma_nominal(run)
     a = crack_length(run)
+    # Right panel: the geometry factor F = K_I/(σ√(πa)) for a remote traction, K_I/p for a
+    # crack-face pressure (F would mean nothing there).
+    use_F = bool(sigma and a and not pressure_loaded(run))
+    norm = math.sqrt(math.pi * a) if use_F else 1.0
     refs = ctx.refs(run)
     fig, ax = P.figure(1, 2, w=10.5, h=4.2)
     axk, axf = ax[0]
     for i in h.contours():
         k = P.masked(h.get(f"J/contour{i}/K_I"), h.get(f"J/contour{i}/valid"))
         axk.plot(x, k * P.K_FACTOR, marker=P.MARKERS[i % len(P.MARKERS)], ms=3, lw=1.2, label=contour_label(run, i))
-        if sigma and a:
+        if sigma:
             with np.errstate(divide="ignore", invalid="ignore"):
-                F = k / (x * 1e6 * math.sqrt(math.pi * a))
+                F = k / (x * 1e6 * norm)
             axf.plot(x, F, marker=P.MARKERS[i % len(P.MARKERS)], ms=3, lw=1.2, label=contour_label(run, i))
     used = []
     xmax = float(np.nanmax(x)) if len(x) else 1.0
@@ -76,8 +81,7 @@ def k_vs_load(ctx, run):
         for l in slope_lines(ctx, run):
             axk.plot(xs, l.value * xs, label=l.label, **P.ref_style(l))  # K/σ in m^0.5, σ in MPa -> MPa√m
             used.append(l)
-            if a:
-                axf.axhline(l.value / math.sqrt(math.pi * a), label=l.label, **P.ref_style(l))
+            axf.axhline(l.value / norm, label=l.label, **P.ref_style(l))
     used += P.draw_hlines(axk, refs.of("K_I"), P.K_FACTOR)
     i0 = initiation_index(run)
     note = []
@@ -93,14 +97,18 @@ def k_vs_load(ctx, run):
     axk.set_ylim(bottom=min(0.0, axk.get_ylim()[0]))
     axk.legend(loc="upper left")
     axk.set_title("K_I against load, per contour")
-    if sigma and a:
+    if sigma:
         axf.set_xlabel(xlabel)
-        axf.set_ylabel("F = K_I / (σ √(πa))")
-        axf.set_title(f"geometry factor (a = {a * 1e3:.4g} mm)")
+        if use_F:
+            axf.set_ylabel("F = K_I / (σ √(πa))")
+            axf.set_title(f"geometry factor (a = {a * 1e3:.4g} mm)")
+        else:
+            axf.set_ylabel("K_I / p (m^½)" if pressure_loaded(run) else "K_I / σ (m^½)")
+            axf.set_title("K_I per unit load")
         fin = P.finite(np.concatenate([axf.lines[j].get_ydata() for j in range(len(h.contours()))]))
         if len(fin):
             lo, hi = np.percentile(fin, [5, 95])
-            refv = [l.value / math.sqrt(math.pi * a) for l in used if l.kind == "slope"]
+            refv = [l.value / norm for l in used if l.kind == "slope"]
             lo, hi = min([lo] + refv), max([hi] + refv)
             pad = 0.15 * (hi - lo + 1e-9)
             axf.set_ylim(lo - pad, hi + pad)
@@ -108,9 +116,13 @@ def k_vs_load(ctx, run):
     else:
         axf.set_visible(False)
     fig.tight_layout()
-    cap = ("K_I from the J-integral for each contour at every converged load step (invalid contour "
-           "evaluations left out), against the applied stress; right: the same as the geometry factor "
-           "F. Straight lines: references K = F σ √(πa).")
+    if use_F:
+        cap = ("K_I from the J-integral for each contour at every converged load step (invalid contour "
+               "evaluations left out), against the applied stress; right: the same as the geometry factor "
+               "F. Straight lines: references K = F σ √(πa).")
+    else:
+        cap = ("K_I from the J-integral for each contour at every converged load step (invalid contour "
+               "evaluations left out), against the load; right: K_I per unit load. Straight lines: references.")
     return Plot(fig, "K_I against load", cap + (" " + " ".join(note) if note else ""), P.ref_strings(used),
                 refs.notes)
 
