@@ -51,3 +51,17 @@ add_subdirectory(reference)
 add_subdirectory(solver)
 add_subdirectory(verification)
 add_subdirectory(benchmarks)
+
+# The report generator's own test (Debian's Python sees matplotlib and h5py; see README).
+add_test(NAME report.generator COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/reports/tests/test_report.py)
+set_tests_properties(report.generator PROPERTIES LABELS unit TIMEOUT 300)
+
+# The quick verification campaign: every case at coarse resolution with its checks (README's
+# main job runs the same command). The full studies: label `campaign`.
+add_test(NAME verification.campaign_quick
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/verification/tests/check_campaign.py $<TARGET_FILE:perisif>
+                 ${CMAKE_BINARY_DIR}/campaign-quick ${CMAKE_SOURCE_DIR}/verification/known_shortfalls.toml
+                 --threads 2)
+set_tests_properties(verification.campaign_quick PROPERTIES LABELS verification TIMEOUT 1800)
+add_test(NAME campaign.full COMMAND perisif campaign full --out ${CMAKE_BINARY_DIR}/campaign-full)
+set_tests_properties(campaign.full PROPERTIES LABELS campaign TIMEOUT 36000)

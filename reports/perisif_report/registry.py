@@ -43,16 +43,9 @@ class Builder:
     order: int
 
 
-# Figure names the campaign runner (verification/cases/cases.cpp) writes in checks[].figure,
-# mapped to the names of the builders here. Matching is also case-insensitive.
-FIGURE_ALIASES = {
-    "edge_crack_K_vs_load": "k_vs_load",
-    "kalthoff_damage": "damage",
-    "kalthoff_K_t": "k_vs_time",
-    "pressurized_K_t": "k_vs_time",
-    "K_t": "k_vs_time",
-    "K_vs_load": "k_vs_load",
-}
+# checks[].figure (verification/cases/cases.cpp) uses the builders' names; matching is
+# case-insensitive.
+FIGURE_ALIASES: dict = {}
 
 
 def figure_name(name: str) -> str:

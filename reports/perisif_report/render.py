@@ -228,8 +228,15 @@ def _check_table_html(m: Model) -> str:
          "<th>rel. deviation</th><th>tolerance (reason)</th><th>result</th><th>figure</th><th>run</th></tr>"]
     for c in m.checks:
         cls, word = ("pass", "PASS") if c.passed is True else (("fail", "FAIL") if c.passed is False else ("na", "n/a"))
-        fig = (f'<a href="#{_e(c.figure.anchor)}">{_e(c.figure.title)}</a>' if c.figure else
-               (f'<span class="verdict-fail">missing: {_e(c.figure_key)}</span>' if c.figure_key else "—"))
+        run_figs = [f for f in m.ctx.figures if c.run is not None and f.run is c.run]
+        if c.figure:
+            fig = f'<a href="#{_e(c.figure.anchor)}">{_e(c.figure.title)}</a>'
+        elif c.figure_key:
+            fig = f'<span class="verdict-fail">missing: {_e(c.figure_key)}</span>'
+        elif run_figs:  # no figure named: point at the run's figures
+            fig = f'<span class=small><a href="#{_e(run_figs[0].anchor)}">figures of the run</a></span>'
+        else:
+            fig = "—"
         if c.run_dir:
             rel = _rel(c.run_dir, m.out_dir)
             run = (f'<a href="{_e(rel)}/">{_e(os.path.basename(c.run_dir))}</a>'

@@ -139,13 +139,15 @@ struct HistoryRecorder {
     io::History h;
     std::size_t n_contours = 0;
     explicit HistoryRecorder(const Scene& scene) {
+        // 2D quantities are per unit thickness.
+        const std::string J = scene.discretization.dimension == 2 ? "J/m" : "J";
         h.add_column("step", "1");
         h.add_column("time", "s");
         h.add_column("load_factor", "1");
-        h.add_column("energy/kinetic", "J");
-        h.add_column("energy/strain", "J");
-        h.add_column("energy/external_work", "J");
-        h.add_column("energy/dissipated", "J");
+        h.add_column("energy/kinetic", J);
+        h.add_column("energy/strain", J);
+        h.add_column("energy/external_work", J);
+        h.add_column("energy/dissipated", J);
         h.add_column("bonds_broken", "1");
         h.add_column("fire/iterations", "1");
         h.add_column("fire/residual", "1");
@@ -408,10 +410,13 @@ RunSummary run_scene(const RunOptions& opt) {
         rec.record_j(e);
         if (e.tip.found) tip = e.tip.position;
     };
-    // The energy bound of a dynamic run: kinetic + strain energy may exceed the external work
-    // (plus the initial energy) by at most 10 %: Verlet's energy error for a step load is a few
-    // per cent (measured 2 % on elastic_block), a blow-up grows without bound.
-    constexpr double kEnergyBound = 0.10;
+    // The energy bound of a dynamic run: from step 20 on, kinetic + strain energy may exceed the
+    // external work (plus the initial energy) by at most 25 %. Verlet's energy error for a step
+    // load is a few per cent (measured 2 % on elastic_block), larger only in the first steps of a
+    // ramp (15 % at step 2 of pressurized_crack); a blow-up grows by orders of magnitude within a
+    // few steps, so the margin costs nothing in detection.
+    constexpr double kEnergyBound = 0.25;
+    constexpr long kEnergyCheckFrom = 20;
     double initial_energy = resumed ? resumed->initial_energy : 0;
     struct Snapshot {
         VecField u, v;
@@ -424,7 +429,7 @@ RunSummary run_scene(const RunOptions& opt) {
         if (!quasi_static) {
             if (model.step == 0) initial_energy = en.kinetic + en.strain;
             const double allowed = (1 + kEnergyBound) * std::max(en.external_work, 0.0) + initial_energy;
-            if (en.kinetic + en.strain > allowed * (1 + 1e-12) + 1e-300) {
+            if (model.step >= kEnergyCheckFrom && en.kinetic + en.strain > allowed * (1 + 1e-12) + 1e-300) {
                 energy_failure = fmt::format(
                     "energy bound exceeded at step {} (t = {:.6g} s): kinetic + strain = {:.6g} J > (1 + {}) × "
                     "external work {:.6g} J + initial {:.6g} J — the solution is diverging (Δt = {:.4g} s, computed "
@@ -624,7 +629,8 @@ RunSummary run_scene(const RunOptions& opt) {
                    {"dissipated", en.dissipated()}};
     r["bonds_broken"] = model.bonds_broken;
     if (!quasi_static)
-        r["energy_bound"] = fmt::format("kinetic + strain <= (1 + {}) x external work + initial energy", kEnergyBound);
+        r["energy_bound"] = fmt::format("kinetic + strain <= (1 + {}) x external work + initial energy, from step {}",
+                                        kEnergyBound, kEnergyCheckFrom);
     if (diverged) r["last_good_state"] = {{"step", good.step}, {"time", good.time}};
     if (quasi_static) {
         long unconverged = 0;

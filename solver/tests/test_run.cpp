@@ -4,9 +4,13 @@
 #include <filesystem>
 #include <fstream>
 
+#include <cmath>
+
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "app/run.hpp"
+#include "io/h5_file.hpp"
 #include "io/history.hpp"
 #include "io/json_result.hpp"
 #include "io/vtk_fields.hpp"
@@ -85,6 +89,120 @@ TEST(Run, BadInputExitsTwoAndLeavesEarlierRunUntouched) {
     }
     EXPECT_EQ(run_cli("/nonexistent/scene.toml --quiet"), 2);
     EXPECT_EQ(run_cli(kScene.string() + " --quiet --out /proc/perisif-cannot-write"), 2);
+}
+
+/// A small dynamic scene that exercises everything a checkpoint must carry: fracture, a
+/// prescribed velocity, the J-integral's tip history and field frames.
+fs::path fracturing_scene() {
+    const fs::path p = kScratch / "fracturing.toml";
+    fs::create_directories(kScratch);
+    std::ofstream(p) << R"([scene]
+name = "fracturing_strip"
+[geometry]
+size = [0.06, 0.03]
+[[geometry.notch]]
+name = "notch"
+start = [0.0, 0.015]
+end = [0.015, 0.015]
+[discretization]
+dimension = 2
+dx = 1e-3
+m = 3
+[material]
+E = 190e9
+nu = 0.3
+rho = 8000.0
+G_c = 200.0
+[fracture]
+enabled = true
+no_fail = ["top", "bottom"]
+[[set]]
+name = "top"
+kind = "box"
+min = [-1, 0.029]
+[[set]]
+name = "bottom"
+kind = "box"
+max = [1, 0.001]
+[[load]]
+set = "top"
+kind = "velocity"
+component = "y"
+value = 20.0
+[[load]]
+set = "bottom"
+kind = "velocity"
+component = "y"
+value = -20.0
+[solver]
+steps = 120
+[jintegral]
+enabled = true
+contours = [0.012]
+interval = 10
+[output]
+field_interval = 30
+history_interval = 10
+)";
+    return p;
+}
+
+TEST(Run, RestartFromCheckpointIsBitwiseIdentical) {
+    const fs::path scene = fracturing_scene();
+    const fs::path a = kScratch / "uninterrupted", b = kScratch / "interrupted";
+    fs::remove_all(a);
+    fs::remove_all(b);
+    RunOptions o;
+    o.scene_file = scene;
+    o.quiet = true;
+    o.threads = 2;
+    o.out_dir = a;
+    ASSERT_TRUE(run_scene(o).ok);
+    o.out_dir = b;
+    o.stop_after_step = 50; // as if SIGINT arrived after step 50
+    const RunSummary s = run_scene(o);
+    EXPECT_FALSE(s.ok);
+    EXPECT_EQ(io::read_json(b / "result.json")["status"], "interrupted");
+    ASSERT_TRUE(fs::exists(b / "checkpoint.h5"));
+    RunOptions r;
+    r.restart = b;
+    r.quiet = true;
+    r.threads = 2;
+    ASSERT_TRUE(run_scene(r).ok);
+    const nlohmann::json ra = io::read_json(a / "result.json"), rb = io::read_json(b / "result.json");
+    EXPECT_GT(ra["bonds_broken"].get<long>(), 0) << "the scene should fracture";
+    EXPECT_EQ(ra["bonds_broken"], rb["bonds_broken"]);
+    EXPECT_EQ(ra["energy"], rb["energy"]); // bit for bit (JSON prints doubles round-trip)
+    const io::History ha = io::History::read_h5(a / "history.h5"), hb = io::History::read_h5(b / "history.h5");
+    ASSERT_EQ(ha.rows(), hb.rows());
+    for (const auto& c : ha.columns()) {
+        const auto& other = hb.column(c.name);
+        for (std::size_t i = 0; i < c.values.size(); ++i)
+            if (!(std::isnan(c.values[i]) && std::isnan(other[i]))) ASSERT_EQ(c.values[i], other[i]) << c.name << " row " << i;
+    }
+    io::H5Reader fa(a / "final_state.h5"), fb(b / "final_state.h5");
+    for (const char* d : {"ux", "uy", "damage"}) EXPECT_EQ(fa.read_dataset<double>(d), fb.read_dataset<double>(d)) << d;
+    // The restarted directory has the whole field series.
+    EXPECT_EQ(io::read_vtu(b / "fields" / "frame_00001.vtu").time, io::read_vtu(a / "fields" / "frame_00001.vtu").time);
+}
+
+TEST(Run, OneAndTwoThreadsAgree) {
+    const fs::path scene = fracturing_scene();
+    std::vector<double> u[2];
+    for (int t : {1, 2}) {
+        RunOptions o;
+        o.scene_file = scene;
+        o.quiet = true;
+        o.threads = t;
+        o.out_dir = kScratch / fmt::format("threads{}", t);
+        o.force = true;
+        ASSERT_TRUE(run_scene(o).ok);
+        u[t - 1] = io::H5Reader(o.out_dir / "final_state.h5").read_dataset<double>("ux");
+    }
+    ASSERT_EQ(u[0].size(), u[1].size());
+    double scale = 0;
+    for (double x : u[0]) scale = std::max(scale, std::abs(x));
+    for (std::size_t i = 0; i < u[0].size(); ++i) EXPECT_NEAR(u[0][i], u[1][i], 1e-12 * scale); // issue 3
 }
 
 } // namespace

@@ -161,7 +161,7 @@ int make_report(const fs::path& out, const std::vector<fs::path>& inputs) {
         fmt::print(stderr, "perisif: report generator {} not found\n", script.string());
         return 1;
     }
-    std::string cmd = "/usr/bin/python3 " + shell_quote(script.string()) + " --out " + shell_quote(out.string());
+    std::string cmd = "/usr/bin/python3 " + shell_quote(script.string()) + " --check --quiet --out " + shell_quote(out.string());
     for (const auto& i : inputs) cmd += " " + shell_quote(i.string());
     const int rc = std::system(cmd.c_str());
     return WIFEXITED(rc) ? WEXITSTATUS(rc) : 1;
@@ -186,7 +186,7 @@ int run_campaign(const CampaignOptions& opt) {
                 fmt::print(stderr, " {} ({:.1f} s){}\n", ex.skipped ? "up to date" : (ex.outcome.ok ? "done" : "FAILED"),
                            ex.seconds, ex.error.empty() ? "" : ": " + ex.error);
             runs[spec.name] = ex.outcome;
-            const auto& r = ex.outcome.result;
+            const nlohmann::json r = ex.outcome.result.is_object() ? ex.outcome.result : nlohmann::json::object();
             const bool pd = spec.method == RunSpec::Method::PD;
             nlohmann::json size = nullptr;
             if (pd && r.contains("model")) size = r["model"]["particles"];
@@ -195,10 +195,15 @@ int run_campaign(const CampaignOptions& opt) {
                                 {"dir", "runs/" + spec.name}, {"dx", spec.dx}, {"m", spec.m}, {"size", size},
                                 {"wall_time_s", r.value("wall_time_s", ex.seconds)},
                                 {"threads", r.value("threads", omp_get_max_threads())}, {"ok", ex.outcome.ok},
-                                {"error", ex.error}});
+                                {"failure", ex.error}});
         }
         for (Check& ch : c.checks(runs, opt.level)) checks.push_back(std::move(ch));
     }
+    // Each run's error for the accuracy-against-cost chart: the relative error of its primary check.
+    for (auto& entry : run_list)
+        for (const Check& c : checks)
+            if (c.primary && c.run == entry["name"] && std::isfinite(c.value) && c.reference != 0)
+                entry["rel_error"] = c.tolerance_kind == "upper" ? c.value : std::abs(c.value - c.reference) / std::abs(c.reference);
 
     nlohmann::json checks_json = nlohmann::json::array();
     std::size_t passed = 0;

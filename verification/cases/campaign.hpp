@@ -48,6 +48,7 @@ struct Check {
     std::string tolerance_reason;
     bool pass = false;
     std::string run, figure, note;
+    bool primary = false; ///< this check's relative error is the run's error in the cost chart
 };
 
 using Runs = std::map<std::string, RunOutcome>;

@@ -74,8 +74,11 @@ Case edge_crack() {
         std::vector<RunSpec> r;
         // Quick: dx = 2 mm and 0.1 MPa load steps (the paper's 0.05 MPa in the full campaign).
         if (level == Level::Quick) {
+            // The initiation step of a load-controlled plate runs the crack through it: FIRE cannot
+            // converge there, so its budget is capped (the step is marked unconverged).
             r.push_back(pd("edge_crack", "edge_crack.toml", 2e-3, 3, {{"solver.load_increment", "0.1"},
-                                                                       {"solver.fire_tolerance", "1e-4"}}));
+                                                                       {"solver.fire_tolerance", "1e-4"},
+                                                                       {"solver.fire_max_iterations", "3000"}}));
             r.push_back({"edge_crack_fem", RunSpec::Method::FemEdgeCrack, "edge_crack.toml",
                          {{"fem.levels", "[0, 1]"}}, 0, 0});
         } else {
@@ -114,7 +117,8 @@ Case edge_crack() {
                                       "deal.II, same plate, finest level (edge_crack_fem)", 0.03,
                                       "issue 5: PD J-integral at m = 3 against the converged FEM factor");
             ch.run = pd_run;
-            ch.figure = "edge_crack_K_vs_load";
+            ch.figure = "k_vs_load";
+            ch.primary = k == 1; // the middle contour measures the run's accuracy in the cost chart
             out.push_back(ch);
         }
         const auto [lo, hi] = std::minmax_element(ratios.begin(), ratios.end());
@@ -123,6 +127,7 @@ Case edge_crack() {
                                    "path independence (J is contour independent)",
                                    "issue 5: < 2 % between 2r = 20, 40, 60 mm");
         spread.run = pd_run;
+        spread.figure = "path_independence";
         out.push_back(spread);
         // Initiation: the load step at which the tip first advanced ≥ dx.
         const auto len = col(*r, "tip/length");
@@ -169,24 +174,32 @@ Case kalthoff() {
     c.description = "Kalthoff–Winkler half model: crack path (16.5 m/s) and SIFs (200 MPa step)";
     c.runs = [](Level level) {
         std::vector<RunSpec> r;
-        const std::vector<double> dxs = level == Level::Quick ? std::vector<double>{1e-3}
+        const std::vector<double> dxs = level == Level::Quick ? std::vector<double>{0.5e-3}
                                                               : std::vector<double>{2e-3, 1e-3, 0.5e-3, 0.25e-3};
-        for (double dx : dxs) r.push_back(pd("kw_impact", "kalthoff_winkler_impact.toml", dx, 3));
+        // J (and so the tip) every 5 steps: ~1.5 mm of growth between samples at 0.6 c_R.
         for (double dx : dxs)
-            r.push_back(pd("kw_sif", "kalthoff_winkler.toml", dx, 3, {{"solver.end_time", "30e-6"},
-                                                                    {"fracture.enabled", "false"},
-                                                                    {"jintegral.interval", "5"},
-                                                                    {"output.history_interval", "5"}}));
+            r.push_back(pd("kw_impact", "kalthoff_winkler_impact.toml", dx, 3,
+                           {{"jintegral.interval", "5"}, {"output.history_interval", "5"}}));
+        for (double dx : dxs) {
+            // The paper's contours 2r = 3.75, 7.5, 15 mm, those at least 2δ = 6 dx wide.
+            std::string contours;
+            for (double side : {3.75e-3, 7.5e-3, 15e-3})
+                if (side >= 6 * dx) contours += (contours.empty() ? "" : ", ") + fmt::format("{:g}", side);
+            r.push_back(pd("kw_sif", "kalthoff_winkler.toml", dx, 3,
+                           {{"solver.end_time", "30e-6"}, {"fracture.enabled", "false"},
+                            {"jintegral.contours", "[" + contours + "]"}, {"jintegral.interval", "5"},
+                            {"output.history_interval", "5"}}));
+        }
         if (level == Level::Quick)
             r.push_back({"kw_fem", RunSpec::Method::FemKalthoff, "kalthoff_winkler.toml",
-                         {{"fem.cell_sizes", "[2e-3, 1e-3]"}, {"fem.dt_halving", "false"}}, 0, 0});
+                         {{"fem.cell_sizes", "[1e-3, 5e-4]"}, {"fem.dt_halving", "false"}}, 0, 0});
         else
             r.push_back({"kw_fem", RunSpec::Method::FemKalthoff, "kalthoff_winkler.toml", {}, 0, 0});
         return r;
     };
     c.checks = [name = c.name](const Runs& runs, Level level) {
         std::vector<Check> out;
-        const double dx = level == Level::Quick ? 1e-3 : 0.5e-3;
+        const double dx = level == Level::Quick ? 0.5e-3 : 0.25e-3; // the finest of the level
         const std::string imp = pd_name("kw_impact", dx, 3), sif = pd_name("kw_sif", dx, 3);
         const analytical::WaveSpeeds ws =
             analytical::wave_speeds({{190e9, 0.3, true}, 8000}); // the scene's steel, plane strain
@@ -205,7 +218,7 @@ Case kalthoff() {
             out.push_back(ci);
             std::vector<double> px, py, tt, ll;
             for (std::size_t i = i0; i < t.size(); ++i) {
-                if (len[i] <= 0.010) px.push_back(x[i]), py.push_back(y[i]);
+                if (len[i] <= 0.020) px.push_back(x[i]), py.push_back(y[i]);
                 const bool near_edge = x[i] > 0.1 - 6 * dx || y[i] > 0.1 - 6 * dx;
                 if (!near_edge) tt.push_back(t[i]), ll.push_back(len[i]);
             }
@@ -225,7 +238,7 @@ Case kalthoff() {
             Check ca = band_check("crack angle from the notch (deg)", name, angle, 63, 72,
                                   "experiment ≈ 70°, paper 68–70° (cases.md §2)", "issue 5 band");
             ca.run = imp;
-            ca.figure = "kalthoff_damage";
+            ca.figure = "damage";
             out.push_back(ca);
             const double v = tt.size() >= 3 ? slope(tt, ll, false) : NAN;
             Check cv = band_check("crack speed / c_R", name, v / ws.c_R, 0.55, 0.68,
@@ -285,7 +298,8 @@ Case kalthoff() {
                                    rms, 0.10, "deal.II elastodynamic, same half model, finest mesh (kw_fem)",
                                    "issue 5: below 10 % of the peak K_II at dx ≤ 0.5 mm");
             ck.run = sif;
-            ck.figure = "kalthoff_K_t";
+            ck.figure = "k_vs_time";
+            ck.primary = k == 0;
             out.push_back(ck);
         }
         return out;
@@ -306,7 +320,9 @@ Case pressurized() {
     c.runs = [](Level level) {
         std::vector<RunSpec> r;
         const double dx = level == Level::Quick ? 0.1 : 0.05;
-        r.push_back(pd("pc_t0_10ms", "pressurized_crack.toml", dx, 3, {{"solver.end_time", "4e-3"}}));
+        // J every 2 steps: the dip before the Rayleigh arrival (0.37 ms) needs samples.
+        r.push_back(pd("pc_t0_10ms", "pressurized_crack.toml", dx, 3,
+                       {{"solver.end_time", "4e-3"}, {"jintegral.interval", "2"}, {"output.history_interval", "2"}}));
         // Quasi-static reference of the same scene (FIRE), fracture off, at P0.
         r.push_back(pd("pc_static", "pressurized_crack.toml", dx, 3,
                        {{"solver.mode", "quasi_static"}, {"solver.load_increment", "1"}, {"solver.load_steps", "1"},
@@ -321,17 +337,29 @@ Case pressurized() {
         const double K_static = analytical::partially_pressurised_K({1.5, 0.75, 1.0}); // per unit p
         const std::string dyn = pd_name("pc_t0_10ms", dx, 3);
         if (const RunOutcome* r = get(runs, dyn)) {
-            const auto t = col(*r, "time"), K = col(*r, "J/contour0/K_I");
+            // The paper's K = sgn(J) sqrt(E' |J|): negative while J_1 < 0, i.e. while the bulge
+            // of the loaded faces reaches the tip ahead of the Rayleigh wave.
+            const auto t = col(*r, "time"), J = col(*r, "J/contour0/J1");
+            const double Ep = 30.2e9 / (1 - 0.25 * 0.25); // the scene's E' (plane strain)
             const double tR = 0.75 / ws.c_R;
             double kmin = INFINITY;
             for (std::size_t i = 0; i < t.size(); ++i)
-                if (t[i] > 0 && t[i] < tR) kmin = std::min(kmin, K[i]);
-            Check dip = upper_check("min K_I before the Rayleigh arrival (MPa√m)", name, kmin / 1e6, 0.0,
-                                    "paper §4: K first dips negative (surface bulge before the Rayleigh wave)",
-                                    "sign only");
+                if (t[i] > 0 && t[i] < tR) kmin = std::min(kmin, std::copysign(std::sqrt(Ep * std::abs(J[i])), J[i]));
+            Check dip{"min sgn(J) sqrt(E'|J|) before the Rayleigh arrival (MPa√m)", name, kmin / 1e6, 0.0,
+                      "paper §4: K first dips negative (surface bulge before the Rayleigh wave)", 0.0, "upper",
+                      "sign only: strictly negative"};
+            dip.pass = std::isfinite(kmin) && kmin < 0;
+            dip.note = fmt::format("t_R = {:.3g} ms", tR * 1e3);
             dip.run = dyn;
-            dip.figure = "pressurized_K_t";
+            dip.figure = "k_vs_time";
             out.push_back(dip);
+            // ... then rises: positive at the end of the run.
+            const auto K = col(*r, "J/contour0/K_I");
+            Check rise{"K_I at the end of the run (MPa√m)", name, K.back() / 1e6, 0.0,
+                       "paper §4: K rises after the Rayleigh arrival", 0.0, "lower", "sign only: positive"};
+            rise.pass = K.back() > 0;
+            rise.run = dyn;
+            out.push_back(rise);
         } else {
             out.push_back(missing("K_I(t) dip", name, dyn));
         }
@@ -344,6 +372,7 @@ Case pressurized() {
                                       "PD J-integral at m = 3 (issue 4's 3 % for a centre crack); the 30 m box "
                                       "adds < 1 % finite-width effect (2a/W = 0.1)");
             cs.run = st;
+            cs.primary = true;
             out.push_back(cs);
         } else {
             out.push_back(missing("static K_I/p", name, st));
