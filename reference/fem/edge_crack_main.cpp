@@ -18,7 +18,8 @@ namespace {
 using nlohmann::json;
 
 json ring_json(const RingResult& r) {
-    return {{"side", r.side}, {"K_I", r.K_I}, {"K_II", r.K_II}, {"J", r.J}, {"K_from_J", r.K_from_J}};
+    return {
+        {"side", r.side}, {"K_I", r.K_I}, {"K_II", r.K_II}, {"J", r.J}, {"K_from_J", r.K_from_J}};
 }
 
 json edge_crack_json(const StaticSetup& setup, const StaticResult& result) {
@@ -28,38 +29,60 @@ json edge_crack_json(const StaticSetup& setup, const StaticResult& result) {
     json j;
     j["case"] = "static_crack";
     j["geometry"] = {{"origin", {g.x0, g.y0}}, {"size", {g.Lx, g.Ly}}, {"crack_y", g.crack_y},
-                     {"a", g.crack_length}, {"a_over_W", alpha}, {"H_over_W", g.Ly / g.Lx}};
-    j["material"] = {{"E", p.material.E}, {"nu", p.material.nu}, {"rho", p.material.rho},
+                     {"a", g.crack_length},    {"a_over_W", alpha},    {"H_over_W", g.Ly / g.Lx}};
+    j["material"] = {{"E", p.material.E},
+                     {"nu", p.material.nu},
+                     {"rho", p.material.rho},
                      {"plane", p.material.plane_stress ? "stress" : "strain"},
                      {"E_prime", p.material.E_prime()}};
     j["sigma"] = p.sigma_nominal;
     const StaticOptions& o = setup.options;
-    j["fem"] = {{"degree", o.degree}, {"coarse_cell", o.coarse_cell}, {"levels", o.levels},
-                {"tip_refinements", o.tip_refinements}, {"tip_radius", o.tip_radius},
-                {"ring_sides", p.rings.sides}, {"ring_width", p.rings.ring_width},
-                {"linear_solver", o.linear_solver == StaticOptions::LinearSolver::CG ? "cg" : "direct"},
-                {"supports", p.dirichlet.empty() ? "minimal gauge: u at (x0+Lx, crack_y), u_y at the tip"
-                                                 : "scene Dirichlet loads"}};
+    j["fem"] = {
+        {"degree", o.degree},
+        {"coarse_cell", o.coarse_cell},
+        {"levels", o.levels},
+        {"tip_refinements", o.tip_refinements},
+        {"tip_radius", o.tip_radius},
+        {"ring_sides", p.rings.sides},
+        {"ring_width", p.rings.ring_width},
+        {"linear_solver", o.linear_solver == StaticOptions::LinearSolver::CG ? "cg" : "direct"},
+        {"supports", p.dirichlet.empty() ? "minimal gauge: u at (x0+Lx, crack_y), u_y at the tip"
+                                         : "scene Dirichlet loads"}};
     json levels = json::array();
     for (const auto& l : result.levels) {
         json rings = json::array();
-        for (const auto& r : l.rings) rings.push_back(ring_json(r));
-        levels.push_back({{"level", l.level}, {"n_cells", l.n_cells}, {"n_dofs", l.n_dofs},
-                          {"h_min", l.h_min}, {"h_max", l.h_max}, {"K_I", l.K_I}, {"K_II", l.K_II},
-                          {"F", l.F}, {"ring_spread", l.ring_spread}, {"reaction", l.reaction},
-                          {"seconds", l.seconds}, {"rings", rings}});
+        for (const auto& r : l.rings)
+            rings.push_back(ring_json(r));
+        levels.push_back({{"level", l.level},
+                          {"n_cells", l.n_cells},
+                          {"n_dofs", l.n_dofs},
+                          {"h_min", l.h_min},
+                          {"h_max", l.h_max},
+                          {"K_I", l.K_I},
+                          {"K_II", l.K_II},
+                          {"F", l.F},
+                          {"ring_spread", l.ring_spread},
+                          {"reaction", l.reaction},
+                          {"seconds", l.seconds},
+                          {"rings", rings}});
     }
     j["levels"] = levels;
     const StaticLevelResult& fin = result.levels.back();
-    json final_ = {{"level", fin.level}, {"n_dofs", fin.n_dofs}, {"F", fin.F}, {"K_I", fin.K_I},
-                   {"K_I_over_sigma", fin.K_I / p.sigma_nominal}, {"K_II", fin.K_II},
-                   {"ring_spread", fin.ring_spread}, {"seconds", fin.seconds}};
+    json final_ = {{"level", fin.level},
+                   {"n_dofs", fin.n_dofs},
+                   {"F", fin.F},
+                   {"K_I", fin.K_I},
+                   {"K_I_over_sigma", fin.K_I / p.sigma_nominal},
+                   {"K_II", fin.K_II},
+                   {"ring_spread", fin.ring_spread},
+                   {"seconds", fin.seconds}};
     if (result.levels.size() > 1) {
         const double prev = result.levels[result.levels.size() - 2].F;
         final_["F_change_from_previous_level"] = (fin.F - prev) / prev;
     }
     double kj = 0;
-    for (const auto& r : fin.rings) kj += r.K_from_J / fin.rings.size();
+    for (const auto& r : fin.rings)
+        kj += r.K_from_J / fin.rings.size();
     final_["K_from_J_over_K_I"] = kj / fin.K_I;
     j["final"] = final_;
     // Approximations for other geometries, reported beside the FE result as the paper plotted

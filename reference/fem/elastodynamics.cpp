@@ -68,11 +68,20 @@ public:
     }
     void vmult(Vector<double>& dst, const Vector<double>& src) const {
         switch (degree_) {
-        case 1: matrix_free_.cell_loop(&ElasticityOperator::apply<1>, this, dst, src, true); break;
-        case 2: matrix_free_.cell_loop(&ElasticityOperator::apply<2>, this, dst, src, true); break;
-        case 3: matrix_free_.cell_loop(&ElasticityOperator::apply<3>, this, dst, src, true); break;
-        case 4: matrix_free_.cell_loop(&ElasticityOperator::apply<4>, this, dst, src, true); break;
-        default: throw std::invalid_argument("ElasticityOperator: degree 1 to 4 only");
+        case 1:
+            matrix_free_.cell_loop(&ElasticityOperator::apply<1>, this, dst, src, true);
+            break;
+        case 2:
+            matrix_free_.cell_loop(&ElasticityOperator::apply<2>, this, dst, src, true);
+            break;
+        case 3:
+            matrix_free_.cell_loop(&ElasticityOperator::apply<3>, this, dst, src, true);
+            break;
+        case 4:
+            matrix_free_.cell_loop(&ElasticityOperator::apply<4>, this, dst, src, true);
+            break;
+        default:
+            throw std::invalid_argument("ElasticityOperator: degree 1 to 4 only");
         }
     }
 
@@ -86,9 +95,8 @@ private:
             phi.gather_evaluate(src, EvaluationFlags::gradients);
             for (const unsigned q : phi.quadrature_point_indices()) {
                 const auto eps = phi.get_symmetric_gradient(q);
-                phi.submit_symmetric_gradient(lambda_ * trace(eps) * unit_symmetric_tensor<2>() +
-                                                  2 * mu_ * eps,
-                                              q);
+                phi.submit_symmetric_gradient(
+                    lambda_ * trace(eps) * unit_symmetric_tensor<2>() + 2 * mu_ * eps, q);
             }
             phi.integrate_scatter(EvaluationFlags::gradients, dst);
         }
@@ -177,13 +185,13 @@ void ExplicitElastodynamics::setup_system() {
         auto dofs = dirichlet_dofs(dof_handler, problem.geometry, d);
         if (d.kind == DirichletLoad::Kind::Velocity)
             velocity_dofs.push_back({std::move(dofs), d.value, d.profile});
-        else fixed_dofs.insert(fixed_dofs.end(), dofs.begin(), dofs.end());
+        else
+            fixed_dofs.insert(fixed_dofs.end(), dofs.begin(), dofs.end());
     }
     const Point2 tip = problem.geometry.tip();
     integral = std::make_unique<InteractionIntegral>(dof_handler, problem.material,
                                                      Point<2>(tip[0], tip[1]),
-                                                     Tensor<1, 2>({1.0, 0.0}), problem.rings,
-                                                     true);
+                                                     Tensor<1, 2>({1.0, 0.0}), problem.rings, true);
 }
 
 // The stiffness is applied matrix-free (ElasticityOperator); what is assembled here is the lumped
@@ -201,12 +209,14 @@ void ExplicitElastodynamics::assemble_system() {
         cell_mass = 0;
         for (unsigned i = 0; i < n; ++i)
             for (const unsigned q : mass_values.quadrature_point_indices())
-                cell_mass(i) += rho * mass_values.shape_value(i, q) * mass_values.shape_value(i, q) *
-                                mass_values.JxW(q);
+                cell_mass(i) += rho * mass_values.shape_value(i, q) *
+                                mass_values.shape_value(i, q) * mass_values.JxW(q);
         cell->get_dof_indices(dofs);
-        for (unsigned i = 0; i < n; ++i) lumped_mass(dofs[i]) += cell_mass(i);
+        for (unsigned i = 0; i < n; ++i)
+            lumped_mass(dofs[i]) += cell_mass(i);
     }
-    for (unsigned i = 0; i < lumped_mass.size(); ++i) inverse_mass(i) = 1.0 / lumped_mass(i);
+    for (unsigned i = 0; i < lumped_mass.size(); ++i)
+        inverse_mass(i) = 1.0 / lumped_mass(i);
 
     const AffineConstraints<double> none; // uniform mesh: no hanging nodes
     traction_vectors.clear();
@@ -243,10 +253,12 @@ double ExplicitElastodynamics::stable_time_step() const {
                         mass_values.JxW(q);
         LAPACKFullMatrix<double> A(n, n);
         for (unsigned i = 0; i < n; ++i)
-            for (unsigned j = 0; j < n; ++j) A(i, j) = K(i, j) / std::sqrt(m[i] * m[j]);
+            for (unsigned j = 0; j < n; ++j)
+                A(i, j) = K(i, j) / std::sqrt(m[i] * m[j]);
         A.compute_eigenvalues();
         double l = 0;
-        for (unsigned i = 0; i < n; ++i) l = std::max(l, A.eigenvalue(i).real());
+        for (unsigned i = 0; i < n; ++i)
+            l = std::max(l, A.eigenvalue(i).real());
         by_shape[key] = l;
         lambda_max = std::max(lambda_max, l);
     }
@@ -262,19 +274,23 @@ void ExplicitElastodynamics::external_force(double t, Vector<double>& out) const
 void ExplicitElastodynamics::impose_velocities(double t) {
     for (const auto& vd : velocity_dofs) {
         const double value = vd.value * vd.profile(t);
-        for (const auto i : vd.dofs) v(i) = value;
+        for (const auto i : vd.dofs)
+            v(i) = value;
     }
 }
 
 void ExplicitElastodynamics::accelerations(double t) {
     external_force(t, f);
     stiffness.vmult(Ku, u);
-    for (unsigned i = 0; i < a.size(); ++i) a(i) = inverse_mass(i) * (f(i) - Ku(i));
-    for (const auto i : fixed_dofs) a(i) = 0;
+    for (unsigned i = 0; i < a.size(); ++i)
+        a(i) = inverse_mass(i) * (f(i) - Ku(i));
+    for (const auto i : fixed_dofs)
+        a(i) = 0;
     // A prescribed velocity that is piecewise constant in time has no acceleration; the support
     // supplies the force R = K u − f.
     for (const auto& vd : velocity_dofs)
-        for (const auto i : vd.dofs) a(i) = 0;
+        for (const auto i : vd.dofs)
+            a(i) = 0;
 }
 
 void ExplicitElastodynamics::postprocess(double t) {
@@ -286,7 +302,8 @@ void ExplicitElastodynamics::postprocess(double t) {
         result.J[k].push_back(rings[k].J);
     }
     double kinetic = 0;
-    for (unsigned i = 0; i < v.size(); ++i) kinetic += 0.5 * lumped_mass(i) * v(i) * v(i);
+    for (unsigned i = 0; i < v.size(); ++i)
+        kinetic += 0.5 * lumped_mass(i) * v(i) * v(i);
     result.kinetic.push_back(kinetic);
     result.strain.push_back(0.5 * (u * Ku));
     result.work.push_back(work);
@@ -310,9 +327,9 @@ void ExplicitElastodynamics::solve() {
     const unsigned long substeps = std::lround(options.sample_interval / dt);
     const unsigned long n_samples = std::lround(options.end_time / options.sample_interval);
     const unsigned long frame_every =
-        options.field_interval > 0 ? std::max(1L, std::lround(options.field_interval /
-                                                              options.sample_interval))
-                                   : n_samples;
+        options.field_interval > 0
+            ? std::max(1L, std::lround(options.field_interval / options.sample_interval))
+            : n_samples;
 
     double t = 0;
     impose_velocities(t);
@@ -321,7 +338,8 @@ void ExplicitElastodynamics::solve() {
         // External power of the tractions plus that of the velocity supports (R = K u − f).
         double p = f * v;
         for (const auto& vd : velocity_dofs)
-            for (const auto i : vd.dofs) p += (Ku(i) - f(i)) * v(i);
+            for (const auto i : vd.dofs)
+                p += (Ku(i) - f(i)) * v(i);
         return p;
     };
     power = total_power();
@@ -372,7 +390,8 @@ DynamicRunResult ExplicitElastodynamics::run() {
         const auto it = std::lower_bound(result.t.begin(), result.t.end(), tr - 1e-15);
         const unsigned j = std::min<std::size_t>(it - result.t.begin(), result.t.size() - 1);
         const unsigned i = j == 0 ? 0 : j - 1;
-        const double w = result.t[j] == result.t[i] ? 1 : (tr - result.t[i]) / (result.t[j] - result.t[i]);
+        const double w =
+            result.t[j] == result.t[i] ? 1 : (tr - result.t[i]) / (result.t[j] - result.t[i]);
         double kI = 0, kII = 0;
         for (unsigned k = 0; k < n_rings; ++k) {
             kI += (1 - w) * result.K_I[k][i] + w * result.K_I[k][j];
@@ -393,14 +412,15 @@ std::string label_of(double h, double dt_factor) {
 
 } // namespace
 
-DynamicResult solve_elastodynamic_crack(const DynamicProblem& problem, const DynamicOptions& options,
-                                        const RunOutput& output) {
+DynamicResult solve_elastodynamic_crack(const DynamicProblem& problem,
+                                        const DynamicOptions& options, const RunOutput& output) {
     const auto t0 = Clock::now();
     DynamicResult result;
     result.threads = MultithreadInfo::n_threads();
     result.report_times = options.report_times;
     std::vector<RunSpec> specs;
-    for (const double h : options.cell_sizes) specs.push_back({h, 1.0, label_of(h, 1.0), false});
+    for (const double h : options.cell_sizes)
+        specs.push_back({h, 1.0, label_of(h, 1.0), false});
     specs.back().write_fields = true;
     if (options.dt_halving) {
         const double h = options.cell_sizes.back();
@@ -409,16 +429,18 @@ DynamicResult solve_elastodynamic_crack(const DynamicProblem& problem, const Dyn
     if (output.verbose) {
         std::printf("%-16s %8s %9s %10s %10s %8s", "run", "cells", "dofs", "dt [s]", "dt/dt_crit",
                     "steps");
-        for (const double tr : options.report_times) std::printf("  K_II(%.3gµs)", tr * 1e6);
+        for (const double tr : options.report_times)
+            std::printf("  K_II(%.3gµs)", tr * 1e6);
         std::printf(" %8s\n", "time [s]");
     }
     for (const auto& spec : specs) {
         ExplicitElastodynamics solver(problem, options, output, spec);
         DynamicRunResult r = solver.run();
         if (output.verbose) {
-            std::printf("%-16s %8u %9u %10.3e %10.3f %8lu", r.label.c_str(), r.n_cells, r.n_dofs, r.dt,
-                        r.dt / r.dt_stable, r.n_steps);
-            for (const double k : r.K_II_at) std::printf("  %12.5e", k);
+            std::printf("%-16s %8u %9u %10.3e %10.3f %8lu", r.label.c_str(), r.n_cells, r.n_dofs,
+                        r.dt, r.dt / r.dt_stable, r.n_steps);
+            for (const double k : r.K_II_at)
+                std::printf("  %12.5e", k);
             std::printf(" %8.2f\n", r.seconds);
             std::fflush(stdout);
         }

@@ -37,18 +37,22 @@ std::vector<double> grid_lines(double a, double b, double c, double h) {
     std::vector<double> x{a};
     for (const auto& [from, to] : {std::pair{a, b}, std::pair{b, c}}) {
         const long n = std::max(1L, std::lround((to - from) / h));
-        for (long i = 1; i <= n; ++i) x.push_back(i == n ? to : from + (to - from) * i / n);
+        for (long i = 1; i <= n; ++i)
+            x.push_back(i == n ? to : from + (to - from) * i / n);
     }
     return x;
 }
 
 } // namespace
 
-double geometric_tolerance(const SlitRectangle& g) { return 1e-9 * std::max(g.Lx, g.Ly); }
+double geometric_tolerance(const SlitRectangle& g) {
+    return 1e-9 * std::max(g.Lx, g.Ly);
+}
 
 void make_slit_rectangle(Triangulation<2>& tria, const SlitRectangle& g, double cell_size) {
     const Point2 tip = g.tip();
-    if (!(g.crack_y > g.y0 && g.crack_y < g.y0 + g.Ly && g.crack_length > 0 && g.crack_length < g.Lx))
+    if (!(g.crack_y > g.y0 && g.crack_y < g.y0 + g.Ly && g.crack_length > 0 &&
+          g.crack_length < g.Lx))
         throw std::invalid_argument("make_slit_rectangle: the slit must run inside the body");
     const std::vector<double> xs = grid_lines(g.x0, tip[0], g.x0 + g.Lx, cell_size);
     const std::vector<double> ys = grid_lines(g.y0, g.crack_y, g.y0 + g.Ly, cell_size);
@@ -58,10 +62,12 @@ void make_slit_rectangle(Triangulation<2>& tria, const SlitRectangle& g, double 
 
     std::vector<Point<2>> vertices;
     for (unsigned j = 0; j <= ny; ++j)
-        for (unsigned i = 0; i <= nx; ++i) vertices.emplace_back(xs[i], ys[j]);
+        for (unsigned i = 0; i <= nx; ++i)
+            vertices.emplace_back(xs[i], ys[j]);
     // Lower copies of the crack-line vertices, from the crack mouth up to the tip (exclusive).
     const unsigned first_copy = vertices.size();
-    for (unsigned i = 0; i < ic; ++i) vertices.emplace_back(xs[i], ys[jc]);
+    for (unsigned i = 0; i < ic; ++i)
+        vertices.emplace_back(xs[i], ys[jc]);
 
     auto vertex = [&](unsigned i, unsigned j, bool below_crack) {
         if (below_crack && j == jc && i < ic) return first_copy + i;
@@ -84,14 +90,19 @@ void make_slit_rectangle(Triangulation<2>& tria, const SlitRectangle& g, double 
         for (const auto& face : cell->face_iterators()) {
             if (!face->at_boundary()) continue;
             const Point<2> c = face->center();
-            if (std::abs(c[0] - g.x0) < tol) face->set_boundary_id(boundary_id::left);
-            else if (std::abs(c[0] - g.x0 - g.Lx) < tol) face->set_boundary_id(boundary_id::right);
-            else if (std::abs(c[1] - g.y0) < tol) face->set_boundary_id(boundary_id::bottom);
-            else if (std::abs(c[1] - g.y0 - g.Ly) < tol) face->set_boundary_id(boundary_id::top);
+            if (std::abs(c[0] - g.x0) < tol)
+                face->set_boundary_id(boundary_id::left);
+            else if (std::abs(c[0] - g.x0 - g.Lx) < tol)
+                face->set_boundary_id(boundary_id::right);
+            else if (std::abs(c[1] - g.y0) < tol)
+                face->set_boundary_id(boundary_id::bottom);
+            else if (std::abs(c[1] - g.y0 - g.Ly) < tol)
+                face->set_boundary_id(boundary_id::top);
             else if (std::abs(c[1] - g.crack_y) < tol && c[0] < tip[0])
                 face->set_boundary_id(cell->center()[1] > g.crack_y ? boundary_id::crack_upper
                                                                     : boundary_id::crack_lower);
-            else throw std::logic_error("make_slit_rectangle: a boundary face on no known edge");
+            else
+                throw std::logic_error("make_slit_rectangle: a boundary face on no known edge");
         }
 }
 
@@ -132,7 +143,8 @@ void assemble_traction(const DoFHandler<2>& dof, const SlitRectangle& g, const T
     std::vector<types::global_dof_index> dofs(fe.n_dofs_per_cell());
     for (const auto& cell : dof.active_cell_iterators())
         for (const auto f : cell->face_indices()) {
-            if (!cell->face(f)->at_boundary() || !traction_acts_on(cell->face(f), g, load)) continue;
+            if (!cell->face(f)->at_boundary() || !traction_acts_on(cell->face(f), g, load))
+                continue;
             fv.reinit(cell, f);
             cell_rhs = 0;
             for (unsigned i = 0; i < fe.n_dofs_per_cell(); ++i) {
@@ -145,8 +157,8 @@ void assemble_traction(const DoFHandler<2>& dof, const SlitRectangle& g, const T
         }
 }
 
-std::vector<types::global_dof_index> dirichlet_dofs(const DoFHandler<2>& dof, const SlitRectangle& g,
-                                                    const DirichletLoad& load) {
+std::vector<types::global_dof_index>
+dirichlet_dofs(const DoFHandler<2>& dof, const SlitRectangle& g, const DirichletLoad& load) {
     const FiniteElement<2>& fe = dof.get_fe();
     const double tol = geometric_tolerance(g);
     std::vector<types::global_dof_index> out, face_dofs(fe.n_dofs_per_face());
@@ -158,7 +170,8 @@ std::vector<types::global_dof_index> dirichlet_dofs(const DoFHandler<2>& dof, co
                 continue;
             bool inside = true;
             for (const unsigned v : face->vertex_indices())
-                inside = inside && load.region.contains({face->vertex(v)[0], face->vertex(v)[1]}, tol);
+                inside =
+                    inside && load.region.contains({face->vertex(v)[0], face->vertex(v)[1]}, tol);
             if (!inside) continue;
             face->get_dof_indices(face_dofs);
             for (unsigned i = 0; i < face_dofs.size(); ++i) {
@@ -206,7 +219,8 @@ void cell_stiffness(const FEValues<2>& fv, const ElasticMaterial& m, FullMatrix<
                 A(i, j) += (lambda * div[i] * div[j] + 2 * mu * (eps[i] * eps[j])) * w;
     }
     for (unsigned i = 0; i < n; ++i)
-        for (unsigned j = i + 1; j < n; ++j) A(i, j) = A(j, i);
+        for (unsigned j = i + 1; j < n; ++j)
+            A(i, j) = A(j, i);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -272,7 +286,8 @@ InteractionIntegral::InteractionIntegral(const DoFHandler<2>& dof, const Elastic
         for (const auto& qcell : q_dof.active_cell_iterators()) {
             qcell->get_dof_indices(dofs);
             double qmin = 1, qmax = 0;
-            for (const auto i : dofs) qmin = std::min(qmin, q(i)), qmax = std::max(qmax, q(i));
+            for (const auto i : dofs)
+                qmin = std::min(qmin, q(i)), qmax = std::max(qmax, q(i));
             if (qmax > 0 && (with_inertia || qmin < qmax)) {
                 ring.cells.push_back(cell);
                 // The auxiliary fields, q and the weights at this cell's quadrature points do not
@@ -289,8 +304,9 @@ InteractionIntegral::InteractionIntegral(const DoFHandler<2>& dof, const Elastic
                     a.dq[0] = dq[0];
                     a.dq[1] = dq[1];
                     for (unsigned m = 0; m < 2; ++m) {
-                        const auto aux = williams::field(m == 0 ? williams::Mode::I : williams::Mode::II,
-                                                         {x[0], x[1]}, mu, kappa);
+                        const auto aux =
+                            williams::field(m == 0 ? williams::Mode::I : williams::Mode::II,
+                                            {x[0], x[1]}, mu, kappa);
                         for (unsigned i = 0; i < 2; ++i) {
                             a.du1[m][i] = aux.grad[i][0];
                             for (unsigned j = 0; j < 2; ++j) {
@@ -339,14 +355,16 @@ std::vector<RingResult> InteractionIntegral::evaluate(const Vector<double>& u,
                 const double W = 0.5 * (sigma * symmetrize(G));
                 double jp = -W * x.dq[0] + rho * (a[0] * G[0][0] + a[1] * G[1][0]) * x.q;
                 for (unsigned i = 0; i < 2; ++i)
-                    for (unsigned j = 0; j < 2; ++j) jp += sigma[i][j] * G[i][0] * x.dq[j];
+                    for (unsigned j = 0; j < 2; ++j)
+                        jp += sigma[i][j] * G[i][0] * x.dq[j];
                 J += jp * x.JxW;
                 for (unsigned m = 0; m < 2; ++m) {
                     double W12 = 0, ip = 0;
                     for (unsigned i = 0; i < 2; ++i)
                         for (unsigned j = 0; j < 2; ++j) {
                             W12 += sigma[i][j] * x.eps[m][i][j];
-                            ip += (sigma[i][j] * x.du1[m][i] + x.sigma[m][i][j] * G[i][0]) * x.dq[j];
+                            ip +=
+                                (sigma[i][j] * x.du1[m][i] + x.sigma[m][i][j] * G[i][0]) * x.dq[j];
                         }
                     ip -= W12 * x.dq[0];
                     ip += rho * (a[0] * x.du1[m][0] + a[1] * x.du1[m][1]) * x.q;
@@ -378,7 +396,8 @@ public:
                                std::vector<Vector<double>>& out) const override {
         for (unsigned p = 0; p < in.solution_gradients.size(); ++p) {
             Tensor<2, 2> G;
-            for (unsigned c = 0; c < 2; ++c) G[c] = in.solution_gradients[p][c];
+            for (unsigned c = 0; c < 2; ++c)
+                G[c] = in.solution_gradients[p][c];
             const SymmetricTensor<2, 2> s = stress(G, m_);
             const double szz = m_.plane_stress ? 0.0 : m_.nu * (s[0][0] + s[1][1]);
             out[p](0) = s[0][0];
@@ -411,8 +430,8 @@ private:
 
 } // namespace
 
-void write_fields(const std::filesystem::path& file, const DoFHandler<2>& dof, const Vector<double>& u,
-                  const ElasticMaterial& material, unsigned subdivisions,
+void write_fields(const std::filesystem::path& file, const DoFHandler<2>& dof,
+                  const Vector<double>& u, const ElasticMaterial& material, unsigned subdivisions,
                   const Vector<double>* velocity, double time, unsigned cycle) {
     std::filesystem::create_directories(file.parent_path());
     const StressPostprocessor stress_out(material);
@@ -441,14 +460,16 @@ namespace {
 FullMatrix<double> as_matrix(const std::vector<std::vector<double>>& rows) {
     FullMatrix<double> m(rows.size(), rows.empty() ? 0 : rows.front().size());
     for (unsigned i = 0; i < m.m(); ++i)
-        for (unsigned j = 0; j < m.n(); ++j) m(i, j) = rows[i][j];
+        for (unsigned j = 0; j < m.n(); ++j)
+            m(i, j) = rows[i][j];
     return m;
 }
 } // namespace
 
 void write_history(const std::filesystem::path& file, const StaticResult& result) {
     HDF5::File h5(file.string(), HDF5::File::FileAccessMode::create);
-    h5.set_attribute("content", std::string("static crack: one row per mesh level, one column per ring"));
+    h5.set_attribute("content",
+                     std::string("static crack: one row per mesh level, one column per ring"));
     std::vector<double> dofs, cells, hmin, F, spread, K_I, seconds;
     std::vector<std::vector<double>> rK_I, rK_II, rJ, rKJ;
     for (const auto& l : result.levels) {
@@ -484,7 +505,8 @@ void write_history(const std::filesystem::path& file, const StaticResult& result
     h5.write_dataset("ring_K_from_J", as_matrix(rKJ));
     if (!result.levels.empty()) {
         std::vector<double> sides;
-        for (const auto& r : result.levels.front().rings) sides.push_back(r.side);
+        for (const auto& r : result.levels.front().rings)
+            sides.push_back(r.side);
         h5.write_dataset("ring_sides", sides);
     }
 }
@@ -514,21 +536,23 @@ void write_history(const std::filesystem::path& file, const DynamicResult& resul
 void set_thread_limit(unsigned n) {
     MultithreadInfo::set_thread_limit(n == 0 ? numbers::invalid_unsigned_int : n);
 }
-unsigned n_threads() { return MultithreadInfo::n_threads(); }
+unsigned n_threads() {
+    return MultithreadInfo::n_threads();
+}
 
 double tada_edge_crack_F(double alpha) {
     // Tada, Paris & Irwin, The Stress Analysis of Cracks Handbook (2000), single edge crack in a
     // strip of width b under remote tension, bending not constrained; "better than 0.5 % for any
     // a/b". At a/b = 0.2 it gives 1.3667 (cases.md §1).
     const double x = std::numbers::pi * alpha / 2;
-    return std::sqrt(std::tan(x) / x) * (0.752 + 2.02 * alpha + 0.37 * std::pow(1 - std::sin(x), 3)) /
-           std::cos(x);
+    return std::sqrt(std::tan(x) / x) *
+           (0.752 + 2.02 * alpha + 0.37 * std::pow(1 - std::sin(x), 3)) / std::cos(x);
 }
 
 std::vector<RingResult> check_exact_williams_field(const ExactFieldCheck& c) {
     // A square patch centred on the tip with the crack along the negative x axis.
-    SlitRectangle g{-c.half_width, -c.half_width, 2 * c.half_width, 2 * c.half_width, 0.0,
-                    c.half_width};
+    SlitRectangle g{-c.half_width,    -c.half_width, 2 * c.half_width,
+                    2 * c.half_width, 0.0,           c.half_width};
     Triangulation<2> tria;
     make_slit_rectangle(tria, g, 2 * c.half_width / c.cells_per_side);
     tria.refine_global(c.refinements);

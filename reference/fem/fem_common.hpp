@@ -61,7 +61,8 @@ bool traction_acts_on(const FaceIterator& face, const SlitRectangle& g, const Tr
 
 /// Assemble ∫ t·v ds of one traction load at unit profile into `rhs` (through `constraints`).
 void assemble_traction(const dealii::DoFHandler<2>& dof, const SlitRectangle& g,
-                       const TractionLoad& load, const dealii::AffineConstraints<double>& constraints,
+                       const TractionLoad& load,
+                       const dealii::AffineConstraints<double>& constraints,
                        dealii::Vector<double>& rhs);
 
 /// The degrees of freedom a Dirichlet load constrains: the selected component(s) on every

@@ -46,7 +46,7 @@ struct SlitRectangle {
 /// A part of the boundary, chosen like the scene's particle sets: a box or a half-plane.
 struct Region {
     enum class Kind { Box, HalfPlane } kind = Kind::Box;
-    Point2 min{}, max{};     ///< box corners
+    Point2 min{}, max{};      ///< box corners
     Point2 point{}, normal{}; ///< half-plane: (x − point)·normal >= 0
     bool contains(const Point2& p, double tol) const {
         if (kind == Kind::Box)
@@ -90,9 +90,9 @@ struct Rings {
 
 /// What every run writes and where.
 struct RunOutput {
-    std::filesystem::path dir;  ///< empty: write nothing (tests)
-    bool write_fields = true;   ///< .vtu of displacement, stress, von Mises
-    bool verbose = true;        ///< progress on stdout
+    std::filesystem::path dir; ///< empty: write nothing (tests)
+    bool write_fields = true;  ///< .vtu of displacement, stress, von Mises
+    bool verbose = true;       ///< progress on stdout
 };
 
 // ----------------------------------------------------------------------------------------------
@@ -100,10 +100,10 @@ struct RunOutput {
 
 struct StaticOptions {
     unsigned degree = 2;
-    double coarse_cell = 0.01;           ///< target edge of the coarse cells, m
+    double coarse_cell = 0.01;             ///< target edge of the coarse cells, m
     std::vector<unsigned> levels{0, 1, 2}; ///< global refinements, one solve each
-    unsigned tip_refinements = 6;        ///< local refinement cycles around the tip
-    double tip_radius = 0.02;            ///< radius refined by the first cycle (halved each cycle), m
+    unsigned tip_refinements = 6;          ///< local refinement cycles around the tip
+    double tip_radius = 0.02; ///< radius refined by the first cycle (halved each cycle), m
     enum class LinearSolver { Direct, CG } linear_solver = LinearSolver::Direct;
     double cg_tolerance = 1e-12; ///< relative residual
 };
@@ -119,10 +119,10 @@ struct StaticProblem {
 };
 
 struct RingResult {
-    double side = 0;        ///< 2r, m
+    double side = 0;          ///< 2r, m
     double K_I = 0, K_II = 0; ///< interaction integral, Pa m^½
-    double J = 0;           ///< domain J integral, J/m²
-    double K_from_J = 0;    ///< sqrt(E' J), Pa m^½
+    double J = 0;             ///< domain J integral, J/m²
+    double K_from_J = 0;      ///< sqrt(E' J), Pa m^½
 };
 
 struct StaticLevelResult {
@@ -130,7 +130,7 @@ struct StaticLevelResult {
     unsigned n_cells = 0, n_dofs = 0;
     double h_min = 0, h_max = 0; ///< smallest and largest cell diameter, m
     std::vector<RingResult> rings;
-    double K_I = 0;         ///< mean over the rings
+    double K_I = 0; ///< mean over the rings
     double K_II = 0;
     double ring_spread = 0; ///< (max − min)/|mean| of K_I over the rings
     double F = 0;           ///< K_I / (σ sqrt(π a))
@@ -191,8 +191,8 @@ struct DynamicResult {
     unsigned threads = 1;
 };
 
-DynamicResult solve_elastodynamic_crack(const DynamicProblem& problem, const DynamicOptions& options,
-                                        const RunOutput& output);
+DynamicResult solve_elastodynamic_crack(const DynamicProblem& problem,
+                                        const DynamicOptions& options, const RunOutput& output);
 
 // ----------------------------------------------------------------------------------------------
 // Check of the interaction integral on an imposed exact field (unit test, no solve).
@@ -200,7 +200,7 @@ DynamicResult solve_elastodynamic_crack(const DynamicProblem& problem, const Dyn
 struct ExactFieldCheck {
     double K_I = 1e6, K_II = 0.5e6;
     ElasticMaterial material{30.2e9, 0.25, 2500, false};
-    double half_width = 0.05;  ///< the square patch around the tip
+    double half_width = 0.05;    ///< the square patch around the tip
     unsigned cells_per_side = 8; ///< coarse cells across the patch
     unsigned refinements = 2;
     unsigned tip_refinements = 0; ///< geometric cycles toward the tip (refine_towards)

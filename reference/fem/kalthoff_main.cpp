@@ -20,7 +20,8 @@ using nlohmann::json;
 /// Ring-mean of [ring][sample] at sample i.
 double ring_mean(const std::vector<std::vector<double>>& k, std::size_t i) {
     double s = 0;
-    for (const auto& ring : k) s += ring[i];
+    for (const auto& ring : k)
+        s += ring[i];
     return s / k.size();
 }
 
@@ -30,41 +31,68 @@ json kalthoff_json(const DynamicSetup& setup, const DynamicResult& result) {
     const ElasticMaterial& m = p.material;
     json j;
     j["case"] = "elastodynamic_crack";
-    j["geometry"] = {{"origin", {g.x0, g.y0}}, {"size", {g.Lx, g.Ly}}, {"crack_y", g.crack_y},
+    j["geometry"] = {{"origin", {g.x0, g.y0}},
+                     {"size", {g.Lx, g.Ly}},
+                     {"crack_y", g.crack_y},
                      {"a", g.crack_length}};
     const double c_d = m.c_d();
-    j["material"] = {{"E", m.E}, {"nu", m.nu}, {"rho", m.rho},
-                     {"plane", m.plane_stress ? "stress" : "strain"}, {"E_prime", m.E_prime()},
-                     {"c_d", c_d}, {"c_s", std::sqrt(m.mu() / m.rho)}};
+    j["material"] = {{"E", m.E},
+                     {"nu", m.nu},
+                     {"rho", m.rho},
+                     {"plane", m.plane_stress ? "stress" : "strain"},
+                     {"E_prime", m.E_prime()},
+                     {"c_d", c_d},
+                     {"c_s", std::sqrt(m.mu() / m.rho)}};
     // The incident P front reaches the tip after travelling the notch length (cases.md §2).
     j["p_wave_arrival_at_tip"] = g.crack_length / c_d;
     const DynamicOptions& o = setup.options;
-    j["fem"] = {{"degree", o.degree}, {"cell_sizes", o.cell_sizes}, {"end_time", o.end_time},
-                {"sample_interval", o.sample_interval}, {"dt_safety", o.dt_safety},
-                {"dt_halving", o.dt_halving}, {"ring_sides", p.rings.sides},
-                {"ring_width", p.rings.ring_width},
-                {"time_integration", "central differences (velocity Verlet), lumped Gauss-Lobatto mass"}};
+    j["fem"] = {
+        {"degree", o.degree},
+        {"cell_sizes", o.cell_sizes},
+        {"end_time", o.end_time},
+        {"sample_interval", o.sample_interval},
+        {"dt_safety", o.dt_safety},
+        {"dt_halving", o.dt_halving},
+        {"ring_sides", p.rings.sides},
+        {"ring_width", p.rings.ring_width},
+        {"time_integration", "central differences (velocity Verlet), lumped Gauss-Lobatto mass"}};
     j["report_times"] = result.report_times;
     json runs = json::array(), table = json::array();
     for (const auto& r : result.runs) {
         const std::size_t n = r.t.size();
         const double energy_error =
-            r.work[n - 1] != 0 ? (r.kinetic[n - 1] + r.strain[n - 1] - r.work[n - 1]) / r.work[n - 1] : 0;
+            r.work[n - 1] != 0
+                ? (r.kinetic[n - 1] + r.strain[n - 1] - r.work[n - 1]) / r.work[n - 1]
+                : 0;
         json K_I_rings = r.K_I, K_II_rings = r.K_II;
-        runs.push_back({{"label", r.label}, {"h", r.h}, {"dt", r.dt}, {"dt_stable", r.dt_stable},
-                        {"n_cells", r.n_cells}, {"n_dofs", r.n_dofs}, {"n_steps", r.n_steps},
-                        {"seconds", r.seconds}, {"energy_balance_error", energy_error},
-                        {"t", r.t}, {"K_I", K_I_rings}, {"K_II", K_II_rings}});
+        runs.push_back({{"label", r.label},
+                        {"h", r.h},
+                        {"dt", r.dt},
+                        {"dt_stable", r.dt_stable},
+                        {"n_cells", r.n_cells},
+                        {"n_dofs", r.n_dofs},
+                        {"n_steps", r.n_steps},
+                        {"seconds", r.seconds},
+                        {"energy_balance_error", energy_error},
+                        {"t", r.t},
+                        {"K_I", K_I_rings},
+                        {"K_II", K_II_rings}});
         // Ring spread at the report times: (max − min)/|mean| of K_II.
         json spread = json::array();
         for (const double tr : result.report_times) {
             const std::size_t i = std::min<std::size_t>(std::lround(tr / o.sample_interval), n - 1);
             double lo = r.K_II[0][i], hi = lo;
-            for (const auto& ring : r.K_II) lo = std::min(lo, ring[i]), hi = std::max(hi, ring[i]);
+            for (const auto& ring : r.K_II)
+                lo = std::min(lo, ring[i]), hi = std::max(hi, ring[i]);
             spread.push_back((hi - lo) / std::abs(ring_mean(r.K_II, i)));
         }
-        table.push_back({{"label", r.label}, {"h", r.h}, {"dt", r.dt}, {"n_dofs", r.n_dofs},
-                         {"K_I", r.K_I_at}, {"K_II", r.K_II_at}, {"K_II_ring_spread", spread},
+        table.push_back({{"label", r.label},
+                         {"h", r.h},
+                         {"dt", r.dt},
+                         {"n_dofs", r.n_dofs},
+                         {"K_I", r.K_I_at},
+                         {"K_II", r.K_II_at},
+                         {"K_II_ring_spread", spread},
                          {"seconds", r.seconds}});
     }
     j["runs"] = runs;
@@ -72,11 +100,13 @@ json kalthoff_json(const DynamicSetup& setup, const DynamicResult& result) {
     // The reference: the finest mesh at the chosen Δt; the Δt/2 rerun measures the time error.
     const std::size_t finest = o.cell_sizes.size() - 1;
     const DynamicRunResult& ref = result.runs[finest];
-    json fin = {{"label", ref.label}, {"K_I", ref.K_I_at}, {"K_II", ref.K_II_at}, {"seconds", ref.seconds}};
+    json fin = {
+        {"label", ref.label}, {"K_I", ref.K_I_at}, {"K_II", ref.K_II_at}, {"seconds", ref.seconds}};
     if (finest > 0) {
         json d = json::array();
         for (std::size_t k = 0; k < ref.K_II_at.size(); ++k)
-            d.push_back((ref.K_II_at[k] - result.runs[finest - 1].K_II_at[k]) / std::abs(ref.K_II_at[k]));
+            d.push_back((ref.K_II_at[k] - result.runs[finest - 1].K_II_at[k]) /
+                        std::abs(ref.K_II_at[k]));
         fin["K_II_change_from_previous_mesh"] = d;
     }
     if (o.dt_halving) {
@@ -89,8 +119,8 @@ json kalthoff_json(const DynamicSetup& setup, const DynamicResult& result) {
     j["final"] = fin;
     j["wall_time_solve_s"] = result.seconds;
     for (std::size_t k = 0; k < result.report_times.size(); ++k)
-        std::printf("t = %.3g µs: K_I = %.5e, K_II = %.5e Pa m^0.5 (%s)\n", result.report_times[k] * 1e6,
-                    ref.K_I_at[k], ref.K_II_at[k], ref.label.c_str());
+        std::printf("t = %.3g µs: K_I = %.5e, K_II = %.5e Pa m^0.5 (%s)\n",
+                    result.report_times[k] * 1e6, ref.K_I_at[k], ref.K_II_at[k], ref.label.c_str());
     return j;
 }
 

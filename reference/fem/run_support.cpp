@@ -81,9 +81,11 @@ int program_main(int argc, char** argv, const Program& program) {
     app.add_option("--scene", scene_file, "scene file (TOML)")->required();
     app.add_option("--set", sets, "override a scene key: section.key=value (repeatable)");
     app.add_option("--out", out_dir, "output directory")->required();
-    app.add_option("--cache", cache_dir,
-                   "results cache: reuse CACHE/<program>-<scene hash>/ if present, store there after a run");
-    app.add_flag("--force", force, "recompute even when --out or the cache holds this scene's result");
+    app.add_option(
+        "--cache", cache_dir,
+        "results cache: reuse CACHE/<program>-<scene hash>/ if present, store there after a run");
+    app.add_flag("--force", force,
+                 "recompute even when --out or the cache holds this scene's result");
     app.add_option("--threads", threads, "worker threads (0: all cores)");
     app.add_flag("--no-fields", no_fields, "skip the .vtu field output");
     app.add_flag("--quiet", quiet, "no progress tables (the one-line status is always printed)");
@@ -107,7 +109,8 @@ int program_main(int argc, char** argv, const Program& program) {
         const PreparedRun run = program.prepare(scene);
         const std::string hash = scene_hash(program.name, scene);
         const fs::path out(out_dir);
-        const fs::path cached = cache_dir.empty() ? fs::path{} : fs::path(cache_dir) / (program.name + "-" + hash);
+        const fs::path cached =
+            cache_dir.empty() ? fs::path{} : fs::path(cache_dir) / (program.name + "-" + hash);
 
         if (!force && up_to_date(out, hash)) {
             std::printf("%s: up to date (%s, scene hash %s)\n", program.name.c_str(),
@@ -122,6 +125,7 @@ int program_main(int argc, char** argv, const Program& program) {
 
         fs::create_directories(out);
         fs::remove(out / "result.json"); // a stale result must not survive a failed run
+        fs::remove_all(out / "fields");  // nor frames of an earlier run
         write_atomically(out / "scene.toml", scene.resolved_toml);
         if (threads > 0) set_thread_limit(threads);
         RunOutput output{out, !no_fields, !quiet};
@@ -140,7 +144,8 @@ int program_main(int argc, char** argv, const Program& program) {
         j["compiler"] = build_info::compiler;
         j["threads"] = n_threads();
         j["finished_utc"] = utc_now();
-        j["wall_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        j["wall_time_s"] =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         j["history"] = "history.h5";
         j.update(result);
         write_atomically(out / "result.json", j.dump(2) + "\n");

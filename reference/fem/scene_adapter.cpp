@@ -57,9 +57,12 @@ public:
         if (!has(k)) return def;
         const toml::node& n = *table_.get(k);
         double v;
-        if (auto d = n.value_exact<double>()) v = *d;
-        else if (auto i = n.value_exact<int64_t>()) v = static_cast<double>(*i);
-        else fail(k, "expected a number");
+        if (auto d = n.value_exact<double>())
+            v = *d;
+        else if (auto i = n.value_exact<int64_t>())
+            v = static_cast<double>(*i);
+        else
+            fail(k, "expected a number");
         check_range(k, v, lo, hi, lo_open);
         return v;
     }
@@ -68,7 +71,8 @@ public:
         if (!has(k)) return def;
         auto i = table_.get(k)->value_exact<int64_t>();
         if (!i) fail(k, "expected an integer");
-        if (*i < lo || *i > hi) fail(k, fmt::format("expected an integer in [{}, {}], got {}", lo, hi, *i));
+        if (*i < lo || *i > hi)
+            fail(k, fmt::format("expected an integer in [{}, {}], got {}", lo, hi, *i));
         return static_cast<long>(*i);
     }
     bool boolean(const std::string& k, bool def) {
@@ -95,9 +99,12 @@ public:
         if (!a || a->empty()) fail(k, "expected a non-empty array of numbers");
         std::vector<double> v;
         for (const auto& e : *a) {
-            if (auto d = e.value_exact<double>()) v.push_back(*d);
-            else if (auto i = e.value_exact<int64_t>()) v.push_back(static_cast<double>(*i));
-            else fail(k, "expected an array of numbers");
+            if (auto d = e.value_exact<double>())
+                v.push_back(*d);
+            else if (auto i = e.value_exact<int64_t>())
+                v.push_back(static_cast<double>(*i));
+            else
+                fail(k, "expected an array of numbers");
             check_range(k, v.back(), lo, hi, lo_open);
         }
         return v;
@@ -111,7 +118,8 @@ public:
         for (const auto& e : *a) {
             auto i = e.value_exact<int64_t>();
             if (!i) fail(k, "expected an array of integers");
-            if (*i < lo || *i > hi) fail(k, fmt::format("expected integers in [{}, {}], got {}", lo, hi, *i));
+            if (*i < lo || *i > hi)
+                fail(k, fmt::format("expected integers in [{}, {}], got {}", lo, hi, *i));
             v.push_back(static_cast<long>(*i));
         }
         return v;
@@ -245,7 +253,8 @@ Loads loads_of(const Scene& s, bool dynamic) {
             break;
         }
         case Load::Kind::Pressure:
-            scene_fail(s, key + ".kind", "crack-face pressure is not supported by the deal.II references");
+            scene_fail(s, key + ".kind",
+                       "crack-face pressure is not supported by the deal.II references");
         }
     }
     if (out.tractions.empty() && out.dirichlet.empty())
@@ -257,7 +266,8 @@ Loads loads_of(const Scene& s, bool dynamic) {
 /// inside the body (the domain integral assumes q = 0 on its outer edge).
 Rings rings_of(const Scene& s, FemTable& fem, const SlitRectangle& g) {
     Rings r;
-    const std::vector<double> def = s.jintegral.enabled ? s.jintegral.contours : std::vector<double>{};
+    const std::vector<double> def =
+        s.jintegral.enabled ? s.jintegral.contours : std::vector<double>{};
     r.sides = fem.numbers("contours", def, 0, inf);
     if (r.sides.empty())
         fem.fail("contours", "missing; give fem.contours or enable [jintegral] with contours");
@@ -266,10 +276,10 @@ Rings rings_of(const Scene& s, FemTable& fem, const SlitRectangle& g) {
     for (const double side : r.sides) {
         const double h = side / 2;
         if (tip[0] - h <= g.x0 || tip[0] + h >= g.x0 + g.Lx || tip[1] - h <= g.y0 ||
-            tip[1] + h >= g.y0 + g.Ly)
-        {
-            const std::string what = fmt::format(
-                "the ring of side {} m around the tip ({}, {}) leaves the body", side, tip[0], tip[1]);
+            tip[1] + h >= g.y0 + g.Ly) {
+            const std::string what =
+                fmt::format("the ring of side {} m around the tip ({}, {}) leaves the body", side,
+                            tip[0], tip[1]);
             if (fem.has("contours")) fem.fail("contours", what);
             scene_fail(s, "jintegral.contours", what);
         }
@@ -295,7 +305,8 @@ StaticSetup static_setup(const Scene& s) {
     for (const auto& t : p.tractions)
         if (t.face_axis == 1 && t.face_sign > 0 && t.component == 1) p.sigma_nominal = t.value;
     if (p.sigma_nominal == 0)
-        for (const auto& t : p.tractions) p.sigma_nominal = std::max(p.sigma_nominal, std::abs(t.value));
+        for (const auto& t : p.tractions)
+            p.sigma_nominal = std::max(p.sigma_nominal, std::abs(t.value));
     if (p.sigma_nominal == 0) scene_fail(s, "load", "all tractions are zero");
     p.rings = rings_of(s, fem, p.geometry);
 
@@ -338,12 +349,13 @@ DynamicSetup dynamic_setup(const Scene& s) {
             fem.fail("cell_sizes", "expected strictly decreasing cell sizes");
     // Uniform meshes with lines through the crack plane and the tip.
     for (const double h : o.cell_sizes)
-        for (const double len : {g.crack_length, g.Lx - g.crack_length, g.crack_y - g.y0,
-                                 g.y0 + g.Ly - g.crack_y}) {
+        for (const double len :
+             {g.crack_length, g.Lx - g.crack_length, g.crack_y - g.y0, g.y0 + g.Ly - g.crack_y}) {
             const double n = len / h;
             if (std::abs(n - std::round(n)) > 1e-6 * n)
                 fem.fail("cell_sizes", fmt::format("cell size {} m does not divide the length {} m "
-                                                   "(crack, ligament or a height)", h, len));
+                                                   "(crack, ligament or a height)",
+                                                   h, len));
         }
     const double default_end = s.solver.mode == Solver::Mode::Dynamic && s.solver.end_time > 0
                                    ? std::min(s.solver.end_time, 30e-6)

@@ -157,12 +157,14 @@ void StaticCrackSolver::assemble_system() {
         Vector<double> f(dof_handler.n_dofs());
         assemble_traction(dof_handler, problem.geometry, load, hanging_node_constraints, f);
         double resultant = 0;
-        for (unsigned i = 0; i < f.size(); ++i) resultant += f(i);
+        for (unsigned i = 0; i < f.size(); ++i)
+            resultant += f(i);
         applied_force += std::abs(resultant);
         load_vector += f;
     }
     system_rhs = load_vector;
-    for (const auto i : supported_dofs) system_rhs(i) = 0; // homogeneous supports
+    for (const auto i : supported_dofs)
+        system_rhs(i) = 0; // homogeneous supports
 }
 
 void StaticCrackSolver::solve() {
@@ -171,7 +173,8 @@ void StaticCrackSolver::solve() {
         direct.initialize(system_matrix);
         direct.vmult(solution, system_rhs);
     } else {
-        SolverControl control(20 * dof_handler.n_dofs(), options.cg_tolerance * system_rhs.l2_norm());
+        SolverControl control(20 * dof_handler.n_dofs(),
+                              options.cg_tolerance * system_rhs.l2_norm());
         SolverCG<Vector<double>> cg(control);
         PreconditionSSOR<SparseMatrix<double>> ssor;
         ssor.initialize(system_matrix, 1.2);
@@ -206,7 +209,8 @@ StaticLevelResult StaticCrackSolver::postprocess(unsigned level) {
         }
         residual -= load_vector;
         double reaction = 0;
-        for (const auto i : supported_dofs) reaction += residual(i) * residual(i);
+        for (const auto i : supported_dofs)
+            reaction += residual(i) * residual(i);
         r.reaction = applied_force > 0 ? std::sqrt(reaction) / applied_force : 0;
     }
 

@@ -82,7 +82,9 @@ TEST(Run, BadInputExitsTwoAndLeavesEarlierRunUntouched) {
     // A misspelt override, an override that names no key, an out-of-range value, a missing file,
     // and a completed run directory without --force: each is exit status 2.
     for (const char* extra : {"--set material.nuu=0.2", "--set solver.bogus=1", "--set material.nu=0.6",
-                              "--set discretization.dx=1.0", "--set solver.dt=1.0", ""}) {
+                              "--set discretization.dx=1.0", "--set solver.dt=1.0",
+                              // a set between lattice points: it selects no particle
+                              "--set set[0].min=[0.0001,0.0] --set set[0].max=[0.0002,1.0]", ""}) {
         EXPECT_EQ(run_cli(kScene.string() + " --quiet --out " + dir.string() + " " + extra), 2) << extra;
         EXPECT_EQ(fs::last_write_time(dir / "result.json"), stamp) << extra;
         EXPECT_EQ(io::read_json(dir / "result.json").dump(), before) << extra;

@@ -382,10 +382,53 @@ Case pressurized() {
     return c;
 }
 
+// ---------------------------------------------------------------------------------------------
+// Stability of the time step (issue 7): the elastic block at Δt = f × the computed limit for
+// f from 0.5 to 1.3; a run "blows up" when it stops on NaN/Inf or on the energy bound.
+
+const std::vector<double> kStepFactors = {0.5, 0.8, 0.9, 0.95, 0.98, 1.0, 1.02, 1.05, 1.1, 1.2, 1.3};
+
+std::string step_run(double f) { return fmt::format("stability_dt_{:g}", f); }
+
+Case stability_time_step() {
+    Case c;
+    c.name = "stability_time_step";
+    c.description = "Where velocity Verlet blows up: Δt = f × the computed stable limit (issue 7)";
+    c.runs = [](Level) {
+        std::vector<RunSpec> r;
+        for (double f : kStepFactors)
+            r.push_back({step_run(f), RunSpec::Method::PD, "elastic_block.toml",
+                         {{"solver.safety", fmt::format("{:g}", f)}, {"solver.end_time", "6e-5"}}, 1e-3, 3});
+        return r;
+    };
+    c.checks = [name = c.name](const Runs& runs, Level) {
+        std::vector<Check> out;
+        double largest_stable = 0, smallest_unstable = INFINITY;
+        for (double f : kStepFactors) {
+            auto it = runs.find(step_run(f));
+            if (it == runs.end() || !it->second.result.is_object()) continue;
+            const std::string st = it->second.result.value("status", "");
+            if (st == "completed") largest_stable = std::max(largest_stable, f);
+            else if (st == "failed") smallest_unstable = std::min(smallest_unstable, f);
+        }
+        Check a = band_check("largest stable Δt / computed limit", name, largest_stable, 0.95, 1.0,
+                             "the limit 2/sqrt(λ_max) (physics.md §4)",
+                             "stable up to the limit: the Lanczos estimate is from below");
+        a.note += "; runs of 6e-5 s";
+        out.push_back(a);
+        Check b = band_check("smallest unstable Δt / computed limit", name, smallest_unstable, 1.0, 1.05,
+                             "the limit 2/sqrt(λ_max) (physics.md §4)",
+                             "blows up just above the limit (the top mode grows by |z| > 1 per step)");
+        out.push_back(b);
+        return out;
+    };
+    return c;
+}
+
 } // namespace
 
 const std::vector<Case>& cases() {
-    static const std::vector<Case> all = {edge_crack(), kalthoff(), pressurized()};
+    static const std::vector<Case> all = {edge_crack(), kalthoff(), pressurized(), stability_time_step()};
     return all;
 }
 

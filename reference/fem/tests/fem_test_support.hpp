@@ -23,8 +23,8 @@ inline Scene scene(const std::string& name, const std::vector<Override>& overrid
 
 /// Run a program; returns its exit status, stdout+stderr in `log`.
 inline int run(const std::string& command, std::string* log = nullptr) {
-    const std::filesystem::path out =
-        std::filesystem::temp_directory_path() / ("perisif_fem_test_" + std::to_string(std::rand()) + ".log");
+    const std::filesystem::path out = std::filesystem::temp_directory_path() /
+                                      ("perisif_fem_test_" + std::to_string(std::rand()) + ".log");
     const int rc = std::system((command + " > " + out.string() + " 2>&1").c_str());
     if (log) {
         std::ifstream in(out);

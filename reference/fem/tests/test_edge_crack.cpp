@@ -46,7 +46,8 @@ TEST(EdgeCrackFem, SquarePlateCoarseLevelsAgreeWithTheConvergedValue) {
     const StaticResult r = solve("edge_crack.toml", {{"fem.levels", "[0, 1]"}});
     ASSERT_EQ(r.levels.size(), 2u);
     const double converged_F = 1.48695; // README.md, campaign run of perisif_fem_edge_crack
-    for (const auto& l : r.levels) EXPECT_NEAR(l.F / converged_F, 1.0, 2e-4) << "level " << l.level;
+    for (const auto& l : r.levels)
+        EXPECT_NEAR(l.F / converged_F, 1.0, 2e-4) << "level " << l.level;
     EXPECT_NEAR(r.levels[1].F / r.levels[0].F, 1.0, 1e-3); // change between the two < 0.1 %
     EXPECT_LT(r.levels[1].ring_spread, 1e-4);
     // A finite plate (H/W = 1, free ends) is more flexible than the long strip: F above 1.3667.

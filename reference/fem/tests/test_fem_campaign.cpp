@@ -15,7 +15,8 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-json run_program(const std::string& program, const std::string& scene_name, const std::string& out_name) {
+json run_program(const std::string& program, const std::string& scene_name,
+                 const std::string& out_name) {
     const fs::path bin(PERISIF_BINARY_DIR);
     const fs::path out = bin / "campaign" / "fem" / out_name;
     std::string log;
@@ -42,7 +43,8 @@ TEST(FemCampaign, SquareEdgeCrackPlateIsConverged) {
 TEST(FemCampaign, LongStripReproducesTadaWithinPointThreePercent) {
     // cases.md §1: a long strip (H/W >= 6) run of the same program must reproduce Tada's
     // F(0.2) = 1.3667 within 0.3 %.
-    const json j = run_program(PERISIF_FEM_EDGE_CRACK, "edge_crack_long_strip.toml", "edge_crack_long_strip");
+    const json j =
+        run_program(PERISIF_FEM_EDGE_CRACK, "edge_crack_long_strip.toml", "edge_crack_long_strip");
     EXPECT_GE(j.at("geometry").at("H_over_W").get<double>(), 6.0 - 1e-9);
     const json& levels = j.at("levels");
     const double F = levels.back().at("F"), F_prev = levels[levels.size() - 2].at("F");
@@ -64,7 +66,8 @@ TEST(FemCampaign, KalthoffWinklerIsConvergedInMeshAndTimeStep) {
         EXPECT_LT(std::abs(fin.at("K_II_change_with_dt_half")[k].get<double>()), 5e-3);
     }
     for (const auto& row : j.at("convergence"))
-        for (const auto& s : row.at("K_II_ring_spread")) EXPECT_LT(s.get<double>(), 2e-3);
+        for (const auto& s : row.at("K_II_ring_spread"))
+            EXPECT_LT(s.get<double>(), 2e-3);
     // The values the CI test compares its 1 mm mesh with (test_kalthoff.cpp, README.md).
     EXPECT_NEAR(fin.at("K_II")[0].get<double>() / -2.3646e7, 1.0, 2e-4);
     EXPECT_NEAR(fin.at("K_II")[1].get<double>() / -3.3518e7, 1.0, 2e-4);

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 
 namespace perisif::fem {
 namespace {
@@ -18,8 +19,9 @@ const std::string edge_crack = PERISIF_FEM_EDGE_CRACK;
 const std::string kalthoff = PERISIF_FEM_KALTHOFF;
 
 // A deliberately tiny mesh: these tests check the program around the solve, not the numbers.
-const std::string tiny = " --set 'fem.levels=[0]' --set fem.coarse_cell=0.02 --set fem.tip_refinements=2"
-                         " --no-fields --quiet";
+const std::string tiny =
+    " --set 'fem.levels=[0]' --set fem.coarse_cell=0.02 --set fem.tip_refinements=2"
+    " --no-fields --quiet";
 
 fs::path fresh_dir(const std::string& name) {
     const fs::path d = fs::path(PERISIF_BINARY_DIR) / "fem-test-runs" / name;
@@ -30,14 +32,14 @@ fs::path fresh_dir(const std::string& name) {
 TEST(FemProgram, BadInputExitsWithStatusTwoAndNamesTheKey) {
     const fs::path out = fresh_dir("bad_input");
     std::string log;
-    EXPECT_EQ(run(edge_crack + " --scene " + scene_path("edge_crack.toml") + " --out " + out.string() +
-                      " --set fem.tip_refinements=-1",
+    EXPECT_EQ(run(edge_crack + " --scene " + scene_path("edge_crack.toml") + " --out " +
+                      out.string() + " --set fem.tip_refinements=-1",
                   &log),
               2);
     EXPECT_NE(log.find("fem.tip_refinements"), std::string::npos) << log;
     EXPECT_FALSE(fs::exists(out / "result.json"));
-    EXPECT_EQ(run(kalthoff + " --scene " + scene_path("kalthoff_winkler.toml") + " --out " + out.string() +
-                      " --set material.nu=0.7",
+    EXPECT_EQ(run(kalthoff + " --scene " + scene_path("kalthoff_winkler.toml") + " --out " +
+                      out.string() + " --set material.nu=0.7",
                   &log),
               2);
     EXPECT_NE(log.find("material.nu"), std::string::npos) << log;
@@ -51,7 +53,13 @@ TEST(FemProgram, WritesResultHistoryAndSkipsAnUnchangedScene) {
                             out.string() + " --cache " + cache.string() + tiny;
     ASSERT_EQ(run(cmd), 0);
     ASSERT_TRUE(fs::exists(out / "result.json"));
-    EXPECT_TRUE(fs::exists(out / "history.h5"));
+    {
+        // An HDF5 file: the format signature of the HDF5 specification, §2.2.
+        std::ifstream h5(out / "history.h5", std::ios::binary);
+        std::string signature(8, '\0');
+        h5.read(signature.data(), 8);
+        EXPECT_EQ(signature, std::string("\x89HDF\r\n\x1a\n", 8));
+    }
     EXPECT_TRUE(fs::exists(out / "scene.toml"));
     const auto j = read_json(out / "result.json");
     EXPECT_EQ(j.at("status"), "ok");
@@ -70,8 +78,8 @@ TEST(FemProgram, WritesResultHistoryAndSkipsAnUnchangedScene) {
 
     // Another output directory: served from the cache.
     const fs::path other = fresh_dir("cache_other");
-    ASSERT_EQ(run(edge_crack + " --scene " + scene_path("edge_crack.toml") + " --out " + other.string() +
-                      " --cache " + cache.string() + tiny,
+    ASSERT_EQ(run(edge_crack + " --scene " + scene_path("edge_crack.toml") + " --out " +
+                      other.string() + " --cache " + cache.string() + tiny,
                   &log),
               0);
     EXPECT_NE(log.find("cache"), std::string::npos) << log;

@@ -55,43 +55,64 @@ TEST(FemScene, KalthoffSceneGivesTheHalfModelOfCasesMd) {
     ASSERT_EQ(s.problem.dirichlet.size(), 1u);
     EXPECT_EQ(s.problem.dirichlet.front().kind, DirichletLoad::Kind::Symmetry);
     EXPECT_EQ(s.problem.dirichlet.front().component, 1);
-    EXPECT_EQ(s.problem.rings.sides, (std::vector<double>{3.75e-3, 7.5e-3, 15e-3})); // paper Fig. 11
+    EXPECT_EQ(s.problem.rings.sides,
+              (std::vector<double>{3.75e-3, 7.5e-3, 15e-3})); // paper Fig. 11
 }
 
 TEST(FemScene, BadFemKeysNameTheKey) {
-    EXPECT_EQ(error_key([] { static_setup(scene("edge_crack.toml", {{"fem.levelz", "[0]"}})); }),
+    EXPECT_EQ(error_key([] {
+                  static_setup(scene("edge_crack.toml", {{"fem.levelz", "[0]"}}));
+              }),
               "fem.levelz");
-    EXPECT_EQ(error_key([] { static_setup(scene("edge_crack.toml", {{"fem.levels", "[2, 1]"}})); }),
+    EXPECT_EQ(error_key([] {
+                  static_setup(scene("edge_crack.toml", {{"fem.levels", "[2, 1]"}}));
+              }),
               "fem.levels");
-    EXPECT_EQ(error_key([] { static_setup(scene("edge_crack.toml", {{"fem.degree", "7"}})); }),
+    EXPECT_EQ(error_key([] {
+                  static_setup(scene("edge_crack.toml", {{"fem.degree", "7"}}));
+              }),
               "fem.degree");
-    EXPECT_EQ(error_key([] { static_setup(scene("edge_crack.toml", {{"fem.degree", "\"two\""}})); }),
+    EXPECT_EQ(error_key([] {
+                  static_setup(scene("edge_crack.toml", {{"fem.degree", "\"two\""}}));
+              }),
               "fem.degree");
-    EXPECT_EQ(error_key([] { static_setup(scene("edge_crack.toml", {{"fem.linear_solver", "\"lu\""}})); }),
+    EXPECT_EQ(error_key([] {
+                  static_setup(scene("edge_crack.toml", {{"fem.linear_solver", "\"lu\""}}));
+              }),
               "fem.linear_solver");
     // A ring of side 90 mm around the tip at x = 40 mm crosses the left edge.
-    EXPECT_EQ(error_key([] { static_setup(scene("edge_crack.toml", {{"fem.contours", "[0.09]"}})); }),
+    EXPECT_EQ(error_key([] {
+                  static_setup(scene("edge_crack.toml", {{"fem.contours", "[0.09]"}}));
+              }),
               "fem.contours");
     // 2 mm does not divide the 25 mm between the symmetry plane and the notch.
-    EXPECT_EQ(error_key([] { dynamic_setup(scene("kalthoff_winkler.toml", {{"fem.cell_sizes", "[2e-3]"}})); }),
+    EXPECT_EQ(error_key([] {
+                  dynamic_setup(scene("kalthoff_winkler.toml", {{"fem.cell_sizes", "[2e-3]"}}));
+              }),
               "fem.cell_sizes");
-    EXPECT_EQ(error_key([] { dynamic_setup(scene("kalthoff_winkler.toml", {{"fem.dt_safety", "1.5"}})); }),
+    EXPECT_EQ(error_key([] {
+                  dynamic_setup(scene("kalthoff_winkler.toml", {{"fem.dt_safety", "1.5"}}));
+              }),
               "fem.dt_safety");
     // Keys of the other program are unknown here.
-    EXPECT_EQ(error_key([] { dynamic_setup(scene("kalthoff_winkler.toml", {{"fem.levels", "[0]"}})); }),
+    EXPECT_EQ(error_key([] {
+                  dynamic_setup(scene("kalthoff_winkler.toml", {{"fem.levels", "[0]"}}));
+              }),
               "fem.levels");
 }
 
 TEST(FemScene, UnsupportedGeometryIsRejected) {
     // The references model a horizontal edge notch from the left edge only.
-    EXPECT_EQ(error_key([] {
-                  static_setup(scene("edge_crack.toml", {{"geometry.notch[0].start", "[0.01, 0.1]"}}));
-              }),
-              "geometry.notch[0]");
-    EXPECT_EQ(error_key([] {
-                  static_setup(scene("edge_crack.toml", {{"geometry.notch[0].end", "[0.04, 0.11]"}}));
-              }),
-              "geometry.notch[0]");
+    EXPECT_EQ(
+        error_key([] {
+            static_setup(scene("edge_crack.toml", {{"geometry.notch[0].start", "[0.01, 0.1]"}}));
+        }),
+        "geometry.notch[0]");
+    EXPECT_EQ(
+        error_key([] {
+            static_setup(scene("edge_crack.toml", {{"geometry.notch[0].end", "[0.04, 0.11]"}}));
+        }),
+        "geometry.notch[0]");
 }
 
 } // namespace

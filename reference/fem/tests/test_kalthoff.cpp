@@ -22,12 +22,14 @@ struct CoarseRun {
             "kalthoff_winkler.toml", {{"fem.cell_sizes", "[1e-3]"}, {"fem.dt_halving", "false"}}));
         material = s.problem.material;
         crack_length = s.problem.geometry.crack_length;
-        run = solve_elastodynamic_crack(s.problem, s.options, RunOutput{{}, false, false}).runs.front();
+        run = solve_elastodynamic_crack(s.problem, s.options, RunOutput{{}, false, false})
+                  .runs.front();
     }
     std::size_t sample_at(double t) const { return std::lround(t / (run.t[1] - run.t[0])); }
     static double mean(const std::vector<std::vector<double>>& k, std::size_t i) {
         double s = 0;
-        for (const auto& ring : k) s += ring[i];
+        for (const auto& ring : k)
+            s += ring[i];
         return s / k.size();
     }
 };
@@ -53,7 +55,8 @@ void rings_agree(const CoarseRun& c) {
     for (const double t : {15e-6, 20e-6, 25e-6, 30e-6}) {
         const std::size_t i = c.sample_at(t);
         const double m = c.mean(c.run.K_II, i);
-        for (const auto& ring : c.run.K_II) EXPECT_NEAR(ring[i] / m, 1.0, 2e-3) << "t = " << t;
+        for (const auto& ring : c.run.K_II)
+            EXPECT_NEAR(ring[i] / m, 1.0, 2e-3) << "t = " << t;
     }
 }
 

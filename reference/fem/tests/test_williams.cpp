@@ -47,9 +47,11 @@ TEST(Williams, StressAndDisplacementAreCompatible) {
     // (physics.md §8 lists the two separately; this ties them together).
     for (const Mode mode : {Mode::I, Mode::II})
         for (const double th : angles) {
-            const auto f = williams::field(mode, {0.02 * std::cos(th), 0.02 * std::sin(th)}, mu, kappa);
+            const auto f =
+                williams::field(mode, {0.02 * std::cos(th), 0.02 * std::sin(th)}, mu, kappa);
             const double tr = f.stress[0][0] + f.stress[1][1];
-            const double scale = (std::abs(f.stress[0][0]) + std::abs(f.stress[1][1])) / mu + 1e-300;
+            const double scale =
+                (std::abs(f.stress[0][0]) + std::abs(f.stress[1][1])) / mu + 1e-300;
             for (int i = 0; i < 2; ++i)
                 for (int j = 0; j < 2; ++j)
                     EXPECT_NEAR((f.stress[i][j] - (i == j ? nu * tr : 0)) / (2 * mu),
@@ -83,8 +85,8 @@ TEST(Williams, StressIsInEquilibrium) {
 TEST(Williams, CrackFacesAreTractionFreeAndOpenAsPhysicsMdSays) {
     const double r = 0.005;
     for (const Mode mode : {Mode::I, Mode::II}) {
-        const auto up = williams::field(mode, {-r, +0.0}, mu, kappa);  // θ = +π
-        const auto lo = williams::field(mode, {-r, -0.0}, mu, kappa);  // θ = −π
+        const auto up = williams::field(mode, {-r, +0.0}, mu, kappa); // θ = +π
+        const auto lo = williams::field(mode, {-r, -0.0}, mu, kappa); // θ = −π
         const double s = 1 / std::sqrt(2 * std::numbers::pi * r);
         for (const auto* f : {&up, &lo}) {
             EXPECT_NEAR(f->stress[1][1], 0.0, 1e-12 * s);
