@@ -20,7 +20,8 @@ namespace {
 
 void BM_JEvaluation(benchmark::State& st) {
     omp_set_num_threads(int(st.range(0)));
-    const Scene scene = load_scene(std::string(PERISIF_SOURCE_DIR) + "/verification/scenes/edge_crack.toml");
+    const Scene scene =
+        load_scene(std::string(PERISIF_SOURCE_DIR) + "/verification/scenes/edge_crack.toml");
     Model m = build_model(scene);
     const LoadSet loads = bind_loads(m, scene);
     loads.body_force(m, 0.0, 1.0);
@@ -47,14 +48,19 @@ void BM_JEvaluation(benchmark::State& st) {
     st.counters["threads"] = omp_get_max_threads();
     st.counters["allocs_per_iter"] = double(meter.allocations()) / iters;
     st.counters["cpu_share"] = meter.cpu_share(omp_get_max_threads());
-    st.SetLabel(fmt::format("edge_crack N={} contours={} threads={}", m.size(), contours, omp_get_max_threads()));
+    st.SetLabel(fmt::format("edge_crack N={} contours={} threads={}", m.size(), contours,
+                            omp_get_max_threads()));
 }
 
 } // namespace
 
 void register_jintegral_benchmarks() {
     benchmark::RegisterBenchmark("BM_JEvaluation/edge_crack", BM_JEvaluation)
-        ->ArgNames({"threads"})->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+        ->ArgNames({"threads"})
+        ->Arg(1)
+        ->Arg(2)
+        ->UseRealTime()
+        ->Unit(benchmark::kMillisecond);
 }
 
 } // namespace perisif::bench

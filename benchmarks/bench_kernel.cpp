@@ -87,8 +87,8 @@ void report(benchmark::State& st, const Model& m, double evals, const Meter& met
     st.counters["particles"] = N;
     st.counters["bonds_per_particle"] = bonds / N;
     st.counters["allocs_per_iter"] = iters > 0 ? double(allocs) / iters : 0.0;
-    st.SetLabel(fmt::format("{}D {}x{}x{} N={} {} threads={}", m.dim(), m.lat.nx, m.lat.ny, m.lat.nz,
-                            m.size(), what, omp_get_max_threads()));
+    st.SetLabel(fmt::format("{}D {}x{}x{} N={} {} threads={}", m.dim(), m.lat.nx, m.lat.ny,
+                            m.lat.nz, m.size(), what, omp_get_max_threads()));
 }
 
 // --- the force evaluation and its passes -------------------------------------------------------
@@ -98,21 +98,30 @@ enum class Pass { Both, Dilatation, Force };
 void BM_Kernel(benchmark::State& st, int dim, double mh, Pass pass) {
     const int side = int(st.range(0));
     omp_set_num_threads(int(st.range(1)));
-    Case& c = cached_case(fmt::format("block {} {} {}", dim, side, mh), [&] { return block(dim, side, mh); });
+    Case& c = cached_case(fmt::format("block {} {} {}", dim, side, mh),
+                          [&] { return block(dim, side, mh); });
     Model& m = c.model;
     perturb(m);
     lps::evaluate(m); // warm-up: OpenMP team, first touch, θ for the force-only pass
     const Meter meter;
     for (auto _ : st) {
         switch (pass) {
-        case Pass::Both: lps::evaluate(m); break;
-        case Pass::Dilatation: lps::bonds_and_dilatation(m); break;
-        case Pass::Force: lps::internal_force(m); break;
+        case Pass::Both:
+            lps::evaluate(m);
+            break;
+        case Pass::Dilatation:
+            lps::bonds_and_dilatation(m);
+            break;
+        case Pass::Force:
+            lps::internal_force(m);
+            break;
         }
         benchmark::ClobberMemory();
     }
     report(st, m, 1.0, meter,
-           pass == Pass::Both ? "evaluate" : pass == Pass::Dilatation ? "dilatation" : "force");
+           pass == Pass::Both         ? "evaluate"
+           : pass == Pass::Dilatation ? "dilatation"
+                                      : "force");
 }
 
 // --- one velocity-Verlet step -----------------------------------------------------------------
@@ -124,7 +133,8 @@ void run_verlet(benchmark::State& st, Case& c) {
     if (!verlet.step()) st.SkipWithError("non-finite state in the warm-up step");
     const Meter meter;
     bool finite = true;
-    for (auto _ : st) finite = verlet.step() && finite;
+    for (auto _ : st)
+        finite = verlet.step() && finite;
     if (!finite) st.SkipWithError("non-finite state during the benchmark");
     report(st, m, 1.0, meter, "verlet step");
 }
@@ -132,14 +142,16 @@ void run_verlet(benchmark::State& st, Case& c) {
 void BM_VerletStep(benchmark::State& st, int dim, double mh) {
     const int side = int(st.range(0));
     omp_set_num_threads(int(st.range(1)));
-    run_verlet(st, cached_case(fmt::format("block {} {} {}", dim, side, mh), [&] { return block(dim, side, mh); }));
+    run_verlet(st, cached_case(fmt::format("block {} {} {}", dim, side, mh),
+                               [&] { return block(dim, side, mh); }));
 }
 
 /// The LAMMPS PERI example scene itself (3D 101×101×7, δ = 3.0001 mm, 122 bonds).
 void BM_VerletStepLammpsScene(benchmark::State& st) {
     omp_set_num_threads(int(st.range(0)));
     run_verlet(st, cached_case("lammps_peri_example", [] {
-                   return load_scene(std::string(PERISIF_SOURCE_DIR) + "/verification/scenes/lammps_peri_example.toml");
+                   return load_scene(std::string(PERISIF_SOURCE_DIR) +
+                                     "/verification/scenes/lammps_peri_example.toml");
                }));
 }
 
@@ -151,8 +163,9 @@ void BM_Fire(benchmark::State& st) {
     const int side = int(st.range(0));
     const long its = long(st.range(1));
     omp_set_num_threads(int(st.range(2)));
-    Case& c = cached_case(fmt::format("traction {}", side),
-                          [&] { return parse_scene(traction_block(side, side, 3), "bench_traction.toml"); });
+    Case& c = cached_case(fmt::format("traction {}", side), [&] {
+        return parse_scene(traction_block(side, side, 3), "bench_traction.toml");
+    });
     Model& m = c.model;
     c.loads.body_force(m, 0.0, 1.0);
     FireSettings fs;
@@ -162,7 +175,8 @@ void BM_Fire(benchmark::State& st) {
     fire_minimize(m, c.loads, fs); // warm-up
     const Meter meter;
     long done = 0;
-    for (auto _ : st) done += fire_minimize(m, c.loads, fs).iterations;
+    for (auto _ : st)
+        done += fire_minimize(m, c.loads, fs).iterations;
     const std::uint64_t allocs = meter.allocations();
     const double evals = double(its + 1);
     report(st, m, evals, meter, fmt::format("fire_minimize x{} iterations", its));
@@ -203,7 +217,8 @@ void BM_BuildModel(benchmark::State& st) {
     st.counters["particles"] = double(N);
     st.counters["allocs_per_iter"] = double(meter.allocations()) / iters;
     st.counters["cpu_share"] = meter.cpu_share(omp_get_max_threads());
-    st.SetLabel(fmt::format("edge_crack N={} bonds={} threads={}", N, bonds, omp_get_max_threads()));
+    st.SetLabel(
+        fmt::format("edge_crack N={} bonds={} threads={}", N, bonds, omp_get_max_threads()));
 }
 
 /// apply_notch alone (serial): the edge-crack notch on the model built without it; the bond
@@ -248,44 +263,69 @@ void register_default_benchmarks() {
     // Force evaluation (dilatation + force): 2D m = 3, 4, 6 on 256 × 256 (65 536 particles, the
     // model well beyond the 2 MiB L2 per core), 3D m = 3 on the periodic slab 101 × 101 × 7.
     for (double mh : {3.0, 4.0, 6.0})
-        common(benchmark::RegisterBenchmark(fmt::format("BM_Evaluate2D/m:{}", mh).c_str(), BM_Kernel, 2, mh, Pass::Both))
-            ->ArgNames({"side", "threads"})->Args({256, 1})->Args({256, 2});
+        common(benchmark::RegisterBenchmark(fmt::format("BM_Evaluate2D/m:{}", mh).c_str(),
+                                            BM_Kernel, 2, mh, Pass::Both))
+            ->ArgNames({"side", "threads"})
+            ->Args({256, 1})
+            ->Args({256, 2});
     common(benchmark::RegisterBenchmark("BM_Evaluate3D/m:3", BM_Kernel, 3, 3.0, Pass::Both))
-        ->ArgNames({"side", "threads"})->Args({101, 1})->Args({101, 2});
+        ->ArgNames({"side", "threads"})
+        ->Args({101, 1})
+        ->Args({101, 2});
     // The two passes alone.
     common(benchmark::RegisterBenchmark("BM_Dilatation2D/m:3", BM_Kernel, 2, 3.0, Pass::Dilatation))
-        ->ArgNames({"side", "threads"})->Args({256, 1})->Args({256, 2});
+        ->ArgNames({"side", "threads"})
+        ->Args({256, 1})
+        ->Args({256, 2});
     common(benchmark::RegisterBenchmark("BM_Dilatation3D/m:3", BM_Kernel, 3, 3.0, Pass::Dilatation))
-        ->ArgNames({"side", "threads"})->Args({101, 1})->Args({101, 2});
+        ->ArgNames({"side", "threads"})
+        ->Args({101, 1})
+        ->Args({101, 2});
     common(benchmark::RegisterBenchmark("BM_Force2D/m:3", BM_Kernel, 2, 3.0, Pass::Force))
-        ->ArgNames({"side", "threads"})->Args({256, 1})->Args({256, 2});
+        ->ArgNames({"side", "threads"})
+        ->Args({256, 1})
+        ->Args({256, 2});
     common(benchmark::RegisterBenchmark("BM_Force3D/m:3", BM_Kernel, 3, 3.0, Pass::Force))
-        ->ArgNames({"side", "threads"})->Args({101, 1})->Args({101, 2});
+        ->ArgNames({"side", "threads"})
+        ->Args({101, 1})
+        ->Args({101, 2});
     // One full velocity-Verlet step (kicks, drift, loads, force evaluation, external work).
     common(benchmark::RegisterBenchmark("BM_VerletStep2D/m:3", BM_VerletStep, 2, 3.0))
-        ->ArgNames({"side", "threads"})->Args({256, 1})->Args({256, 2});
+        ->ArgNames({"side", "threads"})
+        ->Args({256, 1})
+        ->Args({256, 2});
     common(benchmark::RegisterBenchmark("BM_VerletStepLammpsScene", BM_VerletStepLammpsScene))
-        ->ArgNames({"threads"})->Arg(1)->Arg(2);
+        ->ArgNames({"threads"})
+        ->Arg(1)
+        ->Arg(2);
     // FIRE: 10 iterations per call (11 force evaluations).
     common(benchmark::RegisterBenchmark("BM_Fire2D/m:3", BM_Fire))
-        ->ArgNames({"side", "iterations", "threads"})->Args({256, 10, 1})->Args({256, 10, 2});
+        ->ArgNames({"side", "iterations", "threads"})
+        ->Args({256, 10, 1})
+        ->Args({256, 10, 2});
     // Set-up.
     common(benchmark::RegisterBenchmark("BM_BuildModel/edge_crack", BM_BuildModel))
-        ->ArgNames({"threads"})->Arg(1)->Arg(2);
+        ->ArgNames({"threads"})
+        ->Arg(1)
+        ->Arg(2);
     common(benchmark::RegisterBenchmark("BM_ApplyNotch/edge_crack", BM_ApplyNotch));
 }
 
 void register_scaling_benchmarks() {
     // Cost per particle-step against size: 2D m = 3 from 1e4 to 4e6 particles, 3D m = 3 slab
     // (7 periodic layers) from 1e4 to 2e6, each at 1 and 2 threads.
-    auto* b2 = common(benchmark::RegisterBenchmark("BM_Scaling2D/m:3", BM_Kernel, 2, 3.0, Pass::Both))
-                   ->ArgNames({"side", "threads"});
+    auto* b2 =
+        common(benchmark::RegisterBenchmark("BM_Scaling2D/m:3", BM_Kernel, 2, 3.0, Pass::Both))
+            ->ArgNames({"side", "threads"});
     for (int side : {100, 200, 400, 800, 1400, 2000})
-        for (int t : {1, 2}) b2->Args({side, t});
-    auto* b3 = common(benchmark::RegisterBenchmark("BM_Scaling3D/m:3", BM_Kernel, 3, 3.0, Pass::Both))
-                   ->ArgNames({"side", "threads"});
+        for (int t : {1, 2})
+            b2->Args({side, t});
+    auto* b3 =
+        common(benchmark::RegisterBenchmark("BM_Scaling3D/m:3", BM_Kernel, 3, 3.0, Pass::Both))
+            ->ArgNames({"side", "threads"});
     for (int side : {38, 76, 151, 302, 535})
-        for (int t : {1, 2}) b3->Args({side, t});
+        for (int t : {1, 2})
+            b3->Args({side, t});
 }
 
 } // namespace perisif::bench

@@ -18,8 +18,10 @@ int main(int argc, char** argv) {
     bool scaling = false;
     std::vector<char*> args;
     for (int i = 0; i < argc; ++i) {
-        if (std::strcmp(argv[i], "--scaling") == 0) scaling = true;
-        else args.push_back(argv[i]);
+        if (std::strcmp(argv[i], "--scaling") == 0)
+            scaling = true;
+        else
+            args.push_back(argv[i]);
     }
     int n = int(args.size());
     perisif::bench::register_default_benchmarks();

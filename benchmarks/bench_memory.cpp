@@ -40,7 +40,8 @@ int main(int argc, char** argv) {
         return 2;
     }
     const double base = bench::proc_status_bytes("VmHWM");
-    const Scene scene = parse_scene(bench::impact_block(dim, side, side, dim == 3 ? 7 : 1, mh), "bench_block.toml");
+    const Scene scene =
+        parse_scene(bench::impact_block(dim, side, side, dim == 3 ? 7 : 1, mh), "bench_block.toml");
     Model m = build_model(scene);
     const LoadSet loads = bind_loads(m, scene);
     Verlet verlet(m, loads, *scene.solver.dt);
@@ -51,19 +52,31 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "non-finite state at step %ld\n", s);
             return 1;
         }
-    const double loop = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double loop =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double hwm_steps = bench::proc_status_bytes("VmHWM");
     stable_time_step(m, loads, 3); // the allocation pattern of the real computation, 3 rounds
     const double hwm = bench::proc_status_bytes("VmHWM");
     const double N = double(m.size());
-    nlohmann::json r = {{"dim", dim}, {"nx", m.lat.nx}, {"ny", m.lat.ny}, {"nz", m.lat.nz}, {"m", mh},
-                        {"particles", m.size()}, {"offsets", m.stencil.offsets.size()},
-                        {"bonds", m.bond_count()}, {"threads", omp_get_max_threads()}, {"steps", steps},
-                        {"loop_time_s", loop}, {"particle_steps_per_s", N * double(steps) / loop},
-                        {"vmhwm_base_bytes", base}, {"vmhwm_steps_bytes", hwm_steps}, {"vmhwm_bytes", hwm},
+    nlohmann::json r = {{"dim", dim},
+                        {"nx", m.lat.nx},
+                        {"ny", m.lat.ny},
+                        {"nz", m.lat.nz},
+                        {"m", mh},
+                        {"particles", m.size()},
+                        {"offsets", m.stencil.offsets.size()},
+                        {"bonds", m.bond_count()},
+                        {"threads", omp_get_max_threads()},
+                        {"steps", steps},
+                        {"loop_time_s", loop},
+                        {"particle_steps_per_s", N * double(steps) / loop},
+                        {"vmhwm_base_bytes", base},
+                        {"vmhwm_steps_bytes", hwm_steps},
+                        {"vmhwm_bytes", hwm},
                         {"bytes_per_particle", hwm / N},
                         {"model_bytes_per_particle", (hwm_steps - base) / N},
-                        {"commit", build_info::git_commit}, {"load_average", bench::load_average()}};
+                        {"commit", build_info::git_commit},
+                        {"load_average", bench::load_average()}};
     std::printf("%s\n", r.dump().c_str());
     return 0;
 }

@@ -39,7 +39,8 @@ inline std::string traction_block(int nx, int ny, double m) {
     const std::string extra = fmt::format(
         "[[set]]\nname = \"top\"\nkind = \"box\"\nmin = [-1.0, {}]\nmax = [1.0, 1.0]\n"
         "[[set]]\nname = \"bottom\"\nkind = \"box\"\nmin = [-1.0, -1.0]\nmax = [1.0, {}]\n"
-        "[[load]]\nset = \"top\"\nkind = \"traction\"\nface = \"+y\"\ncomponent = \"y\"\nvalue = 1.0e6\n"
+        "[[load]]\nset = \"top\"\nkind = \"traction\"\nface = \"+y\"\ncomponent = \"y\"\nvalue = "
+        "1.0e6\n"
         "[[load]]\nset = \"bottom\"\nkind = \"fixed\"\n"
         "[solver]\nmode = \"quasi_static\"\nload_increment = 1.0\nload_steps = 1\n",
         Ly - dx, dx);
@@ -61,7 +62,8 @@ struct Meter {
     }
     std::uint64_t allocations() const { return allocation_count() - allocs0; }
     double cpu_share(int threads) const {
-        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+        const double wall =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
         return wall > 0 ? (process_cpu_s() - cpu0) / (wall * threads) : 0.0;
     }
 };

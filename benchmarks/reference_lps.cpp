@@ -69,7 +69,8 @@ struct Reference {
             for (std::size_t b = first[i]; b < first[i + 1]; ++b) {
                 const std::size_t j = partner[b];
                 V3 Y;
-                for (int c = 0; c < 3; ++c) Y[c] = xi[b][c] + u[j][c] - u[i][c];
+                for (int c = 0; c < 3; ++c)
+                    Y[c] = xi[b][c] + u[j][c] - u[i][c];
                 const double y = std::sqrt(Y[0] * Y[0] + Y[1] * Y[1] + Y[2] * Y[2]);
                 s += omega[b] * length[b] * (y - length[b]) * beta[b] * V;
             }
@@ -80,13 +81,16 @@ struct Reference {
             for (std::size_t b = first[i]; b < first[i + 1]; ++b) {
                 const std::size_t j = partner[b];
                 V3 Y;
-                for (int c = 0; c < 3; ++c) Y[c] = xi[b][c] + u[j][c] - u[i][c];
+                for (int c = 0; c < 3; ++c)
+                    Y[c] = xi[b][c] + u[j][c] - u[i][c];
                 const double y = std::sqrt(Y[0] * Y[0] + Y[1] * Y[1] + Y[2] * Y[2]);
                 const double e = y - length[b];
                 const double w = omega[b];
-                const double rk = c_theta * (w * theta[i] / mvol[i] + w * theta[j] / mvol[j]) * length[b] +
-                                  c_e * (w / mvol[i] + w / mvol[j]) * e;
-                for (int c = 0; c < 3; ++c) fi[c] += rk * beta[b] * V * Y[c] / y;
+                const double rk =
+                    c_theta * (w * theta[i] / mvol[i] + w * theta[j] / mvol[j]) * length[b] +
+                    c_e * (w / mvol[i] + w / mvol[j]) * e;
+                for (int c = 0; c < 3; ++c)
+                    fi[c] += rk * beta[b] * V * Y[c] / y;
             }
             f[i] = fi;
         }
@@ -94,33 +98,39 @@ struct Reference {
 
     void prescribe() {
         for (const auto& d : driven)
-            for (std::size_t p : d.particles) v[p][d.component] = d.value;
+            for (std::size_t p : d.particles)
+                v[p][d.component] = d.value;
     }
 
     /// Velocity Verlet: kick, prescribe, drift, forces, kick, prescribe (physics.md §4).
     void step(double dt) {
         const double h = 0.5 * dt;
         for (std::size_t i = 0; i < size(); ++i)
-            for (int c = 0; c < D; ++c) v[i][c] += h * f[i][c] / rho;
+            for (int c = 0; c < D; ++c)
+                v[i][c] += h * f[i][c] / rho;
         prescribe();
         for (std::size_t i = 0; i < size(); ++i)
-            for (int c = 0; c < D; ++c) u[i][c] += dt * v[i][c];
+            for (int c = 0; c < D; ++c)
+                u[i][c] += dt * v[i][c];
         forces();
         for (std::size_t i = 0; i < size(); ++i)
-            for (int c = 0; c < D; ++c) v[i][c] += h * f[i][c] / rho;
+            for (int c = 0; c < D; ++c)
+                v[i][c] += h * f[i][c] / rho;
         prescribe();
     }
 
     double kinetic_energy() const {
         double s = 0;
         for (const auto& vi : v)
-            for (int c = 0; c < D; ++c) s += vi[c] * vi[c];
+            for (int c = 0; c < D; ++c)
+                s += vi[c] * vi[c];
         return 0.5 * rho * s * V;
     }
 };
 
 [[noreturn]] void refuse(const std::string& what) {
-    std::fprintf(stderr, "perisif_reference_check: the reference does not model %s\n", what.c_str());
+    std::fprintf(stderr, "perisif_reference_check: the reference does not model %s\n",
+                 what.c_str());
     std::exit(2);
 }
 
@@ -145,14 +155,16 @@ Reference make_reference(const perisif::Scene& sc) {
         r.c_e = 15 * G;
         r.d_norm = 3;
     } else {
-        const double kappa = d.plane == Discretization::Plane::Strain ? K + G / 3 : mat.E / (2 * (1 - mat.nu));
+        const double kappa =
+            d.plane == Discretization::Plane::Strain ? K + G / 3 : mat.E / (2 * (1 - mat.nu));
         r.c_theta = 2 * kappa - 4 * G;
         r.c_e = 8 * G;
         r.d_norm = 2;
     }
     // Particles: one per cell of spacing dx, at the cell centres of the body's box (the scene
     // format's rule, docs/scene-format.md).
-    const int nx = int(std::lround(sc.geometry.size[0] / d.dx)), ny = int(std::lround(sc.geometry.size[1] / d.dx));
+    const int nx = int(std::lround(sc.geometry.size[0] / d.dx)),
+              ny = int(std::lround(sc.geometry.size[1] / d.dx));
     const int nz = r.D == 3 ? d.layers_z : 1;
     r.periodic_z = r.D == 3 && d.periodic_z;
     r.Lz = nz * d.dx;
@@ -160,7 +172,8 @@ Reference make_reference(const perisif::Scene& sc) {
     for (int k = 0; k < nz; ++k)
         for (int j = 0; j < ny; ++j)
             for (int i = 0; i < nx; ++i)
-                r.x.push_back({sc.geometry.origin[0] + (i + 0.5) * d.dx, sc.geometry.origin[1] + (j + 0.5) * d.dx,
+                r.x.push_back({sc.geometry.origin[0] + (i + 0.5) * d.dx,
+                               sc.geometry.origin[1] + (j + 0.5) * d.dx,
                                r.D == 3 ? sc.geometry.origin[2] + (k + 0.5) * d.dx : 0.0});
     const std::size_t N = r.x.size();
 
@@ -221,7 +234,8 @@ Reference make_reference(const perisif::Scene& sc) {
         const double tol = 1e-9 * d.dx;
         for (std::size_t p = 0; p < N; ++p) {
             bool in = true;
-            for (int a = 0; a < r.D; ++a) in = in && r.x[p][a] >= s->min[a] - tol && r.x[p][a] <= s->max[a] + tol;
+            for (int a = 0; a < r.D; ++a)
+                in = in && r.x[p][a] >= s->min[a] - tol && r.x[p][a] <= s->max[a] + tol;
             if (in) dv.particles.push_back(p);
         }
         r.driven.push_back(std::move(dv));
@@ -229,23 +243,32 @@ Reference make_reference(const perisif::Scene& sc) {
     return r;
 }
 
-double rel_diff(double a, double b) { return std::abs(a - b) / std::max(std::abs(a), std::abs(b)); }
+double rel_diff(double a, double b) {
+    return std::abs(a - b) / std::max(std::abs(a), std::abs(b));
+}
 
 } // namespace
 
 int main(int argc, char** argv) {
     using namespace perisif;
-    std::string scene_file = std::string(PERISIF_SOURCE_DIR) + "/verification/scenes/lammps_peri_example.toml";
+    std::string scene_file =
+        std::string(PERISIF_SOURCE_DIR) + "/verification/scenes/lammps_peri_example.toml";
     std::string result_file;
     long steps = -1;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
-        if (a == "--steps" && i + 1 < argc) steps = std::atol(argv[++i]);
-        else if (a == "--threads" && i + 1 < argc) omp_set_num_threads(std::atoi(argv[++i]));
-        else if (a == "--result" && i + 1 < argc) result_file = argv[++i];
-        else if (!a.empty() && a[0] != '-') scene_file = a;
+        if (a == "--steps" && i + 1 < argc)
+            steps = std::atol(argv[++i]);
+        else if (a == "--threads" && i + 1 < argc)
+            omp_set_num_threads(std::atoi(argv[++i]));
+        else if (a == "--result" && i + 1 < argc)
+            result_file = argv[++i];
+        else if (!a.empty() && a[0] != '-')
+            scene_file = a;
         else {
-            std::fprintf(stderr, "usage: %s [SCENE.toml] [--steps N] [--threads T] [--result result.json]\n", argv[0]);
+            std::fprintf(
+                stderr, "usage: %s [SCENE.toml] [--steps N] [--threads T] [--result result.json]\n",
+                argv[0]);
             return 2;
         }
     }
@@ -283,7 +306,8 @@ int main(int argc, char** argv) {
     Reference ref = make_reference(scene);
     ref.prescribe();
     ref.forces();
-    for (long s = 0; s < steps; ++s) ref.step(dt);
+    for (long s = 0; s < steps; ++s)
+        ref.step(dt);
     const double ke_ref = ref.kinetic_energy();
     const double t_ref = std::chrono::duration<double>(Clock::now() - t0).count();
 
@@ -300,14 +324,16 @@ int main(int argc, char** argv) {
     bool ok = bonds_perisif == bonds_ref && m.size() == ref.size() && rel <= kTolerance;
     std::printf("scene            %s (%s)\n", scene.info.name.c_str(), scene_file.c_str());
     std::printf("particles        perisif %zu, reference %zu\n", m.size(), ref.size());
-    std::printf("bonds            perisif %zu, reference %zu (each pair twice)\n", bonds_perisif, bonds_ref);
+    std::printf("bonds            perisif %zu, reference %zu (each pair twice)\n", bonds_perisif,
+                bonds_ref);
     std::printf("steps            %ld of dt = %.6g s\n", steps, dt);
     std::printf("kinetic energy   perisif   %.17g J\n", ke_perisif);
     std::printf("kinetic energy   reference %.17g J\n", ke_ref);
     std::printf("relative diff    %.3e (tolerance %.0e)\n", rel, kTolerance);
     std::printf("max |u| diff     %.3e m of max |u| %.3e m\n", du, umax);
-    std::printf("time             perisif %.3f s (%d threads, incl. set-up), reference %.3f s (serial)\n",
-                t_perisif, omp_get_max_threads(), t_ref);
+    std::printf(
+        "time             perisif %.3f s (%d threads, incl. set-up), reference %.3f s (serial)\n",
+        t_perisif, omp_get_max_threads(), t_ref);
     if (!result_file.empty()) {
         std::ifstream in(result_file);
         if (!in) {

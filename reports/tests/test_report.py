@@ -360,9 +360,9 @@ class Generator(unittest.TestCase):
 
     def test_links(self):
         # the check's figure link goes to the figure's anchor, the run link to its directory
-        self.assertIn('href="#fig-edge_crack_dx2.5_m3__k_vs_load"', self.html)  # "edge_crack_K_vs_load"
-        self.assertIn('href="#fig-kalthoff_dx1_m3__k_vs_time"', self.html)  # "kalthoff_K_t"
-        self.assertIn('href="#fig-kalthoff_dx1_m3__damage"', self.html)  # "kalthoff_damage"
+        self.assertIn('href="#fig-edge_crack_dx2.5_m3__k_vs_load"', self.html)  # "k_vs_load"
+        self.assertIn('href="#fig-kalthoff_dx1_m3__k_vs_time"', self.html)  # "k_vs_time"
+        self.assertIn('href="#fig-kalthoff_dx1_m3__damage"', self.html)  # "damage"
         self.assertIn('href="#fig-edge_crack__accuracy_cost"', self.html)
         self.assertIn('href="../campaign/runs/kalthoff_dx1_m3/"', self.html)
 

@@ -27,12 +27,14 @@ std::vector<perisif::Override> parse_overrides(const std::vector<std::string>& s
 } // namespace
 
 int main(int argc, char** argv) {
-    CLI::App app{"PeriSIF: peridynamic stress intensity factors, verified.\n"
-                 "Runs LPS peridynamic scenes (2D plane strain or 3D periodic slab) with the dynamic "
-                 "J-integral and writes result.json, history.h5 and ParaView fields."};
-    app.set_version_flag("--version", fmt::format("perisif {} (commit {}, {} build, {})", perisif::build_info::version,
-                                                  perisif::build_info::git_commit, perisif::build_info::build_type,
-                                                  perisif::build_info::compiler));
+    CLI::App app{
+        "PeriSIF: peridynamic stress intensity factors, verified.\n"
+        "Runs LPS peridynamic scenes (2D plane strain or 3D periodic slab) with the dynamic "
+        "J-integral and writes result.json, history.h5 and ParaView fields."};
+    app.set_version_flag(
+        "--version", fmt::format("perisif {} (commit {}, {} build, {})",
+                                 perisif::build_info::version, perisif::build_info::git_commit,
+                                 perisif::build_info::build_type, perisif::build_info::compiler));
     app.require_subcommand(1);
 
     perisif::RunOptions ro;
@@ -41,24 +43,34 @@ int main(int argc, char** argv) {
     auto* run = app.add_subcommand("run", "Run one scene file and write its run directory");
     std::string restart;
     run->add_option("scene", scene, "Scene file (TOML; see docs/scene-format.md)");
-    run->add_option("--restart", restart, "Continue the interrupted run in DIR from its checkpoint.h5")
+    run->add_option("--restart", restart,
+                    "Continue the interrupted run in DIR from its checkpoint.h5")
         ->excludes(run->get_option("scene"));
-    run->add_option("--set", sets, "Override a scene key, e.g. --set material.E=2.1e11 (repeatable)");
-    run->add_option("--out", out, "Run directory (default runs/<scene name>); written as DIR.partial-PID "
-                                  "and renamed when complete");
-    run->add_option("--threads", ro.threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)")
+    run->add_option("--set", sets,
+                    "Override a scene key, e.g. --set material.E=2.1e11 (repeatable)");
+    run->add_option("--out", out,
+                    "Run directory (default runs/<scene name>); written as DIR.partial-PID "
+                    "and renamed when complete");
+    run->add_option("--threads", ro.threads,
+                    "OpenMP threads (default: OMP_NUM_THREADS or all cores)")
         ->check(CLI::Range(1, 1024));
     run->add_flag("--quiet", ro.quiet, "No progress output");
-    run->add_flag("--force", ro.force, "Replace an existing completed run directory (only once the new run is complete)");
+    run->add_flag(
+        "--force", ro.force,
+        "Replace an existing completed run directory (only once the new run is complete)");
 
     perisif::verification::CampaignOptions co;
     std::string level, campaign_out;
-    auto* campaign = app.add_subcommand("campaign", "Run a verification campaign: every case's runs (resumable: "
-                                                    "completed runs are skipped), checks, summary.json, report");
-    campaign->add_option("level", level, "quick (coarse, ≤ 10 min on 2 cores) or full (the paper's studies)")
+    auto* campaign =
+        app.add_subcommand("campaign", "Run a verification campaign: every case's runs (resumable: "
+                                       "completed runs are skipped), checks, summary.json, report");
+    campaign
+        ->add_option("level", level,
+                     "quick (coarse, ≤ 10 min on 2 cores) or full (the paper's studies)")
         ->required()
         ->check(CLI::IsMember({"quick", "full"}));
-    campaign->add_option("--out", campaign_out, "Campaign directory (default runs/campaign-<level>)");
+    campaign->add_option("--out", campaign_out,
+                         "Campaign directory (default runs/campaign-<level>)");
     campaign->add_option("--threads", co.threads, "OpenMP threads")->check(CLI::Range(1, 1024));
     campaign->add_option("--case", co.only, "Only these cases (repeatable)");
     bool no_report = false;
@@ -67,7 +79,8 @@ int main(int argc, char** argv) {
 
     std::vector<std::string> report_inputs;
     std::string report_out = "report";
-    auto* report = app.add_subcommand("report", "Rebuild the HTML report from existing run or campaign directories");
+    auto* report = app.add_subcommand(
+        "report", "Rebuild the HTML report from existing run or campaign directories");
     report->add_option("dirs", report_inputs, "Run or campaign directories")->required();
     report->add_option("--out", report_out, "Report directory (index.html + figures + summary.md)");
 
@@ -80,20 +93,23 @@ int main(int argc, char** argv) {
     try {
         if (*run) {
             if (scene.empty() && restart.empty())
-                throw perisif::SceneError("(command line)", 0, "scene", "give a scene file or --restart DIR");
+                throw perisif::SceneError("(command line)", 0, "scene",
+                                          "give a scene file or --restart DIR");
             ro.scene_file = scene;
             ro.out_dir = out;
             ro.restart = restart;
             ro.overrides = parse_overrides(sets);
             const perisif::RunSummary s = perisif::run_scene(ro);
             if (!s.ok) {
-                fmt::print(stderr, "perisif: run failed: {} (result.json in {})\n", s.failure, s.dir.string());
+                fmt::print(stderr, "perisif: run failed: {} (result.json in {})\n", s.failure,
+                           s.dir.string());
                 return 1;
             }
             return 0;
         }
         if (*campaign) {
-            co.level = level == "quick" ? perisif::verification::Level::Quick : perisif::verification::Level::Full;
+            co.level = level == "quick" ? perisif::verification::Level::Quick
+                                        : perisif::verification::Level::Full;
             co.out = campaign_out;
             co.report = !no_report;
             return perisif::verification::run_campaign(co);

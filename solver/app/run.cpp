@@ -41,7 +41,8 @@ public:
         const double frac = total > 0 ? double(step) / total : 0;
         const double elapsed = std::chrono::duration<double>(now - start_).count();
         const double eta = frac > 0 ? elapsed * (1 - frac) / frac : 0;
-        fmt::print(stderr, "{}step {}/{}  t = {:.4g} s  {:5.1f} %  ETA {:.0f} s  {:.3g} particle-steps/s{}",
+        fmt::print(stderr,
+                   "{}step {}/{}  t = {:.4g} s  {:5.1f} %  ETA {:.0f} s  {:.3g} particle-steps/s{}",
                    tty_ ? "\r" : "", step, total, time, 100 * frac, eta, rate, tty_ ? "   " : "\n");
         if (tty_ && step == total) fmt::print(stderr, "\n");
     }
@@ -65,13 +66,16 @@ io::FieldFrame make_frame(const Model& m, const Scene& scene, const std::array<d
     std::vector<std::size_t> ids;
     for (std::size_t i = 0; i < m.size(); ++i)
         if (m.exists[i]) ids.push_back(i);
-    for (std::size_t i : ids) fr.points.push_back(m.lat.position(i));
+    for (std::size_t i : ids)
+        fr.points.push_back(m.lat.position(i));
     auto want = [&](const char* f) {
-        return std::find(scene.output.fields.begin(), scene.output.fields.end(), f) != scene.output.fields.end();
+        return std::find(scene.output.fields.begin(), scene.output.fields.end(), f) !=
+               scene.output.fields.end();
     };
     auto vec = [&](const VecField& v) {
         std::vector<std::array<double, 3>> out;
-        for (std::size_t i : ids) out.push_back({v[0][i], v[1][i], v[2][i]});
+        for (std::size_t i : ids)
+            out.push_back({v[0][i], v[1][i], v[2][i]});
         return out;
     };
     if (want("displacement")) fr.vectors.push_back({"displacement", vec(m.u)});
@@ -80,7 +84,8 @@ io::FieldFrame make_frame(const Model& m, const Scene& scene, const std::array<d
         Field phi;
         fracture::damage(m, phi);
         io::FieldFrame::Scalar s{"damage", {}};
-        for (std::size_t i : ids) s.v.push_back(phi[i]);
+        for (std::size_t i : ids)
+            s.v.push_back(phi[i]);
         fr.scalars.push_back(std::move(s));
     }
     if (want("bond_ratio")) {
@@ -88,8 +93,10 @@ io::FieldFrame make_frame(const Model& m, const Scene& scene, const std::array<d
         std::vector<int> intact(m.size(), 0);
         const std::size_t N = m.size();
         for (std::size_t k = 0; k < m.stencil.offsets.size(); ++k)
-            for (std::size_t i = 0; i < N; ++i) intact[i] += m.bond[k * N + i];
-        for (std::size_t i : ids) s.v.push_back(double(intact[i]) / double(m.stencil.offsets.size()));
+            for (std::size_t i = 0; i < N; ++i)
+                intact[i] += m.bond[k * N + i];
+        for (std::size_t i : ids)
+            s.v.push_back(double(intact[i]) / double(m.stencil.offsets.size()));
         fr.scalars.push_back(std::move(s));
     }
     if (want("stress") || want("von_mises") || want("pressure") || want("hoop_stress")) {
@@ -97,15 +104,18 @@ io::FieldFrame make_frame(const Model& m, const Scene& scene, const std::array<d
         lps::partial_stress(m, sig);
         if (want("stress")) {
             io::FieldFrame::Tensor t{"stress", {}};
-            for (std::size_t i : ids) t.v.push_back(at(sig, i));
+            for (std::size_t i : ids)
+                t.v.push_back(at(sig, i));
             fr.tensors.push_back(std::move(t));
         }
         io::FieldFrame::Scalar vm{"von_mises", {}}, p{"pressure", {}}, hoop{"hoop_stress", {}};
         for (std::size_t i : ids) {
             const auto s = at(sig, i);
             const double pr = -(s[0] + s[1] + s[2]) / 3;
-            const double j2 = (std::pow(s[0] - s[1], 2) + std::pow(s[1] - s[2], 2) + std::pow(s[2] - s[0], 2)) / 6 +
-                              s[3] * s[3] + s[4] * s[4] + s[5] * s[5];
+            const double j2 =
+                (std::pow(s[0] - s[1], 2) + std::pow(s[1] - s[2], 2) + std::pow(s[2] - s[0], 2)) /
+                    6 +
+                s[3] * s[3] + s[4] * s[4] + s[5] * s[5];
             vm.v.push_back(std::sqrt(3 * j2));
             p.v.push_back(pr);
             // σ_θθ about the tip: e_θ = (−sin θ, cos θ).
@@ -163,7 +173,8 @@ struct HistoryRecorder {
             h.add_column("tip/branched", "1");
             for (std::size_t c = 0; c < n_contours; ++c) {
                 const std::string p = fmt::format("J/contour{}/", c);
-                for (const char* k : {"J1", "J2", "G"}) h.add_column(p + k, "J/m^2");
+                for (const char* k : {"J1", "J2", "G"})
+                    h.add_column(p + k, "J/m^2");
                 h.add_column(p + "K_I", "Pa m^0.5");
                 h.add_column(p + "K_II", "Pa m^0.5");
                 h.add_column(p + "area_term", "J/m^2");
@@ -197,9 +208,10 @@ nlohmann::json j_summary(const std::vector<jint::Evaluation>& hist, const Scene&
     nlohmann::json out = nlohmann::json::object();
     if (hist.empty()) return out;
     const auto& last = hist.back();
-    out["tip"] = {{"x", last.tip.position[0]}, {"y", last.tip.position[1]}, {"found", last.tip.found},
-                  {"angle_deg", last.tip.angle * 180 / M_PI}, {"speed", last.tip.speed},
-                  {"length", last.tip.length}, {"branched", last.tip.branched}};
+    out["tip"] = {{"x", last.tip.position[0]},    {"y", last.tip.position[1]},
+                  {"found", last.tip.found},      {"angle_deg", last.tip.angle * 180 / M_PI},
+                  {"speed", last.tip.speed},      {"length", last.tip.length},
+                  {"branched", last.tip.branched}};
     nlohmann::json contours = nlohmann::json::array();
     for (std::size_t c = 0; c < last.contours.size(); ++c)
         contours.push_back({{"side", scene.jintegral.contours[c]},
@@ -249,7 +261,8 @@ struct Checkpoint {
     std::string load_steps_json = "[]";
 };
 
-void write_checkpoint(const std::filesystem::path& path, const Checkpoint& c, const io::History& h) {
+void write_checkpoint(const std::filesystem::path& path, const Checkpoint& c,
+                      const io::History& h) {
     io::H5Writer w(path);
     for (int d = 0; d < 3; ++d) {
         w.write_dataset(fmt::format("state/u{}", d), c.u[d]);
@@ -259,7 +272,8 @@ void write_checkpoint(const std::filesystem::path& path, const Checkpoint& c, co
     w.write_dataset("state/jintegral", c.jstate);
     std::vector<double> ft;
     std::vector<std::string> fn;
-    for (const auto& e : c.frames) ft.push_back(e.time), fn.push_back(e.file);
+    for (const auto& e : c.frames)
+        ft.push_back(e.time), fn.push_back(e.file);
     w.write_dataset("frames/time", ft);
     w.write_attribute("frames/time", "files", fn);
     std::vector<std::string> names;
@@ -291,12 +305,15 @@ Checkpoint read_checkpoint(const std::filesystem::path& path, io::History& h) {
     c.jstate = r.read_dataset<double>("state/jintegral");
     const auto ft = r.read_dataset<double>("frames/time");
     const auto fn = r.read_strings_attribute("frames/time", "files");
-    for (std::size_t i = 0; i < ft.size(); ++i) c.frames.push_back({ft[i], fn[i]});
+    for (std::size_t i = 0; i < ft.size(); ++i)
+        c.frames.push_back({ft[i], fn[i]});
     const auto names = r.read_strings_attribute("history", "columns");
     std::vector<std::vector<double>> cols;
-    for (std::size_t k = 0; k < names.size(); ++k) cols.push_back(r.read_dataset<double>(fmt::format("history/c{}", k)));
+    for (std::size_t k = 0; k < names.size(); ++k)
+        cols.push_back(r.read_dataset<double>(fmt::format("history/c{}", k)));
     for (std::size_t row = 0; !cols.empty() && row < cols[0].size(); ++row) {
-        for (std::size_t k = 0; k < names.size(); ++k) h.set(names[k], cols[k][row]);
+        for (std::size_t k = 0; k < names.size(); ++k)
+            h.set(names[k], cols[k][row]);
         h.end_row();
     }
     c.steps_done = r.read_int_attribute("/", "steps_done");
@@ -312,7 +329,9 @@ Checkpoint read_checkpoint(const std::filesystem::path& path, io::History& h) {
 }
 
 std::atomic<int> g_signal{0};
-extern "C" void on_signal(int sig) { g_signal = sig; }
+extern "C" void on_signal(int sig) {
+    g_signal = sig;
+}
 
 } // namespace
 
@@ -321,16 +340,20 @@ RunSummary run_scene(const RunOptions& opt) {
     const bool restarting = !opt.restart.empty();
     if (restarting) {
         if (!std::filesystem::exists(opt.restart / "checkpoint.h5"))
-            throw SceneError((opt.restart / "checkpoint.h5").string(), 0, "--restart",
-                             "no checkpoint in this run directory (set output.checkpoint_interval, or interrupt "
-                             "the run with SIGINT/SIGTERM, to write one)");
+            throw SceneError(
+                (opt.restart / "checkpoint.h5").string(), 0, "--restart",
+                "no checkpoint in this run directory (set output.checkpoint_interval, or interrupt "
+                "the run with SIGINT/SIGTERM, to write one)");
         if (io::inspect_run_dir(opt.restart) == io::RunDirState::succeeded)
-            throw SceneError(opt.restart.string(), 0, "--restart", "this run completed; there is nothing to continue");
+            throw SceneError(opt.restart.string(), 0, "--restart",
+                             "this run completed; there is nothing to continue");
     }
-    Scene scene = restarting ? load_scene(opt.restart / "scene.resolved.toml") : load_scene(opt.scene_file, opt.overrides);
+    Scene scene = restarting ? load_scene(opt.restart / "scene.resolved.toml")
+                             : load_scene(opt.scene_file, opt.overrides);
     const std::filesystem::path out = restarting ? opt.restart
-                                      : opt.out_dir.empty() ? std::filesystem::path("runs") / scene.info.name
-                                                            : opt.out_dir;
+                                      : opt.out_dir.empty()
+                                          ? std::filesystem::path("runs") / scene.info.name
+                                          : opt.out_dir;
     // Refuses an unwritable or completed DIR before any work (a restart replaces its own
     // interrupted directory, only once the continued run is complete).
     io::RunDirectory dir(out, opt.force || restarting);
@@ -342,25 +365,29 @@ RunSummary run_scene(const RunOptions& opt) {
     LoadSet loads = bind_loads(model, scene);
     const bool quasi_static = scene.solver.mode == Solver::Mode::QuasiStatic;
     if (quasi_static && loads.has_velocity)
-        throw SceneError(scene.file, 0, "load", "a prescribed velocity has no meaning in a quasi-static run; "
-                                                "use traction, pressure, fixed or symmetry loads");
+        throw SceneError(scene.file, 0, "load",
+                         "a prescribed velocity has no meaning in a quasi-static run; "
+                         "use traction, pressure, fixed or symmetry loads");
 
     StableStep limit = stable_time_step(model, loads);
     double dt = scene.solver.safety * limit.dt_limit;
     if (scene.solver.dt) {
         dt = *scene.solver.dt;
         if (dt > limit.dt_limit * scene.solver.safety)
-            throw SceneError(scene.file, 0, "solver.dt",
-                             fmt::format("Δt = {:.4g} s exceeds safety × the stable limit = {} × {:.4g} s "
-                                         "(largest eigenvalue {:.4g} 1/s², {} Lanczos iterations); the run "
-                                         "would blow up", dt, scene.solver.safety, limit.dt_limit,
-                                         limit.lambda_max, limit.iterations));
+            throw SceneError(
+                scene.file, 0, "solver.dt",
+                fmt::format("Δt = {:.4g} s exceeds safety × the stable limit = {} × {:.4g} s "
+                            "(largest eigenvalue {:.4g} 1/s², {} Lanczos iterations); the run "
+                            "would blow up",
+                            dt, scene.solver.safety, limit.dt_limit, limit.lambda_max,
+                            limit.iterations));
     }
-    progress.line(fmt::format("perisif: {} — {}D, {}×{}×{} lattice, {} particles, {} offsets, {} bonds; "
-                              "stable Δt limit {:.4g} s ({} Lanczos iterations), Δt = {:.4g} s; {} threads",
-                              scene.info.name, model.dim(), model.lat.nx, model.lat.ny, model.lat.nz,
-                              model.size(), model.stencil.offsets.size(), model.bond_count(), limit.dt_limit,
-                              limit.iterations, dt, threads));
+    progress.line(
+        fmt::format("perisif: {} — {}D, {}×{}×{} lattice, {} particles, {} offsets, {} bonds; "
+                    "stable Δt limit {:.4g} s ({} Lanczos iterations), Δt = {:.4g} s; {} threads",
+                    scene.info.name, model.dim(), model.lat.nx, model.lat.ny, model.lat.nz,
+                    model.size(), model.stencil.offsets.size(), model.bond_count(), limit.dt_limit,
+                    limit.iterations, dt, threads));
 
     io::write_file_atomic(dir.file("scene.resolved.toml"), scene.resolved_toml);
     HistoryRecorder rec(scene);
@@ -388,8 +415,8 @@ RunSummary run_scene(const RunOptions& opt) {
             std::filesystem::copy_file(opt.restart / e.file, dir.file(e.file),
                                        std::filesystem::copy_options::overwrite_existing);
         fields.entries = resumed->frames;
-        progress.line(fmt::format("perisif: restarting {} from step {} (t = {:.6g} s)", scene.info.name,
-                                  resumed->steps_done, resumed->time));
+        progress.line(fmt::format("perisif: restarting {} from step {} (t = {:.6g} s)",
+                                  scene.info.name, resumed->steps_done, resumed->time));
     }
 
     auto prev_int = std::signal(SIGINT, on_signal);
@@ -425,16 +452,22 @@ RunSummary run_scene(const RunOptions& opt) {
     } good;
     std::string energy_failure;
     auto record = [&](double factor, const FireResult* fr) {
-        const Energies en{lps::total_kinetic_energy(model), lps::total_strain_energy(model), verlet.external_work()};
+        const Energies en{lps::total_kinetic_energy(model), lps::total_strain_energy(model),
+                          verlet.external_work()};
         if (!quasi_static) {
             if (model.step == 0) initial_energy = en.kinetic + en.strain;
-            const double allowed = (1 + kEnergyBound) * std::max(en.external_work, 0.0) + initial_energy;
-            if (model.step >= kEnergyCheckFrom && en.kinetic + en.strain > allowed * (1 + 1e-12) + 1e-300) {
-                energy_failure = fmt::format(
-                    "energy bound exceeded at step {} (t = {:.6g} s): kinetic + strain = {:.6g} J > (1 + {}) × "
-                    "external work {:.6g} J + initial {:.6g} J — the solution is diverging (Δt = {:.4g} s, computed "
-                    "limit {:.4g} s)", model.step, model.time, en.kinetic + en.strain, kEnergyBound,
-                    en.external_work, initial_energy, dt, limit.dt_limit);
+            const double allowed =
+                (1 + kEnergyBound) * std::max(en.external_work, 0.0) + initial_energy;
+            if (model.step >= kEnergyCheckFrom &&
+                en.kinetic + en.strain > allowed * (1 + 1e-12) + 1e-300) {
+                energy_failure =
+                    fmt::format("energy bound exceeded at step {} (t = {:.6g} s): kinetic + strain "
+                                "= {:.6g} J > (1 + {}) × "
+                                "external work {:.6g} J + initial {:.6g} J — the solution is "
+                                "diverging (Δt = {:.4g} s, computed "
+                                "limit {:.4g} s)",
+                                model.step, model.time, en.kinetic + en.strain, kEnergyBound,
+                                en.external_work, initial_energy, dt, limit.dt_limit);
                 return;
             }
             good = {model.u, model.v, model.time, model.step};
@@ -455,7 +488,8 @@ RunSummary run_scene(const RunOptions& opt) {
         evaluate_j();
         rec.h.end_row();
     };
-    nlohmann::json qs = resumed ? nlohmann::json::parse(resumed->load_steps_json) : nlohmann::json::array();
+    nlohmann::json qs =
+        resumed ? nlohmann::json::parse(resumed->load_steps_json) : nlohmann::json::array();
     auto checkpoint = [&]() {
         Checkpoint c;
         c.steps_done = steps_done;
@@ -479,7 +513,8 @@ RunSummary run_scene(const RunOptions& opt) {
     };
 
     if (!quasi_static) {
-        total_steps = scene.solver.steps > 0 ? scene.solver.steps : long(std::ceil(scene.solver.end_time / dt - 1e-9));
+        total_steps = scene.solver.steps > 0 ? scene.solver.steps
+                                             : long(std::ceil(scene.solver.end_time / dt - 1e-9));
         verlet.initialize();
         if (!resumed) {
             record(1.0, nullptr);
@@ -489,15 +524,18 @@ RunSummary run_scene(const RunOptions& opt) {
             if (!verlet.step()) {
                 std::size_t bad = 0;
                 for (std::size_t i = 0; i < model.size(); ++i)
-                    if (!std::isfinite(model.v[0][i]) || !std::isfinite(model.v[1][i]) || !std::isfinite(model.v[2][i])) {
+                    if (!std::isfinite(model.v[0][i]) || !std::isfinite(model.v[1][i]) ||
+                        !std::isfinite(model.v[2][i])) {
                         bad = i;
                         break;
                     }
                 const auto x = model.lat.position(bad);
-                failure = fmt::format("NaN or Inf in the velocity at step {} (t = {:.6g} s), first at particle {} "
-                                      "({:.4g}, {:.4g}, {:.4g}) m; Δt = {:.4g} s against a computed limit of {:.4g} s "
-                                      "— likely an unstable time step or a load too large for the lattice",
-                                      model.step, model.time, bad, x[0], x[1], x[2], dt, limit.dt_limit);
+                failure = fmt::format(
+                    "NaN or Inf in the velocity at step {} (t = {:.6g} s), first at particle {} "
+                    "({:.4g}, {:.4g}, {:.4g}) m; Δt = {:.4g} s against a computed limit of {:.4g} "
+                    "s "
+                    "— likely an unstable time step or a load too large for the lattice",
+                    model.step, model.time, bad, x[0], x[1], x[2], dt, limit.dt_limit);
                 break;
             }
             steps_done = s;
@@ -508,15 +546,18 @@ RunSummary run_scene(const RunOptions& opt) {
                 failure = energy_failure;
                 break;
             }
-            if ((scene.output.field_interval > 0 && s % scene.output.field_interval == 0) || s == total_steps)
+            if ((scene.output.field_interval > 0 && s % scene.output.field_interval == 0) ||
+                s == total_steps)
                 fields.write(model, scene, tip);
             const double rate = double(s - first_step + 1) * model.size() /
                                 std::chrono::duration<double>(Clock::now() - t_loop).count();
             progress.update(s, total_steps, model.time, rate);
-            if (scene.output.checkpoint_interval > 0 && s % scene.output.checkpoint_interval == 0 && s < total_steps)
+            if (scene.output.checkpoint_interval > 0 && s % scene.output.checkpoint_interval == 0 &&
+                s < total_steps)
                 checkpoint();
             if (interrupted(s)) {
-                failure = g_signal ? fmt::format("interrupted by signal {} at step {}", int(g_signal), model.step)
+                failure = g_signal ? fmt::format("interrupted by signal {} at step {}",
+                                                 int(g_signal), model.step)
                                    : fmt::format("stopped after step {} (test hook)", model.step);
                 checkpoint();
                 break;
@@ -530,13 +571,15 @@ RunSummary run_scene(const RunOptions& opt) {
         total_steps = scene.solver.load_steps;
         if (!resumed) record(0.0, nullptr);
         for (long s = first_step; s <= total_steps; ++s) {
-            const double previous_factor = load_factor > 0 ? load_factor : (s - 1) * scene.solver.load_increment;
+            const double previous_factor =
+                load_factor > 0 ? load_factor : (s - 1) * scene.solver.load_increment;
             load_factor = s * scene.solver.load_increment;
             // Predictor: scale the last equilibrium to the new load (exact while the response is
             // linear), or solve the linear problem on the first step; FIRE corrects from there.
             if (previous_factor > 0) {
                 for (auto& c : model.u)
-                    for (double& x : c) x *= load_factor / previous_factor;
+                    for (double& x : c)
+                        x *= load_factor / previous_factor;
             }
             loads.body_force(model, 0.0, load_factor);
             if (previous_factor == 0) linear_predictor(model, loads, 1e-6);
@@ -545,14 +588,19 @@ RunSummary run_scene(const RunOptions& opt) {
             model.step = s;
             steps_done = s;
             record(load_factor, &fr);
-            qs.push_back({{"load_factor", load_factor}, {"fire_iterations", fr.iterations},
-                          {"residual", fr.residual}, {"converged", fr.converged},
+            qs.push_back({{"load_factor", load_factor},
+                          {"fire_iterations", fr.iterations},
+                          {"residual", fr.residual},
+                          {"converged", fr.converged},
                           {"bonds_broken", model.bonds_broken - broken_before}});
-            if ((scene.output.field_interval > 0 && s % scene.output.field_interval == 0) || s == total_steps)
+            if ((scene.output.field_interval > 0 && s % scene.output.field_interval == 0) ||
+                s == total_steps)
                 fields.write(model, scene, tip);
-            progress.line(fmt::format("load step {}/{}: factor {:.4g}, FIRE {} iterations, residual {:.3g}{}, "
-                                      "{} bonds broken", s, total_steps, load_factor, fr.iterations, fr.residual,
-                                      fr.converged ? "" : " (NOT converged)", model.bonds_broken - broken_before));
+            progress.line(fmt::format(
+                "load step {}/{}: factor {:.4g}, FIRE {} iterations, residual {:.3g}{}, "
+                "{} bonds broken",
+                s, total_steps, load_factor, fr.iterations, fr.residual,
+                fr.converged ? "" : " (NOT converged)", model.bonds_broken - broken_before));
             if (!fr.finite) {
                 failure = fmt::format("NaN or Inf during FIRE at load step {}", s);
                 break;
@@ -560,16 +608,19 @@ RunSummary run_scene(const RunOptions& opt) {
             if (scene.solver.stop_at_initiation && jeval && !jeval->history().empty()) {
                 const auto& e = jeval->history().back();
                 if (e.tip.found && e.tip.length >= model.lat.dx) {
-                    progress.line(fmt::format("crack initiated at load step {} (tip advanced {:.3g} m)", s,
-                                              e.tip.length));
+                    progress.line(
+                        fmt::format("crack initiated at load step {} (tip advanced {:.3g} m)", s,
+                                    e.tip.length));
                     if (s < total_steps) fields.write(model, scene, tip);
                     break;
                 }
             }
-            if (scene.output.checkpoint_interval > 0 && s % scene.output.checkpoint_interval == 0 && s < total_steps)
+            if (scene.output.checkpoint_interval > 0 && s % scene.output.checkpoint_interval == 0 &&
+                s < total_steps)
                 checkpoint();
             if (interrupted(s)) {
-                failure = g_signal ? fmt::format("interrupted by signal {} at load step {}", int(g_signal), s)
+                failure = g_signal ? fmt::format("interrupted by signal {} at load step {}",
+                                                 int(g_signal), s)
                                    : fmt::format("stopped after load step {} (test hook)", s);
                 checkpoint();
                 break;
@@ -578,7 +629,8 @@ RunSummary run_scene(const RunOptions& opt) {
     }
     std::signal(SIGINT, prev_int);
     std::signal(SIGTERM, prev_term);
-    const bool diverged = !failure.empty() && !interrupted(steps_done) && !quasi_static && !good.u[0].empty();
+    const bool diverged =
+        !failure.empty() && !interrupted(steps_done) && !quasi_static && !good.u[0].empty();
     if (diverged) {
         // Keep the last good state (the last history record that passed the checks).
         model.u = good.u;
@@ -605,16 +657,25 @@ RunSummary run_scene(const RunOptions& opt) {
     if (was_interrupted) r["restart"] = fmt::format("perisif run --restart {}", out.string());
     if (restarting) r["restarted_from_step"] = first_step - 1;
     if (!failure.empty()) r["failure"] = failure;
-    r["provenance"] = io::Provenance::collect(threads, build_info::git_commit, build_info::build_type,
-                                              build_info::compiler);
+    r["provenance"] = io::Provenance::collect(threads, build_info::git_commit,
+                                              build_info::build_type, build_info::compiler);
     r["model"] = {{"dimension", model.dim()},
-                  {"nx", model.lat.nx}, {"ny", model.lat.ny}, {"nz", model.lat.nz},
-                  {"dx", model.lat.dx}, {"delta", scene.discretization.delta}, {"m", scene.discretization.m},
-                  {"particles", model.size()}, {"offsets", model.stencil.offsets.size()},
-                  {"bonds_initial", bonds + double(model.bonds_broken)}, {"bonds", bonds},
+                  {"nx", model.lat.nx},
+                  {"ny", model.lat.ny},
+                  {"nz", model.lat.nz},
+                  {"dx", model.lat.dx},
+                  {"delta", scene.discretization.delta},
+                  {"m", scene.discretization.m},
+                  {"particles", model.size()},
+                  {"offsets", model.stencil.offsets.size()},
+                  {"bonds_initial", bonds + double(model.bonds_broken)},
+                  {"bonds", bonds},
                   {"body_size", {model.lat.nx * model.lat.dx, model.lat.ny * model.lat.dx}}};
-    r["time_step"] = {{"dt", dt}, {"dt_limit", limit.dt_limit}, {"safety", scene.solver.safety},
-                      {"lambda_max", limit.lambda_max}, {"lanczos_iterations", limit.iterations}};
+    r["time_step"] = {{"dt", dt},
+                      {"dt_limit", limit.dt_limit},
+                      {"safety", scene.solver.safety},
+                      {"lambda_max", limit.lambda_max},
+                      {"lanczos_iterations", limit.iterations}};
     r["steps"] = steps_done;
     r["time"] = model.time;
     r["wall_time_s"] = wall;
@@ -625,16 +686,20 @@ RunSummary run_scene(const RunOptions& opt) {
         r["bond_updates_per_s"] = bonds * force_evals / loop;
     }
     r["peak_rss_bytes"] = io::peak_rss_bytes();
-    r["energy"] = {{"kinetic", en.kinetic}, {"strain", en.strain}, {"external_work", en.external_work},
+    r["energy"] = {{"kinetic", en.kinetic},
+                   {"strain", en.strain},
+                   {"external_work", en.external_work},
                    {"dissipated", en.dissipated()}};
     r["bonds_broken"] = model.bonds_broken;
     if (!quasi_static)
-        r["energy_bound"] = fmt::format("kinetic + strain <= (1 + {}) x external work + initial energy, from step {}",
-                                        kEnergyBound, kEnergyCheckFrom);
+        r["energy_bound"] = fmt::format(
+            "kinetic + strain <= (1 + {}) x external work + initial energy, from step {}",
+            kEnergyBound, kEnergyCheckFrom);
     if (diverged) r["last_good_state"] = {{"step", good.step}, {"time", good.time}};
     if (quasi_static) {
         long unconverged = 0;
-        for (const auto& q : qs) unconverged += q["converged"].get<bool>() ? 0 : 1;
+        for (const auto& q : qs)
+            unconverged += q["converged"].get<bool>() ? 0 : 1;
         r["unconverged_load_steps"] = unconverged;
     }
     if (quasi_static) r["load_steps"] = qs;
@@ -651,8 +716,8 @@ RunSummary run_scene(const RunOptions& opt) {
     } else {
         sum.dir = dir.commit_failed();
     }
-    progress.line(fmt::format("perisif: {} {} in {:.2f} s → {}", scene.info.name, r["status"].get<std::string>(),
-                              wall, sum.dir.string()));
+    progress.line(fmt::format("perisif: {} {} in {:.2f} s → {}", scene.info.name,
+                              r["status"].get<std::string>(), wall, sum.dir.string()));
     return sum;
 }
 

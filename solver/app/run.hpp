@@ -19,7 +19,7 @@ struct RunOptions {
     std::filesystem::path out_dir; ///< empty: runs/<scene name>
     int threads = 0;               ///< 0: OpenMP's default
     bool quiet = false;
-    bool force = false;            ///< replace an existing completed run directory
+    bool force = false; ///< replace an existing completed run directory
     /// Continue the interrupted run in this directory from its checkpoint.h5 (the scene is its
     /// scene.resolved.toml; scene_file and overrides are not used).
     std::filesystem::path restart;
@@ -30,9 +30,9 @@ struct RunOptions {
 /// What a run returns to its caller (the same numbers are in result.json).
 struct RunSummary {
     std::filesystem::path dir;
-    bool ok = false;               ///< completed without a numerical failure
-    std::string failure;           ///< why not, when !ok
-    nlohmann::json result;         ///< the content of result.json
+    bool ok = false;       ///< completed without a numerical failure
+    std::string failure;   ///< why not, when !ok
+    nlohmann::json result; ///< the content of result.json
 };
 
 /// Runs a scene. Bad input (scene, geometry, output directory) throws SceneError or

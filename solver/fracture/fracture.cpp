@@ -10,13 +10,17 @@ double critical_stretch(const Scene& scene) {
     const double G = scene.material.G_c, delta = scene.discretization.delta;
     constexpr double pi = std::numbers::pi;
     switch (scene.fracture.rule) {
-    case StretchRule::Paper: return std::sqrt(5 * G / (9 * c.K * delta));
-    case StretchRule::BondBased2D: return std::sqrt(pi * G / (3 * c.kappa2d * delta));
+    case StretchRule::Paper:
+        return std::sqrt(5 * G / (9 * c.K * delta));
+    case StretchRule::BondBased2D:
+        return std::sqrt(pi * G / (3 * c.kappa2d * delta));
     case StretchRule::OSB2D:
-        return std::sqrt(G / (((6 / pi) * c.mu + (16 / (9 * pi * pi)) * (c.kappa2d - 2 * c.mu)) * delta));
+        return std::sqrt(
+            G / (((6 / pi) * c.mu + (16 / (9 * pi * pi)) * (c.kappa2d - 2 * c.mu)) * delta));
     case StretchRule::OSB3D:
         return std::sqrt(G / ((3 * c.mu + std::pow(0.75, 4) * (c.K - 5 * c.mu / 3)) * delta));
-    case StretchRule::Given: return scene.fracture.s0;
+    case StretchRule::Given:
+        return scene.fracture.s0;
     }
     return 0;
 }
@@ -92,7 +96,8 @@ void damage(const Model& m, Field& phi) {
     phi.assign(N, 0.0);
     std::vector<int> intact(N, 0);
     for (std::size_t k = 0; k < K; ++k)
-        for (std::size_t i = 0; i < N; ++i) intact[i] += m.bond[k * N + i];
+        for (std::size_t i = 0; i < N; ++i)
+            intact[i] += m.bond[k * N + i];
     for (std::size_t i = 0; i < N; ++i)
         phi[i] = m.bonds0[i] > 0 ? 1.0 - double(intact[i]) / m.bonds0[i] : 0.0;
 }
@@ -102,7 +107,8 @@ std::vector<std::size_t> particles_ahead_of_tip(const Model& m, const Notch& n, 
     const double len = std::hypot(tx, ty);
     const double sgn = at_end ? 1.0 : -1.0;
     const auto& tip = at_end ? n.end : n.start;
-    const double px = tip[0] + sgn * 0.5 * m.lat.dx * tx / len, py = tip[1] + sgn * 0.5 * m.lat.dx * ty / len;
+    const double px = tip[0] + sgn * 0.5 * m.lat.dx * tx / len,
+                 py = tip[1] + sgn * 0.5 * m.lat.dx * ty / len;
     double best = std::numeric_limits<double>::infinity();
     std::vector<double> d2(m.size());
     for (std::size_t i = 0; i < m.size(); ++i) {

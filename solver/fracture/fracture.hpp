@@ -6,19 +6,18 @@
 namespace perisif::fracture {
 
 /// The critical stretch s0 of the scene's rule for a horizon δ (physics.md §2):
-///  paper          s0 = sqrt(5 G_c / (9 K δ))  (3D bond-based, Silling & Askari 2005; the paper's Eq. 3)
-///  bond_based_2d  s0 = sqrt(π G_c / (3 κ' δ))               [derived]
-///  osb_2d         s0 = sqrt(G_c / ([(6/π) μ + (16/(9π²)) (κ' − 2μ)] δ))   [verify]
-///  osb_3d         s0 = sqrt(G_c / ([3μ + (3/4)⁴ (K − 5μ/3)] δ))  (Madenci & Oterkus)
-///  given          the scene's fracture.s0
+///  paper          s0 = sqrt(5 G_c / (9 K δ))  (3D bond-based, Silling & Askari 2005; the paper's
+///  Eq. 3) bond_based_2d  s0 = sqrt(π G_c / (3 κ' δ))               [derived] osb_2d         s0 =
+///  sqrt(G_c / ([(6/π) μ + (16/(9π²)) (κ' − 2μ)] δ))   [verify] osb_3d         s0 = sqrt(G_c / ([3μ
+///  + (3/4)⁴ (K − 5μ/3)] δ))  (Madenci & Oterkus) given          the scene's fracture.s0
 double critical_stretch(const Scene& scene);
 
 /// Does the bond from p to p + ξ cross the notch segment (2D segment test in the x–y plane)?
 bool crosses(const Notch& n, const double p[2], const double q[2]);
 
 struct NotchStats {
-    long deleted = 0;    ///< particles removed from the notch plane
-    long bonds_cut = 0;  ///< bonds cut (each pair counted twice)
+    long deleted = 0;   ///< particles removed from the notch plane
+    long bonds_cut = 0; ///< bonds cut (each pair counted twice)
 };
 /// Applies one notch to the model's reference bonds (delete-and-cut or cut-only).
 NotchStats apply_notch(Model& m, const Notch& n);

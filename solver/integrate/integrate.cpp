@@ -19,7 +19,8 @@ StableStep stable_time_step(Model& m, const LoadSet& loads, int max_iterations, 
     auto dot = [&](const VecField& a, const VecField& b) {
         double s = 0;
         for (int c = 0; c < D; ++c)
-            for (std::size_t i = 0; i < N; ++i) s += a[c][i] * b[c][i];
+            for (std::size_t i = 0; i < N; ++i)
+                s += a[c][i] * b[c][i];
         return s;
     };
     // A x ≈ −f(ε x)/(ε ρ): the force is linear in u to O(ε²) at ε ≪ dx.
@@ -27,12 +28,14 @@ StableStep stable_time_step(Model& m, const LoadSet& loads, int max_iterations, 
         const double nx = std::sqrt(dot(x, x));
         const double eps = 1e-7 * m.lat.dx / nx;
         for (int c = 0; c < 3; ++c)
-            for (std::size_t i = 0; i < N; ++i) m.u[c][i] = eps * x[c][i];
+            for (std::size_t i = 0; i < N; ++i)
+                m.u[c][i] = eps * x[c][i];
         lps::evaluate(m);
         for (int c = 0; c < 3; ++c) {
             y[c].assign(N, 0.0);
             if (c < D)
-                for (std::size_t i = 0; i < N; ++i) y[c][i] = -m.f[c][i] / (eps * m.rho);
+                for (std::size_t i = 0; i < N; ++i)
+                    y[c][i] = -m.f[c][i] / (eps * m.rho);
         }
         loads.zero_constrained(y);
     };
@@ -40,7 +43,8 @@ StableStep stable_time_step(Model& m, const LoadSet& loads, int max_iterations, 
     // perturbation so that every mode is present.
     VecField q, q_prev, w;
     uint64_t seed = 0x9E3779B97F4A7C15ull;
-    for (int c = 0; c < 3; ++c) q[c].assign(N, 0.0), q_prev[c].assign(N, 0.0);
+    for (int c = 0; c < 3; ++c)
+        q[c].assign(N, 0.0), q_prev[c].assign(N, 0.0);
     for (std::size_t i = 0; i < N; ++i) {
         const int ix = int(i % m.lat.nx), iy = int((i / m.lat.nx) % m.lat.ny),
                   iz = int(i / (std::size_t(m.lat.nx) * m.lat.ny));
@@ -54,7 +58,8 @@ StableStep stable_time_step(Model& m, const LoadSet& loads, int max_iterations, 
     loads.zero_constrained(q);
     const double n0 = std::sqrt(dot(q, q));
     for (int c = 0; c < D; ++c)
-        for (double& v : q[c]) v /= n0;
+        for (double& v : q[c])
+            v /= n0;
     std::vector<double> alpha, beta;
     StableStep out;
     double prev = 0;
@@ -64,7 +69,8 @@ StableStep stable_time_step(Model& m, const LoadSet& loads, int max_iterations, 
         alpha.push_back(a);
         const double b_prev = beta.empty() ? 0.0 : beta.back();
         for (int c = 0; c < D; ++c)
-            for (std::size_t i = 0; i < N; ++i) w[c][i] -= a * q[c][i] + b_prev * q_prev[c][i];
+            for (std::size_t i = 0; i < N; ++i)
+                w[c][i] -= a * q[c][i] + b_prev * q_prev[c][i];
         // Largest eigenvalue of the tridiagonal T_k.
         const int k = int(alpha.size());
         Eigen::MatrixXd T = Eigen::MatrixXd::Zero(k, k);
@@ -72,7 +78,9 @@ StableStep stable_time_step(Model& m, const LoadSet& loads, int max_iterations, 
             T(i, i) = alpha[i];
             if (i + 1 < k) T(i, i + 1) = T(i + 1, i) = beta[i];
         }
-        const double ritz = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(T, Eigen::EigenvaluesOnly).eigenvalues()(k - 1);
+        const double ritz =
+            Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(T, Eigen::EigenvaluesOnly)
+                .eigenvalues()(k - 1);
         out.iterations = it;
         out.lambda_max = ritz;
         out.rel_change = std::abs(ritz - prev) / std::abs(ritz);
@@ -83,7 +91,8 @@ StableStep stable_time_step(Model& m, const LoadSet& loads, int max_iterations, 
         beta.push_back(b);
         std::swap(q_prev, q);
         for (int c = 0; c < D; ++c)
-            for (std::size_t i = 0; i < N; ++i) q[c][i] = w[c][i] / b;
+            for (std::size_t i = 0; i < N; ++i)
+                q[c][i] = w[c][i] / b;
     }
     m.u = u_saved;
     lps::evaluate(m); // restore θ and f of the saved state (no bond breaks: fracture is off)
@@ -99,7 +108,8 @@ Verlet::Verlet(Model& m, const LoadSet& loads, double dt) : m_(m), loads_(loads)
         tracked[i] = loads.constrained[0][i] | loads.constrained[1][i] | loads.constrained[2][i];
     for (const auto& bl : loads.loads)
         if (!bl.unit_force.empty())
-            for (std::size_t p : bl.particles) tracked[p] = 1;
+            for (std::size_t p : bl.particles)
+                tracked[p] = 1;
     for (std::size_t i = 0; i < m.size(); ++i)
         if (tracked[i]) tracked_.push_back(i);
     old_.resize(tracked_.size());
@@ -126,20 +136,23 @@ bool Verlet::step() {
 
     // The update order of a step (physics.md §4):
     // 1. half kick with a(t); 2. prescribed velocities at t + Δt/2; 3. drift u += Δt v;
-    // 4. loads and forces at t + Δt; 5. half kick with a(t + Δt); 6. prescribed velocities at t + Δt.
+    // 4. loads and forces at t + Δt; 5. half kick with a(t + Δt); 6. prescribed velocities at t +
+    // Δt.
     for (int c = 0; c < D; ++c) {
         double* v = m.v[c].data();
         const double* f = m.f[c].data();
         const double* b = m.b[c].data();
 #pragma omp parallel for schedule(static)
-        for (std::size_t i = 0; i < N; ++i) v[i] += h * (f[i] + b[i]) * inv_rho;
+        for (std::size_t i = 0; i < N; ++i)
+            v[i] += h * (f[i] + b[i]) * inv_rho;
     }
     loads_.prescribe_velocity(m, m.time + h);
     for (int c = 0; c < D; ++c) {
         const double* v = m.v[c].data();
         double* u = m.u[c].data();
 #pragma omp parallel for schedule(static)
-        for (std::size_t i = 0; i < N; ++i) u[i] += dt_ * v[i];
+        for (std::size_t i = 0; i < N; ++i)
+            u[i] += dt_ * v[i];
     }
     m.time += dt_;
     ++m.step;
@@ -189,20 +202,25 @@ FireResult fire_minimize(Model& m, const LoadSet& loads, const FireSettings& s) 
     double dt = s.dt, alpha = s.alpha0;
     const double dt_max = s.dt_max_factor * s.dt, dt_min = s.dt_min_factor * s.dt;
     long n_pos = 0;
-    for (int c = 0; c < 3; ++c) std::fill(m.v[c].begin(), m.v[c].end(), 0.0);
+    for (int c = 0; c < 3; ++c)
+        std::fill(m.v[c].begin(), m.v[c].end(), 0.0);
     double load_scale = 0;
     for (int c = 0; c < D; ++c)
-        for (double b : m.b[c]) load_scale = std::max(load_scale, std::abs(b));
+        for (double b : m.b[c])
+            load_scale = std::max(load_scale, std::abs(b));
     r.bonds_broken += lps::evaluate(m);
     VecField F;
-    for (int c = 0; c < 3; ++c) F[c].assign(N, 0.0);
+    for (int c = 0; c < 3; ++c)
+        F[c].assign(N, 0.0);
     auto total_force = [&]() {
         double fmax = 0;
         for (int c = 0; c < D; ++c)
-            for (std::size_t i = 0; i < N; ++i) F[c][i] = m.f[c][i] + m.b[c][i];
+            for (std::size_t i = 0; i < N; ++i)
+                F[c][i] = m.f[c][i] + m.b[c][i];
         loads.zero_constrained(F);
         for (int c = 0; c < D; ++c)
-            for (std::size_t i = 0; i < N; ++i) fmax = std::max(fmax, std::abs(F[c][i]));
+            for (std::size_t i = 0; i < N; ++i)
+                fmax = std::max(fmax, std::abs(F[c][i]));
         return fmax;
     };
     double fmax = total_force();
@@ -218,7 +236,8 @@ FireResult fire_minimize(Model& m, const LoadSet& loads, const FireSettings& s) 
         }
         double P = 0;
         for (int c = 0; c < D; ++c)
-            for (std::size_t i = 0; i < N; ++i) P += F[c][i] * m.v[c][i];
+            for (std::size_t i = 0; i < N; ++i)
+                P += F[c][i] * m.v[c][i];
         if (P > 0) {
             if (++n_pos > s.delay) {
                 dt = std::min(dt * s.dt_grow, dt_max);
@@ -259,11 +278,13 @@ FireResult fire_minimize(Model& m, const LoadSet& loads, const FireSettings& s) 
         r.residual = load_scale > 0 ? fmax / load_scale : fmax;
         r.converged = r.residual <= s.tolerance;
     }
-    for (int c = 0; c < 3; ++c) std::fill(m.v[c].begin(), m.v[c].end(), 0.0);
+    for (int c = 0; c < 3; ++c)
+        std::fill(m.v[c].begin(), m.v[c].end(), 0.0);
     return r;
 }
 
-PredictorResult linear_predictor(Model& m, const LoadSet& loads, double tolerance, int max_iterations) {
+PredictorResult linear_predictor(Model& m, const LoadSet& loads, double tolerance,
+                                 int max_iterations) {
     const std::size_t N = m.size();
     const int D = m.dim();
     const bool frac = m.fracture;
@@ -271,7 +292,8 @@ PredictorResult linear_predictor(Model& m, const LoadSet& loads, double toleranc
     auto dot = [&](const VecField& a, const VecField& b) {
         double s = 0;
         for (int c = 0; c < D; ++c)
-            for (std::size_t i = 0; i < N; ++i) s += a[c][i] * b[c][i];
+            for (std::size_t i = 0; i < N; ++i)
+                s += a[c][i] * b[c][i];
         return s;
     };
     VecField x = m.u, r, p, Ap;
@@ -279,12 +301,14 @@ PredictorResult linear_predictor(Model& m, const LoadSet& loads, double toleranc
         double nv = std::sqrt(dot(v, v));
         const double eps = nv > 0 ? 1e-7 * m.lat.dx * std::sqrt(double(N)) / nv : 1.0;
         for (int c = 0; c < 3; ++c)
-            for (std::size_t i = 0; i < N; ++i) m.u[c][i] = eps * v[c][i];
+            for (std::size_t i = 0; i < N; ++i)
+                m.u[c][i] = eps * v[c][i];
         lps::evaluate(m);
         for (int c = 0; c < 3; ++c) {
             out[c].assign(N, 0.0);
             if (c < D)
-                for (std::size_t i = 0; i < N; ++i) out[c][i] = -m.f[c][i] / eps;
+                for (std::size_t i = 0; i < N; ++i)
+                    out[c][i] = -m.f[c][i] / eps;
         }
         loads.zero_constrained(out);
     };
@@ -293,7 +317,8 @@ PredictorResult linear_predictor(Model& m, const LoadSet& loads, double toleranc
     for (int c = 0; c < 3; ++c) {
         r[c].assign(N, 0.0);
         if (c < D)
-            for (std::size_t i = 0; i < N; ++i) r[c][i] = m.b[c][i] - Ap[c][i];
+            for (std::size_t i = 0; i < N; ++i)
+                r[c][i] = m.b[c][i] - Ap[c][i];
     }
     loads.zero_constrained(r);
     VecField bvec = m.b;
@@ -310,12 +335,14 @@ PredictorResult linear_predictor(Model& m, const LoadSet& loads, double toleranc
         if (!(pAp > 0)) break; // a zero-energy direction (rigid motion): stop here
         const double alpha = rr / pAp;
         for (int c = 0; c < D; ++c)
-            for (std::size_t i = 0; i < N; ++i) x[c][i] += alpha * p[c][i], r[c][i] -= alpha * Ap[c][i];
+            for (std::size_t i = 0; i < N; ++i)
+                x[c][i] += alpha * p[c][i], r[c][i] -= alpha * Ap[c][i];
         const double rr_new = dot(r, r);
         const double beta = rr_new / rr;
         rr = rr_new;
         for (int c = 0; c < D; ++c)
-            for (std::size_t i = 0; i < N; ++i) p[c][i] = r[c][i] + beta * p[c][i];
+            for (std::size_t i = 0; i < N; ++i)
+                p[c][i] = r[c][i] + beta * p[c][i];
         out.iterations = it + 1;
     }
     m.u = x;

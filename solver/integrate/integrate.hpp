@@ -61,7 +61,7 @@ private:
 /// semi-implicit Euler, delaystep 20, dtgrow 1.1, dtshrink 0.5, α0 0.25, αshrink 0.99,
 /// Δt_max = 10 Δt, Δt_min = 0.02 Δt, half step back, initial delay.
 struct FireSettings {
-    double dt = 0; ///< the stable dynamic step
+    double dt = 0;           ///< the stable dynamic step
     double tolerance = 1e-5; ///< converged when max|f + b| <= tolerance × max|b|
     long max_iterations = 20000;
     int delay = 20;
@@ -86,6 +86,7 @@ struct PredictorResult {
     int iterations = 0;
     double relative_residual = 0;
 };
-PredictorResult linear_predictor(Model& m, const LoadSet& loads, double tolerance = 1e-6, int max_iterations = 5000);
+PredictorResult linear_predictor(Model& m, const LoadSet& loads, double tolerance = 1e-6,
+                                 int max_iterations = 5000);
 
 } // namespace perisif

@@ -357,11 +357,12 @@ Evaluation Evaluator::evaluate(const Model& m, double time) {
 std::vector<double> Evaluator::save_state() const {
     // Flat layout: n_path, (x, y)…, n_hist, (time, found, x, y, angle, speed, length, branched)…
     std::vector<double> s{double(path_.size())};
-    for (const auto& p : path_) s.insert(s.end(), {p[0], p[1]});
+    for (const auto& p : path_)
+        s.insert(s.end(), {p[0], p[1]});
     s.push_back(double(history_.size()));
     for (const auto& e : history_)
-        s.insert(s.end(), {e.time, double(e.tip.found), e.tip.position[0], e.tip.position[1], e.tip.angle,
-                           e.tip.speed, e.tip.length, double(e.tip.branched)});
+        s.insert(s.end(), {e.time, double(e.tip.found), e.tip.position[0], e.tip.position[1],
+                           e.tip.angle, e.tip.speed, e.tip.length, double(e.tip.branched)});
     return s;
 }
 

@@ -13,11 +13,11 @@ namespace perisif {
 
 /// One stencil offset with its pre-folded constants (all |ξ| ≤ δ).
 struct Offset {
-    int di, dj, dk;     ///< lattice offset
-    double xi[3];       ///< reference bond vector ξ, m
-    double length;      ///< |ξ|, m
-    double omega;       ///< influence ω(|ξ|)
-    double beta;        ///< partial-volume factor at the horizon edge
+    int di, dj, dk; ///< lattice offset
+    double xi[3];   ///< reference bond vector ξ, m
+    double length;  ///< |ξ|, m
+    double omega;   ///< influence ω(|ξ|)
+    double beta;    ///< partial-volume factor at the horizon edge
 };
 
 struct Lattice {
@@ -29,7 +29,9 @@ struct Lattice {
     double volume = 0; ///< dx^d (2D: per unit thickness)
 
     std::size_t size() const { return std::size_t(nx) * ny * nz; }
-    std::size_t index(int i, int j, int k) const { return i + std::size_t(nx) * (j + std::size_t(ny) * k); }
+    std::size_t index(int i, int j, int k) const {
+        return i + std::size_t(nx) * (j + std::size_t(ny) * k);
+    }
     std::array<double, 3> position(std::size_t p) const {
         const int i = int(p % nx), j = int((p / nx) % ny), k = int(p / (std::size_t(nx) * ny));
         return {origin[0] + (i + 0.5) * dx, origin[1] + (j + 0.5) * dx,

@@ -10,7 +10,8 @@ namespace perisif {
 std::vector<std::size_t> select_set(const Model& m, const Scene& scene, const ParticleSet& set) {
     std::vector<std::size_t> out;
     const double tol = 1e-9 * m.lat.dx;
-    const Notch* n = set.kind == ParticleSet::Kind::NotchFace ? scene.find_notch(set.notch) : nullptr;
+    const Notch* n =
+        set.kind == ParticleSet::Kind::NotchFace ? scene.find_notch(set.notch) : nullptr;
     for (std::size_t i = 0; i < m.size(); ++i) {
         if (!m.exists[i]) continue;
         const auto x = m.lat.position(i);
@@ -23,7 +24,8 @@ std::vector<std::size_t> select_set(const Model& m, const Scene& scene, const Pa
             break;
         case ParticleSet::Kind::HalfPlane: {
             double s = 0;
-            for (int a = 0; a < m.dim(); ++a) s += (x[a] - set.point[a]) * set.normal[a];
+            for (int a = 0; a < m.dim(); ++a)
+                s += (x[a] - set.point[a]) * set.normal[a];
             in = s >= -tol;
             break;
         }
@@ -34,9 +36,11 @@ std::vector<std::size_t> select_set(const Model& m, const Scene& scene, const Pa
             const double len = std::hypot(tx, ty);
             const double s = ((x[0] - n->start[0]) * tx + (x[1] - n->start[1]) * ty) / len;
             const double d = ((x[1] - n->start[1]) * tx - (x[0] - n->start[0]) * ty) / len;
-            const double from = set.range ? (*set.range)[0] : 0.0, to = set.range ? (*set.range)[1] : len;
+            const double from = set.range ? (*set.range)[0] : 0.0,
+                         to = set.range ? (*set.range)[1] : len;
             const bool along = s >= from - tol && s <= to + tol;
-            const bool upper = d > tol && d <= m.lat.dx + tol, lower = d < -tol && d >= -m.lat.dx - tol;
+            const bool upper = d > tol && d <= m.lat.dx + tol,
+                       lower = d < -tol && d >= -m.lat.dx - tol;
             in = along && ((set.side != ParticleSet::Side::Lower && upper) ||
                            (set.side != ParticleSet::Side::Upper && lower));
             break;
@@ -58,7 +62,8 @@ std::string set_key(const Scene& scene, const std::string& name) {
 LoadSet bind_loads(const Model& m, const Scene& scene) {
     LoadSet ls;
     const std::size_t N = m.size();
-    for (auto& c : ls.constrained) c.assign(N, 0);
+    for (auto& c : ls.constrained)
+        c.assign(N, 0);
     const double V = m.lat.volume, dx = m.lat.dx;
     for (std::size_t li = 0; li < scene.loads.size(); ++li) {
         const Load& l = scene.loads[li];
@@ -67,17 +72,20 @@ LoadSet bind_loads(const Model& m, const Scene& scene) {
         if (bl.particles.empty())
             throw SceneError(scene.file, 0, set_key(scene, l.set),
                              fmt::format("set '{}' (used by load[{}]) selects no particle of the "
-                                         "{}×{}×{} lattice", l.set, li, m.lat.nx, m.lat.ny, m.lat.nz));
+                                         "{}×{}×{} lattice",
+                                         l.set, li, m.lat.nx, m.lat.ny, m.lat.nz));
         switch (l.kind) {
         case Load::Kind::Velocity:
             ls.has_velocity = true;
             [[fallthrough]];
         case Load::Kind::Symmetry:
-            for (std::size_t p : bl.particles) ls.constrained[l.component][p] = 1;
+            for (std::size_t p : bl.particles)
+                ls.constrained[l.component][p] = 1;
             break;
         case Load::Kind::Fixed:
             for (std::size_t p : bl.particles)
-                for (int c = 0; c < m.dim(); ++c) ls.constrained[c][p] = 1;
+                for (int c = 0; c < m.dim(); ++c)
+                    ls.constrained[c][p] = 1;
             break;
         case Load::Kind::Traction: {
             // Total force = value × the face measure the set covers: distinct lattice columns
@@ -95,7 +103,8 @@ LoadSet bind_loads(const Model& m, const Scene& scene) {
             const double measure = double(columns.size()) * (m.dim() == 3 ? dx * dx : dx);
             const double per = measure / (double(bl.particles.size()) * V);
             bl.unit_force.assign(bl.particles.size(), {0, 0, 0});
-            for (auto& uf : bl.unit_force) uf[l.component] = per;
+            for (auto& uf : bl.unit_force)
+                uf[l.component] = per;
             bl.total_force_per_value = measure;
             break;
         }
@@ -134,12 +143,14 @@ void LoadSet::body_force(Model& m, double t, std::optional<double> factor) const
     for (const auto& bl : loads)
         if (!bl.unit_force.empty())
             for (std::size_t p : bl.particles)
-                for (int c = 0; c < 3; ++c) m.b[c][p] = 0.0;
+                for (int c = 0; c < 3; ++c)
+                    m.b[c][p] = 0.0;
     for (const auto& bl : loads) {
         if (bl.unit_force.empty()) continue;
         const double s = bl.load.value * (factor ? *factor : bl.load.profile(t));
         for (std::size_t q = 0; q < bl.particles.size(); ++q)
-            for (int c = 0; c < 3; ++c) m.b[c][bl.particles[q]] += s * bl.unit_force[q][c];
+            for (int c = 0; c < 3; ++c)
+                m.b[c][bl.particles[q]] += s * bl.unit_force[q][c];
     }
 }
 
@@ -148,12 +159,15 @@ void LoadSet::prescribe_velocity(Model& m, double t) const {
         const Load& l = bl.load;
         if (l.kind == Load::Kind::Velocity) {
             const double v = l.value * l.profile(t);
-            for (std::size_t p : bl.particles) m.v[l.component][p] = v;
+            for (std::size_t p : bl.particles)
+                m.v[l.component][p] = v;
         } else if (l.kind == Load::Kind::Symmetry) {
-            for (std::size_t p : bl.particles) m.v[l.component][p] = 0;
+            for (std::size_t p : bl.particles)
+                m.v[l.component][p] = 0;
         } else if (l.kind == Load::Kind::Fixed) {
             for (std::size_t p : bl.particles)
-                for (int c = 0; c < 3; ++c) m.v[c][p] = 0;
+                for (int c = 0; c < 3; ++c)
+                    m.v[c][p] = 0;
         }
     }
 }

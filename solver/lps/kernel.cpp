@@ -29,7 +29,9 @@ inline bool row_span(const Lattice& lat, const Offset& o, int iy, int iz, RowSpa
     return s.lo < s.hi;
 }
 
-inline int rows(const Lattice& lat) { return lat.ny * lat.nz; }
+inline int rows(const Lattice& lat) {
+    return lat.ny * lat.nz;
+}
 
 /// The hot passes walk blocks of whole rows. For one offset, the rows of a block with the same
 /// z layer whose partner rows exist form one contiguous particle range [i0, i1) with a constant
@@ -66,8 +68,10 @@ inline void for_each_span(const Lattice& lat, const Offset& o, int r0, int r1, F
             if (a < b) {
                 const std::ptrdiff_t shift =
                     (std::ptrdiff_t(o.dj) + std::ptrdiff_t(lat.ny) * (jz - iz)) * lat.nx + o.di;
-                const std::ptrdiff_t i0 = std::max<std::ptrdiff_t>(std::ptrdiff_t(a) * lat.nx, -shift);
-                const std::ptrdiff_t i1 = std::min<std::ptrdiff_t>(std::ptrdiff_t(b) * lat.nx, N - shift);
+                const std::ptrdiff_t i0 =
+                    std::max<std::ptrdiff_t>(std::ptrdiff_t(a) * lat.nx, -shift);
+                const std::ptrdiff_t i1 =
+                    std::min<std::ptrdiff_t>(std::ptrdiff_t(b) * lat.nx, N - shift);
                 if (i0 < i1) fn(std::size_t(i0), std::size_t(i1), shift);
             }
         }
@@ -86,14 +90,16 @@ void weighted_volume(Model& m) {
         const int iy = r % lat.ny, iz = r / lat.ny;
         const std::size_t row = std::size_t(r) * lat.nx;
         double* mv = m.mvol.data() + row;
-        for (int ix = 0; ix < lat.nx; ++ix) mv[ix] = 0;
+        for (int ix = 0; ix < lat.nx; ++ix)
+            mv[ix] = 0;
         for (std::size_t k = 0; k < m.stencil.offsets.size(); ++k) {
             const Offset& o = m.stencil.offsets[k];
             RowSpan s;
             if (!row_span(lat, o, iy, iz, s)) continue;
             const uint8_t* bk = m.bond.data() + k * N + row;
             const double w = o.omega * o.length * o.length * o.beta * V;
-            for (int ix = s.lo; ix < s.hi; ++ix) mv[ix] += w * bk[ix];
+            for (int ix = s.lo; ix < s.hi; ++ix)
+                mv[ix] += w * bk[ix];
         }
     }
 }
@@ -101,10 +107,11 @@ void weighted_volume(Model& m) {
 /// The dilatation loop over one span for one offset; with Fracture, bonds past the critical
 /// stretch break first. Branch-free so that g++ vectorises it (bond bytes become 0/1 factors).
 template <int D, bool Fracture>
-static inline long dilatation_span(const Offset& o, std::size_t i0, std::size_t i1, std::ptrdiff_t sh,
-                                   double w, const double* __restrict ux, const double* __restrict uy,
-                                   const double* __restrict uz, const double* __restrict s0,
-                                   uint8_t* __restrict bk, double* __restrict th) {
+static inline long dilatation_span(const Offset& o, std::size_t i0, std::size_t i1,
+                                   std::ptrdiff_t sh, double w, const double* __restrict ux,
+                                   const double* __restrict uy, const double* __restrict uz,
+                                   const double* __restrict s0, uint8_t* __restrict bk,
+                                   double* __restrict th) {
     const double xi0 = o.xi[0], xi1 = o.xi[1], xi2 = o.xi[2], x = o.length, x2 = x * x;
     long broken = 0;
     for (std::size_t i = i0; i < i1; ++i) {
@@ -146,14 +153,16 @@ static long bonds_and_dilatation_d(Model& m) {
     for (int blk = 0; blk < bl.count; ++blk) {
         const int r0 = blk * bl.rows_per_block, r1 = std::min(rows(lat), r0 + bl.rows_per_block);
         const std::size_t p0 = std::size_t(r0) * lat.nx, p1 = std::size_t(r1) * lat.nx;
-        for (std::size_t i = p0; i < p1; ++i) th[i] = 0;
+        for (std::size_t i = p0; i < p1; ++i)
+            th[i] = 0;
         for (std::size_t k = 0; k < m.stencil.offsets.size(); ++k) {
             const Offset& o = m.stencil.offsets[k];
             uint8_t* bk = m.bond.data() + k * N;
             const double w = o.omega * o.length * o.beta * V;
             for_each_span(lat, o, r0, r1, [&](std::size_t i0, std::size_t i1, std::ptrdiff_t sh) {
-                broken += fracture ? dilatation_span<D, true>(o, i0, i1, sh, w, ux, uy, uz, s0, bk, th)
-                                   : dilatation_span<D, false>(o, i0, i1, sh, w, ux, uy, uz, s0, bk, th);
+                broken += fracture
+                              ? dilatation_span<D, true>(o, i0, i1, sh, w, ux, uy, uz, s0, bk, th)
+                              : dilatation_span<D, false>(o, i0, i1, sh, w, ux, uy, uz, s0, bk, th);
             });
         }
         const double* mv = m.mvol.data();
@@ -183,8 +192,8 @@ struct ForceInputs {
 /// that g++ vectorises it: inside the OpenMP region it would reload the arrays' pointers).
 template <int D>
 static inline void force_span(const Offset& o, std::size_t i0, std::size_t i1, std::ptrdiff_t sh,
-                              const ForceInputs& in, const uint8_t* __restrict bk, double* __restrict fx,
-                              double* __restrict fy, double* __restrict fz) {
+                              const ForceInputs& in, const uint8_t* __restrict bk,
+                              double* __restrict fx, double* __restrict fy, double* __restrict fz) {
     const double* __restrict ux = in.ux;
     const double* __restrict uy = in.uy;
     const double* __restrict uz = in.uz;
@@ -213,7 +222,7 @@ template <int D>
 static void internal_force_d(Model& m) {
     const Lattice& lat = m.lat;
     const std::size_t N = m.size();
-    const ForceInputs in{m.u[0].data(), m.u[1].data(),      m.u[2].data(),
+    const ForceInputs in{m.u[0].data(),       m.u[1].data(),     m.u[2].data(),
                          m.coef_force.data(), m.coef_dev.data(), lat.volume};
     double* fx = m.f[0].data();
     double* fy = m.f[1].data();
@@ -235,8 +244,10 @@ static void internal_force_d(Model& m) {
 }
 
 void internal_force(Model& m) {
-    if (m.dim() == 3) internal_force_d<3>(m);
-    else internal_force_d<2>(m);
+    if (m.dim() == 3)
+        internal_force_d<3>(m);
+    else
+        internal_force_d<2>(m);
 }
 
 /// Walks every intact bond of every particle with its deformed geometry; used by the
@@ -258,7 +269,8 @@ static void for_each_bond(const Model& m, Fn&& fn) {
                 if (!bk[ix]) continue;
                 const std::size_t i = row + ix;
                 const std::size_t j = std::size_t(std::ptrdiff_t(i) + s.shift);
-                const double yv[3] = {o.xi[0] + m.u[0][j] - m.u[0][i], o.xi[1] + m.u[1][j] - m.u[1][i],
+                const double yv[3] = {o.xi[0] + m.u[0][j] - m.u[0][i],
+                                      o.xi[1] + m.u[1][j] - m.u[1][i],
                                       o.xi[2] + m.u[2][j] - m.u[2][i]};
                 const double y = std::sqrt(yv[0] * yv[0] + yv[1] * yv[1] + yv[2] * yv[2]);
                 fn(i, o, yv, y, y - o.length);
@@ -283,7 +295,8 @@ void strain_energy(const Model& m, Field& W) {
 
 void partial_stress(const Model& m, std::array<Field, 6>& sigma) {
     const std::size_t N = m.size();
-    for (auto& c : sigma) c.assign(N, 0.0);
+    for (auto& c : sigma)
+        c.assign(N, 0.0);
     const double V = m.lat.volume;
     const double inv_d = 1.0 / m.lps.theta_norm;
     for_each_bond(m, [&](std::size_t i, const Offset& o, const double* yv, double y, double e) {
@@ -298,21 +311,24 @@ void partial_stress(const Model& m, std::array<Field, 6>& sigma) {
         sigma[5][i] += s * yv[0] * o.xi[2];
     });
     if (m.dim() == 2 && m.plane_strain) // σ_zz = λ θ (physics.md §1); plane stress leaves 0
-        for (std::size_t i = 0; i < N; ++i) sigma[2][i] = m.elastic.lambda * m.theta[i];
+        for (std::size_t i = 0; i < N; ++i)
+            sigma[2][i] = m.elastic.lambda * m.theta[i];
 }
 
 double total_strain_energy(const Model& m) {
     Field W;
     strain_energy(m, W);
     double s = 0;
-    for (std::size_t i = 0; i < W.size(); ++i) s += W[i];
+    for (std::size_t i = 0; i < W.size(); ++i)
+        s += W[i];
     return s * m.lat.volume;
 }
 
 double total_kinetic_energy(const Model& m) {
     double s = 0;
     for (int c = 0; c < m.dim(); ++c)
-        for (double vi : m.v[c]) s += vi * vi;
+        for (double vi : m.v[c])
+            s += vi * vi;
     return 0.5 * m.rho * s * m.lat.volume;
 }
 

@@ -13,7 +13,8 @@ namespace perisif {
 
 std::size_t Model::bond_count() const {
     std::size_t n = 0;
-    for (uint8_t b : bond) n += b;
+    for (uint8_t b : bond)
+        n += b;
     return n;
 }
 
@@ -28,7 +29,8 @@ void surface_factors(Model& m, SurfaceCorrection kind) {
     m.surface_factor.assign(N, 1.0);
     if (kind == SurfaceCorrection::None) return;
     double bulk_count = double(m.stencil.offsets.size()), bulk_vol = 0;
-    for (const auto& o : m.stencil.offsets) bulk_vol += o.beta;
+    for (const auto& o : m.stencil.offsets)
+        bulk_vol += o.beta;
     for (std::size_t i = 0; i < N; ++i) {
         if (!m.exists[i]) continue;
         double n = 0, vol = 0;
@@ -38,7 +40,8 @@ void surface_factors(Model& m, SurfaceCorrection kind) {
             vol += b * m.stencil.offsets[k].beta;
         }
         if (n == 0) continue;
-        m.surface_factor[i] = kind == SurfaceCorrection::BondCount ? bulk_count / n : bulk_vol / vol;
+        m.surface_factor[i] =
+            kind == SurfaceCorrection::BondCount ? bulk_count / n : bulk_vol / vol;
     }
 }
 
@@ -48,7 +51,8 @@ Model build_model(const Scene& scene) {
     Model m;
     m.lat = make_lattice(scene);
     const auto& disc = scene.discretization;
-    m.stencil = make_stencil(m.lat, disc.delta, scene.material.influence, scene.material.partial_volume);
+    m.stencil =
+        make_stencil(m.lat, disc.delta, scene.material.influence, scene.material.partial_volume);
     m.elastic = elastic_constants(scene.material, disc);
     m.rho = scene.material.rho;
     m.plane_strain = disc.dimension == 3 || disc.plane == Discretization::Plane::Strain;
@@ -61,7 +65,8 @@ Model build_model(const Scene& scene) {
     const std::size_t N = m.size(), K = m.stencil.offsets.size();
     m.exists.assign(N, 1);
     for (auto* f : {&m.u, &m.v, &m.f, &m.b})
-        for (auto& c : *f) c.assign(N, 0.0);
+        for (auto& c : *f)
+            c.assign(N, 0.0);
     m.mvol.assign(N, 0.0);
     m.theta.assign(N, 0.0);
     m.coef_force.assign(N, 0.0);
@@ -72,11 +77,13 @@ Model build_model(const Scene& scene) {
             m.bond[k * N + i] = partner(m.lat, i, m.stencil.offsets[k], j) ? 1 : 0;
         }
 
-    for (const auto& n : scene.geometry.notches) fracture::apply_notch(m, n);
+    for (const auto& n : scene.geometry.notches)
+        fracture::apply_notch(m, n);
 
     m.bonds0.assign(N, 0);
     for (std::size_t k = 0; k < K; ++k)
-        for (std::size_t i = 0; i < N; ++i) m.bonds0[i] += m.bond[k * N + i];
+        for (std::size_t i = 0; i < N; ++i)
+            m.bonds0[i] += m.bond[k * N + i];
     for (std::size_t i = 0; i < N; ++i)
         if (m.exists[i] && m.bonds0[i] == 0)
             throw SceneError(scene.file, 0, "discretization.dx",
@@ -107,7 +114,8 @@ Model build_model(const Scene& scene) {
                         m.s0[p] = s0 * scene.fracture.tip_weakening;
                 }
         for (const auto& name : scene.fracture.no_fail_sets)
-            for (std::size_t p : select_set(m, scene, *scene.find_set(name))) m.s0[p] = inf;
+            for (std::size_t p : select_set(m, scene, *scene.find_set(name)))
+                m.s0[p] = inf;
     }
     return m;
 }

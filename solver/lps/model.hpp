@@ -32,18 +32,18 @@ struct Model {
     bool plane_strain = true; ///< 2D: plane strain (σ_zz = λθ) or plane stress
 
     // Per particle.
-    std::vector<uint8_t> exists;   ///< 0: deleted (on a notch plane) — no bonds, no output
-    VecField u, v, f, b;           ///< displacement, velocity, internal force density, body force density
-    Field mvol;                    ///< weighted volume m_i (reference family)
-    Field theta;                   ///< dilatation θ_i (last force evaluation)
-    Field coef_dil, coef_dev;      ///< A_i / θ_i factor c_dil/m_i and B_i = g_i c_dev/m_i
+    std::vector<uint8_t> exists; ///< 0: deleted (on a notch plane) — no bonds, no output
+    VecField u, v, f, b; ///< displacement, velocity, internal force density, body force density
+    Field mvol;          ///< weighted volume m_i (reference family)
+    Field theta;         ///< dilatation θ_i (last force evaluation)
+    Field coef_dil, coef_dev; ///< A_i / θ_i factor c_dil/m_i and B_i = g_i c_dev/m_i
     /// P_i = θ_i (c_dil/m_i − B_i/d), so that t_ij = ω (P_i |ξ| + B_i e): the force pass reads
     /// two numbers per partner instead of three (set by bonds_and_dilatation).
     Field coef_force;
-    Field surface_factor;          ///< g_i (surface correction of the deviatoric stiffness)
-    Field s0;                      ///< per-particle critical stretch (∞ for no-fail particles)
-    std::vector<int> bonds0;       ///< bonds in the reference configuration (after the notches)
-    std::vector<uint8_t> bond;     ///< bond[k·N + i]: 1 intact, 0 broken or absent
+    Field surface_factor;      ///< g_i (surface correction of the deviatoric stiffness)
+    Field s0;                  ///< per-particle critical stretch (∞ for no-fail particles)
+    std::vector<int> bonds0;   ///< bonds in the reference configuration (after the notches)
+    std::vector<uint8_t> bond; ///< bond[k·N + i]: 1 intact, 0 broken or absent
 
     double time = 0;
     long step = 0;

@@ -24,14 +24,18 @@ SceneError::SceneError(std::string file, int line, std::string key, std::string 
 
 double Profile::operator()(double t) const {
     switch (kind) {
-    case Kind::Step: return t >= 0 ? 1.0 : 0.0;
-    case Kind::Ramp: return t > 0 ? t / t0 : 0.0;
-    case Kind::RampHold: return t > 0 ? std::min(t / t0, 1.0) : 0.0;
+    case Kind::Step:
+        return t >= 0 ? 1.0 : 0.0;
+    case Kind::Ramp:
+        return t > 0 ? t / t0 : 0.0;
+    case Kind::RampHold:
+        return t > 0 ? std::min(t / t0, 1.0) : 0.0;
     case Kind::Table: {
         if (t <= table.front()[0]) return table.front()[1];
         if (t >= table.back()[0]) return table.back()[1];
-        auto it = std::upper_bound(table.begin(), table.end(), t,
-                                   [](double v, const std::array<double, 2>& p) { return v < p[0]; });
+        auto it =
+            std::upper_bound(table.begin(), table.end(), t,
+                             [](double v, const std::array<double, 2>& p) { return v < p[0]; });
         const auto& b = *it;
         const auto& a = *(it - 1);
         return a[1] + (b[1] - a[1]) * (t - a[0]) / (b[0] - a[0]);
@@ -85,12 +89,13 @@ namespace {
 
 std::size_t edit_distance(const std::string& a, const std::string& b) {
     std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
-    for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+    for (std::size_t j = 0; j <= b.size(); ++j)
+        prev[j] = j;
     for (std::size_t i = 1; i <= a.size(); ++i) {
         cur[0] = i;
         for (std::size_t j = 1; j <= b.size(); ++j)
-            cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1,
-                               prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+            cur[j] = std::min(
+                {prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
         std::swap(prev, cur);
     }
     return prev[b.size()];
@@ -108,7 +113,8 @@ std::string suggestion(const std::string& key, const std::vector<std::string>& k
 
 std::string join(const std::vector<std::string>& v) {
     std::string s;
-    for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+    for (const auto& x : v)
+        s += (s.empty() ? "" : ", ") + x;
     return s;
 }
 
@@ -136,7 +142,8 @@ public:
     [[noreturn]] void fail(const std::string& k, const std::string& msg) const {
         const toml::node* n = in_ ? in_->get(k) : nullptr;
         const std::string label = override_label(key(k));
-        throw SceneError(ctx_.file, n && label.empty() ? static_cast<int>(n->source().begin.line) : line(),
+        throw SceneError(ctx_.file,
+                         n && label.empty() ? static_cast<int>(n->source().begin.line) : line(),
                          key(k), label + msg);
     }
 
@@ -161,9 +168,12 @@ public:
             v = *def;
         } else {
             const toml::node* n = in_->get(k);
-            if (auto d = n->value_exact<double>()) v = *d;
-            else if (auto i = n->value_exact<int64_t>()) v = static_cast<double>(*i);
-            else fail(k, fmt::format("expected a number{}, got {}", unit_text(unit), type_of(*n)));
+            if (auto d = n->value_exact<double>())
+                v = *d;
+            else if (auto i = n->value_exact<int64_t>())
+                v = static_cast<double>(*i);
+            else
+                fail(k, fmt::format("expected a number{}, got {}", unit_text(unit), type_of(*n)));
         }
         if (!std::isfinite(v)) fail(k, fmt::format("expected a finite number, got {}", v));
         if (v < lo || v > hi || (lo_open && v == lo))
@@ -190,7 +200,8 @@ public:
             if (!i) fail(k, fmt::format("expected an integer, got {}", type_of(*n)));
             v = static_cast<long>(*i);
         }
-        if (v < lo || v > hi) fail(k, fmt::format("expected an integer in [{}, {}], got {}", lo, hi, v));
+        if (v < lo || v > hi)
+            fail(k, fmt::format("expected an integer in [{}, {}], got {}", lo, hi, v));
         out_.insert_or_assign(k, static_cast<int64_t>(v));
         return v;
     }
@@ -229,7 +240,8 @@ public:
             if (name == v) return value;
             names.push_back(name);
         }
-        fail(k, fmt::format("expected one of {}, got '{}'{}", join(names), v, suggestion(v, names)));
+        fail(k,
+             fmt::format("expected one of {}, got '{}'{}", join(names), v, suggestion(v, names)));
     }
     std::vector<double> numbers(const std::string& k, std::optional<std::vector<double>> def,
                                 std::size_t min_len, std::size_t max_len) {
@@ -240,20 +252,26 @@ public:
             v = *def;
         } else {
             const toml::array* a = in_->get(k)->as_array();
-            if (!a) fail(k, fmt::format("expected an array of numbers, got {}", type_of(*in_->get(k))));
+            if (!a)
+                fail(k, fmt::format("expected an array of numbers, got {}", type_of(*in_->get(k))));
             for (const auto& e : *a) {
-                if (auto d = e.value_exact<double>()) v.push_back(*d);
-                else if (auto i = e.value_exact<int64_t>()) v.push_back(static_cast<double>(*i));
-                else fail(k, fmt::format("expected an array of numbers, found {}", type_of(e)));
+                if (auto d = e.value_exact<double>())
+                    v.push_back(*d);
+                else if (auto i = e.value_exact<int64_t>())
+                    v.push_back(static_cast<double>(*i));
+                else
+                    fail(k, fmt::format("expected an array of numbers, found {}", type_of(e)));
                 if (!std::isfinite(v.back())) fail(k, "expected finite numbers");
             }
         }
         if (v.size() < min_len || v.size() > max_len)
             fail(k, min_len == max_len
                         ? fmt::format("expected {} numbers, got {}", min_len, v.size())
-                        : fmt::format("expected {} to {} numbers, got {}", min_len, max_len, v.size()));
+                        : fmt::format("expected {} to {} numbers, got {}", min_len, max_len,
+                                      v.size()));
         toml::array arr;
-        for (double x : v) arr.push_back(x);
+        for (double x : v)
+            arr.push_back(x);
         out_.insert_or_assign(k, std::move(arr));
         return v;
     }
@@ -271,7 +289,8 @@ public:
             }
         }
         toml::array arr;
-        for (const auto& x : v) arr.push_back(x);
+        for (const auto& x : v)
+            arr.push_back(x);
         out_.insert_or_assign(k, std::move(arr));
         return v;
     }
@@ -287,8 +306,10 @@ public:
             if (!r || r->size() != 2) fail(k, "expected every row to be a pair [t, f]");
             std::array<double, 2> p{};
             for (std::size_t i = 0; i < 2; ++i) {
-                if (auto d = (*r)[i].value<double>()) p[i] = *d;
-                else fail(k, "expected numbers in every [t, f] pair");
+                if (auto d = (*r)[i].value<double>())
+                    p[i] = *d;
+                else
+                    fail(k, "expected numbers in every [t, f] pair");
                 if (!std::isfinite(p[i])) fail(k, "expected finite numbers");
             }
             v.push_back(p);
@@ -335,7 +356,8 @@ public:
             if (!read_.count(name)) {
                 std::vector<std::string> known(read_.begin(), read_.end());
                 const std::string label = override_label(key(name));
-                throw SceneError(ctx_.file, label.empty() ? static_cast<int>(node.source().begin.line) : 0,
+                throw SceneError(ctx_.file,
+                                 label.empty() ? static_cast<int>(node.source().begin.line) : 0,
                                  key(name),
                                  fmt::format("{}unknown key{}; known keys here: {}", label,
                                              suggestion(name, known), join(known)));
@@ -362,13 +384,20 @@ private:
     }
     static std::string type_of(const toml::node& n) {
         switch (n.type()) {
-        case toml::node_type::string: return "a string";
-        case toml::node_type::integer: return "an integer";
-        case toml::node_type::floating_point: return "a number";
-        case toml::node_type::boolean: return "a boolean";
-        case toml::node_type::array: return "an array";
-        case toml::node_type::table: return "a table";
-        default: return "a date/time";
+        case toml::node_type::string:
+            return "a string";
+        case toml::node_type::integer:
+            return "an integer";
+        case toml::node_type::floating_point:
+            return "a number";
+        case toml::node_type::boolean:
+            return "a boolean";
+        case toml::node_type::array:
+            return "an array";
+        case toml::node_type::table:
+            return "a table";
+        default:
+            return "a date/time";
         }
     }
 
@@ -443,7 +472,9 @@ void apply_override(toml::table& root, const Override& o, const std::string& fil
             n = &(*a)[*path[i].index];
         }
         t = n->as_table();
-        if (!t) throw SceneError(file, 0, o.key, fmt::format("{}: '{}' is not a table", label, path[i].key));
+        if (!t)
+            throw SceneError(file, 0, o.key,
+                             fmt::format("{}: '{}' is not a table", label, path[i].key));
     }
     t->insert_or_assign(path.back().key, *parsed.get("v"));
 }
@@ -452,8 +483,8 @@ void check_box_inside(Section& s, const std::string& k, const Vec2& p, const Geo
     const double tol = 1e-12 * std::max(g.size[0], g.size[1]);
     for (int a = 0; a < 2; ++a)
         if (p[a] < g.origin[a] - tol || p[a] > g.origin[a] + g.size[a] + tol)
-            s.fail(k, fmt::format("point ({}, {}) lies outside the body [{}, {}] × [{}, {}]", p[0], p[1],
-                                  g.origin[0], g.origin[0] + g.size[0], g.origin[1],
+            s.fail(k, fmt::format("point ({}, {}) lies outside the body [{}, {}] × [{}, {}]", p[0],
+                                  p[1], g.origin[0], g.origin[0] + g.size[0], g.origin[1],
                                   g.origin[1] + g.size[1]));
 }
 
@@ -461,13 +492,16 @@ bool segments_cross(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) 
     auto orient = [](const Vec2& p, const Vec2& q, const Vec2& r) {
         return (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0]);
     };
-    const double d1 = orient(c, d, a), d2 = orient(c, d, b), d3 = orient(a, b, c), d4 = orient(a, b, d);
+    const double d1 = orient(c, d, a), d2 = orient(c, d, b), d3 = orient(a, b, c),
+                 d4 = orient(a, b, d);
     return ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0)) && d1 * d2 < 0 && d3 * d4 < 0;
 }
 
-Scene read(const toml::table& root, const std::string& file, const std::vector<Override>& overrides) {
+Scene read(const toml::table& root, const std::string& file,
+           const std::vector<Override>& overrides) {
     Context ctx{file, {}, {}};
-    for (const auto& o : overrides) ctx.overrides[o.key] = "--set " + o.key + "=" + o.value;
+    for (const auto& o : overrides)
+        ctx.overrides[o.key] = "--set " + o.key + "=" + o.value;
     toml::table resolved;
     Section top(ctx, &root, resolved, "");
     Scene sc;
@@ -502,7 +536,8 @@ Scene read(const toml::table& root, const std::string& file, const std::vector<O
             notch.end = {b[0], b[1]};
             check_box_inside(n, "start", notch.start, g);
             check_box_inside(n, "end", notch.end, g);
-            if (std::hypot(b[0] - a[0], b[1] - a[1]) <= 0) n.fail("end", "the notch has zero length");
+            if (std::hypot(b[0] - a[0], b[1] - a[1]) <= 0)
+                n.fail("end", "the notch has zero length");
             const std::string tips = n.choice<std::string>(
                 "tips", "end", {{"start", "start"}, {"end", "end"}, {"both", "both"}});
             notch.tip_at_start = tips != "end";
@@ -513,7 +548,8 @@ Scene read(const toml::table& root, const std::string& file, const std::vector<O
             for (const auto& other : g.notches) {
                 if (other.name == notch.name) n.fail("name", "a notch of this name exists already");
                 if (segments_cross(other.start, other.end, notch.start, notch.end))
-                    n.fail("end", fmt::format("notch '{}' crosses notch '{}'", notch.name, other.name));
+                    n.fail("end",
+                           fmt::format("notch '{}' crosses notch '{}'", notch.name, other.name));
             }
             g.notches.push_back(notch);
         });
@@ -521,26 +557,30 @@ Scene read(const toml::table& root, const std::string& file, const std::vector<O
     }
 
     const double min_size = d.dimension == 2 ? std::min(g.size[0], g.size[1])
-                                              : std::min({g.size[0], g.size[1], g.size[2]});
+                                             : std::min({g.size[0], g.size[1], g.size[2]});
     d.dx = sd.number("dx", std::nullopt, 0, inf, true, "m");
     if (d.dx * 2 > min_size)
         sd.fail("dx", fmt::format("dx = {} m leaves fewer than 3 particles across the body "
-                                  "(smallest side {} m)", d.dx, min_size));
+                                  "(smallest side {} m)",
+                                  d.dx, min_size));
     if (sd.has("m") && sd.has("delta"))
         sd.fail("delta", "give either m (= delta/dx) or delta, not both");
     if (sd.has("delta")) {
         d.delta = sd.number("delta", std::nullopt, 0, inf, true, "m");
         d.m = d.delta / d.dx;
-        if (d.m < 1) sd.fail("delta", fmt::format("delta/dx = {} < 1: the horizon holds no neighbour", d.m));
+        if (d.m < 1)
+            sd.fail("delta", fmt::format("delta/dx = {} < 1: the horizon holds no neighbour", d.m));
     } else {
         d.m = sd.number("m", 3.0, 1.0, 50.0);
         d.delta = d.m * d.dx;
     }
     if (d.delta >= 0.5 * min_size)
         sd.fail(sd.has("delta") ? "delta" : "m",
-                fmt::format("horizon {} m is at least half the smallest side ({} m)", d.delta, min_size));
+                fmt::format("horizon {} m is at least half the smallest side ({} m)", d.delta,
+                            min_size));
     d.plane = sd.choice<Discretization::Plane>(
-        "plane", "strain", {{"strain", Discretization::Plane::Strain}, {"stress", Discretization::Plane::Stress}});
+        "plane", "strain",
+        {{"strain", Discretization::Plane::Strain}, {"stress", Discretization::Plane::Stress}});
     if (d.dimension == 3) {
         d.periodic_z = sd.boolean("periodic_z", true);
         const long derived = std::lround(g.size[2] / d.dx);
@@ -549,8 +589,10 @@ Scene read(const toml::table& root, const std::string& file, const std::vector<O
         // periodic slab would bond a particle to itself or one pair twice.
         const int reach = static_cast<int>(std::floor(d.m * (1 + 1e-10)));
         if (d.periodic_z && d.layers_z < 2 * reach + 1)
-            sd.fail("layers_z", fmt::format("a periodic slab needs at least 2·floor(δ/dx)+1 = {} layers so "
-                                            "that no particle bonds to itself, got {}", 2 * reach + 1, d.layers_z));
+            sd.fail("layers_z",
+                    fmt::format("a periodic slab needs at least 2·floor(δ/dx)+1 = {} layers so "
+                                "that no particle bonds to itself, got {}",
+                                2 * reach + 1, d.layers_z));
     }
     sd.finish();
 
@@ -570,15 +612,17 @@ Scene read(const toml::table& root, const std::string& file, const std::vector<O
             mat.K_f = s.number("K_f", std::nullopt, 0, inf, true, "Pa m^0.5");
             mat.G_c = mat.K_f * mat.K_f / Ep;
         }
-        mat.influence = s.choice<Influence>("influence", "inverse_length",
-                                            {{"inverse_length", Influence::InverseLength},
-                                             {"constant", Influence::Constant}});
+        mat.influence = s.choice<Influence>(
+            "influence", "inverse_length",
+            {{"inverse_length", Influence::InverseLength}, {"constant", Influence::Constant}});
         mat.partial_volume = s.choice<PartialVolume>(
-            "partial_volume", "lammps", {{"lammps", PartialVolume::Lammps}, {"none", PartialVolume::None}});
-        mat.surface_correction = s.choice<SurfaceCorrection>(
-            "surface_correction", "none",
-            {{"none", SurfaceCorrection::None}, {"bond_count", SurfaceCorrection::BondCount},
-             {"volume", SurfaceCorrection::Volume}});
+            "partial_volume", "lammps",
+            {{"lammps", PartialVolume::Lammps}, {"none", PartialVolume::None}});
+        mat.surface_correction =
+            s.choice<SurfaceCorrection>("surface_correction", "none",
+                                        {{"none", SurfaceCorrection::None},
+                                         {"bond_count", SurfaceCorrection::BondCount},
+                                         {"volume", SurfaceCorrection::Volume}});
         s.finish();
     }
 
@@ -615,8 +659,10 @@ Scene read(const toml::table& root, const std::string& file, const std::vector<O
             ps.notch = s.string("notch", std::nullopt);
             if (!sc.find_notch(ps.notch)) {
                 std::vector<std::string> names;
-                for (const auto& n : g.notches) names.push_back(n.name);
-                s.fail("notch", fmt::format("no notch named '{}'{}", ps.notch, suggestion(ps.notch, names)));
+                for (const auto& n : g.notches)
+                    names.push_back(n.name);
+                s.fail("notch",
+                       fmt::format("no notch named '{}'{}", ps.notch, suggestion(ps.notch, names)));
             }
             ps.side = s.choice<ParticleSet::Side>("side", "both",
                                                   {{"upper", ParticleSet::Side::Upper},
@@ -627,7 +673,8 @@ Scene read(const toml::table& root, const std::string& file, const std::vector<O
                 const Notch* n = sc.find_notch(ps.notch);
                 const double len = std::hypot(n->end[0] - n->start[0], n->end[1] - n->start[1]);
                 if (r[0] < 0 || r[1] > len * (1 + 1e-12) || r[0] >= r[1])
-                    s.fail("range", fmt::format("expected 0 <= from < to <= notch length {} m", len));
+                    s.fail("range",
+                           fmt::format("expected 0 <= from < to <= notch length {} m", len));
                 ps.range = std::array<double, 2>{r[0], r[1]};
             }
             break;
@@ -659,14 +706,19 @@ Scene read(const toml::table& root, const std::string& file, const std::vector<O
             l.component = axis_of(s, "component", std::nullopt, d.dimension);
         if (needs_value) l.value = s.number("value", std::nullopt, -inf, inf);
         if (l.kind == Load::Kind::Traction) {
-            const std::string face = s.choice<std::string>(
-                "face", std::nullopt,
-                {{"+x", "+x"}, {"-x", "-x"}, {"+y", "+y"}, {"-y", "-y"}, {"+z", "+z"}, {"-z", "-z"}});
+            const std::string face = s.choice<std::string>("face", std::nullopt,
+                                                           {{"+x", "+x"},
+                                                            {"-x", "-x"},
+                                                            {"+y", "+y"},
+                                                            {"-y", "-y"},
+                                                            {"+z", "+z"},
+                                                            {"-z", "-z"}});
             l.face_sign = face[0] == '+' ? 1 : -1;
             l.face_axis = face[1] - 'x';
             if (l.face_axis >= d.dimension) s.fail("face", "not a face of this body");
         }
-        if (l.kind == Load::Kind::Pressure && sc.find_set(l.set)->kind != ParticleSet::Kind::NotchFace)
+        if (l.kind == Load::Kind::Pressure &&
+            sc.find_set(l.set)->kind != ParticleSet::Kind::NotchFace)
             s.fail("set", "a pressure load acts on a notch_face set");
         if (needs_value) {
             l.profile.kind = s.choice<Profile::Kind>("profile", "step",
@@ -678,11 +730,14 @@ Scene read(const toml::table& root, const std::string& file, const std::vector<O
                 l.profile.t0 = s.number("t0", std::nullopt, 0, inf, true, "s");
             if (l.profile.kind == Profile::Kind::Table) {
                 l.profile.table = s.pairs("table");
-                if (l.profile.table.size() < 2) s.fail("table", "expected at least two [t, f] rows");
+                if (l.profile.table.size() < 2)
+                    s.fail("table", "expected at least two [t, f] rows");
                 for (std::size_t i = 1; i < l.profile.table.size(); ++i)
                     if (!(l.profile.table[i][0] > l.profile.table[i - 1][0]))
-                        s.fail("table", fmt::format("times must increase strictly: row {} has t = {} after {}",
-                                                    i, l.profile.table[i][0], l.profile.table[i - 1][0]));
+                        s.fail(
+                            "table",
+                            fmt::format("times must increase strictly: row {} has t = {} after {}",
+                                        i, l.profile.table[i][0], l.profile.table[i - 1][0]));
             }
         }
         sc.loads.push_back(l);
@@ -698,31 +753,36 @@ Scene read(const toml::table& root, const std::string& file, const std::vector<O
                                         {"osb_2d", StretchRule::OSB2D},
                                         {"osb_3d", StretchRule::OSB3D},
                                         {"given", StretchRule::Given}});
-        if (f.rule == StretchRule::Given) f.s0 = s.number("s0", std::nullopt, 0, 1, true);
+        if (f.rule == StretchRule::Given)
+            f.s0 = s.number("s0", std::nullopt, 0, 1, true);
         else if (f.enabled && !(mat.G_c > 0))
             s.fail("critical_stretch", "a toughness rule needs material.K_f or material.G_c");
         f.tip_weakening = s.number("tip_weakening", 1.0, 0, 1, true);
         f.no_fail_sets = s.strings("no_fail", {});
-        for (const auto& n : f.no_fail_sets) check_set(s, "no_fail", n);
+        for (const auto& n : f.no_fail_sets)
+            check_set(s, "no_fail", n);
         s.finish();
     }
 
     Solver& so = sc.solver;
     {
         Section s = top.table("solver");
-        so.mode = s.choice<Solver::Mode>("mode", "dynamic",
-                                         {{"dynamic", Solver::Mode::Dynamic},
-                                          {"quasi_static", Solver::Mode::QuasiStatic}});
+        so.mode = s.choice<Solver::Mode>(
+            "mode", "dynamic",
+            {{"dynamic", Solver::Mode::Dynamic}, {"quasi_static", Solver::Mode::QuasiStatic}});
         so.safety = s.number("safety", 0.7, 0, 2, true);
         so.dt = s.optional_number("dt", 0, inf, true, "s");
         // One scene can serve both modes (--set solver.mode=...): the other mode's keys are
         // accepted and ignored.
         const bool dynamic = so.mode == Solver::Mode::Dynamic;
         if (dynamic && s.has("end_time") == s.has("steps"))
-            s.fail(s.has("steps") ? "steps" : "end_time", "a dynamic run needs exactly one of end_time (s) or steps");
+            s.fail(s.has("steps") ? "steps" : "end_time",
+                   "a dynamic run needs exactly one of end_time (s) or steps");
         if (s.has("end_time") || dynamic) {
-            if (s.has("end_time")) so.end_time = s.number("end_time", std::nullopt, 0, inf, true, "s");
-            else so.steps = s.integer("steps", std::nullopt, 1, 1000000000L);
+            if (s.has("end_time"))
+                so.end_time = s.number("end_time", std::nullopt, 0, inf, true, "s");
+            else
+                so.steps = s.integer("steps", std::nullopt, 1, 1000000000L);
         } else if (s.has("steps")) {
             so.steps = s.integer("steps", std::nullopt, 1, 1000000000L);
         }
@@ -730,8 +790,10 @@ Scene read(const toml::table& root, const std::string& file, const std::vector<O
             so.load_increment = s.number("load_increment", std::nullopt, 0, inf, true);
             so.load_steps = s.integer("load_steps", std::nullopt, 1, 1000000L);
         } else {
-            if (s.has("load_increment")) so.load_increment = s.number("load_increment", std::nullopt, 0, inf, true);
-            if (s.has("load_steps")) so.load_steps = s.integer("load_steps", std::nullopt, 1, 1000000L);
+            if (s.has("load_increment"))
+                so.load_increment = s.number("load_increment", std::nullopt, 0, inf, true);
+            if (s.has("load_steps"))
+                so.load_steps = s.integer("load_steps", std::nullopt, 1, 1000000L);
         }
         so.stop_at_initiation = s.boolean("stop_at_initiation", true);
         so.fire_tolerance = s.number("fire_tolerance", 1e-6, 0, 1, true);
@@ -747,20 +809,26 @@ Scene read(const toml::table& root, const std::string& file, const std::vector<O
             j.contours = s.numbers("contours", std::vector<double>{5 * d.delta}, 1, 32);
             for (double c : j.contours) {
                 if (c < 2 * d.delta)
-                    s.fail("contours", fmt::format("contour side {} m is smaller than 2δ = {} m", c, 2 * d.delta));
+                    s.fail("contours", fmt::format("contour side {} m is smaller than 2δ = {} m", c,
+                                                   2 * d.delta));
                 if (c >= std::min(g.size[0], g.size[1])) // in plane: a 3D slab may be thin in z
-                    s.fail("contours", fmt::format("contour side {} m does not fit in the body (smallest in-plane "
-                                                   "side {} m)", c, std::min(g.size[0], g.size[1])));
+                    s.fail(
+                        "contours",
+                        fmt::format("contour side {} m does not fit in the body (smallest in-plane "
+                                    "side {} m)",
+                                    c, std::min(g.size[0], g.size[1])));
             }
             j.interval = s.integer("interval", 100, 1, 1000000000L);
             j.damage_threshold = s.number("damage_threshold", 0.35, 0, 1, true);
-            const auto rp = s.numbers("reference_point", std::vector<double>{g.origin[0], g.origin[1]}, 2, 2);
+            const auto rp =
+                s.numbers("reference_point", std::vector<double>{g.origin[0], g.origin[1]}, 2, 2);
             j.reference_point = {rp[0], rp[1]};
             j.skin_correction = s.boolean("skin_correction", true);
             j.align_with_crack = s.boolean("align_with_crack", false);
             std::string def = g.notches.empty() ? std::string{} : g.notches.front().name;
             j.notch = s.string("notch", def);
-            if (!sc.find_notch(j.notch)) s.fail("notch", fmt::format("no notch named '{}'", j.notch));
+            if (!sc.find_notch(j.notch))
+                s.fail("notch", fmt::format("no notch named '{}'", j.notch));
         }
         s.finish();
     }
@@ -771,12 +839,14 @@ Scene read(const toml::table& root, const std::string& file, const std::vector<O
         o.field_interval = s.integer("field_interval", 0, 0, 1000000000L);
         o.history_interval = s.integer("history_interval", 10, 1, 1000000000L);
         o.checkpoint_interval = s.integer("checkpoint_interval", 0, 0, 1000000000L);
-        const std::vector<std::string> known = {"displacement", "velocity", "damage", "stress",
-                                                "von_mises", "pressure", "hoop_stress", "bond_ratio"};
+        const std::vector<std::string> known = {"displacement", "velocity",  "damage",
+                                                "stress",       "von_mises", "pressure",
+                                                "hoop_stress",  "bond_ratio"};
         o.fields = s.strings("fields", known);
         for (const auto& f : o.fields)
             if (std::find(known.begin(), known.end(), f) == known.end())
-                s.fail("fields", fmt::format("unknown field '{}'{}; known: {}", f, suggestion(f, known), join(known)));
+                s.fail("fields", fmt::format("unknown field '{}'{}; known: {}", f,
+                                             suggestion(f, known), join(known)));
         s.finish();
     }
 
@@ -822,7 +892,8 @@ Scene parse_scene(const std::string& text, const std::string& file_label,
         throw SceneError(file_label, static_cast<int>(e.source().begin.line), "(syntax)",
                          std::string(e.description()));
     }
-    for (const auto& o : overrides) apply_override(root, o, file_label);
+    for (const auto& o : overrides)
+        apply_override(root, o, file_label);
     return read(root, file_label, overrides);
 }
 

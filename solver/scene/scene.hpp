@@ -76,7 +76,7 @@ enum class StretchRule { Paper, BondBased2D, OSB2D, OSB3D, Given };
 struct Fracture {
     bool enabled = false;
     StretchRule rule = StretchRule::Paper;
-    double s0 = 0; ///< resolved critical stretch (given when rule == Given)
+    double s0 = 0;              ///< resolved critical stretch (given when rule == Given)
     double tip_weakening = 1.0; ///< S0*/S0 on the particle ahead of every notch tip
     std::vector<std::string> no_fail_sets;
 };
@@ -97,16 +97,16 @@ struct ParticleSet {
 /// Time profile f(t) multiplying a load's value.
 struct Profile {
     enum class Kind { Step, Ramp, RampHold, Table } kind = Kind::Step;
-    double t0 = 0;                             ///< ramp duration, s
-    std::vector<std::array<double, 2>> table;  ///< (t, f) pairs, t strictly increasing
+    double t0 = 0;                            ///< ramp duration, s
+    std::vector<std::array<double, 2>> table; ///< (t, f) pairs, t strictly increasing
     double operator()(double t) const;
 };
 
 struct Load {
     std::string set;
     enum class Kind { Velocity, Traction, Pressure, Symmetry, Fixed } kind = Load::Kind::Velocity;
-    int component = 0;  ///< 0,1,2 = x,y,z (velocity, traction, symmetry normal)
-    double value = 0;   ///< m/s (velocity), Pa (traction, pressure)
+    int component = 0; ///< 0,1,2 = x,y,z (velocity, traction, symmetry normal)
+    double value = 0;  ///< m/s (velocity), Pa (traction, pressure)
     /// Traction: the body face the set lies on ("+y" = the face y = max); the total force is
     /// value × (face length or area covered by the set), spread over the set's particles.
     int face_axis = 1, face_sign = 1;
@@ -117,7 +117,7 @@ struct Solver {
     enum class Mode { Dynamic, QuasiStatic } mode = Mode::Dynamic;
     double end_time = 0; ///< dynamic: simulated time, s (or steps)
     long steps = 0;
-    double safety = 0.7; ///< Δt = safety × computed stable limit
+    double safety = 0.7;      ///< Δt = safety × computed stable limit
     std::optional<double> dt; ///< explicit Δt (checked against the limit)
     // quasi-static load stepping: the load factor multiplies every load value
     double load_increment = 0; ///< per load step, in units of the load values (fraction)
@@ -132,7 +132,7 @@ struct JIntegral {
     std::vector<double> contours; ///< square side lengths 2r, m
     long interval = 100;          ///< steps between evaluations (dynamic)
     double damage_threshold = 0.35;
-    Vec2 reference_point{0, 0};   ///< loading region: the tip is the damaged particle furthest
+    Vec2 reference_point{0, 0}; ///< loading region: the tip is the damaged particle furthest
     bool skin_correction = true;
     bool align_with_crack = false;
     std::string notch; ///< the notch whose tip starts the tracked crack

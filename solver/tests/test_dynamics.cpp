@@ -35,8 +35,8 @@ struct FreeBlock {
     Model model;
     LoadSet loads;
     explicit FreeBlock(int n)
-        : scene(test::scene_from(test::block_scene(2, n, n, 1, 1e-3, 3.0))), model(build_model(scene)),
-          loads(bind_loads(model, scene)) {}
+        : scene(test::scene_from(test::block_scene(2, n, n, 1, 1e-3, 3.0))),
+          model(build_model(scene)), loads(bind_loads(model, scene)) {}
 };
 
 TEST(Dynamics, EnergyConservedOverTwoThousandSteps) {
@@ -76,7 +76,8 @@ double growth(double factor, int steps) {
     Verlet vv(b.model, b.loads, factor * lim.dt_limit);
     vv.initialize();
     double e0 = 0;
-    for (int s = 0; s < 5; ++s) vv.step();
+    for (int s = 0; s < 5; ++s)
+        vv.step();
     e0 = vv.energies().kinetic + vv.energies().strain;
     for (int s = 0; s < steps; ++s)
         if (!vv.step()) return INFINITY;

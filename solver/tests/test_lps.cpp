@@ -17,7 +17,8 @@ bool interior(const Model& m, std::size_t i, double margin) {
     for (int a = 0; a < m.dim(); ++a) {
         const int n = a == 0 ? m.lat.nx : a == 1 ? m.lat.ny : m.lat.nz;
         if (a == 2 && m.lat.periodic_z) continue;
-        if (x[a] - m.lat.origin[a] < margin || m.lat.origin[a] + n * m.lat.dx - x[a] < margin) return false;
+        if (x[a] - m.lat.origin[a] < margin || m.lat.origin[a] + n * m.lat.dx - x[a] < margin)
+            return false;
     }
     return true;
 }
@@ -31,7 +32,8 @@ void impose(Model& m, const Strain& s) {
         const auto x = m.lat.position(i);
         for (int a = 0; a < 3; ++a) {
             m.u[a][i] = 0;
-            for (int b = 0; b < m.dim(); ++b) m.u[a][i] += s.e[a][b] * x[b];
+            for (int b = 0; b < m.dim(); ++b)
+                m.u[a][i] += s.e[a][b] * x[b];
         }
     }
 }
@@ -40,7 +42,8 @@ void impose(Model& m, const Strain& s) {
 void classical(const Model& m, const Strain& s, double sigma[3][3], double& W) {
     const double lam = m.elastic.lambda, mu = m.elastic.mu;
     double tr = 0;
-    for (int a = 0; a < m.dim(); ++a) tr += s.e[a][a];
+    for (int a = 0; a < m.dim(); ++a)
+        tr += s.e[a][a];
     W = 0;
     for (int a = 0; a < 3; ++a)
         for (int b = 0; b < 3; ++b) {
@@ -62,9 +65,12 @@ TEST_P(PatchTest, HomogeneousStrainGivesClassicalFields) {
     const int n = pc.dim == 2 ? 30 : 18;
     const double dx = 1e-3;
     // 3D without periodicity: a homogeneous ε_zz or ε_xz is not periodic in z.
-    Model m = build_model(test::scene_from(test::block_scene(pc.dim, n, n, n, dx, pc.m, "", "", false)));
+    Model m =
+        build_model(test::scene_from(test::block_scene(pc.dim, n, n, n, dx, pc.m, "", "", false)));
     // Small strains (1e-6): the bond stretch is linear in ε to ~1e-12 relative.
-    const Strain s{{{1.0e-6, 0.4e-6, 0.3e-6}, {0.4e-6, -0.5e-6, 0.2e-6}, {0.3e-6, 0.2e-6, pc.dim == 3 ? 0.7e-6 : 0.0}}};
+    const Strain s{{{1.0e-6, 0.4e-6, 0.3e-6},
+                    {0.4e-6, -0.5e-6, 0.2e-6},
+                    {0.3e-6, 0.2e-6, pc.dim == 3 ? 0.7e-6 : 0.0}}};
     impose(m, s);
     lps::evaluate(m);
     Field W;
@@ -87,7 +93,8 @@ TEST_P(PatchTest, HomogeneousStrainGivesClassicalFields) {
         // (1e-5: the bond stretch is nonlinear in ε at O(ε) = 1e-6 relative.)
         EXPECT_NEAR(m.theta[i], tr, 1e-5 * std::abs(tr));
         // Net force zero to round-off: the bonds ±ξ cancel in pairs under a homogeneous field.
-        for (int a = 0; a < pc.dim; ++a) EXPECT_NEAR(m.f[a][i], 0.0, 1e-8 * fscale);
+        for (int a = 0; a < pc.dim; ++a)
+            EXPECT_NEAR(m.f[a][i], 0.0, 1e-8 * fscale);
         worst_W = std::max(worst_W, std::abs(W[i] / Wc - 1));
         const int idx[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {1, 2}, {0, 2}};
         for (int c = 0; c < 6; ++c)
@@ -103,8 +110,8 @@ TEST_P(PatchTest, HomogeneousStrainGivesClassicalFields) {
     EXPECT_LT(worst_s, 0.03) << "partial stress vs classical";
     RecordProperty("worst_W_rel_error", std::to_string(worst_W));
     RecordProperty("worst_stress_rel_error", std::to_string(worst_s));
-    std::printf("dim %d m %.1f: worst |W/W_classical - 1| = %.3e, worst stress error = %.3e\n", pc.dim, pc.m,
-                worst_W, worst_s);
+    std::printf("dim %d m %.1f: worst |W/W_classical - 1| = %.3e, worst stress error = %.3e\n",
+                pc.dim, pc.m, worst_W, worst_s);
 }
 
 TEST_P(PatchTest, RigidMotionGivesZeroForce) {
@@ -124,12 +131,14 @@ TEST_P(PatchTest, RigidMotionGivesZeroForce) {
     const double scale = m.elastic.K * 1e-3 / dx; // a 0.1 % strain's force density
     for (std::size_t i = 0; i < m.size(); ++i) {
         EXPECT_NEAR(m.theta[i], 0.0, 1e-12);
-        for (int d = 0; d < pc.dim; ++d) ASSERT_NEAR(m.f[d][i], 0.0, 1e-9 * scale) << "particle " << i;
+        for (int d = 0; d < pc.dim; ++d)
+            ASSERT_NEAR(m.f[d][i], 0.0, 1e-9 * scale) << "particle " << i;
     }
 }
 
 INSTANTIATE_TEST_SUITE_P(Dims, PatchTest,
-                         ::testing::Values(PatchCase{2, 3.0}, PatchCase{2, 4.0}, PatchCase{3, 3.0}));
+                         ::testing::Values(PatchCase{2, 3.0}, PatchCase{2, 4.0},
+                                           PatchCase{3, 3.0}));
 
 TEST(Stencil, NeighbourCounts) {
     // physics.md §1: 28 offsets in 2D and 122 in 3D for δ = 3 dx (and any δ in [3, √10) dx).
@@ -144,11 +153,12 @@ TEST(Stencil, NeighbourCounts) {
 TEST(Kernel, WeightedVolumeMatchesLatticeSum) {
     // Interior m_i = Σ ω x² β V over the stencil; with ω = 1/x and no partial volumes the
     // continuum value is 2πδ³/3 (physics.md §1); the lattice sum approaches it within a few %.
-    Model m = build_model(test::scene_from(
-        test::block_scene(2, 30, 30, 1, 1e-3, 6.0, "", "partial_volume = \"none\"\nsurface_correction = \"none\"")));
+    Model m = build_model(test::scene_from(test::block_scene(
+        2, 30, 30, 1, 1e-3, 6.0, "", "partial_volume = \"none\"\nsurface_correction = \"none\"")));
     const std::size_t c = m.lat.index(15, 15, 0);
     double sum = 0;
-    for (const auto& o : m.stencil.offsets) sum += o.omega * o.length * o.length * m.lat.volume;
+    for (const auto& o : m.stencil.offsets)
+        sum += o.omega * o.length * o.length * m.lat.volume;
     EXPECT_DOUBLE_EQ(m.mvol[c], sum);
     const double delta = 6e-3;
     EXPECT_NEAR(m.mvol[c] / (2 * M_PI * delta * delta * delta / 3), 1.0, 0.05);
@@ -168,7 +178,8 @@ TEST(Kernel, OneAndTwoThreadsAgree) {
     omp_set_num_threads(2);
     lps::evaluate(b);
     for (std::size_t i = 0; i < a.size(); ++i)
-        for (int d = 0; d < 2; ++d) ASSERT_EQ(a.f[d][i], b.f[d][i]); // same summation order: bitwise
+        for (int d = 0; d < 2; ++d)
+            ASSERT_EQ(a.f[d][i], b.f[d][i]); // same summation order: bitwise
 }
 
 } // namespace

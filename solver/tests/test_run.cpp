@@ -45,7 +45,8 @@ TEST(Run, ElasticBlockWritesEveryOutput) {
     const io::History h = io::History::read_h5(o.out_dir / "history.h5");
     const auto& t = h.column("time");
     ASSERT_GE(t.size(), 3u);
-    for (std::size_t i = 1; i < t.size(); ++i) EXPECT_GT(t[i], t[i - 1]);
+    for (std::size_t i = 1; i < t.size(); ++i)
+        EXPECT_GT(t[i], t[i - 1]);
     EXPECT_NEAR(t.back(), r["time"].get<double>(), 1e-15);
     const double W = h.column("energy/external_work").back();
     const double E = h.column("energy/kinetic").back() + h.column("energy/strain").back();
@@ -58,12 +59,15 @@ TEST(Run, ElasticBlockWritesEveryOutput) {
     const io::FieldFrame fr = io::read_vtu(last);
     EXPECT_EQ(fr.points.size(), 1800u);
     EXPECT_NEAR(fr.time, r["time"].get<double>(), 1e-15);
-    const auto vel = std::find_if(fr.vectors.begin(), fr.vectors.end(), [](auto& v) { return v.name == "velocity"; });
+    const auto vel = std::find_if(fr.vectors.begin(), fr.vectors.end(),
+                                  [](auto& v) { return v.name == "velocity"; });
     ASSERT_NE(vel, fr.vectors.end());
     EXPECT_DOUBLE_EQ(vel->v[0][0], 1.0); // particle (0,0) is on the left edge
-    const auto dmg = std::find_if(fr.scalars.begin(), fr.scalars.end(), [](auto& v) { return v.name == "damage"; });
+    const auto dmg = std::find_if(fr.scalars.begin(), fr.scalars.end(),
+                                  [](auto& v) { return v.name == "damage"; });
     ASSERT_NE(dmg, fr.scalars.end());
-    for (double d : dmg->v) EXPECT_EQ(d, 0.0);
+    for (double d : dmg->v)
+        EXPECT_EQ(d, 0.0);
 }
 
 int run_cli(const std::string& args) {
@@ -81,11 +85,13 @@ TEST(Run, BadInputExitsTwoAndLeavesEarlierRunUntouched) {
     const std::string before = io::read_json(dir / "result.json").dump();
     // A misspelt override, an override that names no key, an out-of-range value, a missing file,
     // and a completed run directory without --force: each is exit status 2.
-    for (const char* extra : {"--set material.nuu=0.2", "--set solver.bogus=1", "--set material.nu=0.6",
-                              "--set discretization.dx=1.0", "--set solver.dt=1.0",
-                              // a set between lattice points: it selects no particle
-                              "--set set[0].min=[0.0001,0.0] --set set[0].max=[0.0002,1.0]", ""}) {
-        EXPECT_EQ(run_cli(kScene.string() + " --quiet --out " + dir.string() + " " + extra), 2) << extra;
+    for (const char* extra :
+         {"--set material.nuu=0.2", "--set solver.bogus=1", "--set material.nu=0.6",
+          "--set discretization.dx=1.0", "--set solver.dt=1.0",
+          // a set between lattice points: it selects no particle
+          "--set set[0].min=[0.0001,0.0] --set set[0].max=[0.0002,1.0]", ""}) {
+        EXPECT_EQ(run_cli(kScene.string() + " --quiet --out " + dir.string() + " " + extra), 2)
+            << extra;
         EXPECT_EQ(fs::last_write_time(dir / "result.json"), stamp) << extra;
         EXPECT_EQ(io::read_json(dir / "result.json").dump(), before) << extra;
     }
@@ -171,21 +177,26 @@ TEST(Run, RestartFromCheckpointIsBitwiseIdentical) {
     r.quiet = true;
     r.threads = 2;
     ASSERT_TRUE(run_scene(r).ok);
-    const nlohmann::json ra = io::read_json(a / "result.json"), rb = io::read_json(b / "result.json");
+    const nlohmann::json ra = io::read_json(a / "result.json"),
+                         rb = io::read_json(b / "result.json");
     EXPECT_GT(ra["bonds_broken"].get<long>(), 0) << "the scene should fracture";
     EXPECT_EQ(ra["bonds_broken"], rb["bonds_broken"]);
     EXPECT_EQ(ra["energy"], rb["energy"]); // bit for bit (JSON prints doubles round-trip)
-    const io::History ha = io::History::read_h5(a / "history.h5"), hb = io::History::read_h5(b / "history.h5");
+    const io::History ha = io::History::read_h5(a / "history.h5"),
+                      hb = io::History::read_h5(b / "history.h5");
     ASSERT_EQ(ha.rows(), hb.rows());
     for (const auto& c : ha.columns()) {
         const auto& other = hb.column(c.name);
         for (std::size_t i = 0; i < c.values.size(); ++i)
-            if (!(std::isnan(c.values[i]) && std::isnan(other[i]))) ASSERT_EQ(c.values[i], other[i]) << c.name << " row " << i;
+            if (!(std::isnan(c.values[i]) && std::isnan(other[i])))
+                ASSERT_EQ(c.values[i], other[i]) << c.name << " row " << i;
     }
     io::H5Reader fa(a / "final_state.h5"), fb(b / "final_state.h5");
-    for (const char* d : {"ux", "uy", "damage"}) EXPECT_EQ(fa.read_dataset<double>(d), fb.read_dataset<double>(d)) << d;
+    for (const char* d : {"ux", "uy", "damage"})
+        EXPECT_EQ(fa.read_dataset<double>(d), fb.read_dataset<double>(d)) << d;
     // The restarted directory has the whole field series.
-    EXPECT_EQ(io::read_vtu(b / "fields" / "frame_00001.vtu").time, io::read_vtu(a / "fields" / "frame_00001.vtu").time);
+    EXPECT_EQ(io::read_vtu(b / "fields" / "frame_00001.vtu").time,
+              io::read_vtu(a / "fields" / "frame_00001.vtu").time);
 }
 
 TEST(Run, OneAndTwoThreadsAgree) {
@@ -203,8 +214,10 @@ TEST(Run, OneAndTwoThreadsAgree) {
     }
     ASSERT_EQ(u[0].size(), u[1].size());
     double scale = 0;
-    for (double x : u[0]) scale = std::max(scale, std::abs(x));
-    for (std::size_t i = 0; i < u[0].size(); ++i) EXPECT_NEAR(u[0][i], u[1][i], 1e-12 * scale); // issue 3
+    for (double x : u[0])
+        scale = std::max(scale, std::abs(x));
+    for (std::size_t i = 0; i < u[0].size(); ++i)
+        EXPECT_NEAR(u[0][i], u[1][i], 1e-12 * scale); // issue 3
 }
 
 } // namespace

@@ -26,7 +26,9 @@ TEST(Fire, PlateUnderTensionMatchesClassicalStrain) {
     // ε_yy = −σ ν (1 + ν)/E (classical plane strain, uniaxial stress).
     const int n = 120, ny = 90;
     const double dx = 1e-3, sigma = 10e6;
-    Scene sc = test::scene_from(test::block_scene(2, n, ny, 1, dx, 3.0, fmt::format(R"(
+    Scene sc =
+        test::scene_from(test::block_scene(2, n, ny, 1, dx, 3.0,
+                                           fmt::format(R"(
 [[set]]
 name = "left"
 kind = "box"
@@ -51,7 +53,8 @@ value = {3}
 mode = "quasi_static"
 load_increment = 1.0
 load_steps = 1
-)", 1.01 * dx, (n - 1.01) * dx, -sigma, sigma)));
+)",
+                                                       1.01 * dx, (n - 1.01) * dx, -sigma, sigma)));
     Model m = build_model(sc);
     LoadSet loads = bind_loads(m, sc);
     EXPECT_NEAR(loads.loads[1].total_force_per_value, ny * dx, 1e-12); // the edge's length
@@ -69,12 +72,14 @@ load_steps = 1
     // Strain from displacement differences between interior points (away from surfaces by
     // more than 2δ, where the surface layer's stiffness differs).
     const int a = n / 4, bx = 3 * n / 4, jy = ny / 2, ya = ny / 4, yb = 3 * ny / 4;
-    const double mx = (m.u[0][m.lat.index(bx, jy, 0)] - m.u[0][m.lat.index(a, jy, 0)]) / ((bx - a) * dx);
-    const double my = (m.u[1][m.lat.index(n / 2, yb, 0)] - m.u[1][m.lat.index(n / 2, ya, 0)]) / ((yb - ya) * dx);
+    const double mx =
+        (m.u[0][m.lat.index(bx, jy, 0)] - m.u[0][m.lat.index(a, jy, 0)]) / ((bx - a) * dx);
+    const double my =
+        (m.u[1][m.lat.index(n / 2, yb, 0)] - m.u[1][m.lat.index(n / 2, ya, 0)]) / ((yb - ya) * dx);
     EXPECT_NEAR(mx / exx, 1.0, 0.005) << "ε_xx " << mx << " vs " << exx;
     EXPECT_NEAR(my / eyy, 1.0, 0.005) << "ε_yy " << my << " vs " << eyy;
-    std::printf("FIRE: %ld iterations, residual %.2e; eps_xx err %.3f %%, eps_yy err %.3f %%\n", r.iterations,
-                r.residual, 100 * (mx / exx - 1), 100 * (my / eyy - 1));
+    std::printf("FIRE: %ld iterations, residual %.2e; eps_xx err %.3f %%, eps_yy err %.3f %%\n",
+                r.iterations, r.residual, 100 * (mx / exx - 1), 100 * (my / eyy - 1));
 }
 
 TEST(Dynamics, TwoDimensionalAndPeriodicSlabAgree) {
@@ -83,7 +88,8 @@ TEST(Dynamics, TwoDimensionalAndPeriodicSlabAgree) {
     EXPECT_NEAR(c2, c3, 1e-9 * c2);
     // The issue asks for the same elastic response within 1 %.
     EXPECT_NEAR(s3 / s2, 1.0, 0.01) << "2D " << s2 << " m/s, 3D slab " << s3 << " m/s";
-    std::printf("front speed 2D %.1f m/s, 3D slab %.1f m/s (%.3f %%)\n", s2, s3, 100 * (s3 / s2 - 1));
+    std::printf("front speed 2D %.1f m/s, 3D slab %.1f m/s (%.3f %%)\n", s2, s3,
+                100 * (s3 / s2 - 1));
 }
 
 } // namespace

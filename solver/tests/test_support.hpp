@@ -13,8 +13,8 @@ namespace perisif::test {
 /// (E = 190 GPa, ν = 0.3, ρ = 8000 kg/m³; the LAMMPS PERI example's material). `extra` is
 /// appended verbatim (sets, loads, solver...). Dynamic 1-step solver section unless given.
 inline std::string block_scene(int dim, int nx, int ny, int nz, double dx, double m,
-                               const std::string& extra = "", const std::string& material_extra = "",
-                               bool periodic_z = true) {
+                               const std::string& extra = "",
+                               const std::string& material_extra = "", bool periodic_z = true) {
     std::string size = dim == 2 ? fmt::format("[{}, {}]", nx * dx, ny * dx)
                                 : fmt::format("[{}, {}, {}]", nx * dx, ny * dx, nz * dx);
     std::string z = dim == 3 ? fmt::format("periodic_z = {}\nlayers_z = {}\n", periodic_z, nz) : "";
@@ -38,6 +38,8 @@ rho = 8000.0
                        size, dim, dx, m, z, mat, solver, extra);
 }
 
-inline Scene scene_from(const std::string& text) { return parse_scene(text, "test.toml"); }
+inline Scene scene_from(const std::string& text) {
+    return parse_scene(text, "test.toml");
+}
 
 } // namespace perisif::test

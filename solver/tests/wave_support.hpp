@@ -13,7 +13,8 @@ inline std::string strip_scene(int dim, int nx, int ny, double dx, double v0) {
     const double L = nx * dx, H = ny * dx;
     const std::string z = dim == 3 ? ", -1, 1" : "";
     const std::string zmin = dim == 3 ? ", -1" : "", zmax = dim == 3 ? ", 1" : "";
-    return block_scene(dim, nx, ny, 7, dx, 3.0, fmt::format(R"(
+    return block_scene(dim, nx, ny, 7, dx, 3.0,
+                       fmt::format(R"(
 [[set]]
 name = "impact"
 kind = "box"
@@ -44,7 +45,9 @@ kind = "symmetry"
 component = "y"
 [solver]
 steps = 1
-)", zmin, 1.01 * dx, zmax, H - 1.01 * dx, dim == 3 ? ", 0" : "", dim == 3 ? ", 0" : "", zmin, 1.01 * dx, zmax, v0));
+)",
+                                   zmin, 1.01 * dx, zmax, H - 1.01 * dx, dim == 3 ? ", 0" : "",
+                                   dim == 3 ? ", 0" : "", zmin, 1.01 * dx, zmax, v0));
     (void)L;
     (void)z;
 }
@@ -80,12 +83,13 @@ inline double wave_speed(int dim, double& c_d) {
     // start-up offset of the step's rise).
     const double t1 = 0.08 / c_d, t2 = 0.22 / c_d;
     double x1 = 0;
-    while (m.time < t1) vv.step();
+    while (m.time < t1)
+        vv.step();
     x1 = front_position(m, v0);
     const double tt1 = m.time;
-    while (m.time < t2) vv.step();
+    while (m.time < t2)
+        vv.step();
     return (front_position(m, v0) - x1) / (m.time - tt1);
 }
-
 
 } // namespace perisif::test

@@ -23,34 +23,36 @@ const io::History& RunOutcome::history() const {
     return *history_;
 }
 
-Check relative_check(std::string name, std::string case_name, double value, double reference, std::string source,
-                     double tol, std::string reason) {
-    Check c{std::move(name), std::move(case_name), value, reference, std::move(source), tol, "relative",
-            std::move(reason)};
+Check relative_check(std::string name, std::string case_name, double value, double reference,
+                     std::string source, double tol, std::string reason) {
+    Check c{std::move(name), std::move(case_name), value, reference, std::move(source), tol,
+            "relative",      std::move(reason)};
     c.pass = std::isfinite(value) && std::abs(value - reference) <= tol * std::abs(reference);
     return c;
 }
 
-Check band_check(std::string name, std::string case_name, double value, double lo, double hi, std::string source,
-                 std::string reason) {
-    Check c{std::move(name), std::move(case_name), value, 0.5 * (lo + hi), std::move(source), 0.5 * (hi - lo),
-            "band", std::move(reason)};
+Check band_check(std::string name, std::string case_name, double value, double lo, double hi,
+                 std::string source, std::string reason) {
+    Check c{std::move(name),   std::move(case_name), value,  0.5 * (lo + hi),
+            std::move(source), 0.5 * (hi - lo),      "band", std::move(reason)};
     c.pass = std::isfinite(value) && value >= lo && value <= hi;
     c.note = fmt::format("band [{:.4g}, {:.4g}]", lo, hi);
     return c;
 }
 
-Check upper_check(std::string name, std::string case_name, double value, double bound, std::string source,
-                  std::string reason) {
-    Check c{std::move(name), std::move(case_name), value, bound, std::move(source), bound, "upper",
-            std::move(reason)};
+Check upper_check(std::string name, std::string case_name, double value, double bound,
+                  std::string source, std::string reason) {
+    Check c{std::move(name), std::move(case_name), value, bound, std::move(source), bound,
+            "upper",         std::move(reason)};
     c.pass = std::isfinite(value) && value <= bound;
     return c;
 }
 
 namespace {
 
-fs::path scenes_dir() { return fs::path(build_info::source_dir) / "verification" / "scenes"; }
+fs::path scenes_dir() {
+    return fs::path(build_info::source_dir) / "verification" / "scenes";
+}
 
 std::string read_text(const fs::path& p) {
     std::ifstream in(p);
@@ -64,7 +66,8 @@ bool pd_done(const fs::path& dir, const Scene& scene) {
     if (!fs::exists(dir / "result.json") || !fs::exists(dir / "scene.resolved.toml")) return false;
     try {
         const auto r = io::read_json(dir / "result.json");
-        return r.value("status", "") == "completed" && read_text(dir / "scene.resolved.toml") == scene.resolved_toml;
+        return r.value("status", "") == "completed" &&
+               read_text(dir / "scene.resolved.toml") == scene.resolved_toml;
     } catch (const std::exception&) {
         return false;
     }
@@ -72,7 +75,8 @@ bool pd_done(const fs::path& dir, const Scene& scene) {
 
 std::string shell_quote(const std::string& s) {
     std::string q = "'";
-    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    for (char c : s)
+        q += c == '\'' ? std::string("'\\''") : std::string(1, c);
     return q + "'";
 }
 
@@ -116,15 +120,19 @@ Executed execute(const RunSpec& spec, const fs::path& dir, const CampaignOptions
             }
         } else {
             const char* exe = fem_program(spec.method);
-            if (!exe) throw std::runtime_error("this build has no deal.II reference programs (PERISIF_WITH_DEALII=OFF)");
-            std::string cmd = shell_quote(exe) + " --scene " + shell_quote(scene_file.string()) + " --out " +
-                              shell_quote(dir.string());
-            for (const auto& o : spec.overrides) cmd += " --set " + shell_quote(o.key + "=" + o.value);
+            if (!exe)
+                throw std::runtime_error(
+                    "this build has no deal.II reference programs (PERISIF_WITH_DEALII=OFF)");
+            std::string cmd = shell_quote(exe) + " --scene " + shell_quote(scene_file.string()) +
+                              " --out " + shell_quote(dir.string());
+            for (const auto& o : spec.overrides)
+                cmd += " --set " + shell_quote(o.key + "=" + o.value);
             cmd += " > " + shell_quote((dir.string() + ".log")) + " 2>&1";
             fs::create_directories(dir.parent_path());
             const int rc = std::system(cmd.c_str());
             if (!WIFEXITED(rc) || WEXITSTATUS(rc) != 0)
-                ex.error = fmt::format("{} exited with status {} (log: {}.log)", exe, WEXITSTATUS(rc), dir.string());
+                ex.error = fmt::format("{} exited with status {} (log: {}.log)", exe,
+                                       WEXITSTATUS(rc), dir.string());
         }
         if (fs::exists(dir / "result.json")) {
             ex.outcome.result = io::read_json(dir / "result.json");
@@ -161,8 +169,10 @@ int make_report(const fs::path& out, const std::vector<fs::path>& inputs) {
         fmt::print(stderr, "perisif: report generator {} not found\n", script.string());
         return 1;
     }
-    std::string cmd = "/usr/bin/python3 " + shell_quote(script.string()) + " --check --quiet --out " + shell_quote(out.string());
-    for (const auto& i : inputs) cmd += " " + shell_quote(i.string());
+    std::string cmd = "/usr/bin/python3 " + shell_quote(script.string()) +
+                      " --check --quiet --out " + shell_quote(out.string());
+    for (const auto& i : inputs)
+        cmd += " " + shell_quote(i.string());
     const int rc = std::system(cmd.c_str());
     return WIFEXITED(rc) ? WEXITSTATUS(rc) : 1;
 }
@@ -178,32 +188,49 @@ int run_campaign(const CampaignOptions& opt) {
     nlohmann::json run_list = nlohmann::json::array();
     std::vector<Check> checks;
     for (const Case& c : cases()) {
-        if (!opt.only.empty() && std::find(opt.only.begin(), opt.only.end(), c.name) == opt.only.end()) continue;
+        if (!opt.only.empty() &&
+            std::find(opt.only.begin(), opt.only.end(), c.name) == opt.only.end())
+            continue;
         for (const RunSpec& spec : c.runs(opt.level)) {
-            if (!opt.quiet) fmt::print(stderr, "campaign {}: {} / {} ...", level, c.name, spec.name);
+            if (!opt.quiet)
+                fmt::print(stderr, "campaign {}: {} / {} ...", level, c.name, spec.name);
             const Executed ex = execute(spec, out / "runs" / spec.name, opt);
             if (!opt.quiet)
-                fmt::print(stderr, " {} ({:.1f} s){}\n", ex.skipped ? "up to date" : (ex.outcome.ok ? "done" : "FAILED"),
+                fmt::print(stderr, " {} ({:.1f} s){}\n",
+                           ex.skipped ? "up to date" : (ex.outcome.ok ? "done" : "FAILED"),
                            ex.seconds, ex.error.empty() ? "" : ": " + ex.error);
             runs[spec.name] = ex.outcome;
-            const nlohmann::json r = ex.outcome.result.is_object() ? ex.outcome.result : nlohmann::json::object();
+            const nlohmann::json r =
+                ex.outcome.result.is_object() ? ex.outcome.result : nlohmann::json::object();
             const bool pd = spec.method == RunSpec::Method::PD;
             nlohmann::json size = nullptr;
-            if (pd && r.contains("model")) size = r["model"]["particles"];
-            else if (!pd && r.contains("final")) size = r["final"].value("n_dofs", 0);
-            run_list.push_back({{"name", spec.name}, {"case", c.name}, {"method", pd ? "pd" : "fem"},
-                                {"dir", "runs/" + spec.name}, {"dx", spec.dx}, {"m", spec.m}, {"size", size},
+            if (pd && r.contains("model"))
+                size = r["model"]["particles"];
+            else if (!pd && r.contains("final"))
+                size = r["final"].value("n_dofs", 0);
+            run_list.push_back({{"name", spec.name},
+                                {"case", c.name},
+                                {"method", pd ? "pd" : "fem"},
+                                {"dir", "runs/" + spec.name},
+                                {"dx", spec.dx},
+                                {"m", spec.m},
+                                {"size", size},
                                 {"wall_time_s", r.value("wall_time_s", ex.seconds)},
-                                {"threads", r.value("threads", omp_get_max_threads())}, {"ok", ex.outcome.ok},
+                                {"threads", r.value("threads", omp_get_max_threads())},
+                                {"ok", ex.outcome.ok},
                                 {"failure", ex.error}});
         }
-        for (Check& ch : c.checks(runs, opt.level)) checks.push_back(std::move(ch));
+        for (Check& ch : c.checks(runs, opt.level))
+            checks.push_back(std::move(ch));
     }
-    // Each run's error for the accuracy-against-cost chart: the relative error of its primary check.
+    // Each run's error for the accuracy-against-cost chart: the relative error of its primary
+    // check.
     for (auto& entry : run_list)
         for (const Check& c : checks)
             if (c.primary && c.run == entry["name"] && std::isfinite(c.value) && c.reference != 0)
-                entry["rel_error"] = c.tolerance_kind == "upper" ? c.value : std::abs(c.value - c.reference) / std::abs(c.reference);
+                entry["rel_error"] = c.tolerance_kind == "upper"
+                                         ? c.value
+                                         : std::abs(c.value - c.reference) / std::abs(c.reference);
 
     nlohmann::json checks_json = nlohmann::json::array();
     std::size_t passed = 0;
@@ -211,19 +238,25 @@ int run_campaign(const CampaignOptions& opt) {
         checks_json.push_back(to_json(c));
         passed += c.pass;
     }
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const io::Provenance prov = io::Provenance::collect(omp_get_max_threads(), build_info::git_commit,
-                                                        build_info::build_type, build_info::compiler);
-    nlohmann::json summary = {{"campaign", level},  {"git_commit", prov.git_commit}, {"date_utc", prov.date_utc},
-                              {"machine", prov.cpu_model + " (" + prov.hostname + ")"},
-                              {"threads", prov.threads}, {"wall_time_s", wall}, {"checks", checks_json},
-                              {"runs", run_list}, {"passed", passed}, {"total", checks.size()}};
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const io::Provenance prov =
+        io::Provenance::collect(omp_get_max_threads(), build_info::git_commit,
+                                build_info::build_type, build_info::compiler);
+    nlohmann::json summary = {
+        {"campaign", level},         {"git_commit", prov.git_commit},
+        {"date_utc", prov.date_utc}, {"machine", prov.cpu_model + " (" + prov.hostname + ")"},
+        {"threads", prov.threads},   {"wall_time_s", wall},
+        {"checks", checks_json},     {"runs", run_list},
+        {"passed", passed},          {"total", checks.size()}};
     io::write_json_atomic(out / "summary.json", summary);
 
-    fmt::print(stderr, "\ncampaign {}: {} of {} checks pass ({:.0f} s)\n", level, passed, checks.size(), wall);
+    fmt::print(stderr, "\ncampaign {}: {} of {} checks pass ({:.0f} s)\n", level, passed,
+               checks.size(), wall);
     for (const Check& c : checks)
-        fmt::print(stderr, "  {} {:<48} value {:<12.5g} reference {:<12.5g} ({})\n", c.pass ? "PASS" : "FAIL",
-                   c.case_name + ": " + c.name, c.value, c.reference, c.reference_source);
+        fmt::print(stderr, "  {} {:<48} value {:<12.5g} reference {:<12.5g} ({})\n",
+                   c.pass ? "PASS" : "FAIL", c.case_name + ": " + c.name, c.value, c.reference,
+                   c.reference_source);
     if (opt.report) {
         if (make_report(out / "report", {out}) == 0)
             fmt::print(stderr, "report: {}\n", (out / "report" / "index.html").string());

@@ -24,9 +24,9 @@ enum class Level { Quick, Full };
 struct RunSpec {
     std::string name; ///< unique in the campaign: the run directory's name
     enum class Method { PD, FemEdgeCrack, FemKalthoff } method = Method::PD;
-    std::string scene;                ///< file name in verification/scenes/
+    std::string scene; ///< file name in verification/scenes/
     std::vector<Override> overrides;
-    double dx = 0, m = 0;             ///< for the accuracy-against-cost chart
+    double dx = 0, m = 0; ///< for the accuracy-against-cost chart
 };
 
 /// A finished run as the checks see it.

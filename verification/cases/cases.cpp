@@ -29,7 +29,9 @@ const RunOutcome* get(const Runs& runs, const std::string& name) {
     return it != runs.end() && it->second.ok ? &it->second : nullptr;
 }
 
-std::vector<double> col(const RunOutcome& r, const std::string& name) { return r.history().column(name); }
+std::vector<double> col(const RunOutcome& r, const std::string& name) {
+    return r.history().column(name);
+}
 
 /// Least-squares slope of y against x (through the origin when `origin`).
 double slope(const std::vector<double>& x, const std::vector<double>& y, bool origin) {
@@ -41,7 +43,8 @@ double slope(const std::vector<double>& x, const std::vector<double>& y, bool or
         my = std::accumulate(y.begin(), y.end(), 0.0) / n;
     }
     double sxy = 0, sxx = 0;
-    for (std::size_t i = 0; i < n; ++i) sxy += (x[i] - mx) * (y[i] - my), sxx += (x[i] - mx) * (x[i] - mx);
+    for (std::size_t i = 0; i < n; ++i)
+        sxy += (x[i] - mx) * (y[i] - my), sxx += (x[i] - mx) * (x[i] - mx);
     return sxx > 0 ? sxy / sxx : NAN;
 }
 
@@ -49,10 +52,13 @@ std::string pd_name(const std::string& base, double dx, double m) {
     return fmt::format("{}_dx{:g}mm_m{:g}", base, dx * 1e3, m);
 }
 
-RunSpec pd(const std::string& base, const std::string& scene, double dx, double m, std::vector<Override> extra = {}) {
+RunSpec pd(const std::string& base, const std::string& scene, double dx, double m,
+           std::vector<Override> extra = {}) {
     RunSpec r{pd_name(base, dx, m), RunSpec::Method::PD, scene, {}, dx, m};
-    r.overrides = {{"discretization.dx", fmt::format("{:.17g}", dx)}, {"discretization.m", fmt::format("{:g}", m)}};
-    for (auto& o : extra) r.overrides.push_back(o);
+    r.overrides = {{"discretization.dx", fmt::format("{:.17g}", dx)},
+                   {"discretization.m", fmt::format("{:g}", m)}};
+    for (auto& o : extra)
+        r.overrides.push_back(o);
     return r;
 }
 
@@ -76,21 +82,29 @@ Case edge_crack() {
         if (level == Level::Quick) {
             // The initiation step of a load-controlled plate runs the crack through it: FIRE cannot
             // converge there, so its budget is capped (the step is marked unconverged).
-            r.push_back(pd("edge_crack", "edge_crack.toml", 2e-3, 3, {{"solver.load_increment", "0.1"},
-                                                                       {"solver.fire_tolerance", "1e-4"},
-                                                                       {"solver.fire_max_iterations", "3000"}}));
-            r.push_back({"edge_crack_fem", RunSpec::Method::FemEdgeCrack, "edge_crack.toml",
-                         {{"fem.levels", "[0, 1]"}}, 0, 0});
+            r.push_back(pd("edge_crack", "edge_crack.toml", 2e-3, 3,
+                           {{"solver.load_increment", "0.1"},
+                            {"solver.fire_tolerance", "1e-4"},
+                            {"solver.fire_max_iterations", "3000"}}));
+            r.push_back({"edge_crack_fem",
+                         RunSpec::Method::FemEdgeCrack,
+                         "edge_crack.toml",
+                         {{"fem.levels", "[0, 1]"}},
+                         0,
+                         0});
         } else {
-            for (double dx : {2e-3, 1e-3}) r.push_back(pd("edge_crack", "edge_crack.toml", dx, 3));
-            r.push_back({"edge_crack_fem", RunSpec::Method::FemEdgeCrack, "edge_crack.toml", {}, 0, 0});
+            for (double dx : {2e-3, 1e-3})
+                r.push_back(pd("edge_crack", "edge_crack.toml", dx, 3));
+            r.push_back(
+                {"edge_crack_fem", RunSpec::Method::FemEdgeCrack, "edge_crack.toml", {}, 0, 0});
         }
         return r;
     };
     c.checks = [name = c.name](const Runs& runs, Level level) {
         std::vector<Check> out;
         const RunOutcome* fem = get(runs, "edge_crack_fem");
-        const double dx = 2e-3; // the run the quick checks read (the finest in the full campaign: 1 mm)
+        const double dx =
+            2e-3; // the run the quick checks read (the finest in the full campaign: 1 mm)
         const std::string pd_run = pd_name("edge_crack", level == Level::Quick ? dx : 1e-3, 3);
         const RunOutcome* r = get(runs, pd_run);
         if (!fem) out.push_back(missing("deal.II reference", name, "edge_crack_fem"));
@@ -109,13 +123,15 @@ Case edge_crack() {
             const auto valid = col(*r, fmt::format("J/contour{}/valid", k));
             std::vector<double> s, kk;
             for (std::size_t i = 0; i < lf.size(); ++i)
-                if (lf[i] > 0 && broken[i] == 0 && valid[i] == 1) s.push_back(lf[i] * sigma_unit), kk.push_back(K[i]);
+                if (lf[i] > 0 && broken[i] == 0 && valid[i] == 1)
+                    s.push_back(lf[i] * sigma_unit), kk.push_back(K[i]);
             const double ratio = slope(s, kk, true);
             ratios.push_back(ratio);
             const double side = r->result["jintegral"]["last"][k]["side"].get<double>();
-            Check ch = relative_check(fmt::format("K_I/sigma, 2r = {:g} mm", side * 1e3), name, ratio, ref,
-                                      "deal.II, same plate, finest level (edge_crack_fem)", 0.03,
-                                      "issue 5: PD J-integral at m = 3 against the converged FEM factor");
+            Check ch =
+                relative_check(fmt::format("K_I/sigma, 2r = {:g} mm", side * 1e3), name, ratio, ref,
+                               "deal.II, same plate, finest level (edge_crack_fem)", 0.03,
+                               "issue 5: PD J-integral at m = 3 against the converged FEM factor");
             ch.run = pd_run;
             ch.figure = "k_vs_load";
             ch.primary = k == 1; // the middle contour measures the run's accuracy in the cost chart
@@ -123,9 +139,10 @@ Case edge_crack() {
         }
         const auto [lo, hi] = std::minmax_element(ratios.begin(), ratios.end());
         const double mean = std::accumulate(ratios.begin(), ratios.end(), 0.0) / ratios.size();
-        Check spread = upper_check("contour spread of K_I/sigma", name, (*hi - *lo) / std::abs(mean), 0.02,
-                                   "path independence (J is contour independent)",
-                                   "issue 5: < 2 % between 2r = 20, 40, 60 mm");
+        Check spread =
+            upper_check("contour spread of K_I/sigma", name, (*hi - *lo) / std::abs(mean), 0.02,
+                        "path independence (J is contour independent)",
+                        "issue 5: < 2 % between 2r = 20, 40, 60 mm");
         spread.run = pd_run;
         spread.figure = "path_independence";
         out.push_back(spread);
@@ -138,19 +155,22 @@ Case edge_crack() {
                 break;
             }
         const double K_f = 1.26e6; // the scene's material.K_f (cases.md §1, the paper's input)
-        Check init = relative_check("K_Icr at initiation / K_f", name, ratios.size() > 1 ? ratios[1] * s_init : NAN,
-                                    K_f, "input toughness K_f = 1.26 MPa√m (paper: 1.2892 at initiation, +2.3 %)",
-                                    0.05, "issue 5: the J-integral is the arbiter of the critical-stretch rule");
+        Check init = relative_check(
+            "K_Icr at initiation / K_f", name, ratios.size() > 1 ? ratios[1] * s_init : NAN, K_f,
+            "input toughness K_f = 1.26 MPa√m (paper: 1.2892 at initiation, +2.3 %)", 0.05,
+            "issue 5: the J-integral is the arbiter of the critical-stretch rule");
         init.run = pd_run;
         init.note = fmt::format("initiation at σ = {:.4g} MPa", s_init / 1e6);
         out.push_back(init);
         if (fem) {
             // The FEM reference itself: converged (change between the two finest levels).
-            const double change = std::abs(fem->result["final"].value("F_change_from_previous_level", NAN));
-            Check conv = upper_check("deal.II F change between the two finest levels", name, change,
-                                     level == Level::Quick ? 0.01 : 0.001, "mesh convergence of the reference",
-                                     "issue 9: < 0.1 % on the converged levels (1 % on the quick campaign's two "
-                                     "coarse levels)");
+            const double change =
+                std::abs(fem->result["final"].value("F_change_from_previous_level", NAN));
+            Check conv = upper_check(
+                "deal.II F change between the two finest levels", name, change,
+                level == Level::Quick ? 0.01 : 0.001, "mesh convergence of the reference",
+                "issue 9: < 0.1 % on the converged levels (1 % on the quick campaign's two "
+                "coarse levels)");
             conv.run = "edge_crack_fem";
             out.push_back(conv);
         }
@@ -166,7 +186,8 @@ Case edge_crack() {
 //               positions over the first 10 mm of growth;
 //   speed:      least-squares slope of tip path length against time from initiation until the
 //               tip is within 2δ of the boundary or the run ends;
-//   K(t) error: RMS over 10–25 µs of K_II(PD) − K_II(deal.II finest), over the peak |K_II(deal.II)|.
+//   K(t) error: RMS over 10–25 µs of K_II(PD) − K_II(deal.II finest), over the peak
+//   |K_II(deal.II)|.
 
 Case kalthoff() {
     Case c;
@@ -174,8 +195,9 @@ Case kalthoff() {
     c.description = "Kalthoff–Winkler half model: crack path (16.5 m/s) and SIFs (200 MPa step)";
     c.runs = [](Level level) {
         std::vector<RunSpec> r;
-        const std::vector<double> dxs = level == Level::Quick ? std::vector<double>{0.5e-3}
-                                                              : std::vector<double>{2e-3, 1e-3, 0.5e-3, 0.25e-3};
+        const std::vector<double> dxs = level == Level::Quick
+                                            ? std::vector<double>{0.5e-3}
+                                            : std::vector<double>{2e-3, 1e-3, 0.5e-3, 0.25e-3};
         // J (and so the tip) every 5 steps: ~1.5 mm of growth between samples at 0.6 c_R.
         for (double dx : dxs)
             r.push_back(pd("kw_impact", "kalthoff_winkler_impact.toml", dx, 3,
@@ -184,17 +206,25 @@ Case kalthoff() {
             // The paper's contours 2r = 3.75, 7.5, 15 mm, those at least 2δ = 6 dx wide.
             std::string contours;
             for (double side : {3.75e-3, 7.5e-3, 15e-3})
-                if (side >= 6 * dx) contours += (contours.empty() ? "" : ", ") + fmt::format("{:g}", side);
+                if (side >= 6 * dx)
+                    contours += (contours.empty() ? "" : ", ") + fmt::format("{:g}", side);
             r.push_back(pd("kw_sif", "kalthoff_winkler.toml", dx, 3,
-                           {{"solver.end_time", "30e-6"}, {"fracture.enabled", "false"},
-                            {"jintegral.contours", "[" + contours + "]"}, {"jintegral.interval", "5"},
+                           {{"solver.end_time", "30e-6"},
+                            {"fracture.enabled", "false"},
+                            {"jintegral.contours", "[" + contours + "]"},
+                            {"jintegral.interval", "5"},
                             {"output.history_interval", "5"}}));
         }
         if (level == Level::Quick)
-            r.push_back({"kw_fem", RunSpec::Method::FemKalthoff, "kalthoff_winkler.toml",
-                         {{"fem.cell_sizes", "[1e-3, 5e-4]"}, {"fem.dt_halving", "false"}}, 0, 0});
+            r.push_back({"kw_fem",
+                         RunSpec::Method::FemKalthoff,
+                         "kalthoff_winkler.toml",
+                         {{"fem.cell_sizes", "[1e-3, 5e-4]"}, {"fem.dt_halving", "false"}},
+                         0,
+                         0});
         else
-            r.push_back({"kw_fem", RunSpec::Method::FemKalthoff, "kalthoff_winkler.toml", {}, 0, 0});
+            r.push_back(
+                {"kw_fem", RunSpec::Method::FemKalthoff, "kalthoff_winkler.toml", {}, 0, 0});
         return r;
     };
     c.checks = [name = c.name](const Runs& runs, Level level) {
@@ -204,7 +234,8 @@ Case kalthoff() {
         const analytical::WaveSpeeds ws =
             analytical::wave_speeds({{190e9, 0.3, true}, 8000}); // the scene's steel, plane strain
         if (const RunOutcome* r = get(runs, imp)) {
-            const auto t = col(*r, "time"), len = col(*r, "tip/length"), x = col(*r, "tip/x"), y = col(*r, "tip/y");
+            const auto t = col(*r, "time"), len = col(*r, "tip/length"), x = col(*r, "tip/x"),
+                       y = col(*r, "tip/y");
             std::size_t i0 = t.size();
             for (std::size_t i = 0; i < t.size(); ++i)
                 if (len[i] >= dx * (1 - 1e-9)) {
@@ -212,7 +243,8 @@ Case kalthoff() {
                     break;
                 }
             const double t_init = i0 < t.size() ? t[i0] : NAN;
-            Check ci = band_check("initiation time (µs)", name, t_init * 1e6, 20, 30, "paper ≈ 23 µs (cases.md §2)",
+            Check ci = band_check("initiation time (µs)", name, t_init * 1e6, 20, 30,
+                                  "paper ≈ 23 µs (cases.md §2)",
                                   "issue 5 band: experiments and the paper");
             ci.run = imp;
             out.push_back(ci);
@@ -241,14 +273,17 @@ Case kalthoff() {
             ca.figure = "damage";
             out.push_back(ca);
             const double v = tt.size() >= 3 ? slope(tt, ll, false) : NAN;
-            Check cv = band_check("crack speed / c_R", name, v / ws.c_R, 0.55, 0.68,
-                                  fmt::format("paper ≈ 1725 m/s = 0.62 c_R (c_R = {:.1f} m/s)", ws.c_R),
-                                  "issue 5 band (XFEM 1800, DEM 1600 m/s)");
+            Check cv =
+                band_check("crack speed / c_R", name, v / ws.c_R, 0.55, 0.68,
+                           fmt::format("paper ≈ 1725 m/s = 0.62 c_R (c_R = {:.1f} m/s)", ws.c_R),
+                           "issue 5 band (XFEM 1800, DEM 1600 m/s)");
             cv.run = imp;
             out.push_back(cv);
-            Check cb = upper_check("branched (secondary front flagged)", name,
-                                   r->result["jintegral"]["tip"].value("branched", false) ? 1.0 : 0.0, 0.0,
-                                   "experiment: one crack", "issue 5: secondary crack absent at the finest dx, or reported");
+            Check cb =
+                upper_check("branched (secondary front flagged)", name,
+                            r->result["jintegral"]["tip"].value("branched", false) ? 1.0 : 0.0, 0.0,
+                            "experiment: one crack",
+                            "issue 5: secondary crack absent at the finest dx, or reported");
             cb.run = imp;
             out.push_back(cb);
         } else {
@@ -294,9 +329,10 @@ Case kalthoff() {
             }
             const double rms = n ? std::sqrt(se / n) / peak : NAN;
             const double side = ps->result["jintegral"]["last"][k]["side"].get<double>();
-            Check ck = upper_check(fmt::format("RMS |K_II| error 10–25 µs / peak, 2r = {:g} mm", side * 1e3), name,
-                                   rms, 0.10, "deal.II elastodynamic, same half model, finest mesh (kw_fem)",
-                                   "issue 5: below 10 % of the peak K_II at dx ≤ 0.5 mm");
+            Check ck = upper_check(
+                fmt::format("RMS |K_II| error 10–25 µs / peak, 2r = {:g} mm", side * 1e3), name,
+                rms, 0.10, "deal.II elastodynamic, same half model, finest mesh (kw_fem)",
+                "issue 5: below 10 % of the peak K_II at dx ≤ 0.5 mm");
             ck.run = sif;
             ck.figure = "k_vs_time";
             ck.primary = k == 0;
@@ -316,17 +352,23 @@ Case kalthoff() {
 Case pressurized() {
     Case c;
     c.name = "pressurized_crack";
-    c.description = "Centre crack 3 m in a 30 m box, faces pressurised, ramp to 10 MPa (cases.md §3)";
+    c.description =
+        "Centre crack 3 m in a 30 m box, faces pressurised, ramp to 10 MPa (cases.md §3)";
     c.runs = [](Level level) {
         std::vector<RunSpec> r;
         const double dx = level == Level::Quick ? 0.1 : 0.05;
         // J every 2 steps: the dip before the Rayleigh arrival (0.37 ms) needs samples.
         r.push_back(pd("pc_t0_10ms", "pressurized_crack.toml", dx, 3,
-                       {{"solver.end_time", "4e-3"}, {"jintegral.interval", "2"}, {"output.history_interval", "2"}}));
+                       {{"solver.end_time", "4e-3"},
+                        {"jintegral.interval", "2"},
+                        {"output.history_interval", "2"}}));
         // Quasi-static reference of the same scene (FIRE), fracture off, at P0.
         r.push_back(pd("pc_static", "pressurized_crack.toml", dx, 3,
-                       {{"solver.mode", "quasi_static"}, {"solver.load_increment", "1"}, {"solver.load_steps", "1"},
-                        {"fracture.enabled", "false"}, {"solver.fire_tolerance", "1e-5"},
+                       {{"solver.mode", "quasi_static"},
+                        {"solver.load_increment", "1"},
+                        {"solver.load_steps", "1"},
+                        {"fracture.enabled", "false"},
+                        {"solver.fire_tolerance", "1e-5"},
                         {"solver.fire_max_iterations", "200000"}}));
         return r;
     };
@@ -344,9 +386,15 @@ Case pressurized() {
             const double tR = 0.75 / ws.c_R;
             double kmin = INFINITY;
             for (std::size_t i = 0; i < t.size(); ++i)
-                if (t[i] > 0 && t[i] < tR) kmin = std::min(kmin, std::copysign(std::sqrt(Ep * std::abs(J[i])), J[i]));
-            Check dip{"min sgn(J) sqrt(E'|J|) before the Rayleigh arrival (MPa√m)", name, kmin / 1e6, 0.0,
-                      "paper §4: K first dips negative (surface bulge before the Rayleigh wave)", 0.0, "upper",
+                if (t[i] > 0 && t[i] < tR)
+                    kmin = std::min(kmin, std::copysign(std::sqrt(Ep * std::abs(J[i])), J[i]));
+            Check dip{"min sgn(J) sqrt(E'|J|) before the Rayleigh arrival (MPa√m)",
+                      name,
+                      kmin / 1e6,
+                      0.0,
+                      "paper §4: K first dips negative (surface bulge before the Rayleigh wave)",
+                      0.0,
+                      "upper",
                       "sign only: strictly negative"};
             dip.pass = std::isfinite(kmin) && kmin < 0;
             dip.note = fmt::format("t_R = {:.3g} ms", tR * 1e3);
@@ -355,8 +403,14 @@ Case pressurized() {
             out.push_back(dip);
             // ... then rises: positive at the end of the run.
             const auto K = col(*r, "J/contour0/K_I");
-            Check rise{"K_I at the end of the run (MPa√m)", name, K.back() / 1e6, 0.0,
-                       "paper §4: K rises after the Rayleigh arrival", 0.0, "lower", "sign only: positive"};
+            Check rise{"K_I at the end of the run (MPa√m)",
+                       name,
+                       K.back() / 1e6,
+                       0.0,
+                       "paper §4: K rises after the Rayleigh arrival",
+                       0.0,
+                       "lower",
+                       "sign only: positive"};
             rise.pass = K.back() > 0;
             rise.run = dyn;
             out.push_back(rise);
@@ -367,10 +421,11 @@ Case pressurized() {
         if (const RunOutcome* r = get(runs, st)) {
             const auto lf = col(*r, "load_factor"), K = col(*r, "J/contour0/K_I");
             const double p = 10e6 * lf.back();
-            Check cs = relative_check("static K_I / p (m^½)", name, K.back() / p, K_static,
-                                      "2p sqrt(a/π) arcsin(b/a), a = 1.5 m, b = 0.75 m (cases.md §3)", 0.03,
-                                      "PD J-integral at m = 3 (issue 4's 3 % for a centre crack); the 30 m box "
-                                      "adds < 1 % finite-width effect (2a/W = 0.1)");
+            Check cs = relative_check(
+                "static K_I / p (m^½)", name, K.back() / p, K_static,
+                "2p sqrt(a/π) arcsin(b/a), a = 1.5 m, b = 0.75 m (cases.md §3)", 0.03,
+                "PD J-integral at m = 3 (issue 4's 3 % for a centre crack); the 30 m box "
+                "adds < 1 % finite-width effect (2a/W = 0.1)");
             cs.run = st;
             cs.primary = true;
             out.push_back(cs);
@@ -383,12 +438,50 @@ Case pressurized() {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Quasi-static centre crack under remote tension (issue 4): K_I of each contour against
+// σ sqrt(πa) F(2a/W) with Tada's centre-crack factor.
+
+Case centre_crack() {
+    Case c;
+    c.name = "centre_crack";
+    c.description =
+        "Centre crack 2a/W = 0.1 under remote tension, quasi-static (FIRE), three contours";
+    c.runs = [](Level) {
+        return std::vector<RunSpec>{pd("centre_crack", "centre_crack.toml", 0.2e-3, 3)};
+    };
+    c.checks = [name = c.name](const Runs& runs, Level) {
+        std::vector<Check> out;
+        const std::string run = pd_name("centre_crack", 0.2e-3, 3);
+        const RunOutcome* r = get(runs, run);
+        if (!r) return std::vector<Check>{missing("K_I", name, run)};
+        const double a = 0.004, W = 0.08, sigma = 1.0e6; // the scene's geometry and load
+        const double ref = sigma * std::sqrt(kPi * a) * analytical::tada_centre_factor(2 * a / W);
+        for (const auto& k : r->result["jintegral"]["last"]) {
+            Check ch = relative_check(
+                fmt::format("K_I, 2r = {:g} mm", k["side"].get<double>() * 1e3), name,
+                k["K_I"].get<double>(), ref,
+                "σ sqrt(πa) F(2a/W), Tada's centre-crack factor (reference/analytical)", 0.03,
+                "issue 4: within 3 % for three contour sizes");
+            ch.run = run;
+            ch.figure = "k_vs_load";
+            ch.primary = k["side"].get<double>() > 4e-3 && k["side"].get<double>() < 5e-3;
+            out.push_back(ch);
+        }
+        return out;
+    };
+    return c;
+}
+
+// ---------------------------------------------------------------------------------------------
 // Stability of the time step (issue 7): the elastic block at Δt = f × the computed limit for
 // f from 0.5 to 1.3; a run "blows up" when it stops on NaN/Inf or on the energy bound.
 
-const std::vector<double> kStepFactors = {0.5, 0.8, 0.9, 0.95, 0.98, 1.0, 1.02, 1.05, 1.1, 1.2, 1.3};
+const std::vector<double> kStepFactors = {0.5,  0.8,  0.9, 0.95, 0.98, 1.0,
+                                          1.02, 1.05, 1.1, 1.2,  1.3};
 
-std::string step_run(double f) { return fmt::format("stability_dt_{:g}", f); }
+std::string step_run(double f) {
+    return fmt::format("stability_dt_{:g}", f);
+}
 
 Case stability_time_step() {
     Case c;
@@ -397,8 +490,12 @@ Case stability_time_step() {
     c.runs = [](Level) {
         std::vector<RunSpec> r;
         for (double f : kStepFactors)
-            r.push_back({step_run(f), RunSpec::Method::PD, "elastic_block.toml",
-                         {{"solver.safety", fmt::format("{:g}", f)}, {"solver.end_time", "6e-5"}}, 1e-3, 3});
+            r.push_back({step_run(f),
+                         RunSpec::Method::PD,
+                         "elastic_block.toml",
+                         {{"solver.safety", fmt::format("{:g}", f)}, {"solver.end_time", "6e-5"}},
+                         1e-3,
+                         3});
         return r;
     };
     c.checks = [name = c.name](const Runs& runs, Level) {
@@ -408,17 +505,20 @@ Case stability_time_step() {
             auto it = runs.find(step_run(f));
             if (it == runs.end() || !it->second.result.is_object()) continue;
             const std::string st = it->second.result.value("status", "");
-            if (st == "completed") largest_stable = std::max(largest_stable, f);
-            else if (st == "failed") smallest_unstable = std::min(smallest_unstable, f);
+            if (st == "completed")
+                largest_stable = std::max(largest_stable, f);
+            else if (st == "failed")
+                smallest_unstable = std::min(smallest_unstable, f);
         }
         Check a = band_check("largest stable Δt / computed limit", name, largest_stable, 0.95, 1.0,
                              "the limit 2/sqrt(λ_max) (physics.md §4)",
                              "stable up to the limit: the Lanczos estimate is from below");
         a.note += "; runs of 6e-5 s";
         out.push_back(a);
-        Check b = band_check("smallest unstable Δt / computed limit", name, smallest_unstable, 1.0, 1.05,
-                             "the limit 2/sqrt(λ_max) (physics.md §4)",
-                             "blows up just above the limit (the top mode grows by |z| > 1 per step)");
+        Check b =
+            band_check("smallest unstable Δt / computed limit", name, smallest_unstable, 1.0, 1.05,
+                       "the limit 2/sqrt(λ_max) (physics.md §4)",
+                       "blows up just above the limit (the top mode grows by |z| > 1 per step)");
         out.push_back(b);
         return out;
     };
@@ -428,7 +528,8 @@ Case stability_time_step() {
 } // namespace
 
 const std::vector<Case>& cases() {
-    static const std::vector<Case> all = {edge_crack(), kalthoff(), pressurized(), stability_time_step()};
+    static const std::vector<Case> all = {edge_crack(), kalthoff(), pressurized(), centre_crack(),
+                                          stability_time_step()};
     return all;
 }
 

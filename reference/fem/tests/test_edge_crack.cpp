@@ -16,7 +16,7 @@ StaticResult solve(const std::string& scene_name, const std::vector<Override>& o
     return solve_static_crack(s.problem, s.options, RunOutput{{}, false, false});
 }
 
-TEST(EdgeCrackFem, LongStripReproducesTadaOnACoarseMesh) {
+TEST(FemEdgeCrack, LongStripReproducesTadaOnACoarseMesh) {
     // Level 0 of the scene's mesh (≈ 25k dofs, < 1 s). Tada's long-strip factor F(0.2) = 1.3667
     // (cases.md §1; Tada, Paris & Irwin) is itself quoted as accurate to 0.5 %, which is the
     // tolerance here; this coarse mesh measures 1.36728 (+0.045 %, README.md), and the 0.3 %
@@ -39,7 +39,7 @@ TEST(EdgeCrackFem, LongStripReproducesTadaOnACoarseMesh) {
     EXPECT_LT(l.reaction, 1e-9);
 }
 
-TEST(EdgeCrackFem, SquarePlateCoarseLevelsAgreeWithTheConvergedValue) {
+TEST(FemEdgeCrack, SquarePlateCoarseLevelsAgreeWithTheConvergedValue) {
     // Levels 0 and 1 (9k and 30k dofs, < 1 s). The converged F of this plate is 1.48695
     // (levels 0–3 with 10 tip cycles, change 2e-6 between the last two: the campaign run in
     // README.md); the coarse levels measured 1.486882 and 1.486936.
@@ -54,7 +54,7 @@ TEST(EdgeCrackFem, SquarePlateCoarseLevelsAgreeWithTheConvergedValue) {
     EXPECT_GT(r.levels[1].F, tada_edge_crack_F(0.2));
 }
 
-TEST(EdgeCrackFem, KScalesWithTheLoadAndNotWithTheMaterial) {
+TEST(FemEdgeCrack, KScalesWithTheLoadAndNotWithTheMaterial) {
     // Linear elasticity: doubling the tractions doubles K_I (to round-off). And K_I/σ depends on
     // the geometry only (cases.md §1): the stresses of a simply connected plane body loaded by
     // tractions alone do not depend on E or ν (Michell), and the slit plate is simply connected.

@@ -89,7 +89,7 @@ void energy_is_conserved(const CoarseRun& c) {
 
 // One test, one run (ctest starts every test in its own process; four tests would run the
 // simulation four times).
-TEST(KalthoffFem, CoarseRunIsPhysical) {
+TEST(FemKalthoff, CoarseRunIsPhysical) {
     const CoarseRun c;
     {
         SCOPED_TRACE("before the P wave");

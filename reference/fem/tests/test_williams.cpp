@@ -20,7 +20,7 @@ const double kappa = williams::kappa(nu, false);
 
 const double angles[] = {-3.1, -2.2, -1.0, -0.2, 0.4, 1.3, 2.5, 3.1};
 
-TEST(Williams, GradientMatchesCentralDifferences) {
+TEST(FemWilliams, GradientMatchesCentralDifferences) {
     // Central differences with step 1e-6 r: truncation ~1e-12 relative, so 1e-6 is loose.
     const double r = 0.01, h = 1e-6 * r;
     for (const Mode mode : {Mode::I, Mode::II})
@@ -42,7 +42,7 @@ TEST(Williams, GradientMatchesCentralDifferences) {
         }
 }
 
-TEST(Williams, StressAndDisplacementAreCompatible) {
+TEST(FemWilliams, StressAndDisplacementAreCompatible) {
     // Plane strain: ε = (σ − ν tr σ I)/(2μ) must equal the symmetric displacement gradient
     // (physics.md §8 lists the two separately; this ties them together).
     for (const Mode mode : {Mode::I, Mode::II})
@@ -59,7 +59,7 @@ TEST(Williams, StressAndDisplacementAreCompatible) {
         }
 }
 
-TEST(Williams, StressIsInEquilibrium) {
+TEST(FemWilliams, StressIsInEquilibrium) {
     // σ_ij,j = 0 by central differences (step 1e-5 r; the second-order error is ~1e-10).
     const double r = 0.01, h = 1e-5 * r;
     for (const Mode mode : {Mode::I, Mode::II})
@@ -82,7 +82,7 @@ TEST(Williams, StressIsInEquilibrium) {
         }
 }
 
-TEST(Williams, CrackFacesAreTractionFreeAndOpenAsPhysicsMdSays) {
+TEST(FemWilliams, CrackFacesAreTractionFreeAndOpenAsPhysicsMdSays) {
     const double r = 0.005;
     for (const Mode mode : {Mode::I, Mode::II}) {
         const auto up = williams::field(mode, {-r, +0.0}, mu, kappa); // θ = +π
@@ -100,7 +100,7 @@ TEST(Williams, CrackFacesAreTractionFreeAndOpenAsPhysicsMdSays) {
     }
 }
 
-TEST(InteractionIntegral, ReturnsKOfAnInterpolatedWilliamsField) {
+TEST(FemInteractionIntegral, ReturnsKOfAnInterpolatedWilliamsField) {
     // The exact mixed-mode field K_I u^I + K_II u^II interpolated on a Q2 slit mesh of a 0.1 m
     // square patch (32 × 32 cells) around the tip: the interaction integral must return the K
     // that built it on every ring. What is left is interpolation error of the sqrt(r) field on
@@ -122,7 +122,7 @@ TEST(InteractionIntegral, ReturnsKOfAnInterpolatedWilliamsField) {
     }
 }
 
-TEST(InteractionIntegral, ReturnsKOfASolvedPatchWithWilliamsBoundaryValues) {
+TEST(FemInteractionIntegral, ReturnsKOfASolvedPatchWithWilliamsBoundaryValues) {
     // The same field imposed on the outer boundary only and the interior solved on a 16 × 16 Q2
     // mesh graded toward the tip (8 cycles): checks the slit mesh, the assembly with hanging
     // nodes and the integral together. Measured: 2.8e-5 to 4.9e-5 (K_I), 1e-4 (J) (README.md);
@@ -143,7 +143,7 @@ TEST(InteractionIntegral, ReturnsKOfASolvedPatchWithWilliamsBoundaryValues) {
     }
 }
 
-TEST(Tada, EdgeCrackFactorAtOneFifth) {
+TEST(FemTada, EdgeCrackFactorAtOneFifth) {
     // cases.md §1 quotes Tada's long-strip factor F(0.2) = 1.3667.
     EXPECT_NEAR(tada_edge_crack_F(0.2), 1.3667, 5e-5);
 }
