@@ -6,6 +6,8 @@
 
 #include <cmath>
 
+#include <omp.h>
+
 namespace perisif::lps {
 namespace {
 
@@ -42,8 +44,13 @@ struct Blocks {
     int rows_per_block, count;
 };
 inline Blocks blocks(const Lattice& lat) {
-    // ~4096 particles a block: its u, f and per-particle coefficients stay in L2.
-    const int rpb = std::max(1, 4096 / std::max(1, lat.nx));
+    // ~4096 particles a block, so that its u, f and per-particle coefficients stay in L2, but at
+    // least 4 blocks per thread so that small models still share the work evenly. The blocking
+    // does not change any particle's summation order (offsets in stencil order), so results do
+    // not depend on it or on the thread count.
+    const int by_cache = std::max(1, 4096 / std::max(1, lat.nx));
+    const int by_threads = std::max(1, rows(lat) / (4 * omp_get_max_threads()));
+    const int rpb = std::min(by_cache, by_threads);
     return {rpb, (rows(lat) + rpb - 1) / rpb};
 }
 
