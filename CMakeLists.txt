@@ -13,8 +13,8 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(PERISIF_WITH_DEALII "Build the deal.II finite-element references" ON)
 option(PERISIF_NATIVE "Tune for the build machine (-march=native)" ON)
 
-# -fno-math-errno lets g++ vectorise sqrt in the bond loops; -ffast-math is deliberately NOT used:
-# it would let the compiler drop the NaN/Inf checks that stop a diverging run.
+# -fno-math-errno lets g++ vectorise sqrt in the bond loops; the fast-math flags are deliberately not used:
+# they would let the compiler drop the NaN/Inf checks that stop a diverging run.
 add_compile_options(-Wall -Wextra -fno-math-errno)
 if(PERISIF_NATIVE)
   add_compile_options(-march=native)

@@ -7,6 +7,38 @@
 #include "lps/kernel.hpp"
 
 namespace perisif {
+namespace {
+
+double dot(const VecField& a, const VecField& b, int D) {
+    double s = 0;
+    for (int c = 0; c < D; ++c)
+        for (std::size_t i = 0; i < a[c].size(); ++i)
+            s += a[c][i] * b[c][i];
+    return s;
+}
+
+/// out = K v, the stiffness linearised about the undeformed state, matrix-free: −f(ε v)/ε with
+/// the largest displacement of ε v near 1e-7 dx (the force is linear in u to O(ε²) there).
+/// Bonds as they are; constrained components zeroed. Overwrites m.u, θ and f.
+void stiffness_times(Model& m, const LoadSet& loads, const VecField& v, VecField& out) {
+    const std::size_t N = m.size();
+    const int D = m.dim();
+    const double nv = std::sqrt(dot(v, v, D));
+    const double eps = nv > 0 ? 1e-7 * m.lat.dx * std::sqrt(double(N)) / nv : 1.0;
+    for (int c = 0; c < 3; ++c)
+        for (std::size_t i = 0; i < N; ++i)
+            m.u[c][i] = eps * v[c][i];
+    lps::evaluate(m);
+    for (int c = 0; c < 3; ++c) {
+        out[c].assign(N, 0.0);
+        if (c < D)
+            for (std::size_t i = 0; i < N; ++i)
+                out[c][i] = -m.f[c][i] / eps;
+    }
+    loads.zero_constrained(out);
+}
+
+} // namespace
 
 StableStep stable_time_step(Model& m, const LoadSet& loads, int max_iterations, double tolerance) {
     // Lanczos on the linearised operator: its largest Ritz value approaches λ_max from below, in
@@ -16,28 +48,13 @@ StableStep stable_time_step(Model& m, const LoadSet& loads, int max_iterations, 
     const VecField u_saved = m.u;
     const bool frac = m.fracture;
     m.fracture = false;
-    auto dot = [&](const VecField& a, const VecField& b) {
-        double s = 0;
-        for (int c = 0; c < D; ++c)
-            for (std::size_t i = 0; i < N; ++i)
-                s += a[c][i] * b[c][i];
-        return s;
-    };
-    // A x ≈ −f(ε x)/(ε ρ): the force is linear in u to O(ε²) at ε ≪ dx.
+    auto dot = [D](const VecField& a, const VecField& b) { return perisif::dot(a, b, D); };
+    // A x = K x / ρ.
     auto apply = [&](const VecField& x, VecField& y) {
-        const double nx = std::sqrt(dot(x, x));
-        const double eps = 1e-7 * m.lat.dx / nx;
-        for (int c = 0; c < 3; ++c)
-            for (std::size_t i = 0; i < N; ++i)
-                m.u[c][i] = eps * x[c][i];
-        lps::evaluate(m);
-        for (int c = 0; c < 3; ++c) {
-            y[c].assign(N, 0.0);
-            if (c < D)
-                for (std::size_t i = 0; i < N; ++i)
-                    y[c][i] = -m.f[c][i] / (eps * m.rho);
-        }
-        loads.zero_constrained(y);
+        stiffness_times(m, loads, x, y);
+        for (int c = 0; c < D; ++c)
+            for (double& v : y[c])
+                v /= m.rho;
     };
     // Start from the lattice checkerboard (close to the highest mode) plus a deterministic
     // perturbation so that every mode is present.
@@ -289,29 +306,9 @@ PredictorResult linear_predictor(Model& m, const LoadSet& loads, double toleranc
     const int D = m.dim();
     const bool frac = m.fracture;
     m.fracture = false; // the predictor must not break bonds
-    auto dot = [&](const VecField& a, const VecField& b) {
-        double s = 0;
-        for (int c = 0; c < D; ++c)
-            for (std::size_t i = 0; i < N; ++i)
-                s += a[c][i] * b[c][i];
-        return s;
-    };
+    auto dot = [D](const VecField& a, const VecField& b) { return perisif::dot(a, b, D); };
     VecField x = m.u, r, p, Ap;
-    auto apply = [&](const VecField& v, VecField& out) { // out = K v = −f(ε v)/ε
-        double nv = std::sqrt(dot(v, v));
-        const double eps = nv > 0 ? 1e-7 * m.lat.dx * std::sqrt(double(N)) / nv : 1.0;
-        for (int c = 0; c < 3; ++c)
-            for (std::size_t i = 0; i < N; ++i)
-                m.u[c][i] = eps * v[c][i];
-        lps::evaluate(m);
-        for (int c = 0; c < 3; ++c) {
-            out[c].assign(N, 0.0);
-            if (c < D)
-                for (std::size_t i = 0; i < N; ++i)
-                    out[c][i] = -m.f[c][i] / eps;
-        }
-        loads.zero_constrained(out);
-    };
+    auto apply = [&](const VecField& v, VecField& out) { stiffness_times(m, loads, v, out); };
     // r = b − K x
     apply(x, Ap);
     for (int c = 0; c < 3; ++c) {
