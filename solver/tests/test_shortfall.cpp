@@ -1,8 +1,10 @@
 // Requirements of issue 3 that the solver does not meet yet (ctest label `shortfall`, outside CI,
 // kept runnable and visible; docs/verification-status.md has the diagnosis):
 // - FIRE on a plate under uniform tension: measured 0.70 % (ε_xx) and 2.4 % (ε_yy) off on a
-//   120 × 90 plate against the issue's 0.5 % — the free surfaces parallel to the load are stiffer
-//   in LPS and carry more of it.
+//   120 × 90 plate against the issue's 0.5 %. Not FIRE's convergence: a CG solve of the linear
+//   problem to 1e-10 first (below) gives the same strains. On a 60 × 30 plate the errors were
+//   −1.9 % / −0.8 %: the near-surface layers of an LPS body respond differently from the bulk,
+//   and the end and surface perturbations reach the measuring region.
 // - 2D plane strain against the 3D periodic slab: the P-front speeds differ by 2.3 % against the
 //   issue's 1 %; under the same homogeneous in-plane strain the 3D cubic lattice's deviatoric
 //   stress is 5 % off classical (σ_xx 190.2 vs 201.0 kPa at ε = (1, −0.5, 0.4)e-6), the 2D
@@ -64,6 +66,10 @@ load_steps = 1
     fs.dt = 0.7 * lim.dt_limit;
     fs.tolerance = 1e-6;
     fs.max_iterations = 200000;
+    const PredictorResult pr = linear_predictor(m, loads, 1e-10, 20000);
+    std::printf("CG predictor: %d iterations, residual %.2e\n", pr.iterations,
+                pr.relative_residual);
+    EXPECT_LE(pr.relative_residual, 1e-10);
     const FireResult r = fire_minimize(m, loads, fs);
     ASSERT_TRUE(r.converged) << "residual " << r.residual << " after " << r.iterations;
     EXPECT_LE(r.residual, 1e-6);
