@@ -3,6 +3,7 @@
 // its source and every tolerance its reason.
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numeric>
 
 #include <fmt/format.h>
@@ -202,6 +203,13 @@ Case kalthoff() {
         for (double dx : dxs)
             r.push_back(pd("kw_impact", "kalthoff_winkler_impact.toml", dx, 3,
                            {{"jintegral.interval", "5"}, {"output.history_interval", "5"}}));
+        // m-convergence (paper Figs. 9, 13; cases.md §2): δ = 3 mm with dx = 1, 0.75, 0.5 mm and
+        // δ = 0.75 mm with dx = 0.25, 0.1875, 0.125 mm (the m = 3 members are the runs above).
+        if (level == Level::Full)
+            for (auto [dx, m] :
+                 {std::pair{0.75e-3, 4.0}, {0.5e-3, 6.0}, {0.1875e-3, 4.0}, {0.125e-3, 6.0}})
+                r.push_back(pd("kw_impact", "kalthoff_winkler_impact.toml", dx, m,
+                               {{"jintegral.interval", "5"}, {"output.history_interval", "5"}}));
         for (double dx : dxs) {
             // The paper's contours 2r = 3.75, 7.5, 15 mm, those at least 2δ = 6 dx wide.
             std::string contours;
@@ -349,6 +357,11 @@ Case kalthoff() {
 //           (t_R = 0.75 m / c_R) is negative, and K_I is positive and rising after it;
 //   static: K_I/P(t) in the quasi-static limit against 2 sqrt(a/π) arcsin(b/a) = 0.7236 m^½.
 
+const std::vector<double> kRateT0 = {100e-3, 50e-3, 20e-3, 10e-3, 5e-3, 4e-3, 2e-3, 1e-3};
+std::string rate_run(double t0) {
+    return fmt::format("pc_rate_t0_{:g}ms", t0 * 1e3);
+}
+
 Case pressurized() {
     Case c;
     c.name = "pressurized_crack";
@@ -362,6 +375,16 @@ Case pressurized() {
                        {{"solver.end_time", "4e-3"},
                         {"jintegral.interval", "2"},
                         {"output.history_interval", "2"}}));
+        // Loading-rate study (paper Fig. 18, Table 2): t0 = 100 … 1 ms, run past initiation
+        // (K_I ≈ 0.72 P(t) reaches K_Icr ≈ 1.5 MPa√m near P = 2 MPa, i.e. t ≈ 0.2 t0).
+        if (level == Level::Full)
+            for (double t0 : kRateT0)
+                r.push_back(pd(rate_run(t0), "pressurized_crack.toml", dx, 3,
+                               {{"load[0].t0", fmt::format("{:g}", t0)},
+                                {"solver.end_time", fmt::format("{:g}", 0.3 * t0 + 3e-3)},
+                                {"jintegral.interval", "5"},
+                                {"output.history_interval", "5"},
+                                {"output.field_interval", "2000"}}));
         // Quasi-static reference of the same scene (FIRE), fracture off, at P0.
         r.push_back(pd("pc_static", "pressurized_crack.toml", dx, 3,
                        {{"solver.mode", "quasi_static"},
@@ -432,6 +455,38 @@ Case pressurized() {
         } else {
             out.push_back(missing("static K_I/p", name, st));
         }
+        if (level != Level::Full) return out;
+        // Rate study: K_Icr = K_I at initiation (the tip has advanced ≥ dx).
+        std::map<double, double> kcr;
+        for (double t0 : kRateT0) {
+            const RunOutcome* r = get(runs, pd_name(rate_run(t0), dx, 3));
+            if (!r) continue;
+            const auto t = col(*r, "time"), len = col(*r, "tip/length"),
+                       K = col(*r, "J/contour0/K_I");
+            for (std::size_t i = 0; i < t.size(); ++i)
+                if (len[i] >= dx * (1 - 1e-9)) {
+                    kcr[t0] = K[i];
+                    break;
+                }
+        }
+        double lo = INFINITY, hi = -INFINITY;
+        for (const auto& [t0, k] : kcr)
+            if (t0 >= 10e-3) lo = std::min(lo, k), hi = std::max(hi, k);
+        out.push_back(upper_check("K_Icr spread over t0 >= 10 ms", name, (hi - lo) / lo, 0.05,
+                                  "paper §4: K_Icr insensitive to rate while t_i > ~1 ms",
+                                  "issue 5: within 5 % across t0 >= 10 ms"));
+        const double fast = kcr.count(1e-3) ? kcr[1e-3] : NAN,
+                     slow = kcr.count(10e-3) ? kcr[10e-3] : NAN;
+        Check up{"K_Icr(t0 = 1 ms) / K_Icr(t0 = 10 ms)",
+                 name,
+                 fast / slow,
+                 1.2,
+                 "paper §4: K_Icr rises sharply at high rates",
+                 1.2,
+                 "lower",
+                 "issue 5: at least 20 % higher"};
+        up.pass = std::isfinite(fast / slow) && fast / slow >= 1.2;
+        out.push_back(up);
         return out;
     };
     return c;
