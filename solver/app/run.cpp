@@ -90,11 +90,7 @@ io::FieldFrame make_frame(const Model& m, const Scene& scene, const std::array<d
     }
     if (want("bond_ratio")) {
         io::FieldFrame::Scalar s{"bond_ratio", {}};
-        std::vector<int> intact(m.size(), 0);
-        const std::size_t N = m.size();
-        for (std::size_t k = 0; k < m.stencil.offsets.size(); ++k)
-            for (std::size_t i = 0; i < N; ++i)
-                intact[i] += m.bond[k * N + i];
+        const std::vector<int> intact = fracture::intact_bonds(m);
         for (std::size_t i : ids)
             s.v.push_back(double(intact[i]) / double(m.stencil.offsets.size()));
         fr.scalars.push_back(std::move(s));

@@ -91,14 +91,19 @@ NotchStats apply_notch(Model& m, const Notch& n) {
     return st;
 }
 
-void damage(const Model& m, Field& phi) {
+std::vector<int> intact_bonds(const Model& m) {
     const std::size_t N = m.size(), K = m.stencil.offsets.size();
-    phi.assign(N, 0.0);
     std::vector<int> intact(N, 0);
     for (std::size_t k = 0; k < K; ++k)
         for (std::size_t i = 0; i < N; ++i)
             intact[i] += m.bond[k * N + i];
-    for (std::size_t i = 0; i < N; ++i)
+    return intact;
+}
+
+void damage(const Model& m, Field& phi) {
+    const std::vector<int> intact = intact_bonds(m);
+    phi.assign(m.size(), 0.0);
+    for (std::size_t i = 0; i < m.size(); ++i)
         phi[i] = m.bonds0[i] > 0 ? 1.0 - double(intact[i]) / m.bonds0[i] : 0.0;
 }
 

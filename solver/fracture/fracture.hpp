@@ -22,6 +22,9 @@ struct NotchStats {
 /// Applies one notch to the model's reference bonds (delete-and-cut or cut-only).
 NotchStats apply_notch(Model& m, const Notch& n);
 
+/// Intact bonds of every particle.
+std::vector<int> intact_bonds(const Model& m);
+
 /// φ_i = 1 − intact/reference bonds (0 for particles without bonds).
 void damage(const Model& m, Field& phi);
 

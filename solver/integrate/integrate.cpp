@@ -290,8 +290,7 @@ FireResult fire_minimize(Model& m, const LoadSet& loads, const FireSettings& s) 
         fmax = total_force();
         r.iterations = it + 1;
     }
-    if (r.converged || !r.finite) {
-    } else {
+    if (!r.converged && r.finite) { // the budget ran out: report the final residual
         r.residual = load_scale > 0 ? fmax / load_scale : fmax;
         r.converged = r.residual <= s.tolerance;
     }

@@ -80,10 +80,7 @@ Model build_model(const Scene& scene) {
     for (const auto& n : scene.geometry.notches)
         fracture::apply_notch(m, n);
 
-    m.bonds0.assign(N, 0);
-    for (std::size_t k = 0; k < K; ++k)
-        for (std::size_t i = 0; i < N; ++i)
-            m.bonds0[i] += m.bond[k * N + i];
+    m.bonds0 = fracture::intact_bonds(m);
     for (std::size_t i = 0; i < N; ++i)
         if (m.exists[i] && m.bonds0[i] == 0)
             throw SceneError(scene.file, 0, "discretization.dx",

@@ -10,8 +10,7 @@ namespace perisif::test {
 /// long edges so the wave is one-dimensional (plane strain): its front moves at
 /// c_d = sqrt((λ + 2μ)/ρ) (physics.md §6).
 inline std::string strip_scene(int dim, int nx, int ny, double dx, double v0) {
-    const double L = nx * dx, H = ny * dx;
-    const std::string z = dim == 3 ? ", -1, 1" : "";
+    const double H = ny * dx;
     const std::string zmin = dim == 3 ? ", -1" : "", zmax = dim == 3 ? ", 1" : "";
     return block_scene(dim, nx, ny, 7, dx, 3.0,
                        fmt::format(R"(
@@ -48,8 +47,6 @@ steps = 1
 )",
                                    zmin, 1.01 * dx, zmax, H - 1.01 * dx, dim == 3 ? ", 0" : "",
                                    dim == 3 ? ", 0" : "", zmin, 1.01 * dx, zmax, v0));
-    (void)L;
-    (void)z;
 }
 
 /// Front position: where the centre-line velocity first falls below v0/2 (searching from the

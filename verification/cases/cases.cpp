@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 #include <numeric>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -28,6 +29,15 @@ Check missing(const std::string& name, const std::string& case_name, const std::
 const RunOutcome* get(const Runs& runs, const std::string& name) {
     auto it = runs.find(name);
     return it != runs.end() && it->second.ok ? &it->second : nullptr;
+}
+
+/// Initiation, defined once: the first history row at which the tracked tip has advanced at
+/// least one lattice spacing beyond the notch tip.
+std::optional<std::size_t> initiation_row(const RunOutcome& r, double dx) {
+    const auto& len = r.history().column("tip/length");
+    for (std::size_t i = 0; i < len.size(); ++i)
+        if (len[i] >= dx * (1 - 1e-9)) return i;
+    return std::nullopt;
 }
 
 std::vector<double> col(const RunOutcome& r, const std::string& name) {
@@ -147,14 +157,8 @@ Case edge_crack() {
         spread.run = pd_run;
         spread.figure = "path_independence";
         out.push_back(spread);
-        // Initiation: the load step at which the tip first advanced ≥ dx.
-        const auto len = col(*r, "tip/length");
-        double s_init = NAN;
-        for (std::size_t i = 0; i < len.size(); ++i)
-            if (len[i] >= r->result["model"]["dx"].get<double>() * (1 - 1e-9)) {
-                s_init = lf[i] * sigma_unit;
-                break;
-            }
+        const auto init_row = initiation_row(*r, r->result["model"]["dx"].get<double>());
+        const double s_init = init_row ? lf[*init_row] * sigma_unit : NAN;
         const double K_f = 1.26e6; // the scene's material.K_f (cases.md §1, the paper's input)
         Check init = relative_check(
             "K_Icr at initiation / K_f", name, ratios.size() > 1 ? ratios[1] * s_init : NAN, K_f,
@@ -183,10 +187,10 @@ Case edge_crack() {
 // ---------------------------------------------------------------------------------------------
 // Kalthoff–Winkler (cases.md §2).
 //   initiation: the first time the tracked tip has advanced ≥ dx beyond the notch tip;
-//   angle:      the angle from the notch direction (+x) of the least-squares line through the tip
-//               positions over the first 10 mm of growth;
-//   speed:      least-squares slope of tip path length against time from initiation until the
-//               tip is within 2δ of the boundary or the run ends;
+//   angle:      the angle from the notch direction (+x) of the principal axis of the tip
+//               positions over the first 20 mm of growth;
+//   speed:      least-squares slope of tip path length against time from initiation, leaving out
+//               the samples with the tip within 6 dx of the boundary;
 //   K(t) error: RMS over 10–25 µs of K_II(PD) − K_II(deal.II finest), over the peak
 //   |K_II(deal.II)|.
 
@@ -244,12 +248,7 @@ Case kalthoff() {
         if (const RunOutcome* r = get(runs, imp)) {
             const auto t = col(*r, "time"), len = col(*r, "tip/length"), x = col(*r, "tip/x"),
                        y = col(*r, "tip/y");
-            std::size_t i0 = t.size();
-            for (std::size_t i = 0; i < t.size(); ++i)
-                if (len[i] >= dx * (1 - 1e-9)) {
-                    i0 = i;
-                    break;
-                }
+            const std::size_t i0 = initiation_row(*r, dx).value_or(t.size());
             const double t_init = i0 < t.size() ? t[i0] : NAN;
             Check ci = band_check("initiation time (µs)", name, t_init * 1e6, 20, 30,
                                   "paper ≈ 23 µs (cases.md §2)",
@@ -461,13 +460,7 @@ Case pressurized() {
         for (double t0 : kRateT0) {
             const RunOutcome* r = get(runs, pd_name(rate_run(t0), dx, 3));
             if (!r) continue;
-            const auto t = col(*r, "time"), len = col(*r, "tip/length"),
-                       K = col(*r, "J/contour0/K_I");
-            for (std::size_t i = 0; i < t.size(); ++i)
-                if (len[i] >= dx * (1 - 1e-9)) {
-                    kcr[t0] = K[i];
-                    break;
-                }
+            if (const auto i = initiation_row(*r, dx)) kcr[t0] = col(*r, "J/contour0/K_I")[*i];
         }
         double lo = INFINITY, hi = -INFINITY;
         for (const auto& [t0, k] : kcr)
