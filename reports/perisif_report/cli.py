@@ -112,7 +112,12 @@ def main(argv=None) -> int:
             os.remove(os.path.join(out, "figures", f))
     ctx = Context(inputs, out)
     ctx.build_all()
+    from . import studies
+
+    study_tables = studies.collect(inputs)
+    study_maps = studies.draw_maps(ctx, study_tables)
     model = build_model(inputs, ctx, out)
+    model.studies, model.study_maps = study_tables, study_maps
     write_html(model)
     write_markdown(model)
     n_pass = sum(1 for c in model.checks if c.passed is True)

@@ -71,6 +71,8 @@ def tolerance_text(tol, kind: Optional[str], ref) -> str:
         return f"≤ {fmt_num(t if ref is None else ref)} (upper bound)"
     if kind == "lower":
         return f"≥ {fmt_num(t if ref is None else ref)} (lower bound)"
+    if kind == "report":
+        return "reported (no tolerance)"
     return fmt_num(t)
 
 
@@ -125,6 +127,8 @@ class Model:
     ctx: object
     checks: list = field(default_factory=list)
     missing: list = field(default_factory=list)  # referenced things that are absent (for --check)
+    studies: list = field(default_factory=list)  # summary.json "studies" tables
+    study_maps: list = field(default_factory=list)  # their FigureRecords, one per method
 
 
 def build_model(inputs, ctx, out_dir) -> Model:
@@ -343,6 +347,13 @@ def write_html(m: Model) -> str:
     parts.append("<p class=small>Pass/fail is decided by each check's reference (FE or analytical solution of the "
                  "same scene) and tolerance; the paper's numbers are shown in the figures as comparisons, "
                  "never as tolerances.</p>")
+    if m.studies:
+        from .studies import tables_html
+
+        parts.append(tables_html(m.studies))
+        if m.study_maps:
+            parts.append("<p>Maps: " + ", ".join(f'<a href="#{_e(f.anchor)}">{_e(f.title)}</a>'
+                                                 for f in m.study_maps) + "</p>")
     parts.append("<h2 id=provenance>Provenance</h2><table>"
                  + "".join(f"<tr><th>{_e(k)}</th><td>{_e(v)}</td></tr>" for k, v in provenance_rows(m.inputs)) + "</table>")
     for w in commit_warnings(m.inputs):
@@ -408,6 +419,10 @@ def write_markdown(m: Model) -> str:
                      f"{_md(c.reason)} | {word} | {fig} | {run} |")
     else:
         L.append("No checks (no campaign summary given).")
+    if m.studies:
+        from .studies import tables_markdown
+
+        L += [""] + tables_markdown(m.studies)
     L += ["", "## Provenance", "", "| | |", "|---|---|"]
     L += [f"| {_md(k)} | {_md(v)} |" for k, v in provenance_rows(m.inputs)]
     L += [""] + [f"> {_md(w)}" for w in commit_warnings(m.inputs)]

@@ -66,9 +66,10 @@ int main(int argc, char** argv) {
                                        "completed runs are skipped), checks, summary.json, report");
     campaign
         ->add_option("level", level,
-                     "quick (coarse, ≤ 10 min on 2 cores) or full (the paper's studies)")
+                     "quick (coarse, ≤ 10 min on 2 cores), full (the paper's studies) or "
+                     "stability (where the methods fail)")
         ->required()
-        ->check(CLI::IsMember({"quick", "full"}));
+        ->check(CLI::IsMember({"quick", "full", "stability"}));
     campaign->add_option("--out", campaign_out,
                          "Campaign directory (default runs/campaign-<level>)");
     campaign->add_option("--threads", co.threads, "OpenMP threads")->check(CLI::Range(1, 1024));
@@ -108,8 +109,10 @@ int main(int argc, char** argv) {
             return 0;
         }
         if (*campaign) {
-            co.level = level == "quick" ? perisif::verification::Level::Quick
-                                        : perisif::verification::Level::Full;
+            using perisif::verification::Level;
+            co.level = level == "quick"  ? Level::Quick
+                       : level == "full" ? Level::Full
+                                         : Level::Stability;
             co.out = campaign_out;
             co.report = !no_report;
             return perisif::verification::run_campaign(co);

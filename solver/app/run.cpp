@@ -154,6 +154,7 @@ struct HistoryRecorder {
         h.add_column("energy/strain", J);
         h.add_column("energy/external_work", J);
         h.add_column("energy/dissipated", J);
+        h.add_column("energy/absorbed", J);
         h.add_column("bonds_broken", "1");
         h.add_column("fire/iterations", "1");
         h.add_column("fire/residual", "1");
@@ -249,7 +250,7 @@ void write_final_state(const Model& m, const std::filesystem::path& path) {
 /// dilatation — are recomputed from u and the bond states, deterministically).
 struct Checkpoint {
     long steps_done = 0, step = 0, bonds_broken = 0;
-    double time = 0, work = 0, initial_energy = 0, dt = 0, dt_limit = 0;
+    double time = 0, work = 0, absorbed = 0, initial_energy = 0, dt = 0, dt_limit = 0;
     VecField u, v;
     std::vector<uint8_t> bond;
     std::vector<double> jstate;
@@ -283,6 +284,7 @@ void write_checkpoint(const std::filesystem::path& path, const Checkpoint& c,
     w.write_attribute("/", "bonds_broken", std::int64_t{c.bonds_broken});
     w.write_attribute("/", "time", c.time);
     w.write_attribute("/", "external_work", c.work);
+    w.write_attribute("/", "absorbed_energy", c.absorbed);
     w.write_attribute("/", "initial_energy", c.initial_energy);
     w.write_attribute("/", "dt", c.dt);
     w.write_attribute("/", "dt_limit", c.dt_limit);
@@ -317,6 +319,7 @@ Checkpoint read_checkpoint(const std::filesystem::path& path, io::History& h) {
     c.bonds_broken = r.read_int_attribute("/", "bonds_broken");
     c.time = r.read_double_attribute("/", "time");
     c.work = r.read_double_attribute("/", "external_work");
+    c.absorbed = r.read_double_attribute("/", "absorbed_energy");
     c.initial_energy = r.read_double_attribute("/", "initial_energy");
     c.dt = r.read_double_attribute("/", "dt");
     c.dt_limit = r.read_double_attribute("/", "dt_limit");
@@ -423,8 +426,12 @@ RunSummary run_scene(const RunOptions& opt) {
     long steps_done = resumed ? resumed->steps_done : 0;
     const long first_step = steps_done + 1;
     double load_factor = 0;
-    Verlet verlet(model, loads, dt);
-    if (resumed) verlet.set_external_work(resumed->work);
+    const Damping damping = absorbing_layers(model, scene.absorbing);
+    const std::size_t damped_particles = damping.particles.size();
+    const double damping_max =
+        damping.rate.empty() ? 0.0 : *std::max_element(damping.rate.begin(), damping.rate.end());
+    Verlet verlet(model, loads, dt, damping);
+    if (resumed) verlet.set_external_work(resumed->work), verlet.set_absorbed(resumed->absorbed);
     long total_steps = 0;
     const auto t_loop = Clock::now();
     auto evaluate_j = [&]() {
@@ -449,7 +456,7 @@ RunSummary run_scene(const RunOptions& opt) {
     std::string energy_failure;
     auto record = [&](double factor, const FireResult* fr) {
         const Energies en{lps::total_kinetic_energy(model), lps::total_strain_energy(model),
-                          verlet.external_work()};
+                          verlet.external_work(), verlet.absorbed()};
         if (!quasi_static) {
             if (model.step == 0) initial_energy = en.kinetic + en.strain;
             const double allowed =
@@ -475,6 +482,7 @@ RunSummary run_scene(const RunOptions& opt) {
         rec.h.set("energy/strain", en.strain);
         rec.h.set("energy/external_work", en.external_work);
         rec.h.set("energy/dissipated", en.dissipated());
+        rec.h.set("energy/absorbed", en.absorbed);
         rec.h.set("bonds_broken", double(model.bonds_broken));
         if (fr) {
             rec.h.set("fire/iterations", double(fr->iterations));
@@ -493,6 +501,7 @@ RunSummary run_scene(const RunOptions& opt) {
         c.bonds_broken = model.bonds_broken;
         c.time = model.time;
         c.work = verlet.external_work();
+        c.absorbed = verlet.absorbed();
         c.initial_energy = initial_energy;
         c.dt = dt;
         c.dt_limit = limit.dt_limit;
@@ -685,8 +694,15 @@ RunSummary run_scene(const RunOptions& opt) {
     r["energy"] = {{"kinetic", en.kinetic},
                    {"strain", en.strain},
                    {"external_work", en.external_work},
+                   {"absorbed", en.absorbed},
                    {"dissipated", en.dissipated()}};
     r["bonds_broken"] = model.bonds_broken;
+    if (scene.absorbing.enabled)
+        r["absorbing"] = {{"thickness", scene.absorbing.thickness},
+                          {"faces", scene.absorbing.faces},
+                          {"reflection", scene.absorbing.reflection},
+                          {"damped_particles", damped_particles},
+                          {"max_rate_per_s", damping_max}};
     if (!quasi_static)
         r["energy_bound"] = fmt::format(
             "kinetic + strain <= (1 + {}) x external work + initial energy, from step {}",

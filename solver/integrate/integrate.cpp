@@ -118,7 +118,39 @@ StableStep stable_time_step(Model& m, const LoadSet& loads, int max_iterations, 
     return out;
 }
 
-Verlet::Verlet(Model& m, const LoadSet& loads, double dt) : m_(m), loads_(loads), dt_(dt) {
+// The element-wise loops of a step stay serial below this many particles: a parallel region
+// costs a few µs (far more when the cores are shared), the loop about 1 ns per particle.
+constexpr std::size_t kSerialBelow = 16384;
+
+Damping absorbing_layers(const Model& m, const Absorbing& a) {
+    Damping d;
+    if (!a.enabled) return d;
+    const Lattice& lat = m.lat;
+    const double L = a.thickness;
+    const double c_max = 3 * m.elastic.c_d * std::log(1 / a.reflection) / (2 * L);
+    const double lo[2] = {lat.origin[0], lat.origin[1]};
+    const double hi[2] = {lat.origin[0] + lat.nx * lat.dx, lat.origin[1] + lat.ny * lat.dx};
+    for (std::size_t p = 0; p < m.size(); ++p) {
+        const auto x = lat.position(p);
+        double depth = 0; // into the band, m (≤ 0: outside every band)
+        for (const auto& f : a.faces) {
+            const int axis = f[1] == 'x' ? 0 : 1;
+            const double to_face = f[0] == '-' ? x[axis] - lo[axis] : hi[axis] - x[axis];
+            depth = std::max(depth, L - to_face);
+        }
+        if (depth > 0) {
+            const double q = std::min(depth / L, 1.0);
+            d.particles.push_back(p);
+            d.rate.push_back(c_max * q * q);
+        }
+    }
+    return d;
+}
+
+Verlet::Verlet(Model& m, const LoadSet& loads, double dt, Damping damping)
+    : m_(m), loads_(loads), dt_(dt), damping_(std::move(damping)) {
+    for (double c : damping_.rate)
+        decay_.push_back(std::exp(-c * 0.5 * dt));
     // Only particles with a body force or a prescribed component do external work.
     std::vector<uint8_t> tracked(m.size(), 0);
     for (std::size_t i = 0; i < m.size(); ++i)
@@ -130,6 +162,24 @@ Verlet::Verlet(Model& m, const LoadSet& loads, double dt) : m_(m), loads_(loads)
     for (std::size_t i = 0; i < m.size(); ++i)
         if (tracked[i]) tracked_.push_back(i);
     old_.resize(tracked_.size());
+}
+
+void Verlet::damp() {
+    const std::size_t n = damping_.particles.size();
+    if (n == 0) return;
+    const int D = m_.dim();
+    double removed = 0;
+#pragma omp parallel for schedule(static) reduction(+ : removed) if (n > kSerialBelow)
+    for (std::size_t q = 0; q < n; ++q) {
+        const std::size_t i = damping_.particles[q];
+        const double k = decay_[q];
+        for (int c = 0; c < D; ++c) {
+            const double v = m_.v[c][i];
+            removed += v * v * (1 - k * k);
+            m_.v[c][i] = v * k;
+        }
+    }
+    absorbed_ += 0.5 * m_.rho * m_.lat.volume * removed;
 }
 
 void Verlet::initialize() {
@@ -152,22 +202,23 @@ bool Verlet::step() {
     }
 
     // The update order of a step (physics.md §4):
-    // 1. half kick with a(t); 2. prescribed velocities at t + Δt/2; 3. drift u += Δt v;
-    // 4. loads and forces at t + Δt; 5. half kick with a(t + Δt); 6. prescribed velocities at t +
-    // Δt.
+    // 1. half kick with a(t), then the absorbing layers' decay over Δt/2; 2. prescribed
+    // velocities at t + Δt/2; 3. drift u += Δt v; 4. loads and forces at t + Δt, the layers'
+    // second Δt/2 decay; 5. half kick with a(t + Δt); 6. prescribed velocities at t + Δt.
     for (int c = 0; c < D; ++c) {
         double* v = m.v[c].data();
         const double* f = m.f[c].data();
         const double* b = m.b[c].data();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (N > kSerialBelow)
         for (std::size_t i = 0; i < N; ++i)
             v[i] += h * (f[i] + b[i]) * inv_rho;
     }
+    damp();
     loads_.prescribe_velocity(m, m.time + h);
     for (int c = 0; c < D; ++c) {
         const double* v = m.v[c].data();
         double* u = m.u[c].data();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (N > kSerialBelow)
         for (std::size_t i = 0; i < N; ++i)
             u[i] += dt_ * v[i];
     }
@@ -175,13 +226,16 @@ bool Verlet::step() {
     ++m.step;
     loads_.body_force(m, m.time);
     broken_ = lps::evaluate(m);
+    // Damping both before and after the drift keeps the step symmetric (Strang splitting): the
+    // absorbed-energy bookkeeping is then second order in Δt, as the rest of the step.
+    damp();
     bool finite = true;
     for (int c = 0; c < D; ++c) {
         double* v = m.v[c].data();
         const double* f = m.f[c].data();
         const double* b = m.b[c].data();
         bool ok = true;
-#pragma omp parallel for schedule(static) reduction(&& : ok)
+#pragma omp parallel for schedule(static) reduction(&& : ok) if (N > kSerialBelow)
         for (std::size_t i = 0; i < N; ++i) {
             v[i] += h * (f[i] + b[i]) * inv_rho;
             ok = ok && std::isfinite(v[i]);
@@ -208,7 +262,7 @@ bool Verlet::step() {
 }
 
 Energies Verlet::energies() const {
-    return {lps::total_kinetic_energy(m_), lps::total_strain_energy(m_), work_};
+    return {lps::total_kinetic_energy(m_), lps::total_strain_energy(m_), work_, absorbed_};
 }
 
 FireResult fire_minimize(Model& m, const LoadSet& loads, const FireSettings& s) {

@@ -24,16 +24,27 @@ StableStep stable_time_step(Model& m, const LoadSet& loads, int max_iterations =
 /// Energies since the start of the run (J, or J per unit thickness in 2D).
 struct Energies {
     double kinetic = 0, strain = 0, external_work = 0;
-    /// external_work − kinetic − strain: the energy taken by broken bonds (with fracture) plus
-    /// the integration error (without it, this is the energy error).
-    double dissipated() const { return external_work - kinetic - strain; }
+    double absorbed = 0; ///< taken out by the absorbing layers
+    /// external_work − kinetic − strain − absorbed: the energy taken by broken bonds (with
+    /// fracture) plus the integration error (without it, this is the energy error).
+    double dissipated() const { return external_work - kinetic - strain - absorbed; }
 };
+
+/// Absorbing layers (scene [absorbing]): the damped particles and their damping rates c (1/s),
+/// c = c_max (depth/thickness)² with c_max = 3 c_d ln(1/R) / (2 thickness); depth is measured
+/// from the inner edge of the band towards the face, and the largest over the faces counts at
+/// corners.
+struct Damping {
+    std::vector<std::size_t> particles;
+    std::vector<double> rate;
+};
+Damping absorbing_layers(const Model& m, const Absorbing& a);
 
 /// Velocity Verlet (physics.md §4) with prescribed velocities, body forces and the external
 /// work they do. One call of step() advances one Δt.
 class Verlet {
 public:
-    Verlet(Model& m, const LoadSet& loads, double dt);
+    Verlet(Model& m, const LoadSet& loads, double dt, Damping damping = {});
     /// Forces and loads at the current time (call once before the first step).
     void initialize();
     /// Advances one step; returns false if a NaN or Inf appeared (the state is then invalid).
@@ -41,6 +52,8 @@ public:
     double dt() const { return dt_; }
     double external_work() const { return work_; }
     void set_external_work(double w) { work_ = w; } ///< restart from a checkpoint
+    double absorbed() const { return absorbed_; }
+    void set_absorbed(double e) { absorbed_ = e; } ///< restart from a checkpoint
     Energies energies() const;
     long bonds_broken_last_step() const { return broken_; }
 
@@ -48,8 +61,14 @@ private:
     Model& m_;
     const LoadSet& loads_;
     double dt_;
-    double work_ = 0;
+    double work_ = 0, absorbed_ = 0;
     long broken_ = 0;
+    Damping damping_;
+    std::vector<double> decay_; ///< exp(−c Δt/2) per damped particle
+    /// v ← v exp(−c Δt/2) on the damped particles (exact for dv/dt = −c v over a half step,
+    /// so the layers never limit the stable step), on each side of the drift; adds the kinetic
+    /// energy removed to absorbed_.
+    void damp();
     struct Old {
         double u[3], v[3], f[3], b[3];
     };

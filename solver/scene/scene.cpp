@@ -806,11 +806,15 @@ Scene read(const toml::table& root, const std::string& file,
         JIntegral& j = sc.jintegral;
         j.enabled = s.boolean("enabled", false);
         if (j.enabled) {
+            // Below 2δ the contour's own particles have horizons that reach the tip, so J loses
+            // path independence; a study of where that happens (issue 7) lowers the bound.
+            j.min_side_over_delta = s.number("min_side_over_delta", 2.0, 1.0, 1e3);
             j.contours = s.numbers("contours", std::vector<double>{5 * d.delta}, 1, 32);
             for (double c : j.contours) {
-                if (c < 2 * d.delta)
-                    s.fail("contours", fmt::format("contour side {} m is smaller than 2δ = {} m", c,
-                                                   2 * d.delta));
+                if (c < j.min_side_over_delta * d.delta * (1 - 1e-12))
+                    s.fail("contours",
+                           fmt::format("contour side {} m is smaller than {}δ = {} m", c,
+                                       j.min_side_over_delta, j.min_side_over_delta * d.delta));
                 if (c >= std::min(g.size[0], g.size[1])) // in plane: a 3D slab may be thin in z
                     s.fail(
                         "contours",
@@ -829,6 +833,34 @@ Scene read(const toml::table& root, const std::string& file,
             j.notch = s.string("notch", def);
             if (!sc.find_notch(j.notch))
                 s.fail("notch", fmt::format("no notch named '{}'", j.notch));
+        }
+        s.finish();
+    }
+
+    {
+        Section s = top.table("absorbing");
+        Absorbing& a = sc.absorbing;
+        a.enabled = s.boolean("enabled", false);
+        if (a.enabled) {
+            if (so.mode != Solver::Mode::Dynamic)
+                s.fail("enabled", "absorbing layers damp velocities: dynamic runs only");
+            a.faces = s.strings("faces", a.faces);
+            const std::vector<std::string> known = {"-x", "+x", "-y", "+y"};
+            if (a.faces.empty()) s.fail("faces", "expected at least one face");
+            double smallest = inf; // the band may fill at most half the body across its face
+            for (const auto& f : a.faces) {
+                if (std::find(known.begin(), known.end(), f) == known.end())
+                    s.fail("faces", fmt::format("unknown face '{}'{}; known: {}", f,
+                                                suggestion(f, known), join(known)));
+                smallest = std::min(smallest, g.size[f[1] == 'x' ? 0 : 1]);
+            }
+            a.thickness = s.number("thickness", std::nullopt, 0, 0.5 * smallest, true, "m");
+            if (a.thickness < 2 * d.delta)
+                s.fail("thickness", fmt::format("expected at least 2δ = {} m (a thinner band "
+                                                "reflects like a step), got {} m",
+                                                2 * d.delta, a.thickness));
+            a.reflection = s.number("reflection", 1e-3, 0, 1, true);
+            if (a.reflection >= 1) s.fail("reflection", "expected a value below 1");
         }
         s.finish();
     }

@@ -129,13 +129,25 @@ struct Solver {
 
 struct JIntegral {
     bool enabled = false;
-    std::vector<double> contours; ///< square side lengths 2r, m
-    long interval = 100;          ///< steps between evaluations (dynamic)
+    std::vector<double> contours;   ///< square side lengths 2r, m
+    double min_side_over_delta = 2; ///< smallest accepted side, in δ (studies may use 1)
+    long interval = 100;            ///< steps between evaluations (dynamic)
     double damage_threshold = 0.35;
     Vec2 reference_point{0, 0}; ///< loading region: the tip is the damaged particle furthest
     bool skin_correction = true;
     bool align_with_crack = false;
     std::string notch; ///< the notch whose tip starts the tracked crack
+};
+
+/// Absorbing layers (dynamic runs): a viscous damping −ρ c(x) v in a band of the given
+/// thickness along the named faces, c rising as (depth/thickness)² to c_max = 3 c_d ln(1/R) /
+/// (2 thickness), the quadratic-profile estimate of a normal-incidence reflection R (Collino &
+/// Tsogka 2001). The material in the band stays elastic: the box stays finite for statics.
+struct Absorbing {
+    bool enabled = false;
+    double thickness = 0;                                   ///< m
+    std::vector<std::string> faces{"-x", "+x", "-y", "+y"}; ///< in-plane faces only
+    double reflection = 1e-3;
 };
 
 struct Output {
@@ -156,6 +168,7 @@ struct Scene {
     std::vector<Load> loads;
     Solver solver;
     JIntegral jintegral;
+    Absorbing absorbing;
     Output output;
     /// Any extra top-level tables ([fem], [verification]) are kept verbatim for the programs
     /// that own them; the solver ignores them but they must be valid TOML.

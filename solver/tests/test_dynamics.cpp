@@ -2,6 +2,7 @@
 #include <cmath>
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include "integrate/integrate.hpp"
 #include "loads/loads.hpp"
@@ -104,6 +105,91 @@ TEST(Dynamics, StableStepMatchesBondBasedBoundOrder) {
     EXPECT_LT(lim.dt_limit, 3 * b.model.lat.dx / b.model.elastic.c_d);
     EXPECT_GT(lim.dt_limit, 0.3 * b.model.lat.dx / b.model.elastic.c_d);
     EXPECT_LT(lim.rel_change, 1e-6);
+}
+
+/// A plane pulse u_x = A exp(−(x − x0)²/(2 w²)) released from rest in the middle of a
+/// 300 × 10 mm strip; it splits into two fronts that reach the ±x faces. Returns the energies
+/// after `time` and the initial energy.
+struct PulseResult {
+    Energies end;
+    double E0 = 0;
+    std::size_t damped = 0;
+};
+PulseResult pulse(bool layers, double time, double safety = 0.7) {
+    // u_y = 0 on the long edges: a one-dimensional (uniaxial-strain) wave without the slow
+    // lateral modes of a free strip, so what stays in the body is what the layers reflect.
+    std::string extra = R"([[set]]
+name = "top"
+kind = "box"
+min = [-1, 0.009]
+max = [1, 1]
+[[set]]
+name = "bottom"
+kind = "box"
+min = [-1, -1]
+max = [1, 0.001]
+[[load]]
+set = "top"
+kind = "symmetry"
+component = "y"
+[[load]]
+set = "bottom"
+kind = "symmetry"
+component = "y"
+)";
+    if (layers)
+        extra += "[absorbing]\nenabled = true\nthickness = 0.06\nfaces = [\"-x\", \"+x\"]\n"
+                 "reflection = 1e-3\n";
+    const Scene scene = test::scene_from(test::block_scene(2, 300, 10, 1, 1e-3, 3.0, extra));
+    Model m = build_model(scene);
+    const LoadSet loads = bind_loads(m, scene);
+    for (std::size_t i = 0; i < m.size(); ++i) {
+        const double x = m.lat.position(i)[0] - 0.15, w = 8e-3;
+        m.u[0][i] = 1e-6 * std::exp(-x * x / (2 * w * w));
+    }
+    Damping damping = absorbing_layers(m, scene.absorbing);
+    PulseResult r;
+    r.damped = damping.particles.size();
+    Verlet vv(m, loads, safety * stable_time_step(m, loads).dt_limit, std::move(damping));
+    vv.initialize();
+    r.E0 = vv.energies().strain;
+    while (m.time < time)
+        EXPECT_TRUE(vv.step());
+    r.end = vv.energies();
+    return r;
+}
+
+TEST(Dynamics, AbsorbingLayersTakeTheWaveOutAndKeepTheEnergyBalance) {
+    // The fronts (c_d = 5654 m/s for this steel) reach the inner edge of the 60 mm bands after
+    // 90 mm (16 µs) and the faces after 150 mm (27 µs); by 80 µs a plain strip has reflected them
+    // back through the middle, while the layers keep only what they reflect (c_max =
+    // 3 c_d ln(1/R)/(2 L) targets R = 1e-3 in amplitude).
+    // 3000 particles: one thread (the kernel's threading is tested in test_lps and test_run;
+    // here a team of two on shared cores costs more than the whole step).
+    const int threads = omp_get_max_threads();
+    omp_set_num_threads(1);
+    const PulseResult free = pulse(false, 80e-6), damped = pulse(true, 80e-6);
+    EXPECT_EQ(free.damped, 0u);
+    EXPECT_EQ(damped.damped, 2u * 60 * 10); // two bands of 60 columns × 10 rows
+    const double left_free = (free.end.kinetic + free.end.strain) / free.E0;
+    const double left_damped = (damped.end.kinetic + damped.end.strain) / damped.E0;
+    EXPECT_NEAR(left_free, 1.0, 2e-2); // Verlet's bounded O(Δt²) excursion (measured −0.7 %)
+    EXPECT_LT(left_damped, 0.01);      // measured 0.56 %
+    // Every joule is accounted for: what is left plus what the layers took is the initial
+    // energy, up to the time-discretisation error, which must fall as Δt² (the split damping is
+    // symmetric): measured +0.94 % at 0.7 × the limit (Verlet's own excursion is of that size,
+    // see the free strip), +0.24 % at 0.35 ×. With the decay on one side of the drift only it
+    // fell as Δt (+2.2 %, +1.1 % on a 30-row strip).
+    const auto balance = [](const PulseResult& r) {
+        return (r.end.kinetic + r.end.strain + r.end.absorbed) / r.E0 - 1;
+    };
+    const PulseResult fine = pulse(true, 80e-6, 0.35);
+    EXPECT_LT(std::abs(balance(damped)), 0.02);
+    EXPECT_LT(std::abs(balance(fine)), 0.4 * std::abs(balance(damped)));
+    std::printf("pulse energy left after 80 us: free %.4f, with layers %.4f; balance error %+.4f "
+                "(0.7 x limit), %+.4f (0.35 x)\n",
+                left_free, left_damped, balance(damped), balance(fine));
+    omp_set_num_threads(threads);
 }
 
 } // namespace

@@ -1,5 +1,8 @@
 # The verification cases and the campaign runner (linked into the perisif program).
-add_library(perisif_verification STATIC cases.cpp campaign.cpp)
+add_library(perisif_verification STATIC cases.cpp campaign.cpp case_support.cpp
+  ${CMAKE_SOURCE_DIR}/verification/studies/stability.cpp
+  ${CMAKE_SOURCE_DIR}/verification/studies/pressurized_studies.cpp
+  ${CMAKE_SOURCE_DIR}/verification/studies/dimension_study.cpp)
 target_include_directories(perisif_verification PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(perisif_verification PUBLIC perisif_core perisif_analytical)
 if(TARGET perisif_fem_edge_crack)

@@ -18,6 +18,18 @@ namespace fs = std::filesystem;
 
 namespace perisif::verification {
 
+const char* level_name(Level level) {
+    switch (level) {
+    case Level::Quick:
+        return "quick";
+    case Level::Full:
+        return "full";
+    case Level::Stability:
+        return "stability";
+    }
+    return "?";
+}
+
 const io::History& RunOutcome::history() const {
     if (!history_) history_ = io::History::read_h5(dir / "history.h5");
     return *history_;
@@ -118,6 +130,14 @@ Executed execute(const RunSpec& spec, const fs::path& dir, const CampaignOptions
                 const RunSummary s = run_scene(ro);
                 if (!s.ok) ex.error = s.failure;
             }
+        } else if (spec.method == RunSpec::Method::Computed) {
+            // Cheap and deterministic: always recomputed, written atomically.
+            fs::create_directories(dir);
+            nlohmann::json r = spec.compute();
+            r["status"] = "completed";
+            r["wall_time_s"] =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            io::write_json_atomic(dir / "result.json", r);
         } else {
             const char* exe = fem_program(spec.method);
             if (!exe)
@@ -144,6 +164,20 @@ Executed execute(const RunSpec& spec, const fs::path& dir, const CampaignOptions
     }
     ex.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return ex;
+}
+
+nlohmann::json to_json(const StudyTable& t) {
+    nlohmann::json rows = nlohmann::json::array();
+    for (const auto& r : t.rows) {
+        nlohmann::json values = nlohmann::json::array();
+        for (double v : r.values)
+            values.push_back(std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr));
+        rows.push_back(
+            {{"parameter", r.parameter}, {"values", values}, {"works", r.works}, {"note", r.note}});
+    }
+    return {{"name", t.name},           {"title", t.title},     {"method", t.method},
+            {"parameter", t.parameter}, {"columns", t.columns}, {"rows", rows},
+            {"criterion", t.criterion}};
 }
 
 nlohmann::json to_json(const Check& c) {
@@ -179,7 +213,7 @@ int make_report(const fs::path& out, const std::vector<fs::path>& inputs) {
 
 int run_campaign(const CampaignOptions& opt) {
     const auto t0 = std::chrono::steady_clock::now();
-    const std::string level = opt.level == Level::Quick ? "quick" : "full";
+    const std::string level = level_name(opt.level);
     const fs::path out = opt.out.empty() ? fs::path("runs") / ("campaign-" + level) : opt.out;
     fs::create_directories(out / "runs");
     if (opt.threads > 0) omp_set_num_threads(opt.threads);
@@ -187,10 +221,12 @@ int run_campaign(const CampaignOptions& opt) {
     Runs runs;
     nlohmann::json run_list = nlohmann::json::array();
     std::vector<Check> checks;
+    nlohmann::json studies = nlohmann::json::array();
     for (const Case& c : cases()) {
         if (!opt.only.empty() &&
             std::find(opt.only.begin(), opt.only.end(), c.name) == opt.only.end())
             continue;
+        if (std::find(c.levels.begin(), c.levels.end(), opt.level) == c.levels.end()) continue;
         for (const RunSpec& spec : c.runs(opt.level)) {
             if (!opt.quiet)
                 fmt::print(stderr, "campaign {}: {} / {} ...", level, c.name, spec.name);
@@ -203,14 +239,17 @@ int run_campaign(const CampaignOptions& opt) {
             const nlohmann::json r =
                 ex.outcome.result.is_object() ? ex.outcome.result : nlohmann::json::object();
             const bool pd = spec.method == RunSpec::Method::PD;
+            const char* method = pd                                         ? "pd"
+                                 : spec.method == RunSpec::Method::Computed ? "computed"
+                                                                            : "fem";
             nlohmann::json size = nullptr;
             if (pd && r.contains("model"))
                 size = r["model"]["particles"];
-            else if (!pd && r.contains("final"))
+            else if (!pd && r.contains("final") && r["final"].is_object())
                 size = r["final"].value("n_dofs", 0);
             run_list.push_back({{"name", spec.name},
                                 {"case", c.name},
-                                {"method", pd ? "pd" : "fem"},
+                                {"method", method},
                                 {"dir", "runs/" + spec.name},
                                 {"dx", spec.dx},
                                 {"m", spec.m},
@@ -222,6 +261,12 @@ int run_campaign(const CampaignOptions& opt) {
         }
         for (Check& ch : c.checks(runs, opt.level))
             checks.push_back(std::move(ch));
+        if (c.tables)
+            for (const StudyTable& t : c.tables(runs, opt.level)) {
+                nlohmann::json j = to_json(t);
+                j["case"] = c.name;
+                studies.push_back(std::move(j));
+            }
     }
     // Each run's error for the accuracy-against-cost chart: the relative error of its primary
     // check.
@@ -248,7 +293,8 @@ int run_campaign(const CampaignOptions& opt) {
         {"date_utc", prov.date_utc}, {"machine", prov.cpu_model + " (" + prov.hostname + ")"},
         {"threads", prov.threads},   {"wall_time_s", wall},
         {"checks", checks_json},     {"runs", run_list},
-        {"passed", passed},          {"total", checks.size()}};
+        {"studies", studies},        {"passed", passed},
+        {"total", checks.size()}};
     io::write_json_atomic(out / "summary.json", summary);
 
     fmt::print(stderr, "\ncampaign {}: {} of {} checks pass ({:.0f} s)\n", level, passed,

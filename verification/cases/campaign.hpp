@@ -18,15 +18,20 @@
 
 namespace perisif::verification {
 
-enum class Level { Quick, Full };
+/// quick: coarse versions of every case; full: the paper's studies; stability: where the
+/// methods fail (verification/studies/).
+enum class Level { Quick, Full, Stability };
+const char* level_name(Level level);
 
 /// One run of a case.
 struct RunSpec {
     std::string name; ///< unique in the campaign: the run directory's name
-    enum class Method { PD, FemEdgeCrack, FemKalthoff } method = Method::PD;
+    /// Computed: an in-process evaluation (no time stepping) that returns its result.json.
+    enum class Method { PD, FemEdgeCrack, FemKalthoff, Computed } method = Method::PD;
     std::string scene; ///< file name in verification/scenes/
     std::vector<Override> overrides;
-    double dx = 0, m = 0; ///< for the accuracy-against-cost chart
+    double dx = 0, m = 0;                    ///< for the accuracy-against-cost chart
+    std::function<nlohmann::json()> compute; ///< Method::Computed only
 };
 
 /// A finished run as the checks see it.
@@ -53,10 +58,29 @@ struct Check {
 
 using Runs = std::map<std::string, RunOutcome>;
 
+/// A study's table: one row per parameter value with the measured numbers and whether the
+/// method works there (the report draws the table and the works/fails map).
+struct StudyTable {
+    std::string name, title, method; ///< method: "PD J-integral", "deal.II interaction integral", …
+    std::string parameter;           ///< the swept quantity, e.g. "m = δ/dx"
+    std::vector<std::string> columns;
+    struct Row {
+        std::string parameter;      ///< its value as printed
+        std::vector<double> values; ///< one per column (NaN: not measured)
+        bool works = false;
+        std::string note;
+    };
+    std::vector<Row> rows;
+    std::string criterion; ///< what "works" means, with its threshold
+};
+
 struct Case {
     std::string name, description;
+    std::vector<Level> levels = {Level::Quick, Level::Full}; ///< the campaigns that run it
     std::function<std::vector<RunSpec>(Level)> runs;
     std::function<std::vector<Check>(const Runs&, Level)> checks;
+    /// Studies only: their tables (empty for the plain cases).
+    std::function<std::vector<StudyTable>(const Runs&, Level)> tables;
 };
 
 /// Every verification case (edge crack, Kalthoff–Winkler, pressurized crack, elastic block).

@@ -10,68 +10,11 @@
 #include <fmt/format.h>
 
 #include "analytical/analytical.hpp"
-#include "verification/cases/campaign.hpp"
+#include "verification/cases/case_support.hpp"
+#include "verification/studies/studies.hpp"
 
 namespace perisif::verification {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-
-/// A failing check for a run that is missing or failed, so that nothing passes silently.
-Check missing(const std::string& name, const std::string& case_name, const std::string& run) {
-    Check c{name, case_name, NAN, NAN, "run " + run, 0, "relative", "the run did not complete"};
-    c.pass = false;
-    c.run = run;
-    c.note = "run missing or failed";
-    return c;
-}
-
-const RunOutcome* get(const Runs& runs, const std::string& name) {
-    auto it = runs.find(name);
-    return it != runs.end() && it->second.ok ? &it->second : nullptr;
-}
-
-/// Initiation, defined once: the first history row at which the tracked tip has advanced at
-/// least one lattice spacing beyond the notch tip.
-std::optional<std::size_t> initiation_row(const RunOutcome& r, double dx) {
-    const auto& len = r.history().column("tip/length");
-    for (std::size_t i = 0; i < len.size(); ++i)
-        if (len[i] >= dx * (1 - 1e-9)) return i;
-    return std::nullopt;
-}
-
-std::vector<double> col(const RunOutcome& r, const std::string& name) {
-    return r.history().column(name);
-}
-
-/// Least-squares slope of y against x (through the origin when `origin`).
-double slope(const std::vector<double>& x, const std::vector<double>& y, bool origin) {
-    const std::size_t n = x.size();
-    if (n == 0) return NAN;
-    double mx = 0, my = 0;
-    if (!origin) {
-        mx = std::accumulate(x.begin(), x.end(), 0.0) / n;
-        my = std::accumulate(y.begin(), y.end(), 0.0) / n;
-    }
-    double sxy = 0, sxx = 0;
-    for (std::size_t i = 0; i < n; ++i)
-        sxy += (x[i] - mx) * (y[i] - my), sxx += (x[i] - mx) * (x[i] - mx);
-    return sxx > 0 ? sxy / sxx : NAN;
-}
-
-std::string pd_name(const std::string& base, double dx, double m) {
-    return fmt::format("{}_dx{:g}mm_m{:g}", base, dx * 1e3, m);
-}
-
-RunSpec pd(const std::string& base, const std::string& scene, double dx, double m,
-           std::vector<Override> extra = {}) {
-    RunSpec r{pd_name(base, dx, m), RunSpec::Method::PD, scene, {}, dx, m};
-    r.overrides = {{"discretization.dx", fmt::format("{:.17g}", dx)},
-                   {"discretization.m", fmt::format("{:g}", m)}};
-    for (auto& o : extra)
-        r.overrides.push_back(o);
-    return r;
-}
 
 // ---------------------------------------------------------------------------------------------
 // Edge crack (cases.md §1): K_I/σ of the PD J-integral against the converged deal.II factor of
@@ -125,18 +68,11 @@ Case edge_crack() {
         }
         const double sigma_unit = 1.0e6; // the scene's load value (Pa) at load factor 1
         const auto lf = col(*r, "load_factor");
-        const auto broken = col(*r, "bonds_broken");
         const std::size_t n_contours = r->result["jintegral"]["last"].size();
         const double ref = fem ? fem->result["final"]["K_I_over_sigma"].get<double>() : NAN;
         std::vector<double> ratios;
         for (std::size_t k = 0; k < n_contours; ++k) {
-            const auto K = col(*r, fmt::format("J/contour{}/K_I", k));
-            const auto valid = col(*r, fmt::format("J/contour{}/valid", k));
-            std::vector<double> s, kk;
-            for (std::size_t i = 0; i < lf.size(); ++i)
-                if (lf[i] > 0 && broken[i] == 0 && valid[i] == 1)
-                    s.push_back(lf[i] * sigma_unit), kk.push_back(K[i]);
-            const double ratio = slope(s, kk, true);
+            const double ratio = k_over_sigma(*r, k, sigma_unit);
             ratios.push_back(ratio);
             const double side = r->result["jintegral"]["last"][k]["side"].get<double>();
             Check ch =
@@ -246,51 +182,27 @@ Case kalthoff() {
         const analytical::WaveSpeeds ws =
             analytical::wave_speeds({{190e9, 0.3, true}, 8000}); // the scene's steel, plane strain
         if (const RunOutcome* r = get(runs, imp)) {
-            const auto t = col(*r, "time"), len = col(*r, "tip/length"), x = col(*r, "tip/x"),
-                       y = col(*r, "tip/y");
-            const std::size_t i0 = initiation_row(*r, dx).value_or(t.size());
-            const double t_init = i0 < t.size() ? t[i0] : NAN;
-            Check ci = band_check("initiation time (µs)", name, t_init * 1e6, 20, 30,
+            const CrackPath path = kalthoff_path(*r, dx);
+            Check ci = band_check("initiation time (µs)", name, path.t_init * 1e6, 20, 30,
                                   "paper ≈ 23 µs (cases.md §2)",
                                   "issue 5 band: experiments and the paper");
             ci.run = imp;
             out.push_back(ci);
-            std::vector<double> px, py, tt, ll;
-            for (std::size_t i = i0; i < t.size(); ++i) {
-                if (len[i] <= 0.020) px.push_back(x[i]), py.push_back(y[i]);
-                const bool near_edge = x[i] > 0.1 - 6 * dx || y[i] > 0.1 - 6 * dx;
-                if (!near_edge) tt.push_back(t[i]), ll.push_back(len[i]);
-            }
-            // Angle of the path: direction of the principal axis of the tip positions.
-            double angle = NAN;
-            if (px.size() >= 2) {
-                const double mx = std::accumulate(px.begin(), px.end(), 0.0) / px.size();
-                const double my = std::accumulate(py.begin(), py.end(), 0.0) / py.size();
-                double sxx = 0, syy = 0, sxy = 0;
-                for (std::size_t i = 0; i < px.size(); ++i)
-                    sxx += (px[i] - mx) * (px[i] - mx), syy += (py[i] - my) * (py[i] - my),
-                        sxy += (px[i] - mx) * (py[i] - my);
-                angle = 0.5 * std::atan2(2 * sxy, sxx - syy) * 180 / kPi;
-                if (angle < 0) angle += 180;
-                if (angle > 90) angle = 180 - angle; // from the notch line, whichever sense
-            }
+            const double angle = path.angle_deg, v = path.speed;
             Check ca = band_check("crack angle from the notch (deg)", name, angle, 63, 72,
                                   "experiment ≈ 70°, paper 68–70° (cases.md §2)", "issue 5 band");
             ca.run = imp;
             ca.figure = "damage";
             out.push_back(ca);
-            const double v = tt.size() >= 3 ? slope(tt, ll, false) : NAN;
             Check cv =
                 band_check("crack speed / c_R", name, v / ws.c_R, 0.55, 0.68,
                            fmt::format("paper ≈ 1725 m/s = 0.62 c_R (c_R = {:.1f} m/s)", ws.c_R),
                            "issue 5 band (XFEM 1800, DEM 1600 m/s)");
             cv.run = imp;
             out.push_back(cv);
-            Check cb =
-                upper_check("branched (secondary front flagged)", name,
-                            r->result["jintegral"]["tip"].value("branched", false) ? 1.0 : 0.0, 0.0,
-                            "experiment: one crack",
-                            "issue 5: secondary crack absent at the finest dx, or reported");
+            Check cb = upper_check("branched (secondary front flagged)", name,
+                                   path.branched ? 1.0 : 0.0, 0.0, "experiment: one crack",
+                                   "issue 5: secondary crack absent at the finest dx, or reported");
             cb.run = imp;
             out.push_back(cb);
         } else {
@@ -302,39 +214,9 @@ Case kalthoff() {
             out.push_back(missing("K_II(t) against deal.II", name, !fem ? "kw_fem" : sif));
             return out;
         }
-        // The finest deal.II run's K_II on its first ring.
-        const auto& fr = fem->result;
-        const std::string label = fr["final"]["label"];
-        std::vector<double> ft, fK;
-        for (const auto& run : fr["runs"])
-            if (run["label"] == label) {
-                ft = run["t"].get<std::vector<double>>();
-                fK = run["K_II"][0].get<std::vector<double>>();
-            }
-        const auto t = col(*ps, "time");
-        double peak = 0;
-        for (std::size_t i = 0; i < ft.size(); ++i)
-            if (ft[i] <= 25e-6) peak = std::max(peak, std::abs(fK[i]));
         const std::size_t n_contours = ps->result["jintegral"]["last"].size();
         for (std::size_t k = 0; k < n_contours; ++k) {
-            const auto K = col(*ps, fmt::format("J/contour{}/K_II", k));
-            double se = 0;
-            int n = 0;
-            for (std::size_t i = 0; i < t.size(); ++i) {
-                if (t[i] < 10e-6 || t[i] > 25e-6 || ft.size() < 2) continue;
-                // Linear interpolation of the FEM history at the PD time.
-                const auto it = std::lower_bound(ft.begin(), ft.end(), t[i]);
-                if (it == ft.begin() || it == ft.end()) continue;
-                const std::size_t j = std::size_t(it - ft.begin());
-                const double w = (t[i] - ft[j - 1]) / (ft[j] - ft[j - 1]);
-                const double kf = fK[j - 1] + w * (fK[j] - fK[j - 1]);
-                // The sign of K_II depends on the crack axes (the paper calls it arbitrary):
-                // compare magnitudes of the mode-II history.
-                const double d = std::abs(K[i]) - std::abs(kf);
-                se += d * d;
-                ++n;
-            }
-            const double rms = n ? std::sqrt(se / n) / peak : NAN;
+            const double rms = kalthoff_kii_error(*ps, *fem, k);
             const double side = ps->result["jintegral"]["last"][k]["side"].get<double>();
             Check ck = upper_check(
                 fmt::format("RMS |K_II| error 10–25 µs / peak, 2r = {:g} mm", side * 1e3), name,
@@ -357,9 +239,8 @@ Case kalthoff() {
 //   static: K_I/P(t) in the quasi-static limit against 2 sqrt(a/π) arcsin(b/a) = 0.7236 m^½.
 
 const std::vector<double> kRateT0 = {100e-3, 50e-3, 20e-3, 10e-3, 5e-3, 4e-3, 2e-3, 1e-3};
-std::string rate_run(double t0) {
-    return fmt::format("pc_rate_t0_{:g}ms", t0 * 1e3);
-}
+
+std::vector<StudyTable> pressurized_rate_table(const Runs& runs, Level level);
 
 Case pressurized() {
     Case c;
@@ -369,21 +250,11 @@ Case pressurized() {
     c.runs = [](Level level) {
         std::vector<RunSpec> r;
         const double dx = level == Level::Quick ? 0.1 : 0.05;
-        // J every 2 steps: the dip before the Rayleigh arrival (0.37 ms) needs samples.
-        r.push_back(pd("pc_t0_10ms", "pressurized_crack.toml", dx, 3,
-                       {{"solver.end_time", "4e-3"},
-                        {"jintegral.interval", "2"},
-                        {"output.history_interval", "2"}}));
-        // Loading-rate study (paper Fig. 18, Table 2): t0 = 100 … 1 ms, run past initiation
-        // (K_I ≈ 0.72 P(t) reaches K_Icr ≈ 1.5 MPa√m near P = 2 MPa, i.e. t ≈ 0.2 t0).
+        r.push_back(pressurized_dynamic_run(dx));
+        // Loading-rate study (paper Fig. 18, Table 2): t0 = 100 … 1 ms.
         if (level == Level::Full)
             for (double t0 : kRateT0)
-                r.push_back(pd(rate_run(t0), "pressurized_crack.toml", dx, 3,
-                               {{"load[0].t0", fmt::format("{:g}", t0)},
-                                {"solver.end_time", fmt::format("{:g}", 0.3 * t0 + 3e-3)},
-                                {"jintegral.interval", "5"},
-                                {"output.history_interval", "5"},
-                                {"output.field_interval", "2000"}}));
+                r.push_back(pressurized_rate_run(t0, dx));
         // Quasi-static reference of the same scene (FIRE), fracture off, at P0.
         r.push_back(pd("pc_static", "pressurized_crack.toml", dx, 3,
                        {{"solver.mode", "quasi_static"},
@@ -394,6 +265,7 @@ Case pressurized() {
                         {"solver.fire_max_iterations", "200000"}}));
         return r;
     };
+    c.tables = [](const Runs& runs, Level level) { return pressurized_rate_table(runs, level); };
     c.checks = [name = c.name](const Runs& runs, Level level) {
         std::vector<Check> out;
         const double dx = level == Level::Quick ? 0.1 : 0.05;
@@ -455,21 +327,19 @@ Case pressurized() {
             out.push_back(missing("static K_I/p", name, st));
         }
         if (level != Level::Full) return out;
-        // Rate study: K_Icr = K_I at initiation (the tip has advanced ≥ dx).
-        std::map<double, double> kcr;
-        for (double t0 : kRateT0) {
-            const RunOutcome* r = get(runs, pd_name(rate_run(t0), dx, 3));
-            if (!r) continue;
-            if (const auto i = initiation_row(*r, dx)) kcr[t0] = col(*r, "J/contour0/K_I")[*i];
-        }
+        // Rate study (paper Fig. 18, Table 2), metrics of pressurized_metrics.
+        std::map<double, PressurizedMetrics> pm;
+        for (double t0 : kRateT0)
+            if (const RunOutcome* r = get(runs, pressurized_rate_name(t0, dx)))
+                pm[t0] = pressurized_metrics(*r, dx);
         double lo = INFINITY, hi = -INFINITY;
-        for (const auto& [t0, k] : kcr)
-            if (t0 >= 10e-3) lo = std::min(lo, k), hi = std::max(hi, k);
+        for (const auto& [t0, p] : pm)
+            if (t0 >= 10e-3) lo = std::min(lo, p.K_Icr), hi = std::max(hi, p.K_Icr);
         out.push_back(upper_check("K_Icr spread over t0 >= 10 ms", name, (hi - lo) / lo, 0.05,
                                   "paper §4: K_Icr insensitive to rate while t_i > ~1 ms",
                                   "issue 5: within 5 % across t0 >= 10 ms"));
-        const double fast = kcr.count(1e-3) ? kcr[1e-3] : NAN,
-                     slow = kcr.count(10e-3) ? kcr[10e-3] : NAN;
+        const double fast = pm.count(1e-3) ? pm[1e-3].K_Icr : NAN,
+                     slow = pm.count(10e-3) ? pm[10e-3].K_Icr : NAN;
         Check up{"K_Icr(t0 = 1 ms) / K_Icr(t0 = 10 ms)",
                  name,
                  fast / slow,
@@ -480,9 +350,78 @@ Case pressurized() {
                  "issue 5: at least 20 % higher"};
         up.pass = std::isfinite(fast / slow) && fast / slow >= 1.2;
         out.push_back(up);
+        double klo = INFINITY, khi = -INFINITY, ksum = 0;
+        int kn = 0;
+        for (const auto& [t0, p] : pm)
+            if (std::isfinite(p.K_Id))
+                klo = std::min(klo, p.K_Id), khi = std::max(khi, p.K_Id), ksum += p.K_Id, ++kn;
+        out.push_back(upper_check("mean K_Id spread over the rates / mean", name,
+                                  kn >= 2 ? (khi - klo) / (ksum / kn) : NAN, 0.10,
+                                  "paper §4: the running K_Id is insensitive to rate",
+                                  "issue 5: within 10 % across rates"));
+        // Speed rises with rate: the slowest rate's speed below the fastest unbranched one's.
+        double v_slow = NAN, v_fast = NAN;
+        for (const auto& [t0, p] : pm) // ascending t0: fastest loading first
+            if (std::isfinite(p.speed)) {
+                if (!std::isfinite(v_fast)) v_fast = p.speed;
+                v_slow = p.speed;
+            }
+        Check sp{"crack speed, fastest / slowest loading",
+                 name,
+                 v_fast / v_slow,
+                 1.0,
+                 "paper §4, Table 2: 360 m/s at 0.1 MPa/ms to ≈ 0.55 c_R at 2.5 MPa/ms",
+                 1.0,
+                 "lower",
+                 "issue 5: speed rises with rate"};
+        sp.pass = std::isfinite(v_fast / v_slow) && v_fast > v_slow;
+        out.push_back(sp);
+        double slowest_branched = NAN; // the lowest rate P0/t0 at which the crack branches
+        for (const auto& [t0, p] : pm)
+            if (p.branched) slowest_branched = 10e6 / t0 / 1e9;
+        Check bc{"lowest loading rate with branching (MPa/ms)",
+                 name,
+                 slowest_branched,
+                 2.5,
+                 "paper §4: branching above 2.5 MPa/ms",
+                 0,
+                 "report",
+                 "issue 5: branching reported above a rate (reported, no tolerance)"};
+        bc.pass = std::isfinite(slowest_branched);
+        bc.note = "pass = branching was detected and reported at some rate";
+        out.push_back(bc);
         return out;
     };
     return c;
+}
+
+/// The paper's Table 2 for the rate runs (full campaign only).
+std::vector<StudyTable> pressurized_rate_table(const Runs& runs, Level level) {
+    if (level != Level::Full) return {};
+    const double dx = 0.05;
+    StudyTable t{"rate_study",
+                 "Pressurized crack: loading rate (paper Fig. 18, Table 2; dx = 0.05 m)",
+                 "PD J-integral and tracker",
+                 "P0/t0 (MPa/ms)",
+                 {"first bond (ms)", "t_i (ms)", "Δt_f (ms)", "K_Icr (MPa√m)", "mean K_Id (MPa√m)",
+                  "speed (m/s)", "branch flag (ms)"},
+                 {},
+                 "initiation found and a single front over the run"};
+    for (double t0 : kRateT0) {
+        StudyTable::Row row{fmt::format("{:g}", 10e6 / t0 / 1e9), {}, false, ""};
+        if (const RunOutcome* r = get(runs, pressurized_rate_name(t0, dx))) {
+            const PressurizedMetrics p = pressurized_metrics(*r, dx);
+            row.values = {p.t_first_bond * 1e3, p.t_init * 1e3, p.dt_f * 1e3,    p.K_Icr / 1e6,
+                          p.K_Id / 1e6,         p.speed,        p.t_branch * 1e3};
+            row.works = std::isfinite(p.t_init) && !p.branched;
+            row.note = p.branched ? "branched" : "";
+        } else {
+            row.values.assign(7, NAN);
+            row.note = "run missing or failed";
+        }
+        t.rows.push_back(row);
+    }
+    return {t};
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -520,64 +459,22 @@ Case centre_crack() {
     return c;
 }
 
-// ---------------------------------------------------------------------------------------------
-// Stability of the time step (issue 7): the elastic block at Δt = f × the computed limit for
-// f from 0.5 to 1.3; a run "blows up" when it stops on NaN/Inf or on the energy bound.
-
-const std::vector<double> kStepFactors = {0.5,  0.8,  0.9, 0.95, 0.98, 1.0,
-                                          1.02, 1.05, 1.1, 1.2,  1.3};
-
-std::string step_run(double f) {
-    return fmt::format("stability_dt_{:g}", f);
-}
-
-Case stability_time_step() {
-    Case c;
-    c.name = "stability_time_step";
-    c.description = "Where velocity Verlet blows up: Δt = f × the computed stable limit (issue 7)";
-    c.runs = [](Level) {
-        std::vector<RunSpec> r;
-        for (double f : kStepFactors)
-            r.push_back({step_run(f),
-                         RunSpec::Method::PD,
-                         "elastic_block.toml",
-                         {{"solver.safety", fmt::format("{:g}", f)}, {"solver.end_time", "6e-5"}},
-                         1e-3,
-                         3});
-        return r;
-    };
-    c.checks = [name = c.name](const Runs& runs, Level) {
-        std::vector<Check> out;
-        double largest_stable = 0, smallest_unstable = INFINITY;
-        for (double f : kStepFactors) {
-            auto it = runs.find(step_run(f));
-            if (it == runs.end() || !it->second.result.is_object()) continue;
-            const std::string st = it->second.result.value("status", "");
-            if (st == "completed")
-                largest_stable = std::max(largest_stable, f);
-            else if (st == "failed")
-                smallest_unstable = std::min(smallest_unstable, f);
-        }
-        Check a = band_check("largest stable Δt / computed limit", name, largest_stable, 0.95, 1.0,
-                             "the limit 2/sqrt(λ_max) (physics.md §4)",
-                             "stable up to the limit: the Lanczos estimate is from below");
-        a.note += "; runs of 6e-5 s";
-        out.push_back(a);
-        Check b =
-            band_check("smallest unstable Δt / computed limit", name, smallest_unstable, 1.0, 1.05,
-                       "the limit 2/sqrt(λ_max) (physics.md §4)",
-                       "blows up just above the limit (the top mode grows by |z| > 1 per step)");
-        out.push_back(b);
-        return out;
-    };
-    return c;
-}
-
 } // namespace
 
 const std::vector<Case>& cases() {
-    static const std::vector<Case> all = {edge_crack(), kalthoff(), pressurized(), centre_crack(),
-                                          stability_time_step()};
+    static const std::vector<Case> all = {edge_crack(),
+                                          kalthoff(),
+                                          pressurized(),
+                                          centre_crack(),
+                                          stability_time_step(),
+                                          stability_horizon(),
+                                          stability_contour_size(),
+                                          stability_rate(),
+                                          stability_fem(),
+                                          tip_weakening_study(),
+                                          stiff_material_study(),
+                                          absorbing_box_study(),
+                                          dimension_study()};
     return all;
 }
 

@@ -1,0 +1,205 @@
+#include "verification/cases/case_support.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include <fmt/format.h>
+
+namespace perisif::verification {
+
+Check missing(const std::string& name, const std::string& case_name, const std::string& run) {
+    Check c{name, case_name, NAN, NAN, "run " + run, 0, "relative", "the run did not complete"};
+    c.pass = false;
+    c.run = run;
+    c.note = "run missing or failed";
+    return c;
+}
+
+const RunOutcome* get(const Runs& runs, const std::string& name) {
+    auto it = runs.find(name);
+    return it != runs.end() && it->second.ok ? &it->second : nullptr;
+}
+
+std::vector<double> col(const RunOutcome& r, const std::string& name) {
+    return r.history().column(name);
+}
+
+double slope(const std::vector<double>& x, const std::vector<double>& y, bool origin) {
+    const std::size_t n = x.size();
+    if (n == 0) return NAN;
+    double mx = 0, my = 0;
+    if (!origin) {
+        mx = std::accumulate(x.begin(), x.end(), 0.0) / n;
+        my = std::accumulate(y.begin(), y.end(), 0.0) / n;
+    }
+    double sxy = 0, sxx = 0;
+    for (std::size_t i = 0; i < n; ++i)
+        sxy += (x[i] - mx) * (y[i] - my), sxx += (x[i] - mx) * (x[i] - mx);
+    return sxx > 0 ? sxy / sxx : NAN;
+}
+
+std::string pd_name(const std::string& base, double dx, double m) {
+    return fmt::format("{}_dx{:g}mm_m{:g}", base, dx * 1e3, m);
+}
+
+RunSpec pd(const std::string& base, const std::string& scene, double dx, double m,
+           std::vector<Override> extra) {
+    RunSpec r{pd_name(base, dx, m), RunSpec::Method::PD, scene, {}, dx, m};
+    r.overrides = {{"discretization.dx", fmt::format("{:.17g}", dx)},
+                   {"discretization.m", fmt::format("{:g}", m)}};
+    for (auto& o : extra)
+        r.overrides.push_back(o);
+    return r;
+}
+
+std::optional<std::size_t> initiation_row(const RunOutcome& r, double dx) {
+    const auto& len = r.history().column("tip/length");
+    for (std::size_t i = 0; i < len.size(); ++i)
+        if (len[i] >= dx * (1 - 1e-9)) return i;
+    return std::nullopt;
+}
+
+std::vector<double> contour_sides(const RunOutcome& r) {
+    std::vector<double> s;
+    if (r.result.contains("jintegral") && r.result["jintegral"].contains("last"))
+        for (const auto& c : r.result["jintegral"]["last"])
+            s.push_back(c["side"].get<double>());
+    return s;
+}
+
+double k_over_sigma(const RunOutcome& r, std::size_t k, double sigma_unit) {
+    const auto lf = col(r, "load_factor"), broken = col(r, "bonds_broken");
+    const auto K = col(r, fmt::format("J/contour{}/K_I", k));
+    const auto valid = col(r, fmt::format("J/contour{}/valid", k));
+    std::vector<double> s, kk;
+    for (std::size_t i = 0; i < lf.size(); ++i)
+        if (lf[i] > 0 && broken[i] == 0 && valid[i] == 1)
+            s.push_back(lf[i] * sigma_unit), kk.push_back(K[i]);
+    return slope(s, kk, true);
+}
+
+CrackPath kalthoff_path(const RunOutcome& r, double dx) {
+    CrackPath p;
+    const auto t = col(r, "time"), len = col(r, "tip/length"), x = col(r, "tip/x"),
+               y = col(r, "tip/y");
+    const std::size_t i0 = initiation_row(r, dx).value_or(t.size());
+    if (i0 < t.size()) p.t_init = t[i0];
+    std::vector<double> px, py, tt, ll;
+    for (std::size_t i = i0; i < t.size(); ++i) {
+        if (len[i] <= 0.020) px.push_back(x[i]), py.push_back(y[i]);
+        const bool near_edge = x[i] > 0.1 - 6 * dx || y[i] > 0.1 - 6 * dx;
+        if (!near_edge) tt.push_back(t[i]), ll.push_back(len[i]);
+    }
+    if (px.size() >= 2) {
+        const double mx = std::accumulate(px.begin(), px.end(), 0.0) / px.size();
+        const double my = std::accumulate(py.begin(), py.end(), 0.0) / py.size();
+        double sxx = 0, syy = 0, sxy = 0;
+        for (std::size_t i = 0; i < px.size(); ++i)
+            sxx += (px[i] - mx) * (px[i] - mx), syy += (py[i] - my) * (py[i] - my),
+                sxy += (px[i] - mx) * (py[i] - my);
+        double a = 0.5 * std::atan2(2 * sxy, sxx - syy) * 180 / kPi;
+        if (a < 0) a += 180;
+        if (a > 90) a = 180 - a; // from the notch line, whichever sense
+        p.angle_deg = a;
+    }
+    if (tt.size() >= 3) p.speed = slope(tt, ll, false);
+    p.branched = r.result["jintegral"]["tip"].value("branched", false);
+    return p;
+}
+
+double kalthoff_kii_error(const RunOutcome& pd, const RunOutcome& fem, std::size_t k) {
+    const auto& fr = fem.result;
+    const std::string label = fr["final"]["label"];
+    std::vector<double> ft, fK;
+    for (const auto& run : fr["runs"])
+        if (run["label"] == label) {
+            ft = run["t"].get<std::vector<double>>();
+            fK = run["K_II"][0].get<std::vector<double>>();
+        }
+    double peak = 0;
+    for (std::size_t i = 0; i < ft.size(); ++i)
+        if (ft[i] <= 25e-6) peak = std::max(peak, std::abs(fK[i]));
+    const auto t = col(pd, "time");
+    const auto K = col(pd, fmt::format("J/contour{}/K_II", k));
+    const auto valid = col(pd, fmt::format("J/contour{}/valid", k));
+    double se = 0;
+    int n = 0;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+        if (t[i] < 10e-6 || t[i] > 25e-6 || ft.size() < 2) continue;
+        if (valid[i] != 1) return NAN; // an invalid contour is never silently used
+        const auto it = std::lower_bound(ft.begin(), ft.end(), t[i]);
+        if (it == ft.begin() || it == ft.end()) continue;
+        const std::size_t j = std::size_t(it - ft.begin());
+        const double w = (t[i] - ft[j - 1]) / (ft[j] - ft[j - 1]);
+        const double kf = fK[j - 1] + w * (fK[j] - fK[j - 1]);
+        const double d = std::abs(K[i]) - std::abs(kf);
+        se += d * d;
+        ++n;
+    }
+    return n && peak > 0 ? std::sqrt(se / n) / peak : NAN;
+}
+
+} // namespace perisif::verification
+
+namespace perisif::verification {
+
+PressurizedMetrics pressurized_metrics(const RunOutcome& r, double dx) {
+    PressurizedMetrics p;
+    const auto t = col(r, "time"), broken = col(r, "bonds_broken"), K = col(r, "J/contour0/K_I"),
+               valid = col(r, "J/contour0/valid"), len = col(r, "tip/length"),
+               br = col(r, "tip/branched");
+    for (std::size_t i = 0; i < t.size(); ++i)
+        if (broken[i] > 0) {
+            p.t_first_bond = t[i];
+            break;
+        }
+    std::size_t end = t.size();
+    for (std::size_t i = 0; i < t.size(); ++i)
+        if (br[i] == 1) {
+            p.branched = true, p.t_branch = t[i], end = i;
+            break;
+        }
+    const auto i0 = initiation_row(r, dx);
+    if (!i0) return p;
+    p.t_init = t[*i0];
+    p.dt_f = p.t_init - p.t_first_bond;
+    p.K_Icr = K[*i0];
+    std::vector<double> tt, ll;
+    double sum = 0;
+    for (std::size_t i = *i0; i < end; ++i)
+        if (t[i] >= p.t_init + 0.2e-3 && valid[i] == 1)
+            tt.push_back(t[i]), ll.push_back(len[i]), sum += K[i];
+    if (!tt.empty()) p.K_Id = sum / tt.size();
+    if (tt.size() >= 3) p.speed = slope(tt, ll, false);
+    return p;
+}
+
+} // namespace perisif::verification
+
+namespace perisif::verification {
+
+RunSpec pressurized_dynamic_run(double dx, std::vector<Override> extra, const std::string& base) {
+    std::vector<Override> o = {
+        {"solver.end_time", "4e-3"}, {"jintegral.interval", "2"}, {"output.history_interval", "2"}};
+    o.insert(o.end(), extra.begin(), extra.end());
+    return pd(base, "pressurized_crack.toml", dx, 3, o);
+}
+
+std::string pressurized_rate_name(double t0, double dx, const std::string& base) {
+    return pd_name(fmt::format("{}_t0_{:g}ms", base, t0 * 1e3), dx, 3);
+}
+
+RunSpec pressurized_rate_run(double t0, double dx, std::vector<Override> extra,
+                             const std::string& base) {
+    std::vector<Override> o = {{"load[0].t0", fmt::format("{:g}", t0)},
+                               {"solver.end_time", fmt::format("{:g}", 0.3 * t0 + 3e-3)},
+                               {"jintegral.interval", "5"},
+                               {"output.history_interval", "5"},
+                               {"output.field_interval", "2000"}};
+    o.insert(o.end(), extra.begin(), extra.end());
+    RunSpec r = pd(fmt::format("{}_t0_{:g}ms", base, t0 * 1e3), "pressurized_crack.toml", dx, 3, o);
+    return r;
+}
+
+} // namespace perisif::verification

@@ -1,0 +1,91 @@
+#pragma once
+// What the case definitions (cases.cpp) and the studies (verification/studies/) share: run
+// naming and lookup, and every metric written once (initiation, K/σ, crack path angle and
+// speed, the K_II(t) error against deal.II). docs/verification.md repeats the definitions.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "verification/cases/campaign.hpp"
+
+namespace perisif::verification {
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// A failing check for a run that is missing or failed, so that nothing passes silently.
+Check missing(const std::string& name, const std::string& case_name, const std::string& run);
+/// The run if it completed, else null.
+const RunOutcome* get(const Runs& runs, const std::string& name);
+std::vector<double> col(const RunOutcome& r, const std::string& name);
+/// Least-squares slope of y against x (through the origin when `origin`).
+double slope(const std::vector<double>& x, const std::vector<double>& y, bool origin);
+
+std::string pd_name(const std::string& base, double dx, double m);
+/// A peridynamic run of `scene` at spacing dx and horizon ratio m, named pd_name(base, dx, m).
+RunSpec pd(const std::string& base, const std::string& scene, double dx, double m,
+           std::vector<Override> extra = {});
+
+/// Initiation: the first history row at which the tracked tip has advanced at least one lattice
+/// spacing beyond the notch tip.
+std::optional<std::size_t> initiation_row(const RunOutcome& r, double dx);
+
+/// The contour sides 2r (m) of a run, in history order (contour0, contour1, …).
+std::vector<double> contour_sides(const RunOutcome& r);
+
+/// Quasi-static edge crack: K_I/σ of contour k, the least-squares slope through the origin of
+/// K_I against σ = load_factor × sigma_unit over the valid load steps before any bond breaks.
+double k_over_sigma(const RunOutcome& r, std::size_t k, double sigma_unit);
+
+/// Kalthoff–Winkler crack path (fracture on), each quantity defined here once:
+///   initiation: initiation_row;
+///   angle:      from the notch direction (+x), of the principal axis of the tip positions over
+///               the first 20 mm of growth;
+///   speed:      least-squares slope of tip path length against time from initiation, leaving
+///               out the samples with the tip within 6 dx of the boundary (box = 0.1 m);
+///   branched:   the tracker flagged a second front.
+struct CrackPath {
+    double t_init = NAN, angle_deg = NAN, speed = NAN;
+    bool branched = false;
+};
+CrackPath kalthoff_path(const RunOutcome& r, double dx);
+
+/// RMS over [10, 25] µs of |K_II(PD, contour k)| − |K_II(deal.II finest, first ring)|, over the
+/// peak |K_II(deal.II)| up to 25 µs (the sign of K_II depends on the crack axes).
+double kalthoff_kii_error(const RunOutcome& pd, const RunOutcome& fem, std::size_t k);
+
+} // namespace perisif::verification
+
+namespace perisif::verification {
+
+/// Pressurized crack (cases.md §3), each quantity defined here once:
+///   first bond:  the first history row with a broken bond;
+///   initiation:  initiation_row; Δt_f = t_i − t_first bond; K_Icr = K_I (contour 0) at t_i;
+///   window:      the running phase, from t_i + 0.2 ms to the first branching flag (or the end),
+///                valid contours only;
+///   K_Id:        mean K_I over the window; speed: least-squares slope of the tip path length
+///                against time over the window;
+///   branched:    the tracker flagged a second front (first time: t_branch).
+struct PressurizedMetrics {
+    double t_first_bond = NAN, t_init = NAN, dt_f = NAN, K_Icr = NAN, K_Id = NAN, speed = NAN;
+    double t_branch = NAN;
+    bool branched = false;
+};
+PressurizedMetrics pressurized_metrics(const RunOutcome& r, double dx);
+
+} // namespace perisif::verification
+
+namespace perisif::verification {
+
+/// The pressurized-crack runs shared by the case and its studies (one definition each):
+/// the dynamic run at t0 = 10 ms to 4 ms with J every 2 steps (the dip before the Rayleigh
+/// arrival at 0.37 ms needs samples) ...
+RunSpec pressurized_dynamic_run(double dx, std::vector<Override> extra = {},
+                                const std::string& base = "pc_t0_10ms");
+/// ... and a rate run ramped over t0, run to 0.3 t0 + 3 ms (past initiation: K_I ≈ 0.72 P(t)
+/// reaches K_Icr ≈ 1.5 MPa√m near P = 2 MPa, i.e. t ≈ 0.2 t0), J every 5 steps.
+RunSpec pressurized_rate_run(double t0, double dx, std::vector<Override> extra = {},
+                             const std::string& base = "pc_rate");
+/// Its run name: "<base>_t0_<t0 in ms>ms_dx<dx in mm>mm_m3".
+std::string pressurized_rate_name(double t0, double dx, const std::string& base = "pc_rate");
+
+} // namespace perisif::verification

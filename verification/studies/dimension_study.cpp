@@ -1,0 +1,127 @@
+// The 2D plane-strain model against the 3D periodic slab (the paper's own setting: LAMMPS, a
+// simple cubic lattice, 2m + 1 layers, periodic in z), on the Kalthoff–Winkler SIF scene at
+// dx = 1 mm, fracture off, 0–30 µs: the same K_II(t) within 2 % (issue 5), and what the 2D
+// saves (wall time, memory, particles and bonds).
+//   K_II difference: RMS over 10–25 µs of |K_II(3D)| − |K_II(2D)| over the peak |K_II(2D)|, on
+//   each contour, the 2D history interpolated at the 3D times; both also against deal.II
+//   (kalthoff_kii_error).
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "verification/cases/case_support.hpp"
+#include "verification/studies/studies.hpp"
+
+namespace perisif::verification {
+namespace {
+
+constexpr double kDx = 1e-3;
+
+RunSpec slab_run(int dim) {
+    std::vector<Override> o = {{"solver.end_time", "30e-6"},
+                               {"fracture.enabled", "false"},
+                               {"jintegral.contours", "[7.5e-3, 15e-3]"},
+                               {"jintegral.interval", "5"},
+                               {"output.history_interval", "5"}};
+    if (dim == 3) {
+        // 2m + 1 = 7 layers of dx: the horizon fits through the periodic thickness once.
+        o.push_back({"discretization.dimension", "3"});
+        o.push_back({"discretization.periodic_z", "true"});
+        o.push_back({"discretization.layers_z", "7"});
+        o.push_back({"geometry.size", "[0.1, 0.1, 0.007]"});
+    }
+    return pd(dim == 3 ? "kw_sif_3d" : "kw_sif_2d", "kalthoff_winkler.toml", kDx, 3, o);
+}
+
+double kii_difference(const RunOutcome& a, const RunOutcome& ref, std::size_t k) {
+    const auto ta = col(a, "time"), tr = col(ref, "time");
+    const auto Ka = col(a, fmt::format("J/contour{}/K_II", k)),
+               Kr = col(ref, fmt::format("J/contour{}/K_II", k));
+    double peak = 0;
+    for (std::size_t i = 0; i < tr.size(); ++i)
+        if (tr[i] <= 25e-6) peak = std::max(peak, std::abs(Kr[i]));
+    double se = 0;
+    int n = 0;
+    for (std::size_t i = 0; i < ta.size(); ++i) {
+        if (ta[i] < 10e-6 || ta[i] > 25e-6) continue;
+        const auto it = std::lower_bound(tr.begin(), tr.end(), ta[i]);
+        if (it == tr.begin() || it == tr.end()) continue;
+        const std::size_t j = std::size_t(it - tr.begin());
+        const double w = (ta[i] - tr[j - 1]) / (tr[j] - tr[j - 1]);
+        const double d = std::abs(Ka[i]) - std::abs(Kr[j - 1] + w * (Kr[j] - Kr[j - 1]));
+        se += d * d, ++n;
+    }
+    return n && peak > 0 ? std::sqrt(se / n) / peak : NAN;
+}
+
+} // namespace
+
+Case dimension_study() {
+    Case c;
+    c.name = "plane_strain_vs_slab";
+    c.description = "Kalthoff–Winkler K_II(t): 2D plane strain against the 3D periodic slab";
+    c.levels = {Level::Full};
+    c.runs = [](Level) {
+        return std::vector<RunSpec>{
+            slab_run(2),
+            slab_run(3),
+            {"kw_fem", RunSpec::Method::FemKalthoff, "kalthoff_winkler.toml", {}, 0, 0}};
+    };
+    c.checks = [name = c.name](const Runs& runs, Level) {
+        std::vector<Check> out;
+        const std::string n2 = pd_name("kw_sif_2d", kDx, 3), n3 = pd_name("kw_sif_3d", kDx, 3);
+        const RunOutcome *r2 = get(runs, n2), *r3 = get(runs, n3);
+        if (!r2 || !r3) return std::vector<Check>{missing("2D vs 3D", name, !r2 ? n2 : n3)};
+        const auto sides = contour_sides(*r2);
+        for (std::size_t k = 0; k < sides.size(); ++k) {
+            Check ch = upper_check(
+                fmt::format("|K_II| 3D slab vs 2D, RMS 10–25 µs / peak, 2r = {:g} mm",
+                            sides[k] * 1e3),
+                name, kii_difference(*r3, *r2, k), 0.02, "the 2D plane-strain run (kw_sif_2d)",
+                "issue 5: both give the same K within 2 %");
+            ch.run = n3;
+            ch.note = fmt::format(
+                "3D/2D wall time {:.1f}, peak memory {:.1f}",
+                r3->result.value("wall_time_s", NAN) / r2->result.value("wall_time_s", NAN),
+                r3->result.value("peak_rss_bytes", NAN) / r2->result.value("peak_rss_bytes", NAN));
+            out.push_back(ch);
+        }
+        return out;
+    };
+    c.tables = [](const Runs& runs, Level) {
+        StudyTable t{"plane_strain_vs_slab",
+                     "2D plane strain and the 3D periodic slab (Kalthoff–Winkler, dx = 1 mm)",
+                     "PD J-integral",
+                     "model",
+                     {"particles", "bonds", "wall time (s)", "peak RSS (MB)",
+                      "|K_II| error vs deal.II, 2r = 7.5 mm (%)", "|K_II| 3D vs 2D (%)"},
+                     {},
+                     "|K_II| within 10 % of deal.II; 3D within 2 % of 2D"};
+        const RunOutcome* fem = get(runs, "kw_fem");
+        const RunOutcome* r2 = get(runs, pd_name("kw_sif_2d", kDx, 3));
+        for (int dim : {2, 3}) {
+            const std::string n = pd_name(dim == 3 ? "kw_sif_3d" : "kw_sif_2d", kDx, 3);
+            StudyTable::Row row{dim == 3 ? "3D slab (7 layers)" : "2D plane strain", {}, false, ""};
+            if (const RunOutcome* r = get(runs, n)) {
+                const double ef = fem ? kalthoff_kii_error(*r, *fem, 0) : NAN;
+                const double e2 = dim == 3 && r2 ? kii_difference(*r, *r2, 0) : 0.0;
+                row.values = {r->result["model"].value("particles", NAN),
+                              r->result["model"].value("bonds", NAN),
+                              r->result.value("wall_time_s", NAN),
+                              r->result.value("peak_rss_bytes", NAN) / 1e6,
+                              100 * ef,
+                              100 * e2};
+                row.works = ef < 0.10 && e2 < 0.02;
+            } else {
+                row.values.assign(6, NAN);
+                row.note = "run missing or failed";
+            }
+            t.rows.push_back(row);
+        }
+        return std::vector<StudyTable>{t};
+    };
+    return c;
+}
+
+} // namespace perisif::verification
