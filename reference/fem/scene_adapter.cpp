@@ -204,8 +204,22 @@ Region region_of(const Scene& s, const std::string& set_name, const std::string&
         r.point = {ps->point[0], ps->point[1]};
         r.normal = {ps->normal[0], ps->normal[1]};
         break;
+    case ParticleSet::Kind::Face: {
+        // The body face itself, within the set's box.
+        r.kind = Region::Kind::Box;
+        const auto& g = s.geometry;
+        r.min = {std::max(ps->min[0], g.origin[0]), std::max(ps->min[1], g.origin[1])};
+        r.max = {std::min(ps->max[0], g.origin[0] + g.size[0]),
+                 std::min(ps->max[1], g.origin[1] + g.size[1])};
+        const int a = ps->face_axis;
+        if (a > 1) scene_fail(s, key, "the deal.II references are 2D: no z face");
+        const double at = ps->face_sign < 0 ? g.origin[a] : g.origin[a] + g.size[a];
+        r.min[a] = r.max[a] = at;
+        break;
+    }
     case ParticleSet::Kind::NotchFace:
-        scene_fail(s, key, "the deal.II references take loads on box or half-plane sets only");
+        scene_fail(s, key,
+                   "the deal.II references take loads on box, face or half-plane sets only");
     }
     return r;
 }

@@ -22,6 +22,17 @@ std::vector<std::size_t> select_set(const Model& m, const Scene& scene, const Pa
             for (int a = 0; a < m.dim(); ++a)
                 in = in && x[a] >= set.min[a] - tol && x[a] <= set.max[a] + tol;
             break;
+        case ParticleSet::Kind::Face: {
+            // The layer index from the face: 0 for the particles at (½)dx from it.
+            const int a = set.face_axis;
+            const int n = a == 0 ? m.lat.nx : a == 1 ? m.lat.ny : m.lat.nz;
+            const long q = std::lround((x[a] - m.lat.origin[a]) / m.lat.dx - 0.5);
+            const long from_face = set.face_sign < 0 ? q : n - 1 - q;
+            in = from_face < set.layers;
+            for (int b = 0; b < m.dim(); ++b)
+                in = in && x[b] >= set.min[b] - tol && x[b] <= set.max[b] + tol;
+            break;
+        }
         case ParticleSet::Kind::HalfPlane: {
             double s = 0;
             for (int a = 0; a < m.dim(); ++a)

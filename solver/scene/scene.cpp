@@ -615,9 +615,24 @@ Scene read(const toml::table& root, const std::string& file,
         mat.influence = s.choice<Influence>(
             "influence", "inverse_length",
             {{"inverse_length", Influence::InverseLength}, {"constant", Influence::Constant}});
-        mat.partial_volume = s.choice<PartialVolume>(
-            "partial_volume", "lammps",
-            {{"lammps", PartialVolume::Lammps}, {"none", PartialVolume::None}});
+        // Default by measurement (docs/solver.md, "Partial volumes"): the deviatoric response to
+        // a uniaxial strain along a lattice axis, against the classical one at m = 3, is
+        // −0.5 % (linear rule) and +2.4 % (exact) on the square lattice, but −8.8 % (linear)
+        // and +1.0 % (exact) on the simple cubic one.
+        mat.partial_volume =
+            s.choice<PartialVolume>("partial_volume", d.dimension == 3 ? "exact" : "lammps",
+                                    {{"lammps", PartialVolume::Lammps},
+                                     {"exact", PartialVolume::Exact},
+                                     {"none", PartialVolume::None}});
+        // Exact partial volumes bond to every layer whose cell the ball cuts: |k| < m + ½.
+        if (mat.partial_volume == PartialVolume::Exact && d.dimension == 3 && d.periodic_z) {
+            const int reach = static_cast<int>(std::ceil(d.m + 0.5 - 1e-10)) - 1;
+            if (d.layers_z < 2 * reach + 1)
+                sd.fail("layers_z",
+                        fmt::format("a periodic slab with exact partial volumes needs at least "
+                                    "2·(ceil(δ/dx + ½) − 1) + 1 = {} layers, got {}",
+                                    2 * reach + 1, d.layers_z));
+        }
         mat.surface_correction =
             s.choice<SurfaceCorrection>("surface_correction", "none",
                                         {{"none", SurfaceCorrection::None},
@@ -635,6 +650,7 @@ Scene read(const toml::table& root, const std::string& file,
         ps.kind = s.choice<ParticleSet::Kind>("kind", std::nullopt,
                                               {{"box", ParticleSet::Kind::Box},
                                                {"half_plane", ParticleSet::Kind::HalfPlane},
+                                               {"face", ParticleSet::Kind::Face},
                                                {"notch_face", ParticleSet::Kind::NotchFace}});
         switch (ps.kind) {
         case ParticleSet::Kind::Box: {
@@ -646,6 +662,23 @@ Scene read(const toml::table& root, const std::string& file,
                 if (ps.max[a] < g.origin[a] || ps.min[a] > g.origin[a] + g.size[a])
                     s.fail("min", "the box does not intersect the body");
             }
+            break;
+        }
+        case ParticleSet::Kind::Face: {
+            std::vector<std::string> faces = {"-x", "+x", "-y", "+y"};
+            if (dim == 3) faces.insert(faces.end(), {"-z", "+z"});
+            const std::string f = s.string("face", std::nullopt);
+            if (std::find(faces.begin(), faces.end(), f) == faces.end())
+                s.fail("face", fmt::format("unknown face '{}'{}; known: {}", f,
+                                           suggestion(f, faces), join(faces)));
+            ps.face_axis = f[1] - 'x';
+            ps.face_sign = f[0] == '-' ? -1 : 1;
+            ps.layers = static_cast<int>(s.integer("layers", 1, 1, 1000000));
+            const double big = 1e300;
+            ps.min = vec(s.numbers("min", std::vector<double>(dim, -big), dim, dim), -big);
+            ps.max = vec(s.numbers("max", std::vector<double>(dim, big), dim, dim), big);
+            for (std::size_t a = 0; a < dim; ++a)
+                if (ps.min[a] > ps.max[a]) s.fail("max", "expected max >= min in every direction");
             break;
         }
         case ParticleSet::Kind::HalfPlane: {

@@ -60,7 +60,10 @@ struct Discretization {
 };
 
 enum class Influence { InverseLength, Constant }; ///< ω = 1/|ξ| (LAMMPS) or ω = 1
-enum class PartialVolume { None, Lammps };
+/// How the cells cut by the horizon count: None (whole or nothing by the centre), Lammps (the
+/// linear rule on |ξ| ≤ δ) or Exact (the area/volume of each cell inside the ball, cells whose
+/// centre lies beyond δ included).
+enum class PartialVolume { None, Lammps, Exact };
 enum class SurfaceCorrection { None, BondCount, Volume };
 
 struct Material {
@@ -82,12 +85,15 @@ struct Fracture {
 };
 
 /// A named particle set. Box: min/max corners; half-plane: point + outward normal (particles with
-/// (x - point)·normal >= 0); notch face: the layer of particles next to one face of a notch,
-/// optionally restricted to |s - s_mid| <= half_length along the notch.
+/// (x - point)·normal >= 0); face: the first `layers` particle layers at a face of the body
+/// whatever dx is, optionally within the min/max box; notch face: the layer of particles next
+/// to one face of a notch, optionally restricted to |s - s_mid| <= half_length along the notch.
 struct ParticleSet {
     std::string name;
-    enum class Kind { Box, HalfPlane, NotchFace } kind = Kind::Box;
+    enum class Kind { Box, HalfPlane, Face, NotchFace } kind = Kind::Box;
     Vec3 min{}, max{};
+    int face_axis = 0, face_sign = -1; ///< face: axis 0–2 and the side (−1: "-x", +1: "+x")
+    int layers = 1;
     Vec3 point{}, normal{};
     std::string notch;
     enum class Side { Upper, Lower, Both } side = Side::Both;

@@ -62,7 +62,7 @@ class PatchTest : public ::testing::TestWithParam<PatchCase> {};
 
 TEST_P(PatchTest, HomogeneousStrainGivesClassicalFields) {
     const auto pc = GetParam();
-    const int n = pc.dim == 2 ? 30 : 18;
+    const int n = pc.dim == 2 ? 30 : 22; // 3D: exact partial volumes reach δ + 0.87 dx
     const double dx = 1e-3;
     // 3D without periodicity: a homogeneous ε_zz or ε_xz is not periodic in z.
     Model m =
@@ -108,6 +108,13 @@ TEST_P(PatchTest, HomogeneousStrainGivesClassicalFields) {
     // 15 vs 8, or K vs κ', changes W by > 10 %).
     EXPECT_LT(worst_W, 0.03) << "strain energy vs classical";
     EXPECT_LT(worst_s, 0.03) << "partial stress vs classical";
+    // The 3D default, exact partial volumes, makes the cubic lattice's fourth moment nearly
+    // isotropic (anisotropy 1.012 against 0.907 with the linear rule): measured 0.26 % / 0.34 %
+    // here, against 2.3 % / 2.9 % with the linear rule.
+    if (pc.dim == 3) {
+        EXPECT_LT(worst_W, 0.01);
+        EXPECT_LT(worst_s, 0.01);
+    }
     RecordProperty("worst_W_rel_error", std::to_string(worst_W));
     RecordProperty("worst_stress_rel_error", std::to_string(worst_s));
     std::printf("dim %d m %.1f: worst |W/W_classical - 1| = %.3e, worst stress error = %.3e\n",
@@ -144,10 +151,32 @@ TEST(Stencil, NeighbourCounts) {
     // physics.md §1: 28 offsets in 2D and 122 in 3D for δ = 3 dx (and any δ in [3, √10) dx).
     Model m2 = build_model(test::scene_from(test::block_scene(2, 10, 10, 1, 1e-3, 3.0)));
     EXPECT_EQ(m2.stencil.offsets.size(), 28u);
-    Model m3 = build_model(test::scene_from(test::block_scene(3, 10, 10, 7, 1e-3, 3.0001)));
+    Model m3 = build_model(test::scene_from(
+        test::block_scene(3, 10, 10, 7, 1e-3, 3.0001, "", "partial_volume = \"lammps\"")));
     EXPECT_EQ(m3.stencil.offsets.size(), 122u);
     for (std::size_t k = 0; k < m3.stencil.offsets.size(); ++k)
         EXPECT_EQ(m3.stencil.opposite[m3.stencil.opposite[k]], int(k));
+}
+
+TEST(Stencil, ExactPartialVolumesTileTheBall) {
+    // Every cell the ball |ξ| ≤ δ cuts, weighted by the fraction inside: with the particle's own
+    // cell the weights sum to the ball's area πδ² (2D) or volume 4πδ³/3 (3D). The offsets: 44
+    // (2D) and 250 (3D) at δ = 3 dx, counted independently by sampling each cell.
+    for (int dim : {2, 3}) {
+        Model m = build_model(test::scene_from(
+            test::block_scene(dim, 10, 10, 7, 1e-3, 3.0, "", "partial_volume = \"exact\"")));
+        double sum = 1; // the own cell
+        for (const auto& o : m.stencil.offsets) {
+            sum += o.beta;
+            EXPECT_GT(o.beta, 0.0);
+            EXPECT_LE(o.beta, 1.0);
+        }
+        const double ball = dim == 2 ? M_PI * 9 : 4.0 / 3 * M_PI * 27; // in cells
+        EXPECT_NEAR(sum / ball, 1.0, 1e-3) << dim << "D";
+        EXPECT_EQ(m.stencil.offsets.size(), dim == 2 ? 44u : 250u);
+        for (std::size_t k = 0; k < m.stencil.offsets.size(); ++k)
+            EXPECT_EQ(m.stencil.opposite[m.stencil.opposite[k]], int(k));
+    }
 }
 
 TEST(Kernel, WeightedVolumeMatchesLatticeSum) {

@@ -130,39 +130,49 @@ Case edge_crack() {
 //   K(t) error: RMS over 10–25 µs of K_II(PD) − K_II(deal.II finest), over the peak
 //   |K_II(deal.II)|.
 
+const std::vector<double> kKwDxs = {2e-3, 1e-3, 0.5e-3, 0.25e-3};
+/// The full campaign's crack-path runs: δ-convergence at m = 3, then m-convergence (paper Figs.
+/// 9, 13; cases.md §2): δ = 3 mm with dx = 1, 0.75, 0.5 mm and δ = 0.75 mm with dx = 0.25,
+/// 0.1875, 0.125 mm (the m = 3 members are the δ-convergence runs).
+const std::vector<std::pair<double, double>> kKwRuns = {{2e-3, 3},      {1e-3, 3},    {0.5e-3, 3},
+                                                        {0.25e-3, 3},   {0.75e-3, 4}, {0.5e-3, 6},
+                                                        {0.1875e-3, 4}, {0.125e-3, 6}};
+
 Case kalthoff() {
     Case c;
     c.name = "kalthoff_winkler";
     c.description = "Kalthoff–Winkler half model: crack path (16.5 m/s) and SIFs (200 MPa step)";
     c.runs = [](Level level) {
         std::vector<RunSpec> r;
-        const std::vector<double> dxs = level == Level::Quick
-                                            ? std::vector<double>{0.5e-3}
-                                            : std::vector<double>{2e-3, 1e-3, 0.5e-3, 0.25e-3};
-        // J (and so the tip) every 5 steps: ~1.5 mm of growth between samples at 0.6 c_R.
-        for (double dx : dxs)
-            r.push_back(pd("kw_impact", "kalthoff_winkler_impact.toml", dx, 3,
-                           {{"jintegral.interval", "5"}, {"output.history_interval", "5"}}));
-        // m-convergence (paper Figs. 9, 13; cases.md §2): δ = 3 mm with dx = 1, 0.75, 0.5 mm and
-        // δ = 0.75 mm with dx = 0.25, 0.1875, 0.125 mm (the m = 3 members are the runs above).
-        if (level == Level::Full)
-            for (auto [dx, m] :
-                 {std::pair{0.75e-3, 4.0}, {0.5e-3, 6.0}, {0.1875e-3, 4.0}, {0.125e-3, 6.0}})
-                r.push_back(pd("kw_impact", "kalthoff_winkler_impact.toml", dx, m,
-                               {{"jintegral.interval", "5"}, {"output.history_interval", "5"}}));
-        for (double dx : dxs) {
-            // The paper's contours 2r = 3.75, 7.5, 15 mm, those at least 2δ = 6 dx wide.
-            std::string contours;
+        const std::vector<double> dxs =
+            level == Level::Quick ? std::vector<double>{0.5e-3} : kKwDxs;
+        // The paper's contours 2r = 3.75, 7.5, 15 mm, those at least 2δ wide.
+        const auto contours = [](double dx, double m) {
+            std::string c;
             for (double side : {3.75e-3, 7.5e-3, 15e-3})
-                if (side >= 6 * dx)
-                    contours += (contours.empty() ? "" : ", ") + fmt::format("{:g}", side);
+                if (side >= 2 * m * dx * (1 - 1e-12))
+                    c += (c.empty() ? "" : ", ") + fmt::format("{:g}", side);
+            return "[" + c + "]";
+        };
+        // J (and so the tip) every 5 steps: ~1.5 mm of growth between samples at 0.6 c_R.
+        const auto impact = [&](double dx, double m) {
+            return pd("kw_impact", "kalthoff_winkler_impact.toml", dx, m,
+                      {{"jintegral.contours", contours(dx, m)},
+                       {"jintegral.interval", "5"},
+                       {"output.history_interval", "5"}});
+        };
+        if (level == Level::Quick)
+            r.push_back(impact(0.5e-3, 3));
+        else
+            for (auto [dx, m] : kKwRuns)
+                r.push_back(impact(dx, m));
+        for (double dx : dxs)
             r.push_back(pd("kw_sif", "kalthoff_winkler.toml", dx, 3,
                            {{"solver.end_time", "30e-6"},
                             {"fracture.enabled", "false"},
-                            {"jintegral.contours", "[" + contours + "]"},
+                            {"jintegral.contours", contours(dx, 3)},
                             {"jintegral.interval", "5"},
                             {"output.history_interval", "5"}}));
-        }
         if (level == Level::Quick)
             r.push_back({"kw_fem",
                          RunSpec::Method::FemKalthoff,
@@ -227,7 +237,65 @@ Case kalthoff() {
             ck.primary = k == 0;
             out.push_back(ck);
         }
+        if (level != Level::Full) return out;
+        // δ-convergence of K_II(t) (m = 3): the error on the 15 mm contour (valid at every dx)
+        // falls as dx falls; the observed rate is the least-squares slope of log error against
+        // log dx.
+        std::vector<double> ldx, lerr;
+        std::string values;
+        for (double h : kKwDxs)
+            if (const RunOutcome* r = get(runs, pd_name("kw_sif", h, 3))) {
+                const double e = kalthoff_kii_error(*r, *fem, contour_sides(*r).size() - 1);
+                values += fmt::format("{}dx {:g} mm: {:.2f} %", values.empty() ? "" : "; ", h * 1e3,
+                                      100 * e);
+                if (std::isfinite(e) && e > 0)
+                    ldx.push_back(std::log(h)), lerr.push_back(std::log(e));
+            }
+        const double rate = ldx.size() >= 2 ? slope(ldx, lerr, false) : NAN;
+        Check cr{"observed convergence rate of the K_II(t) error in dx (2r = 15 mm)",
+                 name,
+                 rate,
+                 0.0,
+                 "deal.II finest mesh (kw_fem); runs kw_sif at dx = 2, 1, 0.5, 0.25 mm",
+                 0.0,
+                 "lower",
+                 "issue 5: the error falls as dx falls (a positive rate)"};
+        cr.pass = std::isfinite(rate) && rate > 0;
+        cr.note = values;
+        out.push_back(cr);
         return out;
+    };
+    c.tables = [](const Runs& runs, Level level) {
+        if (level != Level::Full) return std::vector<StudyTable>{};
+        const double c_R = analytical::wave_speeds({{190e9, 0.3, true}, 8000}).c_R;
+        StudyTable t{"kalthoff_convergence",
+                     "Kalthoff–Winkler δ- and m-convergence: crack path and K_II(t)",
+                     "PD crack path",
+                     "dx (mm), m",
+                     {"δ (mm)", "initiation (µs)", "angle (°)", "speed / c_R", "branched",
+                      "K_II error, 2r = 15 mm (%)"},
+                     {},
+                     "angle 63–72°, speed 0.55–0.68 c_R, one front (issue 5's bands)"};
+        const RunOutcome* fem = get(runs, "kw_fem");
+        for (auto [dx, m] : kKwRuns) {
+            StudyTable::Row row{fmt::format("{:g}, {:g}", dx * 1e3, m), {m * dx * 1e3}, false, ""};
+            if (const RunOutcome* r = get(runs, pd_name("kw_impact", dx, m))) {
+                const CrackPath p = kalthoff_path(*r, dx);
+                row.values.insert(row.values.end(), {p.t_init * 1e6, p.angle_deg, p.speed / c_R,
+                                                     p.branched ? 1.0 : 0.0});
+                row.works = p.angle_deg >= 63 && p.angle_deg <= 72 && p.speed / c_R >= 0.55 &&
+                            p.speed / c_R <= 0.68 && !p.branched;
+                row.note = p.branched ? "second front" : "";
+            } else {
+                row.values.insert(row.values.end(), {NAN, NAN, NAN, NAN});
+                row.note = "run missing or failed";
+            }
+            const RunOutcome* s = m == 3 ? get(runs, pd_name("kw_sif", dx, 3)) : nullptr;
+            row.values.push_back(
+                s && fem ? 100 * kalthoff_kii_error(*s, *fem, contour_sides(*s).size() - 1) : NAN);
+            t.rows.push_back(row);
+        }
+        return std::vector<StudyTable>{t};
     };
     return c;
 }
