@@ -235,6 +235,16 @@ int run_campaign(const CampaignOptions& opt) {
                 fmt::print(stderr, " {} ({:.1f} s){}\n",
                            ex.skipped ? "up to date" : (ex.outcome.ok ? "done" : "FAILED"),
                            ex.seconds, ex.error.empty() ? "" : ": " + ex.error);
+            // An interrupted run (SIGINT/SIGTERM) stops the campaign: the same command resumes
+            // it, skipping the completed runs.
+            if (ex.outcome.result.is_object() &&
+                ex.outcome.result.value("status", "") == "interrupted") {
+                fmt::print(stderr,
+                           "campaign {}: interrupted during {}; run the same command again to "
+                           "resume (completed runs are kept and skipped)\n",
+                           level, spec.name);
+                return 130;
+            }
             runs[spec.name] = ex.outcome;
             const nlohmann::json r =
                 ex.outcome.result.is_object() ? ex.outcome.result : nlohmann::json::object();
