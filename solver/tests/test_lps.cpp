@@ -158,6 +158,32 @@ TEST(Stencil, NeighbourCounts) {
         EXPECT_EQ(m3.stencil.opposite[m3.stencil.opposite[k]], int(k));
 }
 
+TEST(Stencil, FourthMomentSetsTheDefault) {
+    // The LPS deviatoric energy of a homogeneous strain is (α/2) Σ ω β V (ξ·ε_d·ξ)²/|ξ|² with
+    // α = 15μ/m (3D) or 8μ/m (2D), m = Σ ω β V |ξ|²; the classical one is μ ε_d:ε_d. Their ratio
+    // for a uniaxial strain along x (ε_d = diag(2/3, −1/3, −1/3) in 3D, diag(½, −½) in 2D)
+    // measures the lattice's fourth-moment anisotropy (physics.md §1), and it decides the
+    // default partial volumes (docs/solver.md): lammps in 2D, exact in 3D.
+    auto ratio = [](int dim, const char* pv) {
+        Model m = build_model(test::scene_from(test::block_scene(
+            dim, 10, 10, 7, 1e-3, 3.0, "", fmt::format("partial_volume = \"{}\"", pv))));
+        double mw = 0, dev = 0;
+        for (const auto& o : m.stencil.offsets) {
+            const double L = o.length;
+            mw += o.omega * o.beta * L * L;
+            const double e = o.xi[0] * o.xi[0] / L - L / dim; // ξ·ε_d·ξ/|ξ| per unit ε
+            dev += o.omega * o.beta * e * e;
+        }
+        const double alpha = (dim == 3 ? 15.0 : 8.0) / mw; // per unit μ
+        const double classical = dim == 3 ? 2.0 / 3 : 0.5; // ε_d:ε_d per unit ε²
+        return 0.5 * alpha * dev / classical;
+    };
+    EXPECT_NEAR(ratio(2, "lammps"), 0.9946, 5e-4);
+    EXPECT_NEAR(ratio(2, "exact"), 1.0241, 5e-4);
+    EXPECT_NEAR(ratio(3, "lammps"), 0.9117, 5e-4);
+    EXPECT_NEAR(ratio(3, "exact"), 1.0102, 5e-4);
+}
+
 TEST(Stencil, ExactPartialVolumesTileTheBall) {
     // Every cell the ball |ξ| ≤ δ cuts, weighted by the fraction inside: with the particle's own
     // cell the weights sum to the ball's area πδ² (2D) or volume 4πδ³/3 (3D). The offsets: 44
