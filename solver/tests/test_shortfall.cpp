@@ -4,7 +4,15 @@
 //   120 × 90 plate against the 0.5 %. Not FIRE's convergence: a CG solve of the linear
 //   problem to 1e-10 first (below) gives the same strains. On a 60 × 30 plate the errors were
 //   −1.9 % / −0.8 %: the near-surface layers of an LPS body respond differently from the bulk,
-//   and the end and surface perturbations reach the measuring region.
+//   and the end and surface perturbations reach the measuring region. Measured in detail: on
+//   long plates (240 × 60, 360 × 40) the centre carries σ_xx = 0.980 σ and 0.970 σ (σ_yy = 0),
+//   i.e. the rows under each free surface carry the load of 0.6 extra bulk rows; on 120 × 90
+//   the ends still act at the centre (σ_yy = −0.011 σ). The cause is LPS's dilatation
+//   θ = (d/m_i) Σ ω |ξ| e β V, exact only for an isotropic family: in the three rows under a
+//   free surface it is 15–17 % high under a strain along the surface and 15–17 % low across
+//   it. A scalar factor on the deviatoric stiffness (both implemented corrections) cannot undo
+//   a direction-dependent dilatation; a position-aware dilatation (Mitchell, Silling &
+//   Littlewood 2015) can, with non-central dilatational forces.
 #include <cmath>
 
 #include <gtest/gtest.h>
