@@ -339,6 +339,20 @@ class Generator(unittest.TestCase):
         self.assertIn("EXAMPLE FIXTURE", self.html)
         self.assertIn("EXAMPLE FIXTURE", self.md)
 
+    def test_study_tables_and_maps(self):
+        # summary.json "studies": each table with its numbers and verdicts, and one map per method
+        self.assertIn("Studies: where the methods work and fail", self.html)
+        self.assertIn("K against the contour size 2r/δ (example)", self.html)
+        self.assertIn("<td class=num>13.5</td>", self.html)
+        self.assertEqual(self.html.count("<td class=fail>fails</td>"), 3)
+        self.assertEqual(self.html.count("<td class=pass>works</td>"), 2)
+        self.assertIn("| 1 | 13.5 | **fails** | inside the horizon |", self.md)
+        for method in ("PD_J_integral", "deal_II_interaction_integral"):
+            for ext in ("png", "svg"):
+                f = os.path.join(self.out, "figures", f"studies__map_{method}.{ext}")
+                self.assertTrue(os.path.exists(f), f)
+        self.assertIn("Stability map: deal.II interaction integral", self.html)
+
     def test_provenance(self):
         for s in ("34a12625aa2e", "2026-12-14T14:00:00Z", "Intel(R) Xeon(R) Processor (vm)", "Release",
                   "GNU 12.2.0"):
