@@ -539,6 +539,7 @@ const std::vector<Case>& cases() {
                                           stability_contour_size(),
                                           stability_rate(),
                                           stability_fem(),
+                                          stability_critical_stretch(),
                                           tip_weakening_study(),
                                           stiff_material_study(),
                                           absorbing_box_study(),

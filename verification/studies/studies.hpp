@@ -19,6 +19,9 @@ Case stability_rate();
 /// The deal.II references themselves: element degree and tip refinement (edge crack), cell size
 /// (Kalthoff–Winkler), against their converged runs.
 Case stability_fem();
+/// The critical-stretch rules (paper, 2D bond-based, 2D OSB) against K_f on the edge crack and
+/// the experiment's initiation band on Kalthoff–Winkler.
+Case stability_critical_stretch();
 
 } // namespace perisif::verification
 
