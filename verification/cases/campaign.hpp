@@ -25,9 +25,15 @@ const char* level_name(Level level);
 
 /// One run of a case.
 struct RunSpec {
-    std::string name; ///< unique in the campaign: the run directory's name
     /// Computed: an in-process evaluation (no time stepping) that returns its result.json.
-    enum class Method { PD, FemEdgeCrack, FemKalthoff, Computed } method = Method::PD;
+    enum class Method { PD, FemEdgeCrack, FemKalthoff, Computed };
+    RunSpec() = default;
+    RunSpec(std::string name_, Method method_, std::string scene_, std::vector<Override> o,
+            double dx_, double m_)
+        : name(std::move(name_)), method(method_), scene(std::move(scene_)),
+          overrides(std::move(o)), dx(dx_), m(m_) {}
+    std::string name; ///< unique in the campaign: the run directory's name
+    Method method = Method::PD;
     std::string scene; ///< file name in verification/scenes/
     std::vector<Override> overrides;
     double dx = 0, m = 0;                    ///< for the accuracy-against-cost chart
@@ -45,6 +51,12 @@ struct RunOutcome {
 
 /// One pass/fail check: every number with its reference, source, tolerance and the reason.
 struct Check {
+    Check() = default;
+    Check(std::string name_, std::string case_, double value_, double reference_,
+          std::string source, double tolerance_, std::string kind, std::string reason)
+        : name(std::move(name_)), case_name(std::move(case_)), value(value_), reference(reference_),
+          reference_source(std::move(source)), tolerance(tolerance_),
+          tolerance_kind(std::move(kind)), tolerance_reason(std::move(reason)) {}
     std::string name, case_name;
     double value = 0, reference = 0;
     std::string reference_source;
