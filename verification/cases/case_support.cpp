@@ -164,7 +164,13 @@ PressurizedMetrics pressurized_metrics(const RunOutcome& r, double dx) {
     if (!i0) return p;
     p.t_init = t[*i0];
     p.dt_f = p.t_init - p.t_first_bond;
-    p.K_Icr = K[*i0];
+    // The peak K_I up to initiation: at the initiation row the contour is already centred on the
+    // advanced tip and reads the drop that follows initiation (at t0 = 10 … 100 ms that sample
+    // is 0.98–1.11 MPa√m, the one before it 1.19–1.23).
+    p.K_Icr = -INFINITY;
+    for (std::size_t i = 0; i <= *i0; ++i)
+        if (valid[i] == 1) p.K_Icr = std::max(p.K_Icr, K[i]);
+    if (!std::isfinite(p.K_Icr)) p.K_Icr = NAN;
     std::vector<double> tt, ll;
     double sum = 0;
     for (std::size_t i = *i0; i < end; ++i)

@@ -59,7 +59,9 @@ namespace perisif::verification {
 
 /// Pressurized crack (cases.md §3), each quantity defined here once:
 ///   first bond:  the first history row with a broken bond;
-///   initiation:  initiation_row; Δt_f = t_i − t_first bond; K_Icr = K_I (contour 0) at t_i;
+///   initiation:  initiation_row; Δt_f = t_i − t_first bond;
+///   K_Icr:       the peak K_I (contour 0, valid evaluations) up to and including t_i (the peak
+///                that the initiation drop follows; the paper: "K_Icr, then a drop");
 ///   window:      the running phase, from t_i + 0.2 ms to the first branching flag (or the end),
 ///                valid contours only;
 ///   K_Id:        mean K_I over the window; speed: least-squares slope of the tip path length

@@ -567,9 +567,8 @@ Case stability_rate() {
                 continue;
             }
             const auto time = col(*r, "time"), x = col(*r, "tip/x"), y = col(*r, "tip/y"),
-                       br = col(*r, "tip/branched"), K = col(*r, "J/contour0/K_I"),
-                       valid = col(*r, "J/contour0/valid");
-            const auto i0 = initiation_row(*r, kBranchDx);
+                       br = col(*r, "tip/branched"), valid = col(*r, "J/contour0/valid");
+            const PressurizedMetrics pm = pressurized_metrics(*r, kBranchDx);
             std::size_t ib = time.size();
             for (std::size_t i = 0; i < time.size(); ++i)
                 if (br[i] == 1) {
@@ -585,8 +584,8 @@ Case stability_rate() {
                 invalid += valid[i] != 1;
             const double frac_invalid =
                 ib < time.size() ? double(invalid) / double(time.size() - ib) : 0.0;
-            row.values = {i0 ? time[*i0] * 1e3 : NAN, i0 ? K[*i0] / 1e6 : NAN,
-                          ib < time.size() ? time[ib] * 1e3 : NAN, jump, 100 * frac_invalid};
+            row.values = {pm.t_init * 1e3, pm.K_Icr / 1e6, ib < time.size() ? time[ib] * 1e3 : NAN,
+                          jump, 100 * frac_invalid};
             const bool branched = ib < time.size();
             row.works = !branched || (jump <= 1 && frac_invalid == 0);
             row.note = branched ? (jump > 1 ? "branched; the tracker jumps between fronts"
