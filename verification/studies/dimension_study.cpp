@@ -30,6 +30,7 @@ RunSpec slab_run(int dim) {
         o.push_back({"discretization.periodic_z", "true"});
         o.push_back({"discretization.layers_z", "7"});
         o.push_back({"geometry.size", "[0.1, 0.1, 0.007]"});
+        o.push_back({"geometry.origin", "[0, 0, 0]"});
     }
     return pd(dim == 3 ? "kw_sif_3d" : "kw_sif_2d", "kalthoff_winkler.toml", kDx, 3, o);
 }
