@@ -1,7 +1,7 @@
 // The 2D plane-strain model against the 3D periodic slab (the paper's own setting: LAMMPS, a
 // simple cubic lattice, 2m + 1 layers, periodic in z), on the Kalthoff–Winkler SIF scene at
 // dx = 1 mm, fracture off, 0–30 µs: the same K_II(t) within 2 % (issue 5), and what the 2D
-// saves (wall time, memory, particles and bonds).
+// saves (wall time, particles and bonds).
 //   K_II difference: RMS over 10–25 µs of |K_II(3D)| − |K_II(2D)| over the peak |K_II(2D)|, on
 //   each contour, the 2D history interpolated at the 3D times; both also against deal.II
 //   (kalthoff_kii_error).
@@ -31,6 +31,7 @@ RunSpec slab_run(int dim) {
         o.push_back({"discretization.layers_z", "7"});
         o.push_back({"geometry.size", "[0.1, 0.1, 0.007]"});
         o.push_back({"geometry.origin", "[0, 0, 0]"});
+        o.push_back({"set[1].max", "[1.0, 0.025, 1.0]"}); // the impacted face set, unbounded in z
     }
     return pd(dim == 3 ? "kw_sif_3d" : "kw_sif_2d", "kalthoff_winkler.toml", kDx, 3, o);
 }
@@ -82,10 +83,12 @@ Case dimension_study() {
                 name, kii_difference(*r3, *r2, k), 0.02, "the 2D plane-strain run (kw_sif_2d)",
                 "issue 5: both give the same K within 2 %");
             ch.run = n3;
+            // Peak RSS is per process (a campaign runs many scenes in one): bonds and wall time
+            // measure what the 2D saves.
             ch.note = fmt::format(
-                "3D/2D wall time {:.1f}, peak memory {:.1f}",
+                "3D/2D: wall time {:.0f}×, bonds {:.0f}×",
                 r3->result.value("wall_time_s", NAN) / r2->result.value("wall_time_s", NAN),
-                r3->result.value("peak_rss_bytes", NAN) / r2->result.value("peak_rss_bytes", NAN));
+                r3->result["model"].value("bonds", NAN) / r2->result["model"].value("bonds", NAN));
             out.push_back(ch);
         }
         return out;
@@ -95,7 +98,7 @@ Case dimension_study() {
                      "2D plane strain and the 3D periodic slab (Kalthoff–Winkler, dx = 1 mm)",
                      "PD J-integral",
                      "model",
-                     {"particles", "bonds", "wall time (s)", "peak RSS (MB)",
+                     {"particles", "bonds", "wall time (s)",
                       "|K_II| error vs deal.II, 2r = 7.5 mm (%)", "|K_II| 3D vs 2D (%)"},
                      {},
                      "|K_II| within 10 % of deal.II; 3D within 2 % of 2D"};
@@ -109,13 +112,10 @@ Case dimension_study() {
                 const double e2 = dim == 3 && r2 ? kii_difference(*r, *r2, 0) : 0.0;
                 row.values = {r->result["model"].value("particles", NAN),
                               r->result["model"].value("bonds", NAN),
-                              r->result.value("wall_time_s", NAN),
-                              r->result.value("peak_rss_bytes", NAN) / 1e6,
-                              100 * ef,
-                              100 * e2};
+                              r->result.value("wall_time_s", NAN), 100 * ef, 100 * e2};
                 row.works = ef < 0.10 && e2 < 0.02;
             } else {
-                row.values.assign(6, NAN);
+                row.values.assign(5, NAN);
                 row.note = "run missing or failed";
             }
             t.rows.push_back(row);
