@@ -319,7 +319,10 @@ Checkpoint read_checkpoint(const std::filesystem::path& path, io::History& h) {
     c.bonds_broken = r.read_int_attribute("/", "bonds_broken");
     c.time = r.read_double_attribute("/", "time");
     c.work = r.read_double_attribute("/", "external_work");
-    c.absorbed = r.read_double_attribute("/", "absorbed_energy");
+    // Checkpoints written before absorbing layers existed carry no absorbed energy.
+    c.absorbed = r.has_attribute("/", "absorbed_energy")
+                     ? r.read_double_attribute("/", "absorbed_energy")
+                     : 0.0;
     c.initial_energy = r.read_double_attribute("/", "initial_energy");
     c.dt = r.read_double_attribute("/", "dt");
     c.dt_limit = r.read_double_attribute("/", "dt_limit");

@@ -127,7 +127,9 @@ Damping absorbing_layers(const Model& m, const Absorbing& a) {
     if (!a.enabled) return d;
     const Lattice& lat = m.lat;
     const double L = a.thickness;
-    const double c_max = 3 * m.elastic.c_d * std::log(1 / a.reflection) / (2 * L);
+    // A viscous layer attenuates a wave's amplitude by exp(−∫ c/(2 c_d) dx) each way: the
+    // round trip through the band gives R = exp(−∫₀ᴸ c dx / c_d) = exp(−c_max L / (3 c_d)).
+    const double c_max = 3 * m.elastic.c_d * std::log(1 / a.reflection) / L;
     const double lo[2] = {lat.origin[0], lat.origin[1]};
     const double hi[2] = {lat.origin[0] + lat.nx * lat.dx, lat.origin[1] + lat.ny * lat.dx};
     for (std::size_t p = 0; p < m.size(); ++p) {
@@ -168,12 +170,15 @@ void Verlet::damp() {
     const std::size_t n = damping_.particles.size();
     if (n == 0) return;
     const int D = m_.dim();
+    // Serial: the absorbed energy is then the same sum whatever the thread count (the band is a
+    // fraction of the body; a few ns per particle against the kernel's µs). Prescribed
+    // components are left alone: their energy change is the constraints' work.
     double removed = 0;
-#pragma omp parallel for schedule(static) reduction(+ : removed) if (n > kSerialBelow)
     for (std::size_t q = 0; q < n; ++q) {
         const std::size_t i = damping_.particles[q];
         const double k = decay_[q];
         for (int c = 0; c < D; ++c) {
+            if (loads_.constrained[c][i]) continue;
             const double v = m_.v[c][i];
             removed += v * v * (1 - k * k);
             m_.v[c][i] = v * k;

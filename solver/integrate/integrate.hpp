@@ -31,7 +31,8 @@ struct Energies {
 };
 
 /// Absorbing layers (scene [absorbing]): the damped particles and their damping rates c (1/s),
-/// c = c_max (depth/thickness)² with c_max = 3 c_d ln(1/R) / (2 thickness); depth is measured
+/// c = c_max (depth/thickness)² with c_max = 3 c_d ln(1/R) / thickness (R: the amplitude ratio
+/// of a normal-incidence wave after its round trip through the band); depth is measured
 /// from the inner edge of the band towards the face, and the largest over the faces counts at
 /// corners.
 struct Damping {

@@ -147,7 +147,8 @@ struct JIntegral {
 
 /// Absorbing layers (dynamic runs): a viscous damping −ρ c(x) v in a band of the given
 /// thickness along the named faces, c rising as (depth/thickness)² to c_max = 3 c_d ln(1/R) /
-/// (2 thickness), the quadratic-profile estimate of a normal-incidence reflection R (Collino &
+/// thickness, so that a normal-incidence wave returns from the band with amplitude ratio R
+/// (viscous attenuation c/(2 c_d) per metre each way; the quadratic profile as in Collino &
 /// Tsogka 2001). The material in the band stays elastic: the box stays finite for statics.
 struct Absorbing {
     bool enabled = false;

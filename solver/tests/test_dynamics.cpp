@@ -163,7 +163,7 @@ TEST(Dynamics, AbsorbingLayersTakeTheWaveOutAndKeepTheEnergyBalance) {
     // The fronts (c_d = 5654 m/s for this steel) reach the inner edge of the 60 mm bands after
     // 90 mm (16 µs) and the faces after 150 mm (27 µs); by 80 µs a plain strip has reflected them
     // back through the middle, while the layers keep only what they reflect (c_max =
-    // 3 c_d ln(1/R)/(2 L) targets R = 1e-3 in amplitude).
+    // 3 c_d ln(1/R)/L targets R = 1e-3 in amplitude for the round trip).
     // 3000 particles: one thread (the kernel's threading is tested in test_lps and test_run;
     // here a team of two on shared cores costs more than the whole step).
     const int threads = omp_get_max_threads();
@@ -174,12 +174,11 @@ TEST(Dynamics, AbsorbingLayersTakeTheWaveOutAndKeepTheEnergyBalance) {
     const double left_free = (free.end.kinetic + free.end.strain) / free.E0;
     const double left_damped = (damped.end.kinetic + damped.end.strain) / damped.E0;
     EXPECT_NEAR(left_free, 1.0, 2e-2); // Verlet's bounded O(Δt²) excursion (measured −0.7 %)
-    EXPECT_LT(left_damped, 0.01);      // measured 0.56 %
+    EXPECT_LT(left_damped, 0.01);      // measured 0.62 %
     // Every joule is accounted for: what is left plus what the layers took is the initial
     // energy, up to the time-discretisation error, which must fall as Δt² (the split damping is
-    // symmetric): measured +0.94 % at 0.7 × the limit (Verlet's own excursion is of that size,
-    // see the free strip), +0.24 % at 0.35 ×. With the decay on one side of the drift only it
-    // fell as Δt (+2.2 %, +1.1 % on a 30-row strip).
+    // symmetric): measured +0.18 % at 0.7 × the limit, +0.05 % at 0.35 ×. With the decay on
+    // one side of the drift only it fell as Δt (+2.2 %, +1.1 % on a 30-row strip).
     const auto balance = [](const PulseResult& r) {
         return (r.end.kinetic + r.end.strain + r.end.absorbed) / r.E0 - 1;
     };

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -105,6 +106,7 @@ const char* fem_program(RunSpec::Method m) {
 struct Executed {
     RunOutcome outcome;
     bool skipped = false;
+    bool interrupted = false; ///< SIGINT/SIGTERM: the run's result.json, or the FEM child's death
     double seconds = 0;
     std::string error;
 };
@@ -150,7 +152,13 @@ Executed execute(const RunSpec& spec, const fs::path& dir, const CampaignOptions
             cmd += " > " + shell_quote((dir.string() + ".log")) + " 2>&1";
             fs::create_directories(dir.parent_path());
             const int rc = std::system(cmd.c_str());
-            if (!WIFEXITED(rc) || WEXITSTATUS(rc) != 0)
+            // std::system ignores SIGINT in the caller: a Ctrl-C reaches the child only.
+            if (WIFSIGNALED(rc) && (WTERMSIG(rc) == SIGINT || WTERMSIG(rc) == SIGTERM))
+                ex.interrupted = true;
+            if (WIFSIGNALED(rc))
+                ex.error = fmt::format("{} killed by signal {} (log: {}.log)", exe, WTERMSIG(rc),
+                                       dir.string());
+            else if (!WIFEXITED(rc) || WEXITSTATUS(rc) != 0)
                 ex.error = fmt::format("{} exited with status {} (log: {}.log)", exe,
                                        WEXITSTATUS(rc), dir.string());
         }
@@ -228,6 +236,8 @@ int run_campaign(const CampaignOptions& opt) {
             continue;
         if (std::find(c.levels.begin(), c.levels.end(), opt.level) == c.levels.end()) continue;
         for (const RunSpec& spec : c.runs(opt.level)) {
+            // A run shared by several cases (the deal.II references) runs once per campaign.
+            if (runs.count(spec.name)) continue;
             if (!opt.quiet)
                 fmt::print(stderr, "campaign {}: {} / {} ...", level, c.name, spec.name);
             const Executed ex = execute(spec, out / "runs" / spec.name, opt);
@@ -237,8 +247,8 @@ int run_campaign(const CampaignOptions& opt) {
                            ex.seconds, ex.error.empty() ? "" : ": " + ex.error);
             // An interrupted run (SIGINT/SIGTERM) stops the campaign: the same command resumes
             // it, skipping the completed runs.
-            if (ex.outcome.result.is_object() &&
-                ex.outcome.result.value("status", "") == "interrupted") {
+            if (ex.interrupted || (ex.outcome.result.is_object() &&
+                                   ex.outcome.result.value("status", "") == "interrupted")) {
                 fmt::print(stderr,
                            "campaign {}: interrupted during {}; run the same command again to "
                            "resume (completed runs are kept and skipped)\n",

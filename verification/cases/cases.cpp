@@ -400,12 +400,20 @@ Case pressurized() {
         for (double t0 : kRateT0)
             if (const RunOutcome* r = get(runs, pressurized_rate_name(t0, dx)))
                 pm[t0] = pressurized_metrics(*r, dx);
+        // Every rate run must be there: a missing run or an undefined K_Icr makes the check
+        // NaN (failing), never a spread over the runs that happened to finish.
+        const bool all_runs = pm.size() == kRateT0.size();
         double lo = INFINITY, hi = -INFINITY;
         for (const auto& [t0, p] : pm)
-            if (t0 >= 10e-3) lo = std::min(lo, p.K_Icr), hi = std::max(hi, p.K_Icr);
-        out.push_back(upper_check("K_Icr spread over t0 >= 10 ms", name, (hi - lo) / lo, 0.05,
-                                  "paper §4: K_Icr insensitive to rate while t_i > ~1 ms",
-                                  "issue 5: within 5 % across t0 >= 10 ms"));
+            if (t0 >= 10e-3)
+                lo = std::isfinite(p.K_Icr) ? std::min(lo, p.K_Icr) : NAN,
+                hi = std::isfinite(p.K_Icr) ? std::max(hi, p.K_Icr) : NAN;
+        Check spread =
+            upper_check("K_Icr spread over t0 >= 10 ms", name, all_runs ? (hi - lo) / lo : NAN,
+                        0.05, "paper §4: K_Icr insensitive to rate while t_i > ~1 ms",
+                        "issue 5: within 5 % across t0 >= 10 ms");
+        spread.note = fmt::format("{} of {} rate runs", pm.size(), kRateT0.size());
+        out.push_back(spread);
         const double fast = pm.count(1e-3) ? pm[1e-3].K_Icr : NAN,
                      slow = pm.count(10e-3) ? pm[10e-3].K_Icr : NAN;
         Check up{"K_Icr(t0 = 1 ms) / K_Icr(t0 = 10 ms)",
@@ -423,17 +431,20 @@ Case pressurized() {
         for (const auto& [t0, p] : pm)
             if (std::isfinite(p.K_Id))
                 klo = std::min(klo, p.K_Id), khi = std::max(khi, p.K_Id), ksum += p.K_Id, ++kn;
-        out.push_back(upper_check("mean K_Id spread over the rates / mean", name,
-                                  kn >= 2 ? (khi - klo) / (ksum / kn) : NAN, 0.10,
-                                  "paper §4: the running K_Id is insensitive to rate",
-                                  "issue 5: within 10 % across rates"));
+        Check kid = upper_check("mean K_Id spread over the rates / mean", name,
+                                all_runs && kn >= 2 ? (khi - klo) / (ksum / kn) : NAN, 0.10,
+                                "paper §4: the running K_Id is insensitive to rate",
+                                "issue 5: within 10 % across rates");
+        kid.note = fmt::format("{} of {} rates have a running window", kn, kRateT0.size());
+        out.push_back(kid);
         // Speed rises with rate: the slowest rate's speed below the fastest unbranched one's.
-        double v_slow = NAN, v_fast = NAN;
+        double v_slow = NAN, v_fast = NAN, t_fast = NAN, t_slow = NAN;
         for (const auto& [t0, p] : pm) // ascending t0: fastest loading first
             if (std::isfinite(p.speed)) {
-                if (!std::isfinite(v_fast)) v_fast = p.speed;
-                v_slow = p.speed;
+                if (!std::isfinite(v_fast)) v_fast = p.speed, t_fast = t0;
+                v_slow = p.speed, t_slow = t0;
             }
+        if (!all_runs) v_fast = NAN;
         Check sp{"crack speed, fastest / slowest loading",
                  name,
                  v_fast / v_slow,
@@ -443,6 +454,9 @@ Case pressurized() {
                  "lower",
                  "issue 5: speed rises with rate"};
         sp.pass = std::isfinite(v_fast / v_slow) && v_fast > v_slow;
+        sp.note = fmt::format("t0 = {:g} ms against {:g} ms (the fastest and slowest rates with a "
+                              "running window)",
+                              t_fast * 1e3, t_slow * 1e3);
         out.push_back(sp);
         double slowest_branched = NAN; // the lowest rate P0/t0 at which the crack branches
         for (const auto& [t0, p] : pm)

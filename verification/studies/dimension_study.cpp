@@ -1,7 +1,8 @@
 // The 2D plane-strain model against the 3D periodic slab (the paper's own setting: LAMMPS, a
 // simple cubic lattice, 2m + 1 layers, periodic in z), on the Kalthoff–Winkler SIF scene at
 // dx = 1 mm, fracture off, 0–30 µs: the same K_II(t) within 2 % (issue 5), and what the 2D
-// saves (wall time, particles and bonds).
+// saves (wall time, particles and bonds). The 3D run is the one-key change a user makes, so it
+// takes the 3D default of exact partial volumes (2D keeps LAMMPS' rule; docs/solver.md).
 //   K_II difference: RMS over 10–25 µs of |K_II(3D)| − |K_II(2D)| over the peak |K_II(2D)|, on
 //   each contour, the 2D history interpolated at the 3D times; both also against deal.II
 //   (kalthoff_kii_error).
@@ -40,6 +41,8 @@ double kii_difference(const RunOutcome& a, const RunOutcome& ref, std::size_t k)
     const auto ta = col(a, "time"), tr = col(ref, "time");
     const auto Ka = col(a, fmt::format("J/contour{}/K_II", k)),
                Kr = col(ref, fmt::format("J/contour{}/K_II", k));
+    const auto va = col(a, fmt::format("J/contour{}/valid", k)),
+               vr = col(ref, fmt::format("J/contour{}/valid", k));
     double peak = 0;
     for (std::size_t i = 0; i < tr.size(); ++i)
         if (tr[i] <= 25e-6) peak = std::max(peak, std::abs(Kr[i]));
@@ -50,6 +53,7 @@ double kii_difference(const RunOutcome& a, const RunOutcome& ref, std::size_t k)
         const auto it = std::lower_bound(tr.begin(), tr.end(), ta[i]);
         if (it == tr.begin() || it == tr.end()) continue;
         const std::size_t j = std::size_t(it - tr.begin());
+        if (va[i] != 1 || vr[j - 1] != 1 || vr[j] != 1) return NAN; // never use an invalid J
         const double w = (ta[i] - tr[j - 1]) / (tr[j] - tr[j - 1]);
         const double d = std::abs(Ka[i]) - std::abs(Kr[j - 1] + w * (Kr[j] - Kr[j - 1]));
         se += d * d, ++n;
@@ -109,7 +113,7 @@ Case dimension_study() {
             StudyTable::Row row{dim == 3 ? "3D slab (7 layers)" : "2D plane strain", {}, false, ""};
             if (const RunOutcome* r = get(runs, n)) {
                 const double ef = fem ? kalthoff_kii_error(*r, *fem, 0) : NAN;
-                const double e2 = dim == 3 && r2 ? kii_difference(*r, *r2, 0) : 0.0;
+                const double e2 = dim == 2 ? 0.0 : r2 ? kii_difference(*r, *r2, 0) : NAN;
                 row.values = {r->result["model"].value("particles", NAN),
                               r->result["model"].value("bonds", NAN),
                               r->result.value("wall_time_s", NAN), 100 * ef, 100 * e2};

@@ -238,8 +238,10 @@ struct KDifference {
     double window = NAN, before_initiation = NAN;
 };
 KDifference k_difference(const RunOutcome& small, const RunOutcome& big) {
-    const auto tb = col(big, "time"), Kb = col(big, "J/contour0/K_I");
-    const auto ts = col(small, "time"), Ks = col(small, "J/contour0/K_I");
+    const auto tb = col(big, "time"), Kb = col(big, "J/contour0/K_I"),
+               vb = col(big, "J/contour0/valid");
+    const auto ts = col(small, "time"), Ks = col(small, "J/contour0/K_I"),
+               vs = col(small, "J/contour0/valid");
     const double t_init = pressurized_metrics(big, kDx).t_init;
     double peak = 0;
     for (double k : Kb)
@@ -250,6 +252,7 @@ KDifference k_difference(const RunOutcome& small, const RunOutcome& big) {
         const auto it = std::lower_bound(tb.begin(), tb.end(), ts[i]);
         if (it == tb.begin() || it == tb.end()) continue;
         const std::size_t j = std::size_t(it - tb.begin());
+        if (vs[i] != 1 || vb[j - 1] != 1 || vb[j] != 1) return {}; // never use an invalid J
         const double w = (ts[i] - tb[j - 1]) / (tb[j] - tb[j - 1]);
         const double d = Ks[i] - (Kb[j - 1] + w * (Kb[j] - Kb[j - 1]));
         se += d * d, ++n;

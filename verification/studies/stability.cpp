@@ -261,7 +261,7 @@ Case stability_horizon() {
                         continue;
                     }
                     ++n_valid;
-                    err = std::max(err, std::abs(ks / ref - 1));
+                    err = std::isfinite(ref) ? std::max(err, std::abs(ks / ref - 1)) : NAN;
                     lo = std::min(lo, ks), hi = std::max(hi, ks);
                 }
                 const auto& steps = r->result["load_steps"];
