@@ -4,6 +4,8 @@
 //   f_i += (t_ij + t_ji) (ξ + η)/y · β V.
 #include "lps/kernel.hpp"
 
+#include <array>
+
 #include <cmath>
 
 #include <omp.h>
@@ -142,6 +144,45 @@ static inline long dilatation_span(const Offset& o, std::size_t i0, std::size_t 
     return broken;
 }
 
+/// The slots of the symmetric-tensor components a dimension uses (model.hpp: xx yy zz xy yz xz).
+template <int D>
+constexpr std::array<int, D == 3 ? 6 : 3> tensor_slots() {
+    if constexpr (D == 3)
+        return {0, 1, 2, 3, 4, 5};
+    else
+        return {0, 1, 3};
+}
+
+/// q_c = ξ_a ξ_b / |ξ|² (twice that off the diagonal), so that c_ik = Σ_c A_c q_c = ξᵀAξ/|ξ|².
+inline std::array<double, 6> tensor_weights(const Offset& o) {
+    const double x2 = o.length * o.length;
+    return {o.xi[0] * o.xi[0] / x2,     o.xi[1] * o.xi[1] / x2,     o.xi[2] * o.xi[2] / x2,
+            2 * o.xi[0] * o.xi[1] / x2, 2 * o.xi[1] * o.xi[2] / x2, 2 * o.xi[0] * o.xi[2] / x2};
+}
+
+/// Position-aware dilatation: T_c[i] += ω β V |ξ| e q_c over the intact bonds of one span (after
+/// dilatation_span has broken what breaks).
+template <int D>
+static inline void position_aware_span(const Offset& o, std::size_t i0, std::size_t i1,
+                                       std::ptrdiff_t sh, double w, const double* __restrict ux,
+                                       const double* __restrict uy, const double* __restrict uz,
+                                       const uint8_t* __restrict bk, double* const* T) {
+    const double xi0 = o.xi[0], xi1 = o.xi[1], xi2 = o.xi[2], x = o.length;
+    const auto q = tensor_weights(o);
+    for (int c : tensor_slots<D>()) {
+        double* __restrict Tc = T[c];
+        const double wq = w * q[c];
+        for (std::size_t i = i0; i < i1; ++i) {
+            const std::size_t j = std::size_t(std::ptrdiff_t(i) + sh);
+            const double yx = xi0 + ux[j] - ux[i];
+            const double yy = xi1 + uy[j] - uy[i];
+            const double yz = D == 3 ? xi2 + uz[j] - uz[i] : 0.0;
+            const double y = std::sqrt(yx * yx + yy * yy + (D == 3 ? yz * yz : 0.0));
+            Tc[i] += double(bk[i]) * (wq * (y - x));
+        }
+    }
+}
+
 template <int D>
 static long bonds_and_dilatation_d(Model& m) {
     const Lattice& lat = m.lat;
@@ -162,6 +203,13 @@ static long bonds_and_dilatation_d(Model& m) {
         const std::size_t p0 = std::size_t(r0) * lat.nx, p1 = std::size_t(r1) * lat.nx;
         for (std::size_t i = p0; i < p1; ++i)
             th[i] = 0;
+        double* T[6];
+        for (int c = 0; c < 6; ++c)
+            T[c] = m.position_aware ? m.pa_T[c].data() : nullptr;
+        if (m.position_aware)
+            for (int c : tensor_slots<D>())
+                for (std::size_t i = p0; i < p1; ++i)
+                    T[c][i] = 0;
         for (std::size_t k = 0; k < m.stencil.offsets.size(); ++k) {
             const Offset& o = m.stencil.offsets[k];
             uint8_t* bk = m.bond.data() + k * N;
@@ -170,15 +218,34 @@ static long bonds_and_dilatation_d(Model& m) {
                 broken += fracture
                               ? dilatation_span<D, true>(o, i0, i1, sh, w, ux, uy, uz, s0, bk, th)
                               : dilatation_span<D, false>(o, i0, i1, sh, w, ux, uy, uz, s0, bk, th);
+                if (m.position_aware) position_aware_span<D>(o, i0, i1, sh, w, ux, uy, uz, bk, T);
             });
         }
         const double* mv = m.mvol.data();
         const double* cdil = m.coef_dil.data();
         const double* cdev = m.coef_dev.data();
         double* P = m.coef_force.data();
-        for (std::size_t i = p0; i < p1; ++i) {
-            th[i] = mv[i] > 0 ? dnorm * th[i] / mv[i] : 0.0;
-            P[i] = th[i] * (cdil[i] - cdev[i] / dnorm);
+        if (!m.position_aware) {
+            for (std::size_t i = p0; i < p1; ++i) {
+                th[i] = mv[i] > 0 ? dnorm * th[i] / mv[i] : 0.0;
+                P[i] = th[i] * (cdil[i] - cdev[i] / dnorm);
+            }
+        } else {
+            // θ = Σ_c A_c T_c; the force state from W_i = (bulk/2) θ² + (B/2) Σ ω β V e_d²:
+            // t_ij = ω [(Q_i c_ij − B_i θ_i/d) |ξ| + B_i e] with Q_i = bulk θ_i − B_i S_i/d and
+            // S_i = Σ ω β V |ξ| e_d = E1_i − θ_i m_i/d (zero for LPS's own θ).
+            for (std::size_t i = p0; i < p1; ++i) {
+                const double E1 = th[i];
+                double t = 0;
+                for (int c : tensor_slots<D>())
+                    t += m.pa_A[c][i] * T[c][i];
+                const double S = E1 - t * mv[i] / dnorm;
+                const double Q = m.lps.bulk * t - cdev[i] * S / dnorm;
+                for (int c : tensor_slots<D>())
+                    m.pa_G[c][i] = Q * m.pa_A[c][i];
+                th[i] = mv[i] > 0 ? t : 0.0;
+                P[i] = -cdev[i] * th[i] / dnorm;
+            }
         }
     }
     m.bonds_broken += broken;
@@ -225,6 +292,46 @@ static inline void force_span(const Offset& o, std::size_t i0, std::size_t i1, s
     }
 }
 
+/// The position-aware force loop: t_ij + t_ji = ω [(Σ_c (G_c,i + G_c,j) q_c + P_i + P_j) |ξ|
+/// + (B_i + B_j) e] (c_ji = c_ij's form with A_j: the quadratic form is even in ξ).
+template <int D>
+static inline void force_span_position_aware(const Offset& o, std::size_t i0, std::size_t i1,
+                                             std::ptrdiff_t sh, const ForceInputs& in,
+                                             const double* const* G, const uint8_t* __restrict bk,
+                                             double* __restrict fx, double* __restrict fy,
+                                             double* __restrict fz) {
+    const double* __restrict ux = in.ux;
+    const double* __restrict uy = in.uy;
+    const double* __restrict uz = in.uz;
+    const double* __restrict P = in.P;
+    const double* __restrict cdev = in.cdev;
+    const double* __restrict G0 = G[0];
+    const double* __restrict G1 = G[1];
+    const double* __restrict G2 = G[2];
+    const double* __restrict G3 = G[3];
+    const double* __restrict G4 = G[4];
+    const double* __restrict G5 = G[5];
+    const auto q = tensor_weights(o);
+    const double xi0 = o.xi[0], xi1 = o.xi[1], xi2 = o.xi[2], x = o.length;
+    const double wbv = o.omega * o.beta * in.V;
+    for (std::size_t i = i0; i < i1; ++i) {
+        const std::size_t j = std::size_t(std::ptrdiff_t(i) + sh);
+        const double yx = xi0 + ux[j] - ux[i];
+        const double yy = xi1 + uy[j] - uy[i];
+        const double yz = D == 3 ? xi2 + uz[j] - uz[i] : 0.0;
+        const double y = std::max(std::sqrt(yx * yx + yy * yy + (D == 3 ? yz * yz : 0.0)), 1e-300);
+        const double e = y - x;
+        double g = (G0[i] + G0[j]) * q[0] + (G1[i] + G1[j]) * q[1] + (G3[i] + G3[j]) * q[3];
+        if constexpr (D == 3)
+            g += (G2[i] + G2[j]) * q[2] + (G4[i] + G4[j]) * q[4] + (G5[i] + G5[j]) * q[5];
+        const double t = (g + P[i] + P[j]) * x + (cdev[i] + cdev[j]) * e;
+        const double F = double(bk[i]) * (wbv * t / y);
+        fx[i] += F * yx;
+        fy[i] += F * yy;
+        if constexpr (D == 3) fz[i] += F * yz;
+    }
+}
+
 template <int D>
 static void internal_force_d(Model& m) {
     const Lattice& lat = m.lat;
@@ -234,6 +341,9 @@ static void internal_force_d(Model& m) {
     double* fx = m.f[0].data();
     double* fy = m.f[1].data();
     double* fz = m.f[2].data();
+    const double* G[6];
+    for (int c = 0; c < 6; ++c)
+        G[c] = m.position_aware ? m.pa_G[c].data() : nullptr;
     const Blocks bl = blocks(lat);
 #pragma omp parallel for schedule(static)
     for (int blk = 0; blk < bl.count; ++blk) {
@@ -244,7 +354,10 @@ static void internal_force_d(Model& m) {
             const Offset& o = m.stencil.offsets[k];
             const uint8_t* bk = m.bond.data() + k * N;
             for_each_span(lat, o, r0, r1, [&](std::size_t i0, std::size_t i1, std::ptrdiff_t sh) {
-                force_span<D>(o, i0, i1, sh, in, bk, fx, fy, fz);
+                if (m.position_aware)
+                    force_span_position_aware<D>(o, i0, i1, sh, in, G, bk, fx, fy, fz);
+                else
+                    force_span<D>(o, i0, i1, sh, in, bk, fx, fy, fz);
             });
         }
     }
@@ -286,6 +399,15 @@ static void for_each_bond(const Model& m, Fn&& fn) {
     }
 }
 
+double dilatational_coefficient(const Model& m, std::size_t i, const Offset& o) {
+    if (!m.position_aware) return m.coef_dil[i] * m.theta[i];
+    const auto q = tensor_weights(o);
+    double g = 0;
+    for (int c = 0; c < 6; ++c)
+        g += m.pa_G[c][i] * q[c];
+    return g;
+}
+
 void strain_energy(const Model& m, Field& W) {
     const std::size_t N = m.size();
     W.assign(N, 0.0);
@@ -307,7 +429,7 @@ void partial_stress(const Model& m, std::array<Field, 6>& sigma) {
     const double V = m.lat.volume;
     const double inv_d = 1.0 / m.lps.theta_norm;
     for_each_bond(m, [&](std::size_t i, const Offset& o, const double* yv, double y, double e) {
-        const double t = o.omega * (m.coef_dil[i] * m.theta[i] * o.length +
+        const double t = o.omega * (dilatational_coefficient(m, i, o) * o.length +
                                     m.coef_dev[i] * (e - m.theta[i] * o.length * inv_d));
         const double s = t * o.beta * V / y; // t M ⊗ ξ β V with M = y-vector / y
         sigma[0][i] += s * yv[0] * o.xi[0];

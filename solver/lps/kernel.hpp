@@ -28,6 +28,9 @@ inline long evaluate(Model& m) {
 }
 
 /// Strain energy density W_i = (bulk/2) θ² + (g c_dev / 2m) Σ ω (e^d)² β V (physics.md §1).
+/// The dilatational part of particle i's force state along offset o, per unit ω |ξ| (t_ij =
+/// ω (this · |ξ| + B_i e^d)): c_dil θ_i / m_i, or Q_i c_ik with the position-aware dilatation.
+double dilatational_coefficient(const Model& m, std::size_t i, const Offset& o);
 void strain_energy(const Model& m, Field& W);
 
 /// Partial stress σ_i = Σ_j t_ij M_ij ⊗ ξ β V (physics.md §5), components xx yy zz xy yz xz;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Dense>
 #include <fmt/format.h>
 
 #include "fracture/fracture.hpp"
@@ -42,6 +43,56 @@ void surface_factors(Model& m, SurfaceCorrection kind) {
         if (n == 0) continue;
         m.surface_factor[i] =
             kind == SurfaceCorrection::BondCount ? bulk_count / n : bulk_vol / vol;
+    }
+}
+
+/// The position-aware tensors A_i (model.hpp) from each particle's reference family: the
+/// conditions Σ_k ω β V (Σ_c A_c q_c) ξ_a ξ_b = δ_ab for the independent pairs (a, b) are an
+/// n × n system (n = 3 in 2D, 6 in 3D) in the components of A. A family too poor to fix A
+/// (a singular system) keeps A = (d/m) I, i.e. LPS.
+void position_aware_tensors(Model& m) {
+    const std::size_t N = m.size(), K = m.stencil.offsets.size();
+    const int D = m.dim();
+    // Independent components: (a, b) pairs and their slot in the 6-array; q_c = ξ_a ξ_b (×2 off
+    // the diagonal) / |ξ|².
+    const std::vector<std::array<int, 3>> comps =
+        D == 3 ? std::vector<std::array<int, 3>>{{0, 0, 0}, {1, 1, 1}, {2, 2, 2},
+                                                 {0, 1, 3}, {1, 2, 4}, {0, 2, 5}}
+               : std::vector<std::array<int, 3>>{{0, 0, 0}, {1, 1, 1}, {0, 1, 3}};
+    const int n = int(comps.size());
+    for (auto& a : m.pa_A)
+        a.assign(N, 0.0);
+    for (auto* f : {&m.pa_T, &m.pa_G})
+        for (auto& a : *f)
+            a.assign(N, 0.0);
+    const double V = m.lat.volume;
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < N; ++i) {
+        if (!m.exists[i] || m.mvol[i] <= 0) continue;
+        Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n, n);
+        for (std::size_t k = 0; k < K; ++k) {
+            if (!m.bond[k * N + i]) continue;
+            const Offset& o = m.stencil.offsets[k];
+            const double w = o.omega * o.beta * V / (o.length * o.length);
+            for (int r = 0; r < n; ++r)
+                for (int c = 0; c < n; ++c) {
+                    const double qc = o.xi[comps[c][0]] * o.xi[comps[c][1]] *
+                                      (comps[c][0] == comps[c][1] ? 1 : 2);
+                    M(r, c) += w * o.xi[comps[r][0]] * o.xi[comps[r][1]] * qc;
+                }
+        }
+        Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n);
+        for (int r = 0; r < n; ++r)
+            rhs(r) = comps[r][0] == comps[r][1] ? 1.0 : 0.0;
+        const Eigen::FullPivLU<Eigen::MatrixXd> lu(M);
+        if (lu.rank() == n) {
+            const Eigen::VectorXd a = lu.solve(rhs);
+            for (int c = 0; c < n; ++c)
+                m.pa_A[comps[c][2]][i] = a(c);
+        } else {
+            for (int c = 0; c < D; ++c)
+                m.pa_A[c][i] = D / m.mvol[i];
+        }
     }
 }
 
@@ -88,6 +139,8 @@ Model build_model(const Scene& scene) {
 
     lps::weighted_volume(m);
     surface_factors(m, scene.material.surface_correction);
+    m.position_aware = scene.material.position_aware;
+    if (m.position_aware) position_aware_tensors(m);
     m.coef_dil.assign(N, 0.0);
     m.coef_dev.assign(N, 0.0);
     for (std::size_t i = 0; i < N; ++i)

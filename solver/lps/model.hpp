@@ -40,7 +40,16 @@ struct Model {
     /// P_i = θ_i (c_dil/m_i − B_i/d), so that t_ij = ω (P_i |ξ| + B_i e): the force pass reads
     /// two numbers per partner instead of three (set by bonds_and_dilatation).
     Field coef_force;
-    Field surface_factor;      ///< g_i (surface correction of the deviatoric stiffness)
+    Field surface_factor; ///< g_i (surface correction of the deviatoric stiffness)
+    /// Position-aware dilatation (material.dilatation = "position_aware"): θ_i = Σ ω β V c_ik
+    /// |ξ| e with c_ik = ξᵀA_iξ/|ξ|² and A_i solving Σ_k ω β V c_ik ξ⊗ξ = I over the reference
+    /// family, so that θ = tr ε under any homogeneous strain whatever the family's shape (the
+    /// aim of Mitchell, Silling & Littlewood 2015); A = (d/m) I in the bulk gives LPS back.
+    /// Components xx, yy, zz, xy, yz, xz (2D: xx, yy, xy in slots 0, 1, 3).
+    bool position_aware = false;
+    std::array<Field, 6> pa_A; ///< A_i
+    std::array<Field, 6> pa_T; ///< Σ ω β V |ξ| e q_c over intact bonds (last evaluation)
+    std::array<Field, 6> pa_G; ///< Q_i A_i, Q_i = bulk θ_i − B_i S_i/d (force pass)
     Field s0;                  ///< per-particle critical stretch (∞ for no-fail particles)
     std::vector<int> bonds0;   ///< bonds in the reference configuration (after the notches)
     std::vector<uint8_t> bond; ///< bond[k·N + i]: 1 intact, 0 broken or absent

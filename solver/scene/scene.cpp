@@ -633,6 +633,8 @@ Scene read(const toml::table& root, const std::string& file,
                                     "2·(ceil(δ/dx + ½) − 1) + 1 = {} layers, got {}",
                                     2 * reach + 1, d.layers_z));
         }
+        mat.position_aware =
+            s.choice<bool>("dilatation", "lps", {{"lps", false}, {"position_aware", true}});
         mat.surface_correction =
             s.choice<SurfaceCorrection>("surface_correction", "none",
                                         {{"none", SurfaceCorrection::None},

@@ -72,6 +72,7 @@ struct Material {
     Influence influence = Influence::InverseLength;
     PartialVolume partial_volume = PartialVolume::Lammps;
     SurfaceCorrection surface_correction = SurfaceCorrection::None;
+    bool position_aware = false; ///< dilatation = "position_aware" (docs/solver.md)
 };
 
 enum class StretchRule { Paper, BondBased2D, OSB2D, OSB3D, Given };

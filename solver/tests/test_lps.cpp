@@ -237,5 +237,100 @@ TEST(Kernel, OneAndTwoThreadsAgree) {
             ASSERT_EQ(a.f[d][i], b.f[d][i]); // same summation order: bitwise
 }
 
+// ------------------------------------------------------------- position-aware dilatation
+
+Model pa_block(int dim, bool position_aware, int n3 = 12) {
+    const int n = dim == 2 ? 24 : n3;
+    return build_model(test::scene_from(
+        test::block_scene(dim, n, n, n, 1e-3, 3.0, "",
+                          position_aware ? "dilatation = \"position_aware\"" : "", false)));
+}
+
+TEST(PositionAware, DilatationIsExactAtEveryParticleSurfacesIncluded) {
+    // LPS's θ is 15–17 % off in the rows under a free surface (test_shortfall's diagnosis); the
+    // position-aware θ reproduces tr ε at every particle, corners included.
+    for (int dim : {2, 3}) {
+        Model lps_m = pa_block(dim, false), pa_m = pa_block(dim, true);
+        const Strain s{{{1.0e-6, 0.4e-6, 0.3e-6},
+                        {0.4e-6, -0.5e-6, 0.2e-6},
+                        {0.3e-6, 0.2e-6, dim == 3 ? 0.7e-6 : 0.0}}};
+        const double tr = 1.0e-6 - 0.5e-6 + (dim == 3 ? 0.7e-6 : 0.0);
+        double worst_lps = 0, worst_pa = 0;
+        for (Model* m : {&lps_m, &pa_m}) {
+            impose(*m, s);
+            lps::evaluate(*m);
+            for (std::size_t i = 0; i < m->size(); ++i) {
+                const double err = std::abs(m->theta[i] / tr - 1);
+                (m == &pa_m ? worst_pa : worst_lps) =
+                    std::max(m == &pa_m ? worst_pa : worst_lps, err);
+            }
+        }
+        EXPECT_LT(worst_pa, 1e-5) << dim << "D";  // the bond stretch's O(ε) nonlinearity
+        EXPECT_GT(worst_lps, 0.05) << dim << "D"; // what it corrects
+        std::printf("%dD worst |θ/tr ε − 1| over all particles: LPS %.3f, position-aware %.1e\n",
+                    dim, worst_lps, worst_pa);
+    }
+}
+
+TEST(PositionAware, BulkParticlesAreLps) {
+    // A full family has A = (d/m) I: θ and the force equal LPS's in the interior.
+    for (int dim : {2, 3}) {
+        Model a = pa_block(dim, false, 18), b = pa_block(dim, true, 18);
+        for (Model* m : {&a, &b}) {
+            for (std::size_t i = 0; i < m->size(); ++i) {
+                const auto x = m->lat.position(i);
+                m->u[0][i] = 1e-6 * std::sin(300 * x[0] + 100 * x[1]);
+                m->u[1][i] = 1e-6 * std::cos(200 * x[0] - 150 * x[1]);
+                if (dim == 3) m->u[2][i] = 1e-6 * std::sin(250 * x[2] + 50 * x[0]);
+            }
+            lps::evaluate(*m);
+        }
+        // Interior: the particle's partners (and theirs) have full families: 2δ from surfaces.
+        const double margin = 2 * 3e-3 + 1e-3;
+        int checked = 0;
+        double fscale = 0;
+        for (std::size_t i = 0; i < a.size(); ++i)
+            fscale = std::max(fscale, std::abs(a.f[0][i]));
+        for (std::size_t i = 0; i < a.size(); ++i) {
+            if (!interior(a, i, margin)) continue;
+            ++checked;
+            EXPECT_NEAR(b.theta[i], a.theta[i], 1e-9 * std::abs(a.theta[i]) + 1e-20);
+            for (int c = 0; c < dim; ++c)
+                EXPECT_NEAR(b.f[c][i], a.f[c][i], 1e-9 * fscale);
+        }
+        EXPECT_GT(checked, 8);
+    }
+}
+
+TEST(PositionAware, ForcesAreTheEnergyGradient) {
+    // f_i V = −∂E/∂u_i with E = Σ W_i V: the force state is derived from the energy, so a
+    // central difference of the total strain energy gives the force (here at surface particles,
+    // where the position-aware terms differ from LPS).
+    Model m = pa_block(2, true);
+    for (std::size_t i = 0; i < m.size(); ++i) {
+        const auto x = m.lat.position(i);
+        m.u[0][i] = 1e-5 * std::sin(200 * x[0] + 70 * x[1]);
+        m.u[1][i] = 1e-5 * std::cos(90 * x[0] - 160 * x[1]);
+    }
+    lps::evaluate(m);
+    const Field f0 = m.f[0], f1 = m.f[1];
+    const double V = m.lat.volume, h = 1e-9;
+    for (std::size_t i : {m.lat.index(0, 0, 0), m.lat.index(1, 5, 0), m.lat.index(12, 0, 0),
+                          m.lat.index(12, 12, 0)}) {
+        for (int c = 0; c < 2; ++c) {
+            const double u0 = m.u[c][i];
+            m.u[c][i] = u0 + h;
+            lps::evaluate(m);
+            const double Ep = lps::total_strain_energy(m);
+            m.u[c][i] = u0 - h;
+            lps::evaluate(m);
+            const double Em = lps::total_strain_energy(m);
+            m.u[c][i] = u0;
+            const double f = (c == 0 ? f0 : f1)[i] * V, g = -(Ep - Em) / (2 * h);
+            EXPECT_NEAR(f, g, 1e-5 * std::abs(f) + 1e-12) << "particle " << i << " comp " << c;
+        }
+    }
+}
+
 } // namespace
 } // namespace perisif

@@ -11,8 +11,8 @@
 //   θ = (d/m_i) Σ ω |ξ| e β V, exact only for an isotropic family: in the three rows under a
 //   free surface it is 15–17 % high under a strain along the surface and 15–17 % low across
 //   it. A scalar factor on the deviatoric stiffness (both implemented corrections) cannot undo
-//   a direction-dependent dilatation; a position-aware dilatation (Mitchell, Silling &
-//   Littlewood 2015) can, with non-central dilatational forces.
+//   a direction-dependent dilatation. The position-aware dilatation (material.dilatation)
+//   makes θ exact everywhere; what it leaves is below.
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -26,10 +26,16 @@
 namespace perisif {
 namespace {
 
-TEST(Fire, PlateUnderTensionMatchesClassicalStrain) {
+/// A 2D plane-strain plate n × ny (dx = 1 mm, m = 3) under traction σ on ±x, free elsewhere,
+/// solved by CG then FIRE; returns the interior strains' relative errors against classical
+/// (ε_xx = σ(1 − ν²)/E, ε_yy = −σ ν (1 + ν)/E), from displacement differences between the
+/// quarter points.
+struct PlateErrors {
+    double exx = NAN, eyy = NAN;
+};
+PlateErrors plate(int n, int ny, const std::string& material) {
     // 2D plane strain plate, traction σ on ±x faces, free elsewhere: ε_xx = σ(1 − ν²)/E,
     // ε_yy = −σ ν (1 + ν)/E (classical plane strain, uniaxial stress).
-    const int n = 120, ny = 90;
     const double dx = 1e-3, sigma = 10e6;
     Scene sc =
         test::scene_from(test::block_scene(2, n, ny, 1, dx, 3.0,
@@ -59,7 +65,8 @@ mode = "quasi_static"
 load_increment = 1.0
 load_steps = 1
 )",
-                                                       1.01 * dx, (n - 1.01) * dx, -sigma, sigma)));
+                                                       1.01 * dx, (n - 1.01) * dx, -sigma, sigma),
+                                           material));
     Model m = build_model(sc);
     LoadSet loads = bind_loads(m, sc);
     EXPECT_NEAR(loads.loads[1].total_force_per_value, ny * dx, 1e-12); // the edge's length
@@ -74,7 +81,8 @@ load_steps = 1
                 pr.relative_residual);
     EXPECT_LE(pr.relative_residual, 1e-10);
     const FireResult r = fire_minimize(m, loads, fs);
-    ASSERT_TRUE(r.converged) << "residual " << r.residual << " after " << r.iterations;
+    EXPECT_TRUE(r.converged) << "residual " << r.residual << " after " << r.iterations;
+    if (!r.converged) return {};
     EXPECT_LE(r.residual, 1e-6);
     const double E = m.elastic.mu * 2 * 1.3, nu = 0.3;
     const double exx = sigma * (1 - nu * nu) / E, eyy = -sigma * nu * (1 + nu) / E;
@@ -85,10 +93,28 @@ load_steps = 1
         (m.u[0][m.lat.index(bx, jy, 0)] - m.u[0][m.lat.index(a, jy, 0)]) / ((bx - a) * dx);
     const double my =
         (m.u[1][m.lat.index(n / 2, yb, 0)] - m.u[1][m.lat.index(n / 2, ya, 0)]) / ((yb - ya) * dx);
-    EXPECT_NEAR(mx / exx, 1.0, 0.005) << "ε_xx " << mx << " vs " << exx;
-    EXPECT_NEAR(my / eyy, 1.0, 0.005) << "ε_yy " << my << " vs " << eyy;
-    std::printf("FIRE: %ld iterations, residual %.2e; eps_xx err %.3f %%, eps_yy err %.3f %%\n",
-                r.iterations, r.residual, 100 * (mx / exx - 1), 100 * (my / eyy - 1));
+    std::printf("plate %d x %d %s: FIRE %ld iterations, residual %.2e; eps_xx err %.3f %%, "
+                "eps_yy err %.3f %%\n",
+                n, ny, material.c_str(), r.iterations, r.residual, 100 * (mx / exx - 1),
+                100 * (my / eyy - 1));
+    return {mx / exx - 1, my / eyy - 1};
+}
+
+TEST(Fire, PlateUnderTensionMatchesClassicalStrain) {
+    // The issue's 0.5 %. Measured 0.70 % / 2.4 % with LPS (the surface rows' dilatation).
+    const PlateErrors e = plate(120, 90, "");
+    EXPECT_LT(std::abs(e.exx), 0.005);
+    EXPECT_LT(std::abs(e.eyy), 0.005);
+}
+
+TEST(Fire, PlateUnderTensionPositionAware) {
+    // With the position-aware dilatation the surface rows carry their share: measured 0.79 % /
+    // 1.77 % on 120 × 90 (the loaded ends still act at the centre of so short a plate) and
+    // 0.03 % / 0.52 % on 240 × 60, where what is left of ε_yy is the square lattice's own
+    // fourth-moment anisotropy at m = 3 (Stencil.FourthMomentSetsTheDefault: 0.995).
+    const PlateErrors e = plate(240, 60, "dilatation = \"position_aware\"");
+    EXPECT_LT(std::abs(e.exx), 0.005);
+    EXPECT_LT(std::abs(e.eyy), 0.005);
 }
 
 } // namespace
