@@ -32,17 +32,21 @@ pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 
-# Provenance compiled into every program and written into every result.json.
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE PERISIF_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-execute_process(COMMAND git status --porcelain --untracked-files=no WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE PERISIF_GIT_DIRTY OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT PERISIF_GIT_COMMIT)
-  set(PERISIF_GIT_COMMIT "unknown")
-elseif(PERISIF_GIT_DIRTY)
-  string(APPEND PERISIF_GIT_COMMIT "-dirty")
-endif()
-configure_file(cmake/build_info.hpp.in ${CMAKE_BINARY_DIR}/generated/perisif/build_info.hpp @ONLY)
+# Provenance compiled into every program and written into every result.json: regenerated at
+# every build (cmake/build_info.cmake), so that the commit is the one built, not configured.
+set(PERISIF_BUILD_INFO ${CMAKE_BINARY_DIR}/generated/perisif/build_info.hpp)
+set(PERISIF_BUILD_INFO_ARGS
+    -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${PERISIF_BUILD_INFO}
+    -DTEMPLATE=${CMAKE_SOURCE_DIR}/cmake/build_info.hpp.in
+    -DPROJECT_VERSION=${PROJECT_VERSION} -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE}
+    -DCMAKE_CXX_COMPILER_ID=${CMAKE_CXX_COMPILER_ID}
+    -DCMAKE_CXX_COMPILER_VERSION=${CMAKE_CXX_COMPILER_VERSION}
+    -DCMAKE_SOURCE_DIR=${CMAKE_SOURCE_DIR})
+execute_process(COMMAND ${CMAKE_COMMAND} ${PERISIF_BUILD_INFO_ARGS} -P ${CMAKE_SOURCE_DIR}/cmake/build_info.cmake)
+add_custom_target(perisif_build_info
+                  COMMAND ${CMAKE_COMMAND} ${PERISIF_BUILD_INFO_ARGS} -P ${CMAKE_SOURCE_DIR}/cmake/build_info.cmake
+                  BYPRODUCTS ${PERISIF_BUILD_INFO}
+                  COMMENT "build_info.hpp from the git state")
 
 enable_testing()
 include(cmake/PerisifTesting.cmake)

@@ -1,6 +1,8 @@
 # perisif_scene: the scene format alone (also used by the deal.II programs, which must not pull in
 # the solver). perisif_core: the peridynamic solver and its post-processing. perisif: the program.
 add_library(perisif_scene STATIC scene/scene.cpp)
+# Every program links perisif_scene: build_info.hpp is written before any of them compiles.
+add_dependencies(perisif_scene perisif_build_info)
 target_include_directories(perisif_scene PUBLIC ${CMAKE_SOURCE_DIR}/solver ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(perisif_scene PUBLIC PkgConfig::TOMLPP fmt::fmt)
 
