@@ -13,4 +13,6 @@ if(NOT PERISIF_GIT_COMMIT)
 elseif(PERISIF_GIT_DIRTY)
   string(APPEND PERISIF_GIT_COMMIT "-dirty")
 endif()
+# In script mode CMake sets CMAKE_SOURCE_DIR to the working directory: take ours.
+set(CMAKE_SOURCE_DIR ${SRC})
 configure_file(${TEMPLATE} ${OUT} @ONLY)
