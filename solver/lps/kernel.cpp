@@ -161,7 +161,7 @@ inline std::array<double, 6> tensor_weights(const Offset& o) {
 }
 
 /// Position-aware dilatation: T_c[i] += ω β V |ξ| e q_c over the intact bonds of one span (after
-/// dilatation_span has broken what breaks).
+/// dilatation_span has broken what breaks), every component from one stretch per bond.
 template <int D>
 static inline void position_aware_span(const Offset& o, std::size_t i0, std::size_t i1,
                                        std::ptrdiff_t sh, double w, const double* __restrict ux,
@@ -169,16 +169,28 @@ static inline void position_aware_span(const Offset& o, std::size_t i0, std::siz
                                        const uint8_t* __restrict bk, double* const* T) {
     const double xi0 = o.xi[0], xi1 = o.xi[1], xi2 = o.xi[2], x = o.length;
     const auto q = tensor_weights(o);
-    for (int c : tensor_slots<D>()) {
-        double* __restrict Tc = T[c];
-        const double wq = w * q[c];
-        for (std::size_t i = i0; i < i1; ++i) {
-            const std::size_t j = std::size_t(std::ptrdiff_t(i) + sh);
-            const double yx = xi0 + ux[j] - ux[i];
-            const double yy = xi1 + uy[j] - uy[i];
-            const double yz = D == 3 ? xi2 + uz[j] - uz[i] : 0.0;
-            const double y = std::sqrt(yx * yx + yy * yy + (D == 3 ? yz * yz : 0.0));
-            Tc[i] += double(bk[i]) * (wq * (y - x));
+    double* __restrict T0 = T[0];
+    double* __restrict T1 = T[1];
+    double* __restrict T2 = T[2];
+    double* __restrict T3 = T[3];
+    double* __restrict T4 = T[4];
+    double* __restrict T5 = T[5];
+    const double wq0 = w * q[0], wq1 = w * q[1], wq2 = w * q[2], wq3 = w * q[3], wq4 = w * q[4],
+                 wq5 = w * q[5];
+    for (std::size_t i = i0; i < i1; ++i) {
+        const std::size_t j = std::size_t(std::ptrdiff_t(i) + sh);
+        const double yx = xi0 + ux[j] - ux[i];
+        const double yy = xi1 + uy[j] - uy[i];
+        const double yz = D == 3 ? xi2 + uz[j] - uz[i] : 0.0;
+        const double y = std::sqrt(yx * yx + yy * yy + (D == 3 ? yz * yz : 0.0));
+        const double alive = double(bk[i]), e = y - x;
+        T0[i] += alive * (wq0 * e);
+        T1[i] += alive * (wq1 * e);
+        T3[i] += alive * (wq3 * e);
+        if constexpr (D == 3) {
+            T2[i] += alive * (wq2 * e);
+            T4[i] += alive * (wq4 * e);
+            T5[i] += alive * (wq5 * e);
         }
     }
 }
