@@ -108,36 +108,47 @@ CrackPath kalthoff_path(const RunOutcome& r, double dx) {
     return p;
 }
 
-double kalthoff_kii_error(const RunOutcome& pd, const RunOutcome& fem, std::size_t k) {
-    const auto& fr = fem.result;
-    const std::string label = fr["final"]["label"];
-    std::vector<double> ft, fK;
-    for (const auto& run : fr["runs"])
+KHistory pd_k(const RunOutcome& r, const std::string& component, std::size_t k) {
+    return {col(r, "time"), col(r, fmt::format("J/contour{}/{}", k, component)),
+            col(r, fmt::format("J/contour{}/valid", k))};
+}
+
+KHistory fem_kii(const RunOutcome& fem) {
+    KHistory h;
+    const std::string label = fem.result["final"]["label"];
+    for (const auto& run : fem.result["runs"])
         if (run["label"] == label) {
-            ft = run["t"].get<std::vector<double>>();
-            fK = run["K_II"][0].get<std::vector<double>>();
+            h.t = run["t"].get<std::vector<double>>();
+            h.K = run["K_II"][0].get<std::vector<double>>();
         }
+    return h;
+}
+
+double rms_difference(const KHistory& a, const KHistory& ref, const RmsWindow& w) {
+    const auto valid = [](const KHistory& h, std::size_t i) {
+        return h.valid.empty() || h.valid[i] == 1;
+    };
     double peak = 0;
-    for (std::size_t i = 0; i < ft.size(); ++i)
-        if (ft[i] <= 25e-6) peak = std::max(peak, std::abs(fK[i]));
-    const auto t = col(pd, "time");
-    const auto K = col(pd, fmt::format("J/contour{}/K_II", k));
-    const auto valid = col(pd, fmt::format("J/contour{}/valid", k));
+    for (std::size_t i = 0; i < ref.t.size(); ++i)
+        if (ref.t[i] <= w.peak_until) peak = std::max(peak, std::abs(ref.K[i]));
     double se = 0;
     int n = 0;
-    for (std::size_t i = 0; i < t.size(); ++i) {
-        if (t[i] < 10e-6 || t[i] > 25e-6 || ft.size() < 2) continue;
-        if (valid[i] != 1) return NAN; // an invalid contour is never silently used
-        const auto it = std::lower_bound(ft.begin(), ft.end(), t[i]);
-        if (it == ft.begin() || it == ft.end()) continue;
-        const std::size_t j = std::size_t(it - ft.begin());
-        const double w = (t[i] - ft[j - 1]) / (ft[j] - ft[j - 1]);
-        const double kf = fK[j - 1] + w * (fK[j] - fK[j - 1]);
-        const double d = std::abs(K[i]) - std::abs(kf);
-        se += d * d;
-        ++n;
+    for (std::size_t i = 0; i < a.t.size(); ++i) {
+        if (a.t[i] < w.t0 || a.t[i] > w.t1) continue;
+        const auto it = std::lower_bound(ref.t.begin(), ref.t.end(), a.t[i]);
+        if (it == ref.t.begin() || it == ref.t.end()) continue;
+        const std::size_t j = std::size_t(it - ref.t.begin());
+        if (!valid(a, i) || !valid(ref, j - 1) || !valid(ref, j)) return NAN;
+        const double f = (a.t[i] - ref.t[j - 1]) / (ref.t[j] - ref.t[j - 1]);
+        const double kr = ref.K[j - 1] + f * (ref.K[j] - ref.K[j - 1]);
+        const double d = w.magnitudes ? std::abs(a.K[i]) - std::abs(kr) : a.K[i] - kr;
+        se += d * d, ++n;
     }
     return n && peak > 0 ? std::sqrt(se / n) / peak : NAN;
+}
+
+double kalthoff_kii_error(const RunOutcome& pd, const RunOutcome& fem, std::size_t k) {
+    return rms_difference(pd_k(pd, "K_II", k), fem_kii(fem), kKalthoffWindow);
 }
 
 } // namespace perisif::verification

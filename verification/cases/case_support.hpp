@@ -49,9 +49,31 @@ struct CrackPath {
 };
 CrackPath kalthoff_path(const RunOutcome& r, double dx);
 
+/// One history of a K component; `valid` empty: every sample valid (the deal.II histories).
+struct KHistory {
+    std::vector<double> t, K, valid;
+};
+/// A PD run's K_I or K_II ("K_I", "K_II") on contour k, with its validity flags.
+KHistory pd_k(const RunOutcome& r, const std::string& component, std::size_t k);
+/// A deal.II Kalthoff–Winkler run's K_II on the first ring of its finest mesh.
+KHistory fem_kii(const RunOutcome& fem);
+
+/// Which samples an RMS difference uses and what it is divided by.
+struct RmsWindow {
+    double t0 = -INFINITY, t1 = INFINITY; ///< samples of `a` with t0 ≤ t ≤ t1
+    double peak_until = INFINITY;         ///< the peak |ref| over ref's samples with t ≤ this
+    bool magnitudes = false;              ///< compare |K| (the sign of K_II depends on the axes)
+};
+/// RMS over the window of K(a) − K(ref), ref linearly interpolated at a's times, over the peak
+/// |K(ref)|. NaN when a sample it uses (of a, or the two of ref around it) is invalid: an invalid
+/// J is never silently used; NaN too when nothing is compared.
+double rms_difference(const KHistory& a, const KHistory& ref, const RmsWindow& w);
+
 /// RMS over [10, 25] µs of |K_II(PD, contour k)| − |K_II(deal.II finest, first ring)|, over the
 /// peak |K_II(deal.II)| up to 25 µs (the sign of K_II depends on the crack axes).
 double kalthoff_kii_error(const RunOutcome& pd, const RunOutcome& fem, std::size_t k);
+/// That window: 10–25 µs, magnitudes, the peak up to 25 µs.
+inline constexpr RmsWindow kKalthoffWindow{10e-6, 25e-6, 25e-6, true};
 
 } // namespace perisif::verification
 

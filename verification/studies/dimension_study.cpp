@@ -38,27 +38,7 @@ RunSpec slab_run(int dim) {
 }
 
 double kii_difference(const RunOutcome& a, const RunOutcome& ref, std::size_t k) {
-    const auto ta = col(a, "time"), tr = col(ref, "time");
-    const auto Ka = col(a, fmt::format("J/contour{}/K_II", k)),
-               Kr = col(ref, fmt::format("J/contour{}/K_II", k));
-    const auto va = col(a, fmt::format("J/contour{}/valid", k)),
-               vr = col(ref, fmt::format("J/contour{}/valid", k));
-    double peak = 0;
-    for (std::size_t i = 0; i < tr.size(); ++i)
-        if (tr[i] <= 25e-6) peak = std::max(peak, std::abs(Kr[i]));
-    double se = 0;
-    int n = 0;
-    for (std::size_t i = 0; i < ta.size(); ++i) {
-        if (ta[i] < 10e-6 || ta[i] > 25e-6) continue;
-        const auto it = std::lower_bound(tr.begin(), tr.end(), ta[i]);
-        if (it == tr.begin() || it == tr.end()) continue;
-        const std::size_t j = std::size_t(it - tr.begin());
-        if (va[i] != 1 || vr[j - 1] != 1 || vr[j] != 1) return NAN; // never use an invalid J
-        const double w = (ta[i] - tr[j - 1]) / (tr[j] - tr[j - 1]);
-        const double d = std::abs(Ka[i]) - std::abs(Kr[j - 1] + w * (Kr[j] - Kr[j - 1]));
-        se += d * d, ++n;
-    }
-    return n && peak > 0 ? std::sqrt(se / n) / peak : NAN;
+    return rms_difference(pd_k(a, "K_II", k), pd_k(ref, "K_II", k), kKalthoffWindow);
 }
 
 } // namespace

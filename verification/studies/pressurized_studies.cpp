@@ -238,28 +238,15 @@ struct KDifference {
     double window = NAN, before_initiation = NAN;
 };
 KDifference k_difference(const RunOutcome& small, const RunOutcome& big) {
-    const auto tb = col(big, "time"), Kb = col(big, "J/contour0/K_I"),
-               vb = col(big, "J/contour0/valid");
-    const auto ts = col(small, "time"), Ks = col(small, "J/contour0/K_I"),
-               vs = col(small, "J/contour0/valid");
+    const KHistory ks = pd_k(small, "K_I", 0), kb = pd_k(big, "K_I", 0);
     const double t_init = pressurized_metrics(big, kDx).t_init;
-    double peak = 0;
-    for (double k : Kb)
-        peak = std::max(peak, std::abs(k));
-    double se = 0, se_pre = 0;
-    int n = 0, n_pre = 0;
-    for (std::size_t i = 0; i < ts.size(); ++i) {
-        const auto it = std::lower_bound(tb.begin(), tb.end(), ts[i]);
-        if (it == tb.begin() || it == tb.end()) continue;
-        const std::size_t j = std::size_t(it - tb.begin());
-        if (vs[i] != 1 || vb[j - 1] != 1 || vb[j] != 1) return {}; // never use an invalid J
-        const double w = (ts[i] - tb[j - 1]) / (tb[j] - tb[j - 1]);
-        const double d = Ks[i] - (Kb[j - 1] + w * (Kb[j] - Kb[j - 1]));
-        se += d * d, ++n;
-        if (!(ts[i] >= t_init)) se_pre += d * d, ++n_pre;
-    }
-    return {n && peak > 0 ? std::sqrt(se / n) / peak : NAN,
-            n_pre && peak > 0 ? std::sqrt(se_pre / n_pre) / peak : NAN};
+    KDifference d;
+    d.window = rms_difference(ks, kb, {});
+    // Before the 30 m box's initiation (t < t_i; every sample when it does not initiate); an
+    // invalid sample anywhere voids both, as the window's does.
+    const double before = std::isfinite(t_init) ? std::nextafter(t_init, -INFINITY) : INFINITY;
+    if (std::isfinite(d.window)) d.before_initiation = rms_difference(ks, kb, {-INFINITY, before});
+    return d;
 }
 } // namespace
 

@@ -35,43 +35,6 @@ std::string contour_list(const std::vector<double>& sides) {
     return s + "]";
 }
 
-/// A time history of one K component.
-struct KHistory {
-    std::vector<double> t, K;
-};
-
-KHistory fem_kii(const RunOutcome& fem) {
-    KHistory h;
-    const std::string label = fem.result["final"]["label"];
-    for (const auto& run : fem.result["runs"])
-        if (run["label"] == label) {
-            h.t = run["t"].get<std::vector<double>>();
-            h.K = run["K_II"][0].get<std::vector<double>>();
-        }
-    return h;
-}
-
-/// RMS over [10, 25] µs of |K(a)| − |K(ref)| over the peak |K(ref)| up to 25 µs: the measure of
-/// kalthoff_kii_error, for two deal.II histories.
-double rms_error(const KHistory& a, const KHistory& ref) {
-    double peak = 0;
-    for (std::size_t i = 0; i < ref.t.size(); ++i)
-        if (ref.t[i] <= 25e-6) peak = std::max(peak, std::abs(ref.K[i]));
-    double se = 0;
-    int n = 0;
-    for (std::size_t i = 0; i < a.t.size(); ++i) {
-        if (a.t[i] < 10e-6 || a.t[i] > 25e-6) continue;
-        const auto it = std::lower_bound(ref.t.begin(), ref.t.end(), a.t[i]);
-        if (it == ref.t.begin() || it == ref.t.end()) continue;
-        const std::size_t j = std::size_t(it - ref.t.begin());
-        const double w = (a.t[i] - ref.t[j - 1]) / (ref.t[j] - ref.t[j - 1]);
-        const double kr = ref.K[j - 1] + w * (ref.K[j] - ref.K[j - 1]);
-        const double d = std::abs(a.K[i]) - std::abs(kr);
-        se += d * d, ++n;
-    }
-    return n && peak > 0 ? std::sqrt(se / n) / peak : NAN;
-}
-
 // The converged deal.II references the PD rows are measured against: the edge crack at the
 // scene's levels (0–3) and Kalthoff–Winkler at 1 and 0.5 mm cells (the quick campaign's, whose
 // K_II at 20/25 µs is within 0.3 % of the 0.25 mm mesh: reference/fem/README.md).
@@ -702,7 +665,7 @@ Case stability_fem() {
             StudyTable::Row row{fmt::format("{:g}", h * 1e3), {NAN}, false, ""};
             const RunOutcome* r = get(runs, fem_kw_run(h));
             if (r && kref) {
-                row.values = {100 * rms_error(fem_kii(*r), fem_kii(*kref))};
+                row.values = {100 * rms_difference(fem_kii(*r), fem_kii(*kref), kKalthoffWindow)};
                 row.works = row.values[0] < 10;
             } else {
                 row.note = failure_note(runs, r ? "kw_fem" : fem_kw_run(h));
