@@ -141,7 +141,8 @@ Reference make_reference(const perisif::Scene& sc) {
     if (!sc.geometry.notches.empty()) refuse("notches");
     if (sc.fracture.enabled) refuse("fracture");
     if (mat.surface_correction != SurfaceCorrection::None) refuse("surface corrections");
-    if (mat.partial_volume == PartialVolume::Exact) refuse("exact partial volumes (set partial_volume = \"lammps\")");
+    if (mat.partial_volume == PartialVolume::Exact || mat.partial_volume == PartialVolume::Isotropic)
+        refuse("exact or isotropic partial volumes (set partial_volume = \"lammps\")");
     if (!sc.solver.dt) refuse("a computed time step (give solver.dt)");
     Reference r;
     r.D = d.dimension;

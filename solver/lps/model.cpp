@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include <Eigen/Dense>
 #include <fmt/format.h>
@@ -102,8 +103,12 @@ Model build_model(const Scene& scene) {
     Model m;
     m.lat = make_lattice(scene);
     const auto& disc = scene.discretization;
-    m.stencil =
-        make_stencil(m.lat, disc.delta, scene.material.influence, scene.material.partial_volume);
+    try {
+        m.stencil = make_stencil(m.lat, disc.delta, scene.material.influence,
+                                 scene.material.partial_volume);
+    } catch (const std::domain_error& e) {
+        throw SceneError(scene.file, 0, "material.partial_volume", e.what());
+    }
     m.elastic = elastic_constants(scene.material, disc);
     m.rho = scene.material.rho;
     m.plane_strain = disc.dimension == 3 || disc.plane == Discretization::Plane::Strain;

@@ -617,12 +617,15 @@ Scene read(const toml::table& root, const std::string& file,
             {{"inverse_length", Influence::InverseLength}, {"constant", Influence::Constant}});
         // Default by measurement (docs/solver.md, "Partial volumes"): the deviatoric response to
         // a uniaxial strain along a lattice axis, against the classical one at m = 3, is
-        // −0.5 % (linear rule) and +2.4 % (exact) on the square lattice, but −8.8 % (linear)
-        // and +1.0 % (exact) on the simple cubic one.
+        // −0.5 % (linear rule), +2.4 % (exact) and 0 (isotropic) on the square lattice, and
+        // −8.8 %, +1.0 % (250 bonds) and 0 (122 bonds) on the simple cubic one. 3D takes the
+        // isotropic rule; 2D keeps LAMMPS' rule, the paper's, whose 0.5 % is below the scenes'
+        // other errors (the quick campaign with the isotropic rule: docs/solver.md).
         mat.partial_volume =
-            s.choice<PartialVolume>("partial_volume", d.dimension == 3 ? "exact" : "lammps",
+            s.choice<PartialVolume>("partial_volume", d.dimension == 3 ? "isotropic" : "lammps",
                                     {{"lammps", PartialVolume::Lammps},
                                      {"exact", PartialVolume::Exact},
+                                     {"isotropic", PartialVolume::Isotropic},
                                      {"none", PartialVolume::None}});
         // Exact partial volumes bond to every layer whose cell the ball cuts: |k| < m + ½.
         if (mat.partial_volume == PartialVolume::Exact && d.dimension == 3 && d.periodic_z) {

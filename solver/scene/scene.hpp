@@ -62,8 +62,9 @@ struct Discretization {
 enum class Influence { InverseLength, Constant }; ///< ω = 1/|ξ| (LAMMPS) or ω = 1
 /// How the cells cut by the horizon count: None (whole or nothing by the centre), Lammps (the
 /// linear rule on |ξ| ≤ δ) or Exact (the area/volume of each cell inside the ball, cells whose
-/// centre lies beyond δ included).
-enum class PartialVolume { None, Lammps, Exact };
+/// centre lies beyond δ included) or Isotropic (the linear rule with the horizon shell's factors
+/// adjusted so that the lattice's fourth moment is isotropic; lattice.cpp).
+enum class PartialVolume { None, Lammps, Exact, Isotropic };
 enum class SurfaceCorrection { None, BondCount, Volume };
 
 struct Material {

@@ -56,17 +56,20 @@ void classical(const Model& m, const Strain& s, double sigma[3][3], double& W) {
 struct PatchCase {
     int dim;
     double m;
+    const char* partial_volume = ""; ///< "": the dimension's default
 };
 
 class PatchTest : public ::testing::TestWithParam<PatchCase> {};
 
 TEST_P(PatchTest, HomogeneousStrainGivesClassicalFields) {
     const auto pc = GetParam();
-    const int n = pc.dim == 2 ? 30 : 22; // 3D: exact partial volumes reach δ + 0.87 dx
+    const int n = pc.dim == 2 ? 30 : 22;
     const double dx = 1e-3;
     // 3D without periodicity: a homogeneous ε_zz or ε_xz is not periodic in z.
+    const std::string pv =
+        *pc.partial_volume ? fmt::format("partial_volume = \"{}\"", pc.partial_volume) : "";
     Model m =
-        build_model(test::scene_from(test::block_scene(pc.dim, n, n, n, dx, pc.m, "", "", false)));
+        build_model(test::scene_from(test::block_scene(pc.dim, n, n, n, dx, pc.m, "", pv, false)));
     // Small strains (1e-6): the bond stretch is linear in ε to ~1e-12 relative.
     const Strain s{{{1.0e-6, 0.4e-6, 0.3e-6},
                     {0.4e-6, -0.5e-6, 0.2e-6},
@@ -108,12 +111,18 @@ TEST_P(PatchTest, HomogeneousStrainGivesClassicalFields) {
     // 15 vs 8, or K vs κ', changes W by > 10 %).
     EXPECT_LT(worst_W, 0.03) << "strain energy vs classical";
     EXPECT_LT(worst_s, 0.03) << "partial stress vs classical";
-    // The 3D default, exact partial volumes, makes the cubic lattice's fourth moment nearly
-    // isotropic (anisotropy 1.012 against 0.907 with the linear rule): measured 0.26 % / 0.34 %
-    // here, against 2.3 % / 2.9 % with the linear rule.
+    // The 3D default, isotropic partial volumes, makes the cubic lattice's fourth moment
+    // isotropic (0.907 with the linear rule, 1.012 with exact partial volumes, which measured
+    // 0.26 % / 0.34 % here, against 2.3 % / 2.9 % with the linear rule).
     if (pc.dim == 3) {
         EXPECT_LT(worst_W, 0.01);
         EXPECT_LT(worst_s, 0.01);
+    }
+    // Isotropic partial volumes make the fourth moment isotropic by construction, so W and σ
+    // are classical up to the stretch's nonlinearity (1e-6 relative at these strains).
+    if (std::string(pc.partial_volume) == "isotropic") {
+        EXPECT_LT(worst_W, 1e-4);
+        EXPECT_LT(worst_s, 1e-4);
     }
     RecordProperty("worst_W_rel_error", std::to_string(worst_W));
     RecordProperty("worst_stress_rel_error", std::to_string(worst_s));
@@ -145,7 +154,16 @@ TEST_P(PatchTest, RigidMotionGivesZeroForce) {
 
 INSTANTIATE_TEST_SUITE_P(Dims, PatchTest,
                          ::testing::Values(PatchCase{2, 3.0}, PatchCase{2, 4.0},
-                                           PatchCase{3, 3.0}));
+                                           PatchCase{3, 3.0}, PatchCase{2, 3.0, "lammps"},
+                                           PatchCase{2, 3.0, "isotropic"},
+                                           PatchCase{2, 1.5, "isotropic"},
+                                           PatchCase{3, 3.0, "isotropic"}),
+                         [](const ::testing::TestParamInfo<PatchCase>& p) {
+                             std::string pv = *p.param.partial_volume ? p.param.partial_volume
+                                                                      : "default";
+                             return fmt::format("dim{}_m{}_{}", p.param.dim,
+                                                int(10 * p.param.m), pv);
+                         });
 
 TEST(Stencil, NeighbourCounts) {
     // physics.md §1: 28 offsets in 2D and 122 in 3D for δ = 3 dx (and any δ in [3, √10) dx).
@@ -163,7 +181,7 @@ TEST(Stencil, FourthMomentSetsTheDefault) {
     // α = 15μ/m (3D) or 8μ/m (2D), m = Σ ω β V |ξ|²; the classical one is μ ε_d:ε_d. Their ratio
     // for a uniaxial strain along x (ε_d = diag(2/3, −1/3, −1/3) in 3D, diag(½, −½) in 2D)
     // measures the lattice's fourth-moment anisotropy (physics.md §1), and it decides the
-    // default partial volumes (docs/solver.md): lammps in 2D, exact in 3D.
+    // default partial volumes (docs/solver.md): lammps in 2D, isotropic in 3D.
     auto ratio = [](int dim, const char* pv) {
         Model m = build_model(test::scene_from(test::block_scene(
             dim, 10, 10, 7, 1e-3, 3.0, "", fmt::format("partial_volume = \"{}\"", pv))));
@@ -182,6 +200,49 @@ TEST(Stencil, FourthMomentSetsTheDefault) {
     EXPECT_NEAR(ratio(2, "exact"), 1.0241, 5e-4);
     EXPECT_NEAR(ratio(3, "lammps"), 0.9117, 5e-4);
     EXPECT_NEAR(ratio(3, "exact"), 1.0102, 5e-4);
+    EXPECT_NEAR(ratio(2, "isotropic"), 1.0, 1e-12);
+    EXPECT_NEAR(ratio(3, "isotropic"), 1.0, 1e-12);
+}
+
+TEST(Stencil, IsotropicPartialVolumes) {
+    // The isotropic rule changes only the horizon shell's factors of LAMMPS' linear rule, keeps
+    // the bond count (28 / 122 at m = 3) and every factor in (0, 1], and makes the fourth moment
+    // isotropic at every m the studies use. At m = 1 the nearest bonds carry no ξx²ξy² at all,
+    // and in 3D at m = 1.5 the 12 diagonal bonds would need β = √2: the rule is refused there,
+    // with the key named.
+    for (int dim : {2, 3})
+        for (double mh : {1.5, 2.0, 3.0, 4.0, 6.0}) {
+            if (dim == 3 && mh == 1.5) continue;
+            const auto stencil = [&](const char* pv) {
+                return build_model(test::scene_from(test::block_scene(
+                                       dim, 14, 14, 13, 1e-3, mh, "",
+                                       fmt::format("partial_volume = \"{}\"", pv))))
+                    .stencil;
+            };
+            const Stencil iso = stencil("isotropic"), lin = stencil("lammps");
+            ASSERT_EQ(iso.offsets.size(), lin.offsets.size()) << dim << "D m " << mh;
+            double A = 0, B = 0;
+            for (std::size_t k = 0; k < iso.offsets.size(); ++k) {
+                const Offset& o = iso.offsets[k];
+                EXPECT_GT(o.beta, 0.0);
+                EXPECT_LE(o.beta, 1.0);
+                if (o.length <= (mh - 0.5) * 1e-3 * (1 - 1e-9))
+                    EXPECT_EQ(o.beta, lin.offsets[k].beta);
+                const double x2 = o.xi[0] * o.xi[0], y2 = o.xi[1] * o.xi[1];
+                A += o.omega * o.beta * x2 * x2 / (o.length * o.length);
+                B += o.omega * o.beta * x2 * y2 / (o.length * o.length);
+            }
+            EXPECT_NEAR(A / (3 * B), 1.0, 1e-12) << dim << "D m " << mh;
+        }
+    for (auto [dim, mh] : {std::pair{2, 1.0}, std::pair{3, 1.0}, std::pair{3, 1.5}})
+        try {
+            build_model(test::scene_from(test::block_scene(
+                dim, 10, 10, 7, 1e-3, mh, "", "partial_volume = \"isotropic\"")));
+            ADD_FAILURE() << dim << "D m = " << mh << " accepted";
+        } catch (const SceneError& e) {
+            EXPECT_NE(std::string(e.what()).find("material.partial_volume"), std::string::npos)
+                << e.what();
+        }
 }
 
 TEST(Stencil, ExactPartialVolumesTileTheBall) {

@@ -2,7 +2,7 @@
 // simple cubic lattice, 2m + 1 layers, periodic in z), on the Kalthoff–Winkler SIF scene at
 // dx = 1 mm, fracture off, 0–30 µs: the same K_II(t) within 2 % (issue 5), and what the 2D
 // saves (wall time, particles and bonds). The 3D run is the one-key change a user makes, so it
-// takes the 3D default of exact partial volumes (2D keeps LAMMPS' rule; docs/solver.md).
+// takes the 3D default of isotropic partial volumes (2D keeps LAMMPS' rule; docs/solver.md).
 //   K_II difference: RMS over 10–25 µs of |K_II(3D)| − |K_II(2D)| over the peak |K_II(2D)|, on
 //   each contour, the 2D history interpolated at the 3D times; both also against deal.II
 //   (kalthoff_kii_error).
