@@ -390,6 +390,10 @@ RunSummary run_scene(const RunOptions& opt) {
                     scene.info.name, model.dim(), model.lat.nx, model.lat.ny, model.lat.nz,
                     model.size(), model.stencil.offsets.size(), model.bond_count(), limit.dt_limit,
                     limit.iterations, dt, threads));
+    if (model.pa_deviatoric && model.pa_deviatoric_fallbacks > 0)
+        progress.line(fmt::format("perisif: position-aware deviatoric part: {} families keep h = 1 "
+                                  "(their fitted bond weights would not all be positive)",
+                                  model.pa_deviatoric_fallbacks));
 
     io::write_file_atomic(dir.file("scene.resolved.toml"), scene.resolved_toml);
     HistoryRecorder rec(scene);

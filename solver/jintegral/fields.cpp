@@ -56,7 +56,7 @@ BondSums bond_pass(const Model& m, std::size_t i) {
     BondSums s;
     const std::size_t N = m.size();
     const double V = m.lat.volume, inv_d = 1.0 / m.lps.theta_norm;
-    const double th = m.theta[i], cdev = m.coef_dev[i];
+    const double th = m.theta[i];
     for (std::size_t k = 0; k < m.stencil.offsets.size(); ++k) {
         if (!m.bond[k * N + i]) continue;
         const Offset& o = m.stencil.offsets[k];
@@ -69,6 +69,7 @@ BondSums bond_pass(const Model& m, std::size_t i) {
         const double eta[2] = {m.u[0][j] - m.u[0][i], m.u[1][j] - m.u[1][i]};
         const double y = std::sqrt(yv[0] * yv[0] + yv[1] * yv[1] + yv[2] * yv[2]);
         const double e = y - o.length, ed = e - th * o.length * inv_d;
+        const double cdev = lps::deviatoric_coefficient(m, i, o);
         const double t = o.omega * (lps::dilatational_coefficient(m, i, o) * o.length + cdev * ed);
         const double st = t * o.beta * V / y;
         s.sigma[0] += st * yv[0] * o.xi[0];

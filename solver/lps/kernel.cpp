@@ -162,13 +162,18 @@ inline std::array<double, 6> tensor_weights(const Offset& o) {
 
 /// Position-aware dilatation: T_c[i] += ω β V |ξ| e q_c over the intact bonds of one span (after
 /// dilatation_span has broken what breaks), every component from one stretch per bond.
-template <int D>
+/// With Dev (the position-aware deviatoric part, 2D), also U_c[i] += ω β V |ξ| e b_c, c = 1, 2.
+template <int D, bool Dev = false>
 static inline void position_aware_span(const Offset& o, std::size_t i0, std::size_t i1,
                                        std::ptrdiff_t sh, double w, const double* __restrict ux,
                                        const double* __restrict uy, const double* __restrict uz,
-                                       const uint8_t* __restrict bk, double* const* T) {
+                                       const uint8_t* __restrict bk, double* const* T,
+                                       double* __restrict U1 = nullptr,
+                                       double* __restrict U2 = nullptr) {
     const double xi0 = o.xi[0], xi1 = o.xi[1], xi2 = o.xi[2], x = o.length;
     const auto q = tensor_weights(o);
+    const auto bb = deviatoric_basis(o);
+    const double wb1 = w * bb[1], wb2 = w * bb[2];
     double* __restrict T0 = T[0];
     double* __restrict T1 = T[1];
     double* __restrict T2 = T[2];
@@ -187,6 +192,10 @@ static inline void position_aware_span(const Offset& o, std::size_t i0, std::siz
         T0[i] += alive * (wq0 * e);
         T1[i] += alive * (wq1 * e);
         T3[i] += alive * (wq3 * e);
+        if constexpr (Dev) {
+            U1[i] += alive * (wb1 * e);
+            U2[i] += alive * (wb2 * e);
+        }
         if constexpr (D == 3) {
             T2[i] += alive * (wq2 * e);
             T4[i] += alive * (wq4 * e);
@@ -222,6 +231,12 @@ static long bonds_and_dilatation_d(Model& m) {
             for (int c : tensor_slots<D>())
                 for (std::size_t i = p0; i < p1; ++i)
                     T[c][i] = 0;
+        const bool dev = D == 2 && m.pa_deviatoric;
+        double* U1 = dev ? m.pa_U[1].data() : nullptr;
+        double* U2 = dev ? m.pa_U[2].data() : nullptr;
+        if (dev)
+            for (std::size_t i = p0; i < p1; ++i)
+                U1[i] = U2[i] = 0;
         for (std::size_t k = 0; k < m.stencil.offsets.size(); ++k) {
             const Offset& o = m.stencil.offsets[k];
             uint8_t* bk = m.bond.data() + k * N;
@@ -230,7 +245,10 @@ static long bonds_and_dilatation_d(Model& m) {
                 broken += fracture
                               ? dilatation_span<D, true>(o, i0, i1, sh, w, ux, uy, uz, s0, bk, th)
                               : dilatation_span<D, false>(o, i0, i1, sh, w, ux, uy, uz, s0, bk, th);
-                if (m.position_aware) position_aware_span<D>(o, i0, i1, sh, w, ux, uy, uz, bk, T);
+                if (dev)
+                    position_aware_span<D, true>(o, i0, i1, sh, w, ux, uy, uz, bk, T, U1, U2);
+                else if (m.position_aware)
+                    position_aware_span<D>(o, i0, i1, sh, w, ux, uy, uz, bk, T);
             });
         }
         const double* mv = m.mvol.data();
@@ -251,7 +269,12 @@ static long bonds_and_dilatation_d(Model& m) {
                 double t = 0;
                 for (int c : tensor_slots<D>())
                     t += m.pa_A[c][i] * T[c][i];
-                const double S = E1 - t * mv[i] / dnorm;
+                // S_i = Σ ω h β V |ξ| e_d; h = 1 without the deviatoric part (R_0 = m_i).
+                const double S =
+                    dev ? m.pa_H[0][i] * (E1 - t * mv[i] / dnorm) +
+                              m.pa_H[1][i] * (U1[i] - t * m.pa_R[1][i] / dnorm) +
+                              m.pa_H[2][i] * (U2[i] - t * m.pa_R[2][i] / dnorm)
+                        : E1 - t * mv[i] / dnorm;
                 const double Q = m.lps.bulk * t - cdev[i] * S / dnorm;
                 for (int c : tensor_slots<D>())
                     m.pa_G[c][i] = Q * m.pa_A[c][i];
@@ -344,6 +367,40 @@ static inline void force_span_position_aware(const Offset& o, std::size_t i0, st
     }
 }
 
+/// The position-aware force loop with the position-aware deviatoric part (2D): t_ij + t_ji =
+/// ω [Σ_c (G_c,i + G_c,j) q_c |ξ| + Σ_c b_c (E_c,i e_d,i + E_c,j e_d,j)], e_d,i = e − θ_i|ξ|/2.
+static inline void force_span_position_aware_deviatoric(
+    const Offset& o, std::size_t i0, std::size_t i1, std::ptrdiff_t sh, const ForceInputs& in,
+    const double* const* G, const double* const* E, const double* __restrict th,
+    const uint8_t* __restrict bk, double* __restrict fx, double* __restrict fy) {
+    const double* __restrict ux = in.ux;
+    const double* __restrict uy = in.uy;
+    const double* __restrict G0 = G[0];
+    const double* __restrict G1 = G[1];
+    const double* __restrict G3 = G[3];
+    const double* __restrict E0 = E[0];
+    const double* __restrict E1 = E[1];
+    const double* __restrict E2 = E[2];
+    const auto q = tensor_weights(o);
+    const auto b = deviatoric_basis(o);
+    const double xi0 = o.xi[0], xi1 = o.xi[1], x = o.length, xh = 0.5 * o.length;
+    const double wbv = o.omega * o.beta * in.V;
+    for (std::size_t i = i0; i < i1; ++i) {
+        const std::size_t j = std::size_t(std::ptrdiff_t(i) + sh);
+        const double yx = xi0 + ux[j] - ux[i];
+        const double yy = xi1 + uy[j] - uy[i];
+        const double y = std::max(std::sqrt(yx * yx + yy * yy), 1e-300);
+        const double e = y - x;
+        const double g = (G0[i] + G0[j]) * q[0] + (G1[i] + G1[j]) * q[1] + (G3[i] + G3[j]) * q[3];
+        const double hi = E0[i] * b[0] + E1[i] * b[1] + E2[i] * b[2];
+        const double hj = E0[j] * b[0] + E1[j] * b[1] + E2[j] * b[2];
+        const double t = g * x + hi * (e - th[i] * xh) + hj * (e - th[j] * xh);
+        const double F = double(bk[i]) * (wbv * t / y);
+        fx[i] += F * yx;
+        fy[i] += F * yy;
+    }
+}
+
 template <int D>
 static void internal_force_d(Model& m) {
     const Lattice& lat = m.lat;
@@ -356,6 +413,10 @@ static void internal_force_d(Model& m) {
     const double* G[6];
     for (int c = 0; c < 6; ++c)
         G[c] = m.position_aware ? m.pa_G[c].data() : nullptr;
+    const double* E[3];
+    for (int c = 0; c < 3; ++c)
+        E[c] = m.pa_deviatoric ? m.pa_E[c].data() : nullptr;
+    const double* th = m.theta.data();
     const Blocks bl = blocks(lat);
 #pragma omp parallel for schedule(static)
     for (int blk = 0; blk < bl.count; ++blk) {
@@ -366,7 +427,9 @@ static void internal_force_d(Model& m) {
             const Offset& o = m.stencil.offsets[k];
             const uint8_t* bk = m.bond.data() + k * N;
             for_each_span(lat, o, r0, r1, [&](std::size_t i0, std::size_t i1, std::ptrdiff_t sh) {
-                if (m.position_aware)
+                if (D == 2 && m.pa_deviatoric)
+                    force_span_position_aware_deviatoric(o, i0, i1, sh, in, G, E, th, bk, fx, fy);
+                else if (m.position_aware)
                     force_span_position_aware<D>(o, i0, i1, sh, in, G, bk, fx, fy, fz);
                 else
                     force_span<D>(o, i0, i1, sh, in, bk, fx, fy, fz);
@@ -420,6 +483,12 @@ double dilatational_coefficient(const Model& m, std::size_t i, const Offset& o) 
     return g;
 }
 
+double deviatoric_coefficient(const Model& m, std::size_t i, const Offset& o) {
+    if (!m.pa_deviatoric) return m.coef_dev[i];
+    const auto b = deviatoric_basis(o);
+    return m.pa_E[0][i] * b[0] + m.pa_E[1][i] * b[1] + m.pa_E[2][i] * b[2];
+}
+
 void strain_energy(const Model& m, Field& W) {
     const std::size_t N = m.size();
     W.assign(N, 0.0);
@@ -428,7 +497,7 @@ void strain_energy(const Model& m, Field& W) {
     // Each particle's sum is written by the thread that owns its row only.
     for_each_bond(m, [&](std::size_t i, const Offset& o, const double*, double, double e) {
         const double ed = e - m.theta[i] * o.length * inv_d;
-        W[i] += 0.5 * m.coef_dev[i] * o.omega * ed * ed * o.beta * V;
+        W[i] += 0.5 * deviatoric_coefficient(m, i, o) * o.omega * ed * ed * o.beta * V;
     });
     for (std::size_t i = 0; i < N; ++i)
         if (m.exists[i]) W[i] += 0.5 * m.lps.bulk * m.theta[i] * m.theta[i];
@@ -442,7 +511,8 @@ void partial_stress(const Model& m, std::array<Field, 6>& sigma) {
     const double inv_d = 1.0 / m.lps.theta_norm;
     for_each_bond(m, [&](std::size_t i, const Offset& o, const double* yv, double y, double e) {
         const double t = o.omega * (dilatational_coefficient(m, i, o) * o.length +
-                                    m.coef_dev[i] * (e - m.theta[i] * o.length * inv_d));
+                                    deviatoric_coefficient(m, i, o) *
+                                        (e - m.theta[i] * o.length * inv_d));
         const double s = t * o.beta * V / y; // t M ⊗ ξ β V with M = y-vector / y
         sigma[0][i] += s * yv[0] * o.xi[0];
         sigma[1][i] += s * yv[1] * o.xi[1];

@@ -9,6 +9,14 @@
 
 namespace perisif::lps {
 
+/// The deviatoric weight basis of the position-aware deviatoric part (model.hpp): 1, cos 4φ and
+/// sin 4φ of the bond's direction in the xy plane, even in ξ (a bond and its reverse agree).
+inline std::array<double, 3> deviatoric_basis(const Offset& o) {
+    const double x2 = o.xi[0] * o.xi[0], y2 = o.xi[1] * o.xi[1], r4 = (x2 + y2) * (x2 + y2);
+    return {1.0, (x2 * x2 - 6 * x2 * y2 + y2 * y2) / r4,
+            4 * o.xi[0] * o.xi[1] * (x2 - y2) / r4};
+}
+
 /// m_i = Σ_j ω x² β V over the intact bonds (physics.md §1); done once, after the notches.
 void weighted_volume(Model& m);
 
@@ -31,6 +39,9 @@ inline long evaluate(Model& m) {
 /// The dilatational part of particle i's force state along offset o, per unit ω |ξ| (t_ij =
 /// ω (this · |ξ| + B_i e^d)): c_dil θ_i / m_i, or Q_i c_ik with the position-aware dilatation.
 double dilatational_coefficient(const Model& m, std::size_t i, const Offset& o);
+/// The deviatoric part's coefficient, t_ij ∋ ω (this · e^d_i): B_i, or B_i h_ik with the
+/// position-aware deviatoric part.
+double deviatoric_coefficient(const Model& m, std::size_t i, const Offset& o);
 void strain_energy(const Model& m, Field& W);
 
 /// Partial stress σ_i = Σ_j t_ij M_ij ⊗ ξ β V (physics.md §5), components xx yy zz xy yz xz;

@@ -97,6 +97,75 @@ void position_aware_tensors(Model& m) {
     }
 }
 
+/// The position-aware deviatoric weights H_i (model.hpp), 2D: with g_1 = (ξx² − ξy²)/|ξ|² and
+/// g_2 = 2ξxξy/|ξ|², a deviatoric strain [[a, b], [b, −a]] stretches a bond by |ξ|(a g_1 + b g_2),
+/// so particle i's deviatoric energy is (B_i/2)(a, b) D_i (a, b)ᵀ with D_pq = Σ ω h β V |ξ|² g_p
+/// g_q. H_i solves B_i D_i = B_bulk D_bulk: three equations (pq = 11, 22, 12) in H_0, H_c4,
+/// H_s4 (harmonics 0 and 4 of the weight set the three entries of D; harmonic 2 would not
+/// enter on a square-symmetric family). Also the reference moments R_c. A singular system (too
+/// poor a family) keeps H = (1, 0, 0).
+void position_aware_deviatoric(Model& m) {
+    const std::size_t N = m.size(), K = m.stencil.offsets.size();
+    const double V = m.lat.volume;
+    for (auto* f : {&m.pa_H, &m.pa_R, &m.pa_E, &m.pa_U})
+        for (auto& a : *f)
+            a.assign(N, 0.0);
+    auto g = [](const Offset& o, int p) {
+        const double x2 = o.length * o.length;
+        return p == 0 ? (o.xi[0] * o.xi[0] - o.xi[1] * o.xi[1]) / x2 : 2 * o.xi[0] * o.xi[1] / x2;
+    };
+    const int pq[3][2] = {{0, 0}, {1, 1}, {0, 1}};
+    // The bulk's D (h = 1 over the whole stencil) and B = c_dev/m_bulk.
+    double Db[3] = {0, 0, 0}, mb = 0;
+    for (const auto& o : m.stencil.offsets) {
+        const double w = o.omega * o.beta * V * o.length * o.length;
+        mb += w;
+        for (int r = 0; r < 3; ++r)
+            Db[r] += w * g(o, pq[r][0]) * g(o, pq[r][1]);
+    }
+    const double Bb = m.lps.c_dev / mb;
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < N; ++i) {
+        if (!m.exists[i] || m.mvol[i] <= 0) continue;
+        Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+        for (std::size_t k = 0; k < K; ++k) {
+            if (!m.bond[k * N + i]) continue;
+            const Offset& o = m.stencil.offsets[k];
+            const double w = o.omega * o.beta * V * o.length * o.length;
+            const auto b = lps::deviatoric_basis(o);
+            for (int c = 0; c < 3; ++c) {
+                m.pa_R[c][i] += w * b[c];
+                for (int r = 0; r < 3; ++r)
+                    M(r, c) += w * b[c] * g(o, pq[r][0]) * g(o, pq[r][1]);
+            }
+        }
+        const double Bi = m.surface_factor[i] * m.lps.c_dev / m.mvol[i];
+        const Eigen::Vector3d rhs(Bb / Bi * Db[0], Bb / Bi * Db[1], Bb / Bi * Db[2]);
+        const Eigen::FullPivLU<Eigen::Matrix3d> lu(M);
+        Eigen::Vector3d h(1.0, 0.0, 0.0);
+        if (lu.rank() == 3) {
+            // A weight h_ik ≤ 0 on an intact bond would make the energy indefinite for some
+            // non-homogeneous motion: such a family keeps h = 1 (counted in the model).
+            const Eigen::Vector3d fit = lu.solve(rhs);
+            bool positive = true;
+            for (std::size_t k = 0; k < K; ++k) {
+                if (!m.bond[k * N + i]) continue;
+                const auto b = lps::deviatoric_basis(m.stencil.offsets[k]);
+                positive = positive && fit(0) * b[0] + fit(1) * b[1] + fit(2) * b[2] > 0;
+            }
+            if (positive)
+                h = fit;
+            else
+#pragma omp atomic
+                ++m.pa_deviatoric_fallbacks;
+        }
+        for (int c = 0; c < 3; ++c) {
+            m.pa_H[c][i] = h(c);
+            m.pa_E[c][i] = Bi * h(c);
+        }
+    }
+}
+
 } // namespace
 
 Model build_model(const Scene& scene) {
@@ -146,6 +215,8 @@ Model build_model(const Scene& scene) {
     surface_factors(m, scene.material.surface_correction);
     m.position_aware = scene.material.position_aware;
     if (m.position_aware) position_aware_tensors(m);
+    m.pa_deviatoric = scene.material.position_aware_deviatoric;
+    if (m.pa_deviatoric) position_aware_deviatoric(m);
     m.coef_dil.assign(N, 0.0);
     m.coef_dev.assign(N, 0.0);
     for (std::size_t i = 0; i < N; ++i)

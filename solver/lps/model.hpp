@@ -50,6 +50,18 @@ struct Model {
     std::array<Field, 6> pa_A; ///< A_i
     std::array<Field, 6> pa_T; ///< Σ ω β V |ξ| e q_c over intact bonds (last evaluation)
     std::array<Field, 6> pa_G; ///< Q_i A_i, Q_i = bulk θ_i − B_i S_i/d (force pass)
+    /// Position-aware deviatoric part (material.deviatoric = "position_aware", 2D, with the
+    /// position-aware dilatation): W_i = (bulk/2) θ² + (B_i/2) Σ ω h_ik β V e_d² with the bond
+    /// weight h_ik = Σ_c H_c,i b_c(ξ), b = (1, cos 4φ, sin 4φ) of the bond's direction φ, and
+    /// H_i fitted to the reference family so that the deviatoric energy of every homogeneous
+    /// strain is the bulk's (H = (1, 0, 0) in the bulk: LPS again). The force state is
+    /// t_ij = ω [Q_i c_ij |ξ| + B_i h_ij e_d], e_d = e − θ_i|ξ|/d, and S_i = Σ ω h β V |ξ| e_d.
+    bool pa_deviatoric = false;
+    long pa_deviatoric_fallbacks = 0; ///< families whose fitted h_ik would be ≤ 0 (kept h = 1)
+    std::array<Field, 3> pa_H; ///< H_i
+    std::array<Field, 3> pa_R; ///< Σ ω β V |ξ|² b_c over the reference family (S_i's θ term)
+    std::array<Field, 3> pa_E; ///< B_i H_i: t ∋ ω (Σ_c E_c b_c) e_d
+    std::array<Field, 3> pa_U; ///< Σ ω β V |ξ| e b_c over intact bonds, c = 1, 2 (c = 0 is θ's E1)
     Field s0;                  ///< per-particle critical stretch (∞ for no-fail particles)
     std::vector<int> bonds0;   ///< bonds in the reference configuration (after the notches)
     std::vector<uint8_t> bond; ///< bond[k·N + i]: 1 intact, 0 broken or absent

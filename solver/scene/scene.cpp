@@ -638,6 +638,15 @@ Scene read(const toml::table& root, const std::string& file,
         }
         mat.position_aware =
             s.choice<bool>("dilatation", "lps", {{"lps", false}, {"position_aware", true}});
+        mat.position_aware_deviatoric =
+            s.choice<bool>("deviatoric", "lps", {{"lps", false}, {"position_aware", true}});
+        if (mat.position_aware_deviatoric && !mat.position_aware)
+            s.fail("deviatoric", "deviatoric = \"position_aware\" needs dilatation = "
+                                 "\"position_aware\" (its e_d = e − θ|ξ|/d needs θ = tr ε)");
+        if (mat.position_aware_deviatoric && d.dimension == 3)
+            s.fail("deviatoric", "deviatoric = \"position_aware\" is 2D only: in 3D the six "
+                                 "components of H_i cannot match the fifteen of the deviatoric "
+                                 "fourth moment");
         mat.surface_correction =
             s.choice<SurfaceCorrection>("surface_correction", "none",
                                         {{"none", SurfaceCorrection::None},

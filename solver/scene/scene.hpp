@@ -74,6 +74,7 @@ struct Material {
     PartialVolume partial_volume = PartialVolume::Lammps;
     SurfaceCorrection surface_correction = SurfaceCorrection::None;
     bool position_aware = false; ///< dilatation = "position_aware" (docs/solver.md)
+    bool position_aware_deviatoric = false; ///< deviatoric = "position_aware" (2D; docs/solver.md)
 };
 
 enum class StretchRule { Paper, BondBased2D, OSB2D, OSB3D, Given };

@@ -5,4 +5,3 @@ perisif_add_test(NAME test_dynamics LABELS unit SOURCES test_dynamics.cpp LIBS p
 perisif_add_test(NAME test_fracture LABELS unit SOURCES test_fracture.cpp LIBS perisif_core)
 perisif_add_test(NAME test_run LABELS unit SOURCES test_run.cpp LIBS perisif_core)
 perisif_add_test(NAME test_fire LABELS unit SOURCES test_fire.cpp LIBS perisif_core)
-perisif_add_test(NAME test_shortfall LABELS shortfall SOURCES test_shortfall.cpp LIBS perisif_core)

@@ -1,6 +1,5 @@
 #pragma once
-// The plate under uniform tension of issue 3 (FIRE's requirement), shared by test_fire (the
-// requirement, unit label) and test_shortfall (what is still short): a 2D plane-strain plate of
+// The plate under uniform tension of issue 3 (FIRE's requirement; test_fire): a 2D plane-strain plate of
 // n × ny particles (dx = 1 mm, m = 3) with traction σ on ±x and free elsewhere, solved
 // quasi-statically, and its displacement against the classical one. Classical plane strain
 // under uniaxial stress: ε_xx = σ(1 − ν²)/E, ε_yy = −σ ν (1 + ν)/E, uniform, so u is linear.
@@ -106,9 +105,12 @@ load_steps = 1
             ref = std::max(ref, std::hypot(cx, cy));
         }
     out.u_error = err / ref;
+    std::string label = material;
+    for (char& ch : label)
+        if (ch == '\n') ch = ';';
     std::printf("plate %d x %d [%s]%s: FIRE %ld iterations, residual %.2e (criterion 1e-6); "
                 "eps_xx err %.3f %%, eps_yy err %.3f %%, max |u - u_classical| %.3f %%\n",
-                n, ny, material.c_str(), cg_first ? " CG + FIRE" : " FIRE from rest",
+                n, ny, label.c_str(), cg_first ? " CG + FIRE" : " FIRE from rest",
                 r.iterations, r.residual, 100 * out.exx, 100 * out.eyy, 100 * out.u_error);
     return out;
 }

@@ -363,11 +363,13 @@ TEST(PositionAware, BulkParticlesAreLps) {
     }
 }
 
-TEST(PositionAware, ForcesAreTheEnergyGradient) {
+class PositionAwareForces : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(PositionAwareForces, AreTheEnergyGradient) {
     // f_i V = −∂E/∂u_i with E = Σ W_i V: the force state is derived from the energy, so a
     // central difference of the total strain energy gives the force (here at surface particles,
     // where the position-aware terms differ from LPS).
-    Model m = pa_block(2, true);
+    Model m = build_model(test::scene_from(test::block_scene(2, 24, 24, 1, 1e-3, 3.0, "", GetParam())));
     for (std::size_t i = 0; i < m.size(); ++i) {
         const auto x = m.lat.position(i);
         m.u[0][i] = 1e-5 * std::sin(200 * x[0] + 70 * x[1]);
@@ -391,6 +393,123 @@ TEST(PositionAware, ForcesAreTheEnergyGradient) {
             EXPECT_NEAR(f, g, 1e-5 * std::abs(f) + 1e-12) << "particle " << i << " comp " << c;
         }
     }
+}
+
+INSTANTIATE_TEST_SUITE_P(Variants, PositionAwareForces,
+                         ::testing::Values("dilatation = \"position_aware\"",
+                                           "dilatation = \"position_aware\"\n"
+                                           "deviatoric = \"position_aware\""));
+
+// ------------------------------------------------------------- position-aware deviatoric part
+
+TEST(PositionAwareDeviatoric, EnergyIsClassicalAtEveryParticleSurfacesIncluded) {
+    // With the isotropic partial volumes the bulk's energy of a homogeneous strain is classical
+    // (patch test); the position-aware deviatoric weights give every particle, corners
+    // included, the bulk's deviatoric energy, and the position-aware θ its dilatational one.
+    // Without them the rows under a surface are far off (LPS normalises by its own m_i).
+    auto worst = [](const char* mat) {
+        Model m = build_model(test::scene_from(test::block_scene(2, 24, 24, 1, 1e-3, 3.0, "", mat)));
+        const Strain s{{{1.0e-6, 0.4e-6, 0}, {0.4e-6, -0.5e-6, 0}, {0, 0, 0}}};
+        impose(m, s);
+        lps::evaluate(m);
+        Field W;
+        lps::strain_energy(m, W);
+        double sc[3][3], Wc;
+        classical(m, s, sc, Wc);
+        double w = 0;
+        for (std::size_t i = 0; i < m.size(); ++i)
+            w = std::max(w, std::abs(W[i] / Wc - 1));
+        return w;
+    };
+    const double dev = worst("partial_volume = \"isotropic\"\ndilatation = \"position_aware\"\n"
+                             "deviatoric = \"position_aware\"");
+    const double dil = worst("partial_volume = \"isotropic\"\ndilatation = \"position_aware\"");
+    std::printf("worst |W_i/W_classical − 1| over all particles: position-aware θ %.3f, and "
+                "deviatoric %.1e\n",
+                dil, dev);
+    EXPECT_LT(dev, 1e-5);
+    EXPECT_GT(dil, 0.05);
+}
+
+TEST(PositionAwareDeviatoric, BulkParticlesAreUnchanged) {
+    // A full family has H = (1, 0, 0): θ and the force equal the position-aware dilatation's.
+    auto block = [](const char* mat) {
+        Model m = build_model(test::scene_from(test::block_scene(2, 24, 24, 1, 1e-3, 3.0, "", mat)));
+        for (std::size_t i = 0; i < m.size(); ++i) {
+            const auto x = m.lat.position(i);
+            m.u[0][i] = 1e-6 * std::sin(300 * x[0] + 100 * x[1]);
+            m.u[1][i] = 1e-6 * std::cos(200 * x[0] - 150 * x[1]);
+        }
+        lps::evaluate(m);
+        return m;
+    };
+    const Model a = block("dilatation = \"position_aware\"");
+    const Model b = block("dilatation = \"position_aware\"\ndeviatoric = \"position_aware\"");
+    double fscale = 0;
+    for (std::size_t i = 0; i < a.size(); ++i)
+        fscale = std::max(fscale, std::abs(a.f[0][i]));
+    int checked = 0, differ = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        const bool in = interior(a, i, 2 * 3e-3 + 1e-3);
+        if (in) {
+            ++checked;
+            EXPECT_NEAR(b.pa_H[0][i], 1.0, 1e-12);
+            EXPECT_NEAR(b.pa_H[1][i], 0.0, 1e-12);
+            EXPECT_NEAR(b.pa_H[2][i], 0.0, 1e-12);
+            for (int c = 0; c < 2; ++c)
+                EXPECT_NEAR(b.f[c][i], a.f[c][i], 1e-9 * fscale);
+        } else {
+            differ += std::abs(b.f[0][i] - a.f[0][i]) > 1e-6 * fscale;
+        }
+    }
+    EXPECT_GT(checked, 8);
+    EXPECT_GT(differ, 8); // and the surface rows do change
+}
+
+TEST(PositionAwareDeviatoric, EveryBondWeightIsPositive) {
+    // The fitted weights h_ik = Σ H_c b_c must stay positive on every intact bond (else the
+    // energy is indefinite for some motion); families where the fit would break that keep
+    // h = 1. Checked on strips down to seven rows (the fewest a scene allows at m = 3: δ < half a side) and a notched plate.
+    const std::string mat = "partial_volume = \"isotropic\"\ndilatation = \"position_aware\"\n"
+                            "deviatoric = \"position_aware\"";
+    // The notch goes in the geometry table, which block_scene writes first.
+    const std::string notch = R"(
+[[geometry.notch]]
+name = "notch"
+start = [0.0, 0.012]
+end = [0.012, 0.012]
+tips = "end"
+mode = "delete_and_cut"
+)";
+    for (auto [ny, extra] : {std::pair{7, ""}, std::pair{8, ""}, std::pair{10, ""},
+                             std::pair{14, ""}, std::pair{24, notch.c_str()}}) {
+        Model m = build_model(
+            test::scene_from(test::block_scene(2, 24, ny, 1, 1e-3, 3.0, extra, mat)));
+        const std::size_t N = m.size();
+        double hmin = 1e300;
+        for (std::size_t i = 0; i < N; ++i)
+            for (std::size_t k = 0; k < m.stencil.offsets.size(); ++k) {
+                if (!m.bond[k * N + i]) continue;
+                const auto b = lps::deviatoric_basis(m.stencil.offsets[k]);
+                hmin = std::min(hmin, m.pa_H[0][i] * b[0] + m.pa_H[1][i] * b[1] +
+                                          m.pa_H[2][i] * b[2]);
+            }
+        std::printf("24 x %d%s: smallest bond weight %.3f, %ld families keep h = 1\n", ny,
+                    *extra ? " notched" : "", hmin, m.pa_deviatoric_fallbacks);
+        EXPECT_GT(hmin, 0.0) << ny;
+    }
+}
+
+TEST(PositionAwareDeviatoric, RefusedWhereItCannotHold) {
+    for (auto [dim, mat] : {std::pair{2, "deviatoric = \"position_aware\""},
+                            std::pair{3, "dilatation = \"position_aware\"\n"
+                                         "deviatoric = \"position_aware\""}})
+        try {
+            test::scene_from(test::block_scene(dim, 10, 10, 7, 1e-3, 3.0, "", mat));
+            ADD_FAILURE() << dim << "D accepted";
+        } catch (const SceneError& e) {
+            EXPECT_EQ(e.key(), "material.deviatoric") << e.what();
+        }
 }
 
 } // namespace
