@@ -328,13 +328,19 @@ static inline void force_span(const Offset& o, std::size_t i0, std::size_t i1, s
 }
 
 /// The position-aware force loop: t_ij + t_ji = ω [(Σ_c (G_c,i + G_c,j) q_c + P_i + P_j) |ξ|
-/// + (B_i + B_j) e] (c_ji = c_ij's form with A_j: the quadratic form is even in ξ).
-template <int D>
+/// + (B_i + B_j) e] (c_ji = c_ij's form with A_j: the quadratic form is even in ξ). With Dev
+/// (the position-aware deviatoric part, 2D) the deviatoric terms are weighted per end:
+/// ω [Σ_c (G_c,i + G_c,j) q_c |ξ| + h_i e_d,i + h_j e_d,j], h_i = Σ_c E_c,i b_c,
+/// e_d,i = e − θ_i|ξ|/2 (P is not used).
+template <int D, bool Dev = false>
 static inline void force_span_position_aware(const Offset& o, std::size_t i0, std::size_t i1,
                                              std::ptrdiff_t sh, const ForceInputs& in,
                                              const double* const* G, const uint8_t* __restrict bk,
                                              double* __restrict fx, double* __restrict fy,
-                                             double* __restrict fz) {
+                                             double* __restrict fz,
+                                             const double* const* E = nullptr,
+                                             const double* __restrict th = nullptr) {
+    static_assert(!Dev || D == 2, "the position-aware deviatoric part is 2D");
     const double* __restrict ux = in.ux;
     const double* __restrict uy = in.uy;
     const double* __restrict uz = in.uz;
@@ -346,8 +352,12 @@ static inline void force_span_position_aware(const Offset& o, std::size_t i0, st
     const double* __restrict G3 = G[3];
     const double* __restrict G4 = G[4];
     const double* __restrict G5 = G[5];
+    const double* __restrict E0 = Dev ? E[0] : nullptr;
+    const double* __restrict E1 = Dev ? E[1] : nullptr;
+    const double* __restrict E2 = Dev ? E[2] : nullptr;
     const auto q = tensor_weights(o);
-    const double xi0 = o.xi[0], xi1 = o.xi[1], xi2 = o.xi[2], x = o.length;
+    const auto b = deviatoric_basis(o);
+    const double xi0 = o.xi[0], xi1 = o.xi[1], xi2 = o.xi[2], x = o.length, xh = 0.5 * x;
     const double wbv = o.omega * o.beta * in.V;
     for (std::size_t i = i0; i < i1; ++i) {
         const std::size_t j = std::size_t(std::ptrdiff_t(i) + sh);
@@ -359,45 +369,18 @@ static inline void force_span_position_aware(const Offset& o, std::size_t i0, st
         double g = (G0[i] + G0[j]) * q[0] + (G1[i] + G1[j]) * q[1] + (G3[i] + G3[j]) * q[3];
         if constexpr (D == 3)
             g += (G2[i] + G2[j]) * q[2] + (G4[i] + G4[j]) * q[4] + (G5[i] + G5[j]) * q[5];
-        const double t = (g + P[i] + P[j]) * x + (cdev[i] + cdev[j]) * e;
+        double t;
+        if constexpr (Dev) {
+            const double hi = E0[i] * b[0] + E1[i] * b[1] + E2[i] * b[2];
+            const double hj = E0[j] * b[0] + E1[j] * b[1] + E2[j] * b[2];
+            t = g * x + hi * (e - th[i] * xh) + hj * (e - th[j] * xh);
+        } else {
+            t = (g + P[i] + P[j]) * x + (cdev[i] + cdev[j]) * e;
+        }
         const double F = double(bk[i]) * (wbv * t / y);
         fx[i] += F * yx;
         fy[i] += F * yy;
         if constexpr (D == 3) fz[i] += F * yz;
-    }
-}
-
-/// The position-aware force loop with the position-aware deviatoric part (2D): t_ij + t_ji =
-/// ω [Σ_c (G_c,i + G_c,j) q_c |ξ| + Σ_c b_c (E_c,i e_d,i + E_c,j e_d,j)], e_d,i = e − θ_i|ξ|/2.
-static inline void force_span_position_aware_deviatoric(
-    const Offset& o, std::size_t i0, std::size_t i1, std::ptrdiff_t sh, const ForceInputs& in,
-    const double* const* G, const double* const* E, const double* __restrict th,
-    const uint8_t* __restrict bk, double* __restrict fx, double* __restrict fy) {
-    const double* __restrict ux = in.ux;
-    const double* __restrict uy = in.uy;
-    const double* __restrict G0 = G[0];
-    const double* __restrict G1 = G[1];
-    const double* __restrict G3 = G[3];
-    const double* __restrict E0 = E[0];
-    const double* __restrict E1 = E[1];
-    const double* __restrict E2 = E[2];
-    const auto q = tensor_weights(o);
-    const auto b = deviatoric_basis(o);
-    const double xi0 = o.xi[0], xi1 = o.xi[1], x = o.length, xh = 0.5 * o.length;
-    const double wbv = o.omega * o.beta * in.V;
-    for (std::size_t i = i0; i < i1; ++i) {
-        const std::size_t j = std::size_t(std::ptrdiff_t(i) + sh);
-        const double yx = xi0 + ux[j] - ux[i];
-        const double yy = xi1 + uy[j] - uy[i];
-        const double y = std::max(std::sqrt(yx * yx + yy * yy), 1e-300);
-        const double e = y - x;
-        const double g = (G0[i] + G0[j]) * q[0] + (G1[i] + G1[j]) * q[1] + (G3[i] + G3[j]) * q[3];
-        const double hi = E0[i] * b[0] + E1[i] * b[1] + E2[i] * b[2];
-        const double hj = E0[j] * b[0] + E1[j] * b[1] + E2[j] * b[2];
-        const double t = g * x + hi * (e - th[i] * xh) + hj * (e - th[j] * xh);
-        const double F = double(bk[i]) * (wbv * t / y);
-        fx[i] += F * yx;
-        fy[i] += F * yy;
     }
 }
 
@@ -427,9 +410,13 @@ static void internal_force_d(Model& m) {
             const Offset& o = m.stencil.offsets[k];
             const uint8_t* bk = m.bond.data() + k * N;
             for_each_span(lat, o, r0, r1, [&](std::size_t i0, std::size_t i1, std::ptrdiff_t sh) {
-                if (D == 2 && m.pa_deviatoric)
-                    force_span_position_aware_deviatoric(o, i0, i1, sh, in, G, E, th, bk, fx, fy);
-                else if (m.position_aware)
+                if constexpr (D == 2)
+                    if (m.pa_deviatoric) {
+                        force_span_position_aware<2, true>(o, i0, i1, sh, in, G, bk, fx, fy, fz,
+                                                           E, th);
+                        return;
+                    }
+                if (m.position_aware)
                     force_span_position_aware<D>(o, i0, i1, sh, in, G, bk, fx, fy, fz);
                 else
                     force_span<D>(o, i0, i1, sh, in, bk, fx, fy, fz);
