@@ -1,5 +1,5 @@
 # The verification cases and the campaign runner (linked into the perisif program).
-add_library(perisif_verification STATIC cases.cpp campaign.cpp case_support.cpp
+add_library(perisif_verification STATIC cases.cpp campaign.cpp case_support.cpp plate_tension.cpp
   ${CMAKE_SOURCE_DIR}/verification/studies/stability.cpp
   ${CMAKE_SOURCE_DIR}/verification/studies/pressurized_studies.cpp
   ${CMAKE_SOURCE_DIR}/verification/studies/dimension_study.cpp)

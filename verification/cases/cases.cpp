@@ -554,6 +554,7 @@ const std::vector<Case>& cases() {
                                           stability_rate(),
                                           stability_fem(),
                                           stability_critical_stretch(),
+                                          stability_surface(),
                                           tip_weakening_study(),
                                           stiff_material_study(),
                                           absorbing_box_study(),

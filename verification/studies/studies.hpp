@@ -22,6 +22,9 @@ Case stability_fem();
 /// The critical-stretch rules (paper, 2D bond-based, 2D OSB) against K_f on the edge crack and
 /// the experiment's initiation band on Kalthoff–Winkler.
 Case stability_critical_stretch();
+/// The surface treatments (LPS, its two corrections, the position-aware dilatation and
+/// deviatoric part, isotropic partial volumes) on the plate under tension and the edge crack.
+Case stability_surface();
 
 } // namespace perisif::verification
 

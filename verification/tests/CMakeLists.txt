@@ -1,0 +1,3 @@
+# Tests of verification cases that are also unit tests of the solver (label unit, in CI).
+perisif_add_test(NAME test_plate_tension LABELS unit SOURCES test_plate_tension.cpp
+                 LIBS perisif_verification)
