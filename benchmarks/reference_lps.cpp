@@ -143,6 +143,8 @@ Reference make_reference(const perisif::Scene& sc) {
     if (mat.surface_correction != SurfaceCorrection::None) refuse("surface corrections");
     if (mat.partial_volume == PartialVolume::Exact || mat.partial_volume == PartialVolume::Isotropic)
         refuse("exact or isotropic partial volumes (set partial_volume = \"lammps\")");
+    if (mat.position_aware || mat.position_aware_deviatoric)
+        refuse("the position-aware dilatation or deviatoric part");
     if (!sc.solver.dt) refuse("a computed time step (give solver.dt)");
     Reference r;
     r.D = d.dimension;

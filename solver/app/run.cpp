@@ -392,7 +392,7 @@ RunSummary run_scene(const RunOptions& opt) {
                     limit.iterations, dt, threads));
     if (model.pa_deviatoric && model.pa_deviatoric_fallbacks > 0)
         progress.line(fmt::format("perisif: position-aware deviatoric part: {} families keep h = 1 "
-                                  "(their fitted bond weights would not all be positive)",
+                                  "(a singular fit, or fitted bond weights not all positive)",
                                   model.pa_deviatoric_fallbacks));
 
     io::write_file_atomic(dir.file("scene.resolved.toml"), scene.resolved_toml);

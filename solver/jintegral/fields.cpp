@@ -1,8 +1,10 @@
 // Particle fields for the J-integral (physics.md §5), evaluated on a window of sites only.
 // One pass over the intact bonds of each site forms, with the kernel's own per-bond maths
-// (lps/kernel.cpp: t_ij = ω (c_dil θ_i x / m_i + c_dev g_i e^d / m_i)):
+// (lps/kernel.cpp: t_ij = ω (D_ij x + B_ij e^d), D_ij = lps::dilatational_coefficient (c_dil θ_i /
+// m_i for LPS), B_ij = lps::deviatoric_coefficient (g_i c_dev / m_i, times h_ij with the
+// position-aware deviatoric part)):
 //   σ_i  = Σ t_ij M ⊗ ξ β V                     (partial stress, = lps::partial_stress)
-//   W_i  = (bulk/2) θ² + ½ Σ c_dev g_i/m_i ω (e^d)² β V   (= lps::strain_energy)
+//   W_i  = (bulk/2) θ² + ½ Σ B_ij ω (e^d)² β V   (= lps::strain_energy)
 //   K_i  = Σ ω ξ⊗ξ β V,  ∇u_i = (Σ ω η⊗ξ β V) K_i⁻¹,  ∇u̇_i likewise with u̇_j − u̇_i
 // The in-plane 2×2 blocks are solved: exact for a field that does not vary along z.
 #include <algorithm>

@@ -1,7 +1,9 @@
 #include "lattice/lattice.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -44,18 +46,19 @@ double cell_fraction_inside(int dim, const double* xi, double dx, double delta) 
     return double(inside) / std::pow(double(n), dim);
 }
 
-/// The isotropic rule: LAMMPS' linear factors, then the least change (in the sum of squares) of
-/// the factors on the horizon shell (|ξ| > δ − dx/2, where the linear rule already guesses) that
+/// The isotropic rule: LAMMPS' linear factors, then a least-squares change of the factors of the
+/// offsets within one spacing of the horizon (|ξ| > δ − dx, where the linear rule guesses) that
 /// makes the stencil's fourth moment isotropic, Σ ω β ξ_x⁴/|ξ|² = 3 Σ ω β ξ_x² ξ_y²/|ξ|². With
 /// the square or cubic lattice's symmetry that one condition makes Σ ω β ξ⊗ξ⊗ξ⊗ξ/|ξ|² a multiple
 /// of the isotropic tensor, so the bulk LPS energy of every homogeneous strain is the classical
 /// one (physics.md §1; the linear rule leaves −0.5 % in 2D and −8.8 % in 3D for a uniaxial
 /// strain along an axis). The idea of fixing quadrature weights by the moments they must
 /// reproduce is Trask, You, Yu & Parks (2019, CMAME 343), here with one constraint and no new
-/// bonds. The correction is Δβ_k = λ c_k with c_k = ω (ξ_x⁴ − 3 ξ_x² ξ_y²)/|ξ|², which keeps the
-/// lattice's symmetry: c_k = ω (ā − 3 b̄)/|ξ|², with ā and b̄ the means of ξ_a⁴ over the axes and
-/// of ξ_a² ξ_b² over the axis pairs, invariant under the lattice's symmetries (so equal on
-/// offsets that the symmetry maps onto each other; ξ_x⁴ − 3 ξ_x² ξ_y² itself is not).
+/// bonds. The change is Δβ_k = λ c_k on the free offsets, c_k = ω (ā − 3 b̄)/|ξ|², with ā and b̄
+/// the means of ξ_a⁴ over the axes and of ξ_a² ξ_b² over the axis pairs: invariant under the
+/// lattice's symmetries, so offsets that the symmetry maps onto each other move together
+/// (ξ_x⁴ − 3 ξ_x² ξ_y² itself is not). Factors that would leave [0, 1] are held at the bound and
+/// the rest solved again (an active set); offsets left at 0 are dropped.
 void make_fourth_moment_isotropic(Stencil& st, int dim, double delta, double dx) {
     auto c = [&](const Offset& o) {
         double q[3];
@@ -68,26 +71,53 @@ void make_fourth_moment_isotropic(Stencil& st, int dim, double delta, double dx)
             dim == 3 ? (q[0] * q[1] + q[1] * q[2] + q[0] * q[2]) / 3 : q[0] * q[1];
         return o.omega * dx * (mean4 - 3 * mean22) / L2; // ω·dx: dimensionless for 1/|ξ|
     };
-    double g = 0, cc = 0;
-    for (const auto& o : st.offsets) {
-        g += c(o) * o.beta;
-        if (o.length > delta - 0.5 * dx) cc += c(o) * c(o);
+    const std::size_t K = st.offsets.size();
+    std::vector<double> ck(K);
+    std::vector<char> free(K);
+    double scale = 0;
+    for (std::size_t k = 0; k < K; ++k) {
+        ck[k] = c(st.offsets[k]);
+        free[k] = st.offsets[k].length > (delta - dx) * (1 + 1e-9);
+        scale += std::abs(ck[k]) * st.offsets[k].beta;
     }
-    if (cc == 0) {
-        if (std::abs(g) > 1e-12)
-            throw std::domain_error("no horizon-shell bond to make the fourth moment isotropic");
-        return;
-    }
-    const double lambda = -g / cc;
-    for (auto& o : st.offsets)
-        if (o.length > delta - 0.5 * dx) {
-            o.beta += lambda * c(o);
-            if (!(o.beta > 0 && o.beta <= 1))
-                throw std::domain_error(fmt::format(
-                    "an isotropic fourth moment needs a partial-volume factor {:.3f} outside "
-                    "(0, 1] on offset ({}, {}, {}) at this δ/dx",
-                    o.beta, o.di, o.dj, o.dk));
+    for (std::size_t pass = 0; pass <= K; ++pass) {
+        double g = 0, cc = 0;
+        for (std::size_t k = 0; k < K; ++k) {
+            g += ck[k] * st.offsets[k].beta;
+            if (free[k]) cc += ck[k] * ck[k];
         }
+        if (std::abs(g) <= 1e-13 * scale) break;
+        if (cc == 0)
+            throw std::domain_error(
+                "no partial-volume factors within [0, 1] make the fourth moment isotropic at "
+                "this δ/dx");
+        const double lambda = -g / cc;
+        bool clamped = false;
+        for (std::size_t k = 0; k < K; ++k)
+            if (free[k]) {
+                const double b = st.offsets[k].beta + lambda * ck[k];
+                if (b > 1 || b < 0) clamped = true;
+            }
+        for (std::size_t k = 0; k < K; ++k) {
+            if (!free[k]) continue;
+            const double b = st.offsets[k].beta + lambda * ck[k];
+            if (!clamped) {
+                st.offsets[k].beta = b;
+            } else if (b > 1 || b < 0) {
+                st.offsets[k].beta = std::clamp(b, 0.0, 1.0);
+                free[k] = 0;
+            }
+        }
+    }
+    double g = 0;
+    for (std::size_t k = 0; k < K; ++k)
+        g += ck[k] * st.offsets[k].beta;
+    if (std::abs(g) > 1e-12 * scale)
+        throw std::domain_error("the isotropic partial volumes did not converge at this δ/dx");
+    std::erase_if(st.offsets, [](const Offset& o) { return o.beta <= 0; });
+    if (st.offsets.empty())
+        throw std::domain_error("an isotropic fourth moment leaves no bond at this δ/dx (the "
+                                "nearest bonds alone carry no ξx²ξy²)");
 }
 
 } // namespace

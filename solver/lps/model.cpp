@@ -143,7 +143,10 @@ void position_aware_deviatoric(Model& m) {
         const Eigen::Vector3d rhs(Bb / Bi * Db[0], Bb / Bi * Db[1], Bb / Bi * Db[2]);
         const Eigen::FullPivLU<Eigen::Matrix3d> lu(M);
         Eigen::Vector3d h(1.0, 0.0, 0.0);
-        if (lu.rank() == 3) {
+        if (lu.rank() < 3) {
+#pragma omp atomic
+            ++m.pa_deviatoric_fallbacks;
+        } else {
             // A weight h_ik ≤ 0 on an intact bond would make the energy indefinite for some
             // non-homogeneous motion: such a family keeps h = 1 (counted in the model).
             const Eigen::Vector3d fit = lu.solve(rhs);
@@ -216,6 +219,10 @@ Model build_model(const Scene& scene) {
     m.position_aware = scene.material.position_aware;
     if (m.position_aware) position_aware_tensors(m);
     m.pa_deviatoric = scene.material.position_aware_deviatoric;
+    // The scene refuses these combinations already; the kernel relies on them.
+    if (m.pa_deviatoric && (!m.position_aware || m.dim() != 2))
+        throw std::invalid_argument(
+            "the position-aware deviatoric part needs 2D and the position-aware dilatation");
     if (m.pa_deviatoric) position_aware_deviatoric(m);
     m.coef_dil.assign(N, 0.0);
     m.coef_dev.assign(N, 0.0);

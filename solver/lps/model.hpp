@@ -57,7 +57,8 @@ struct Model {
     /// strain is the bulk's (H = (1, 0, 0) in the bulk: LPS again). The force state is
     /// t_ij = ω [Q_i c_ij |ξ| + B_i h_ij e_d], e_d = e − θ_i|ξ|/d, and S_i = Σ ω h β V |ξ| e_d.
     bool pa_deviatoric = false;
-    long pa_deviatoric_fallbacks = 0; ///< families whose fitted h_ik would be ≤ 0 (kept h = 1)
+    /// Families that keep h = 1: a singular fit, or fitted weights h_ik ≤ 0 on an intact bond.
+    long pa_deviatoric_fallbacks = 0;
     std::array<Field, 3> pa_H; ///< H_i
     std::array<Field, 3> pa_R; ///< Σ ω β V |ξ|² b_c over the reference family (S_i's θ term)
     std::array<Field, 3> pa_E; ///< B_i H_i: t ∋ ω (Σ_c E_c b_c) e_d

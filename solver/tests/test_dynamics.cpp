@@ -195,7 +195,7 @@ TEST(Dynamics, TwoDimensionalAndPeriodicSlabAgree) {
     double c2, c3;
     const double s2 = test::wave_speed(2, c2), s3 = test::wave_speed(3, c3);
     EXPECT_NEAR(c2, c3, 1e-9 * c2);
-    // The issue asks for the same elastic response within 1 %. Measured −0.53 % with the 3D
+    // The issue asks for the same elastic response within 1 %. Measured −0.52 % with the 3D
     // default of isotropic partial volumes (−0.35 % with exact ones); with LAMMPS' linear rule
     // the cubic lattice's deviatoric response to a uniaxial strain is 8.8 % soft (fourth-moment
     // anisotropy 0.907 at m = 3) and the fronts differed by 2.3 %.

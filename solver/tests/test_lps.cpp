@@ -205,43 +205,42 @@ TEST(Stencil, FourthMomentSetsTheDefault) {
 }
 
 TEST(Stencil, IsotropicPartialVolumes) {
-    // The isotropic rule changes only the horizon shell's factors of LAMMPS' linear rule, keeps
-    // the bond count (28 / 122 at m = 3) and every factor in (0, 1], and makes the fourth moment
-    // isotropic at every m the studies use. At m = 1 the nearest bonds carry no ξx²ξy² at all,
-    // and in 3D at m = 1.5 the 12 diagonal bonds would need β = √2: the rule is refused there,
-    // with the key named.
+    // The isotropic rule changes only the factors of LAMMPS' linear rule within one spacing of
+    // the horizon, keeps every factor in (0, 1] and (here) every bond, and makes the fourth
+    // moment isotropic at every m from 1.5 to 6 in steps of 0.05, in 2D and 3D. At m = 1 the
+    // four (six) nearest bonds carry no ξx²ξy² at all, so the rule is refused with the key named.
+    const double dx = 1e-3;
     for (int dim : {2, 3})
-        for (double mh : {1.5, 2.0, 3.0, 4.0, 6.0}) {
-            if (dim == 3 && mh == 1.5) continue;
-            const auto stencil = [&](const char* pv) {
-                return build_model(test::scene_from(test::block_scene(
-                                       dim, 14, 14, 13, 1e-3, mh, "",
-                                       fmt::format("partial_volume = \"{}\"", pv))))
-                    .stencil;
-            };
-            const Stencil iso = stencil("isotropic"), lin = stencil("lammps");
+        for (int step = 0; step <= 90; ++step) {
+            const double mh = 1.5 + 0.05 * step;
+            Lattice lat;
+            lat.dim = dim;
+            lat.dx = dx;
+            const Stencil iso = make_stencil(lat, mh * dx, Influence::InverseLength,
+                                             PartialVolume::Isotropic);
+            const Stencil lin =
+                make_stencil(lat, mh * dx, Influence::InverseLength, PartialVolume::Lammps);
             ASSERT_EQ(iso.offsets.size(), lin.offsets.size()) << dim << "D m " << mh;
-            double A = 0, B = 0;
+            double A = 0, B = 0, Ayy = 0;
             for (std::size_t k = 0; k < iso.offsets.size(); ++k) {
                 const Offset& o = iso.offsets[k];
                 EXPECT_GT(o.beta, 0.0);
                 EXPECT_LE(o.beta, 1.0);
-                if (o.length <= (mh - 0.5) * 1e-3 * (1 - 1e-9))
-                    EXPECT_EQ(o.beta, lin.offsets[k].beta);
+                if (o.length <= (mh - 1) * dx * (1 - 1e-9)) EXPECT_EQ(o.beta, lin.offsets[k].beta);
                 const double x2 = o.xi[0] * o.xi[0], y2 = o.xi[1] * o.xi[1];
-                A += o.omega * o.beta * x2 * x2 / (o.length * o.length);
-                B += o.omega * o.beta * x2 * y2 / (o.length * o.length);
+                const double w = o.omega * o.beta / (o.length * o.length);
+                A += w * x2 * x2, B += w * x2 * y2, Ayy += w * y2 * y2;
             }
-            EXPECT_NEAR(A / (3 * B), 1.0, 1e-12) << dim << "D m " << mh;
+            EXPECT_NEAR(A / (3 * B), 1.0, 1e-11) << dim << "D m " << mh;
+            EXPECT_NEAR(Ayy / A, 1.0, 1e-12) << dim << "D m " << mh; // the symmetry is kept
         }
-    for (auto [dim, mh] : {std::pair{2, 1.0}, std::pair{3, 1.0}, std::pair{3, 1.5}})
+    for (int dim : {2, 3})
         try {
             build_model(test::scene_from(test::block_scene(
-                dim, 10, 10, 7, 1e-3, mh, "", "partial_volume = \"isotropic\"")));
-            ADD_FAILURE() << dim << "D m = " << mh << " accepted";
+                dim, 10, 10, 7, 1e-3, 1.0, "", "partial_volume = \"isotropic\"")));
+            ADD_FAILURE() << dim << "D m = 1 accepted";
         } catch (const SceneError& e) {
-            EXPECT_NE(std::string(e.what()).find("material.partial_volume"), std::string::npos)
-                << e.what();
+            EXPECT_EQ(e.key(), "material.partial_volume") << e.what();
         }
 }
 
@@ -308,7 +307,7 @@ Model pa_block(int dim, bool position_aware, int n3 = 12) {
 }
 
 TEST(PositionAware, DilatationIsExactAtEveryParticleSurfacesIncluded) {
-    // LPS's θ is 15–17 % off in the rows under a free surface (test_shortfall's diagnosis); the
+    // LPS's θ is 15–17 % off in the rows under a free surface (docs/solver.md); the
     // position-aware θ reproduces tr ε at every particle, corners included.
     for (int dim : {2, 3}) {
         Model lps_m = pa_block(dim, false), pa_m = pa_block(dim, true);
@@ -468,8 +467,8 @@ TEST(PositionAwareDeviatoric, BulkParticlesAreUnchanged) {
 
 TEST(PositionAwareDeviatoric, EveryBondWeightIsPositive) {
     // The fitted weights h_ik = Σ H_c b_c must stay positive on every intact bond (else the
-    // energy is indefinite for some motion); families where the fit would break that keep
-    // h = 1. Checked on strips down to seven rows (the fewest a scene allows at m = 3: δ < half a side) and a notched plate.
+    // energy is indefinite for some motion): the fit itself gives that on every family here,
+    // with no fallback to h = 1 (which is what keeps it positive otherwise). Checked on strips down to seven rows (the fewest a scene allows at m = 3: δ < half a side) and a notched plate.
     const std::string mat = "partial_volume = \"isotropic\"\ndilatation = \"position_aware\"\n"
                             "deviatoric = \"position_aware\"";
     // The notch goes in the geometry table, which block_scene writes first.
@@ -497,6 +496,7 @@ mode = "delete_and_cut"
         std::printf("24 x %d%s: smallest bond weight %.3f, %ld families keep h = 1\n", ny,
                     *extra ? " notched" : "", hmin, m.pa_deviatoric_fallbacks);
         EXPECT_GT(hmin, 0.0) << ny;
+        EXPECT_EQ(m.pa_deviatoric_fallbacks, 0) << ny; // the fit itself gives positive weights
     }
 }
 

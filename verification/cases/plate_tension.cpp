@@ -33,8 +33,13 @@ PlateTension solve_plate_tension(const Scene& scene, bool predictor) {
     // σ: the +x traction of the scene (the −x one is its mirror).
     double sigma = 0;
     for (const auto& l : scene.loads)
-        if (l.kind == Load::Kind::Traction && l.face_axis == 0 && l.face_sign > 0) sigma = l.value;
-    if (sigma == 0) throw std::invalid_argument("plate_tension: no traction on the +x face");
+        if (l.kind == Load::Kind::Traction && l.face_axis == 0 && l.face_sign > 0 &&
+            l.component == 0) {
+            if (sigma != 0)
+                throw std::invalid_argument("plate_tension: more than one x traction on +x");
+            sigma = l.value;
+        }
+    if (sigma == 0) throw std::invalid_argument("plate_tension: no x traction on the +x face");
     const StableStep lim = stable_time_step(m, loads);
     loads.body_force(m, 0.0, scene.solver.load_increment);
     sigma *= scene.solver.load_increment;

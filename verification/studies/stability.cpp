@@ -853,9 +853,11 @@ Case stability_surface() {
                 const auto& j = p->result;
                 row.values = {100 * json_number(j, "exx_error"), 100 * json_number(j, "eyy_error"),
                               100 * json_number(j, "u_error"), json_number(j, "solve_s")};
-                plate_worst = std::max({std::abs(json_number(j, "exx_error")),
-                                        std::abs(json_number(j, "eyy_error")),
-                                        json_number(j, "u_error")});
+                plate_worst = 0;
+                for (const char* k : {"exx_error", "eyy_error", "u_error"}) {
+                    const double e = std::abs(json_number(j, k));
+                    plate_worst = std::isfinite(e) ? std::max(plate_worst, e) : INFINITY;
+                }
                 if (!j.value("converged", false)) {
                     plate_worst = INFINITY;
                     row.note += "FIRE did not converge; ";
