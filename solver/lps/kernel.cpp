@@ -113,35 +113,14 @@ void weighted_volume(Model& m) {
     }
 }
 
-/// The dilatation loop over one span for one offset; with Fracture, bonds past the critical
-/// stretch break first. Branch-free so that g++ vectorises it (bond bytes become 0/1 factors).
-template <int D, bool Fracture>
-static inline long dilatation_span(const Offset& o, std::size_t i0, std::size_t i1,
-                                   std::ptrdiff_t sh, double w, const double* __restrict ux,
-                                   const double* __restrict uy, const double* __restrict uz,
-                                   const double* __restrict s0, uint8_t* __restrict bk,
-                                   double* __restrict th) {
-    const double xi0 = o.xi[0], xi1 = o.xi[1], xi2 = o.xi[2], x = o.length, x2 = x * x;
-    long broken = 0;
-    for (std::size_t i = i0; i < i1; ++i) {
-        const std::size_t j = std::size_t(std::ptrdiff_t(i) + sh);
-        const double yx = xi0 + ux[j] - ux[i];
-        const double yy = xi1 + uy[j] - uy[i];
-        const double yz = D == 3 ? xi2 + uz[j] - uz[i] : 0.0;
-        const double y2 = yx * yx + yy * yy + (D == 3 ? yz * yz : 0.0);
-        uint8_t alive = bk[i];
-        if constexpr (Fracture) {
-            // Both ends see the same y² bit for bit (ξ and η flip sign exactly), and the
-            // threshold uses min(s0_i, s0_j): the pair breaks on both sides at once.
-            const double sc = std::min(s0[i], s0[j]);
-            const uint8_t keep = y2 <= (1 + sc) * (1 + sc) * x2;
-            broken += alive & (keep ^ 1);
-            alive &= keep;
-            bk[i] = alive;
-        }
-        th[i] += double(alive) * (w * (std::sqrt(y2) - x));
-    }
-    return broken;
+/// Which dilatation (and deviatoric weighting) the model uses: LPS, the position-aware θ, or the
+/// position-aware θ with the position-aware deviatoric part (2D). One instantiation each of the
+/// two span loops below, so that the LPS path carries none of the others' work.
+enum class Form { Lps, PositionAware, PositionAwareDeviatoric };
+
+inline Form form_of(const Model& m) {
+    return m.pa_deviatoric ? Form::PositionAwareDeviatoric
+                           : m.position_aware ? Form::PositionAware : Form::Lps;
 }
 
 /// The slots of the symmetric-tensor components a dimension uses (model.hpp: xx yy zz xy yz xz).
@@ -160,47 +139,91 @@ inline std::array<double, 6> tensor_weights(const Offset& o) {
             2 * o.xi[0] * o.xi[1] / x2, 2 * o.xi[1] * o.xi[2] / x2, 2 * o.xi[0] * o.xi[2] / x2};
 }
 
-/// Position-aware dilatation: T_c[i] += ω β V |ξ| e q_c over the intact bonds of one span (after
-/// dilatation_span has broken what breaks), every component from one stretch per bond.
-/// With Dev (the position-aware deviatoric part, 2D), also U_c[i] += ω β V |ξ| e b_c, c = 1, 2.
-template <int D, bool Dev = false>
-static inline void position_aware_span(const Offset& o, std::size_t i0, std::size_t i1,
-                                       std::ptrdiff_t sh, double w, const double* __restrict ux,
-                                       const double* __restrict uy, const double* __restrict uz,
-                                       const uint8_t* __restrict bk, double* const* T,
-                                       double* __restrict U1 = nullptr,
-                                       double* __restrict U2 = nullptr) {
-    const double xi0 = o.xi[0], xi1 = o.xi[1], xi2 = o.xi[2], x = o.length;
+/// The position-aware sums of the dilatation pass: T_c = Σ ω β V |ξ| e q_c (the tensor θ is
+/// formed from) and, with the deviatoric part, U_c = Σ ω β V |ξ| e b_c for c = 1, 2.
+struct PositionAwareSums {
+    double* T[6] = {};
+    double *U1 = nullptr, *U2 = nullptr;
+};
+
+/// The dilatation loop over one span for one offset; with Fracture, bonds past the critical
+/// stretch break first. Branch-free so that g++ vectorises it (bond bytes become 0/1 factors).
+/// Every sum of the position-aware forms comes from the same stretch, one sqrt per bond.
+template <int D, bool Fracture, Form F>
+static inline long dilatation_span(const Offset& o, std::size_t i0, std::size_t i1,
+                                   std::ptrdiff_t sh, double w, const double* __restrict ux,
+                                   const double* __restrict uy, const double* __restrict uz,
+                                   const double* __restrict s0, uint8_t* __restrict bk,
+                                   double* __restrict th, const PositionAwareSums& pa) {
+    static_assert(F != Form::PositionAwareDeviatoric || D == 2,
+                  "the position-aware deviatoric part is 2D");
+    const double xi0 = o.xi[0], xi1 = o.xi[1], xi2 = o.xi[2], x = o.length, x2 = x * x;
     const auto q = tensor_weights(o);
-    const auto bb = deviatoric_basis(o);
-    const double wb1 = w * bb[1], wb2 = w * bb[2];
-    double* __restrict T0 = T[0];
-    double* __restrict T1 = T[1];
-    double* __restrict T2 = T[2];
-    double* __restrict T3 = T[3];
-    double* __restrict T4 = T[4];
-    double* __restrict T5 = T[5];
+    const auto b = deviatoric_basis(o);
     const double wq0 = w * q[0], wq1 = w * q[1], wq2 = w * q[2], wq3 = w * q[3], wq4 = w * q[4],
-                 wq5 = w * q[5];
+                 wq5 = w * q[5], wb1 = w * b[1], wb2 = w * b[2];
+    double* __restrict T0 = pa.T[0];
+    double* __restrict T1 = pa.T[1];
+    double* __restrict T2 = pa.T[2];
+    double* __restrict T3 = pa.T[3];
+    double* __restrict T4 = pa.T[4];
+    double* __restrict T5 = pa.T[5];
+    double* __restrict U1 = pa.U1;
+    double* __restrict U2 = pa.U2;
+    long broken = 0;
     for (std::size_t i = i0; i < i1; ++i) {
         const std::size_t j = std::size_t(std::ptrdiff_t(i) + sh);
         const double yx = xi0 + ux[j] - ux[i];
         const double yy = xi1 + uy[j] - uy[i];
         const double yz = D == 3 ? xi2 + uz[j] - uz[i] : 0.0;
-        const double y = std::sqrt(yx * yx + yy * yy + (D == 3 ? yz * yz : 0.0));
-        const double alive = double(bk[i]), e = y - x;
-        T0[i] += alive * (wq0 * e);
-        T1[i] += alive * (wq1 * e);
-        T3[i] += alive * (wq3 * e);
-        if constexpr (Dev) {
-            U1[i] += alive * (wb1 * e);
-            U2[i] += alive * (wb2 * e);
+        const double y2 = yx * yx + yy * yy + (D == 3 ? yz * yz : 0.0);
+        uint8_t alive = bk[i];
+        if constexpr (Fracture) {
+            // Both ends see the same y² bit for bit (ξ and η flip sign exactly), and the
+            // threshold uses min(s0_i, s0_j): the pair breaks on both sides at once.
+            const double sc = std::min(s0[i], s0[j]);
+            const uint8_t keep = y2 <= (1 + sc) * (1 + sc) * x2;
+            broken += alive & (keep ^ 1);
+            alive &= keep;
+            bk[i] = alive;
         }
-        if constexpr (D == 3) {
-            T2[i] += alive * (wq2 * e);
-            T4[i] += alive * (wq4 * e);
-            T5[i] += alive * (wq5 * e);
+        const double e = std::sqrt(y2) - x, a = double(alive);
+        th[i] += a * (w * e);
+        if constexpr (F != Form::Lps) {
+            T0[i] += a * (wq0 * e);
+            T1[i] += a * (wq1 * e);
+            T3[i] += a * (wq3 * e);
+            if constexpr (D == 3) {
+                T2[i] += a * (wq2 * e);
+                T4[i] += a * (wq4 * e);
+                T5[i] += a * (wq5 * e);
+            }
         }
+        if constexpr (F == Form::PositionAwareDeviatoric) {
+            U1[i] += a * (wb1 * e);
+            U2[i] += a * (wb2 * e);
+        }
+    }
+    return broken;
+}
+
+template <int D, bool Fracture>
+static inline long dilatation_span_as(Form f, const Offset& o, std::size_t i0, std::size_t i1,
+                                      std::ptrdiff_t sh, double w, const double* ux,
+                                      const double* uy, const double* uz, const double* s0,
+                                      uint8_t* bk, double* th, const PositionAwareSums& pa) {
+    switch (f) {
+    case Form::Lps:
+        return dilatation_span<D, Fracture, Form::Lps>(o, i0, i1, sh, w, ux, uy, uz, s0, bk, th,
+                                                       pa);
+    case Form::PositionAware:
+        return dilatation_span<D, Fracture, Form::PositionAware>(o, i0, i1, sh, w, ux, uy, uz, s0,
+                                                                 bk, th, pa);
+    default:
+        if constexpr (D == 2)
+            return dilatation_span<D, Fracture, Form::PositionAwareDeviatoric>(
+                o, i0, i1, sh, w, ux, uy, uz, s0, bk, th, pa);
+        return 0; // refused at set-up (build_model)
     }
 }
 
@@ -224,31 +247,32 @@ static long bonds_and_dilatation_d(Model& m) {
         const std::size_t p0 = std::size_t(r0) * lat.nx, p1 = std::size_t(r1) * lat.nx;
         for (std::size_t i = p0; i < p1; ++i)
             th[i] = 0;
-        double* T[6];
-        for (int c = 0; c < 6; ++c)
-            T[c] = m.position_aware ? m.pa_T[c].data() : nullptr;
+        const Form form = form_of(m);
+        PositionAwareSums pa;
+        double* const* T = pa.T;
         if (m.position_aware)
-            for (int c : tensor_slots<D>())
-                for (std::size_t i = p0; i < p1; ++i)
-                    T[c][i] = 0;
-        const bool dev = D == 2 && m.pa_deviatoric;
-        double* U1 = dev ? m.pa_U[1].data() : nullptr;
-        double* U2 = dev ? m.pa_U[2].data() : nullptr;
-        if (dev)
-            for (std::size_t i = p0; i < p1; ++i)
-                U1[i] = U2[i] = 0;
+            for (int c : tensor_slots<D>()) {
+                pa.T[c] = m.pa_T[c].data();
+                std::fill(pa.T[c] + p0, pa.T[c] + p1, 0.0);
+            }
+        const bool dev = form == Form::PositionAwareDeviatoric;
+        if (dev) {
+            pa.U1 = m.pa_U[1].data();
+            pa.U2 = m.pa_U[2].data();
+            std::fill(pa.U1 + p0, pa.U1 + p1, 0.0);
+            std::fill(pa.U2 + p0, pa.U2 + p1, 0.0);
+        }
+        const double* U1 = pa.U1;
+        const double* U2 = pa.U2;
         for (std::size_t k = 0; k < m.stencil.offsets.size(); ++k) {
             const Offset& o = m.stencil.offsets[k];
             uint8_t* bk = m.bond.data() + k * N;
             const double w = o.omega * o.length * o.beta * V;
             for_each_span(lat, o, r0, r1, [&](std::size_t i0, std::size_t i1, std::ptrdiff_t sh) {
-                broken += fracture
-                              ? dilatation_span<D, true>(o, i0, i1, sh, w, ux, uy, uz, s0, bk, th)
-                              : dilatation_span<D, false>(o, i0, i1, sh, w, ux, uy, uz, s0, bk, th);
-                if (dev)
-                    position_aware_span<D, true>(o, i0, i1, sh, w, ux, uy, uz, bk, T, U1, U2);
-                else if (m.position_aware)
-                    position_aware_span<D>(o, i0, i1, sh, w, ux, uy, uz, bk, T);
+                broken += fracture ? dilatation_span_as<D, true>(form, o, i0, i1, sh, w, ux, uy,
+                                                                 uz, s0, bk, th, pa)
+                                   : dilatation_span_as<D, false>(form, o, i0, i1, sh, w, ux, uy,
+                                                                  uz, s0, bk, th, pa);
             });
         }
         const double* mv = m.mvol.data();
@@ -291,70 +315,44 @@ long bonds_and_dilatation(Model& m) {
     return m.dim() == 3 ? bonds_and_dilatation_d<3>(m) : bonds_and_dilatation_d<2>(m);
 }
 
-/// Per-particle inputs of the force pass.
+/// Per-particle inputs of the force pass (G: position-aware; E, theta: its deviatoric part).
 struct ForceInputs {
     const double *ux, *uy, *uz, *P, *cdev;
     double V;
+    const double* G[6];
+    const double* E[3];
+    const double* theta;
 };
 
 /// The force loop over one span for one offset (a separate function with restrict pointers so
 /// that g++ vectorises it: inside the OpenMP region it would reload the arrays' pointers).
-template <int D>
+///   LPS:            t_ij + t_ji = ω [(P_i + P_j) |ξ| + (B_i + B_j) e], each end with its own θ,
+///                   m, g;
+///   position-aware: the |ξ| term gains Σ_c (G_c,i + G_c,j) q_c (c_ji has c_ij's form with A_j:
+///                   the quadratic form is even in ξ);
+///   and deviatoric: ω [Σ_c (G_c,i + G_c,j) q_c |ξ| + h_i e_d,i + h_j e_d,j], h_i = Σ_c E_c,i
+///                   b_c, e_d,i = e − θ_i|ξ|/2 (P and B are not used).
+template <int D, Form F>
 static inline void force_span(const Offset& o, std::size_t i0, std::size_t i1, std::ptrdiff_t sh,
                               const ForceInputs& in, const uint8_t* __restrict bk,
                               double* __restrict fx, double* __restrict fy, double* __restrict fz) {
+    static_assert(F != Form::PositionAwareDeviatoric || D == 2,
+                  "the position-aware deviatoric part is 2D");
     const double* __restrict ux = in.ux;
     const double* __restrict uy = in.uy;
     const double* __restrict uz = in.uz;
     const double* __restrict P = in.P;
     const double* __restrict cdev = in.cdev;
-    const double xi0 = o.xi[0], xi1 = o.xi[1], xi2 = o.xi[2], x = o.length;
-    const double wbv = o.omega * o.beta * in.V;
-    for (std::size_t i = i0; i < i1; ++i) {
-        const std::size_t j = std::size_t(std::ptrdiff_t(i) + sh);
-        const double yx = xi0 + ux[j] - ux[i];
-        const double yy = xi1 + uy[j] - uy[i];
-        const double yz = D == 3 ? xi2 + uz[j] - uz[i] : 0.0;
-        // max(): a dead bond between coincident particles must give 0, not 0·∞.
-        const double y = std::max(std::sqrt(yx * yx + yy * yy + (D == 3 ? yz * yz : 0.0)), 1e-300);
-        const double e = y - x;
-        // t_ij + t_ji = ω [(P_i + P_j) |ξ| + (B_i + B_j) e], each end with its own θ, m, g.
-        const double t = (P[i] + P[j]) * x + (cdev[i] + cdev[j]) * e;
-        const double F = double(bk[i]) * (wbv * t / y);
-        fx[i] += F * yx;
-        fy[i] += F * yy;
-        if constexpr (D == 3) fz[i] += F * yz;
-    }
-}
-
-/// The position-aware force loop: t_ij + t_ji = ω [(Σ_c (G_c,i + G_c,j) q_c + P_i + P_j) |ξ|
-/// + (B_i + B_j) e] (c_ji = c_ij's form with A_j: the quadratic form is even in ξ). With Dev
-/// (the position-aware deviatoric part, 2D) the deviatoric terms are weighted per end:
-/// ω [Σ_c (G_c,i + G_c,j) q_c |ξ| + h_i e_d,i + h_j e_d,j], h_i = Σ_c E_c,i b_c,
-/// e_d,i = e − θ_i|ξ|/2 (P is not used).
-template <int D, bool Dev = false>
-static inline void force_span_position_aware(const Offset& o, std::size_t i0, std::size_t i1,
-                                             std::ptrdiff_t sh, const ForceInputs& in,
-                                             const double* const* G, const uint8_t* __restrict bk,
-                                             double* __restrict fx, double* __restrict fy,
-                                             double* __restrict fz,
-                                             const double* const* E = nullptr,
-                                             const double* __restrict th = nullptr) {
-    static_assert(!Dev || D == 2, "the position-aware deviatoric part is 2D");
-    const double* __restrict ux = in.ux;
-    const double* __restrict uy = in.uy;
-    const double* __restrict uz = in.uz;
-    const double* __restrict P = in.P;
-    const double* __restrict cdev = in.cdev;
-    const double* __restrict G0 = G[0];
-    const double* __restrict G1 = G[1];
-    const double* __restrict G2 = G[2];
-    const double* __restrict G3 = G[3];
-    const double* __restrict G4 = G[4];
-    const double* __restrict G5 = G[5];
-    const double* __restrict E0 = Dev ? E[0] : nullptr;
-    const double* __restrict E1 = Dev ? E[1] : nullptr;
-    const double* __restrict E2 = Dev ? E[2] : nullptr;
+    const double* __restrict G0 = in.G[0];
+    const double* __restrict G1 = in.G[1];
+    const double* __restrict G2 = in.G[2];
+    const double* __restrict G3 = in.G[3];
+    const double* __restrict G4 = in.G[4];
+    const double* __restrict G5 = in.G[5];
+    const double* __restrict E0 = in.E[0];
+    const double* __restrict E1 = in.E[1];
+    const double* __restrict E2 = in.E[2];
+    const double* __restrict th = in.theta;
     const auto q = tensor_weights(o);
     const auto b = deviatoric_basis(o);
     const double xi0 = o.xi[0], xi1 = o.xi[1], xi2 = o.xi[2], x = o.length, xh = 0.5 * x;
@@ -364,23 +362,28 @@ static inline void force_span_position_aware(const Offset& o, std::size_t i0, st
         const double yx = xi0 + ux[j] - ux[i];
         const double yy = xi1 + uy[j] - uy[i];
         const double yz = D == 3 ? xi2 + uz[j] - uz[i] : 0.0;
+        // max(): a dead bond between coincident particles must give 0, not 0·∞.
         const double y = std::max(std::sqrt(yx * yx + yy * yy + (D == 3 ? yz * yz : 0.0)), 1e-300);
         const double e = y - x;
-        double g = (G0[i] + G0[j]) * q[0] + (G1[i] + G1[j]) * q[1] + (G3[i] + G3[j]) * q[3];
-        if constexpr (D == 3)
-            g += (G2[i] + G2[j]) * q[2] + (G4[i] + G4[j]) * q[4] + (G5[i] + G5[j]) * q[5];
         double t;
-        if constexpr (Dev) {
-            const double hi = E0[i] * b[0] + E1[i] * b[1] + E2[i] * b[2];
-            const double hj = E0[j] * b[0] + E1[j] * b[1] + E2[j] * b[2];
-            t = g * x + hi * (e - th[i] * xh) + hj * (e - th[j] * xh);
+        if constexpr (F == Form::Lps) {
+            t = (P[i] + P[j]) * x + (cdev[i] + cdev[j]) * e;
         } else {
-            t = (g + P[i] + P[j]) * x + (cdev[i] + cdev[j]) * e;
+            double g = (G0[i] + G0[j]) * q[0] + (G1[i] + G1[j]) * q[1] + (G3[i] + G3[j]) * q[3];
+            if constexpr (D == 3)
+                g += (G2[i] + G2[j]) * q[2] + (G4[i] + G4[j]) * q[4] + (G5[i] + G5[j]) * q[5];
+            if constexpr (F == Form::PositionAware) {
+                t = (g + P[i] + P[j]) * x + (cdev[i] + cdev[j]) * e;
+            } else {
+                const double hi = E0[i] * b[0] + E1[i] * b[1] + E2[i] * b[2];
+                const double hj = E0[j] * b[0] + E1[j] * b[1] + E2[j] * b[2];
+                t = g * x + hi * (e - th[i] * xh) + hj * (e - th[j] * xh);
+            }
         }
-        const double F = double(bk[i]) * (wbv * t / y);
-        fx[i] += F * yx;
-        fy[i] += F * yy;
-        if constexpr (D == 3) fz[i] += F * yz;
+        const double Fb = double(bk[i]) * (wbv * t / y);
+        fx[i] += Fb * yx;
+        fy[i] += Fb * yy;
+        if constexpr (D == 3) fz[i] += Fb * yz;
     }
 }
 
@@ -388,18 +391,19 @@ template <int D>
 static void internal_force_d(Model& m) {
     const Lattice& lat = m.lat;
     const std::size_t N = m.size();
-    const ForceInputs in{m.u[0].data(),       m.u[1].data(),     m.u[2].data(),
-                         m.coef_force.data(), m.coef_dev.data(), lat.volume};
+    ForceInputs in{m.u[0].data(),       m.u[1].data(),     m.u[2].data(),
+                   m.coef_force.data(), m.coef_dev.data(), lat.volume,
+                   {},                  {},                m.theta.data()};
+    if (m.position_aware)
+        for (int c : tensor_slots<D>())
+            in.G[c] = m.pa_G[c].data();
+    if (m.pa_deviatoric)
+        for (int c = 0; c < 3; ++c)
+            in.E[c] = m.pa_E[c].data();
+    const Form form = form_of(m);
     double* fx = m.f[0].data();
     double* fy = m.f[1].data();
     double* fz = m.f[2].data();
-    const double* G[6];
-    for (int c = 0; c < 6; ++c)
-        G[c] = m.position_aware ? m.pa_G[c].data() : nullptr;
-    const double* E[3];
-    for (int c = 0; c < 3; ++c)
-        E[c] = m.pa_deviatoric ? m.pa_E[c].data() : nullptr;
-    const double* th = m.theta.data();
     const Blocks bl = blocks(lat);
 #pragma omp parallel for schedule(static)
     for (int blk = 0; blk < bl.count; ++blk) {
@@ -410,16 +414,19 @@ static void internal_force_d(Model& m) {
             const Offset& o = m.stencil.offsets[k];
             const uint8_t* bk = m.bond.data() + k * N;
             for_each_span(lat, o, r0, r1, [&](std::size_t i0, std::size_t i1, std::ptrdiff_t sh) {
-                if constexpr (D == 2)
-                    if (m.pa_deviatoric) {
-                        force_span_position_aware<2, true>(o, i0, i1, sh, in, G, bk, fx, fy, fz,
-                                                           E, th);
-                        return;
-                    }
-                if (m.position_aware)
-                    force_span_position_aware<D>(o, i0, i1, sh, in, G, bk, fx, fy, fz);
-                else
-                    force_span<D>(o, i0, i1, sh, in, bk, fx, fy, fz);
+                switch (form) {
+                case Form::Lps:
+                    force_span<D, Form::Lps>(o, i0, i1, sh, in, bk, fx, fy, fz);
+                    break;
+                case Form::PositionAware:
+                    force_span<D, Form::PositionAware>(o, i0, i1, sh, in, bk, fx, fy, fz);
+                    break;
+                case Form::PositionAwareDeviatoric:
+                    if constexpr (D == 2) // refused in 3D at set-up (build_model)
+                        force_span<2, Form::PositionAwareDeviatoric>(o, i0, i1, sh, in, bk, fx,
+                                                                     fy, fz);
+                    break;
+                }
             });
         }
     }

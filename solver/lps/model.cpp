@@ -103,7 +103,7 @@ void position_aware_tensors(Model& m) {
 /// g_q. H_i solves B_i D_i = B_bulk D_bulk: three equations (pq = 11, 22, 12) in H_0, H_c4,
 /// H_s4 (harmonics 0 and 4 of the weight set the three entries of D; harmonic 2 would not
 /// enter on a square-symmetric family). Also the reference moments R_c. A singular system (too
-/// poor a family) keeps H = (1, 0, 0).
+/// poor a family) keeps H = (1, 0, 0). Needs B_i = coef_dev.
 void position_aware_deviatoric(Model& m) {
     const std::size_t N = m.size(), K = m.stencil.offsets.size();
     const double V = m.lat.volume;
@@ -139,7 +139,7 @@ void position_aware_deviatoric(Model& m) {
                     M(r, c) += w * b[c] * g(o, pq[r][0]) * g(o, pq[r][1]);
             }
         }
-        const double Bi = m.surface_factor[i] * m.lps.c_dev / m.mvol[i];
+        const double Bi = m.coef_dev[i];
         const Eigen::Vector3d rhs(Bb / Bi * Db[0], Bb / Bi * Db[1], Bb / Bi * Db[2]);
         const Eigen::FullPivLU<Eigen::Matrix3d> lu(M);
         Eigen::Vector3d h(1.0, 0.0, 0.0);
@@ -216,6 +216,13 @@ Model build_model(const Scene& scene) {
 
     lps::weighted_volume(m);
     surface_factors(m, scene.material.surface_correction);
+    m.coef_dil.assign(N, 0.0);
+    m.coef_dev.assign(N, 0.0);
+    for (std::size_t i = 0; i < N; ++i)
+        if (m.mvol[i] > 0) {
+            m.coef_dil[i] = m.lps.c_dil / m.mvol[i];
+            m.coef_dev[i] = m.surface_factor[i] * m.lps.c_dev / m.mvol[i];
+        }
     m.position_aware = scene.material.position_aware;
     if (m.position_aware) position_aware_tensors(m);
     m.pa_deviatoric = scene.material.position_aware_deviatoric;
@@ -224,13 +231,6 @@ Model build_model(const Scene& scene) {
         throw std::invalid_argument(
             "the position-aware deviatoric part needs 2D and the position-aware dilatation");
     if (m.pa_deviatoric) position_aware_deviatoric(m);
-    m.coef_dil.assign(N, 0.0);
-    m.coef_dev.assign(N, 0.0);
-    for (std::size_t i = 0; i < N; ++i)
-        if (m.mvol[i] > 0) {
-            m.coef_dil[i] = m.lps.c_dil / m.mvol[i];
-            m.coef_dev[i] = m.surface_factor[i] * m.lps.c_dev / m.mvol[i];
-        }
 
     // Critical stretch: bulk value, weakened ahead of every notch tip, infinite in no-fail sets.
     m.fracture = scene.fracture.enabled;
