@@ -9,7 +9,8 @@
 // bond, with LAMMPS' linear partial-volume rule β = 1 for |ξ| ≤ δ − dx/2, (δ + dx/2 − |ξ|)/dx
 // above. Same velocity Verlet and the same prescribed (sustained) velocity as perisif.
 //
-//   perisif_reference_check [SCENE.toml] [--steps N] [--threads T] [--result result.json]
+//   perisif_reference_check [SCENE.toml] [--set key=value]... [--steps N] [--threads T]
+//                           [--result result.json]
 //
 // SCENE defaults to verification/scenes/lammps_peri_example.toml; N to the scene's solver.steps.
 // --result also checks the kinetic energy that a `perisif run` of the same scene wrote.
@@ -258,6 +259,7 @@ int main(int argc, char** argv) {
     std::string scene_file =
         std::string(PERISIF_SOURCE_DIR) + "/verification/scenes/lammps_peri_example.toml";
     std::string result_file;
+    std::vector<Override> overrides;
     long steps = -1;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
@@ -267,18 +269,29 @@ int main(int argc, char** argv) {
             omp_set_num_threads(std::atoi(argv[++i]));
         else if (a == "--result" && i + 1 < argc)
             result_file = argv[++i];
+        else if (a == "--set" && i + 1 < argc) {
+            const std::string kv = argv[++i];
+            const auto eq = kv.find('=');
+            if (eq == std::string::npos || eq == 0) {
+                std::fprintf(stderr, "--set %s: expected section.key=value\n", kv.c_str());
+                return 2;
+            }
+            overrides.push_back({kv.substr(0, eq), kv.substr(eq + 1)});
+        }
         else if (!a.empty() && a[0] != '-')
             scene_file = a;
         else {
             std::fprintf(
-                stderr, "usage: %s [SCENE.toml] [--steps N] [--threads T] [--result result.json]\n",
+                stderr,
+                "usage: %s [SCENE.toml] [--set key=value]... [--steps N] [--threads T] "
+                "[--result result.json]\n",
                 argv[0]);
             return 2;
         }
     }
     Scene scene;
     try {
-        scene = load_scene(scene_file);
+        scene = load_scene(scene_file, overrides);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "%s\n", e.what());
         return 2;

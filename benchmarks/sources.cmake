@@ -1,4 +1,5 @@
-# Benchmarks (benchmarks/README.md). Measurements only: nothing here is a ctest test.
+# Benchmarks (benchmarks/README.md). Measurements only, except the scalar reference check, which
+# also runs as two `unit` tests (a small 2D and a small 3D slab).
 #   perisif_bench             Google Benchmark suite (kernel, passes, Verlet, FIRE, J, set-up;
 #                             --scaling adds the 1e4…4e6-particle runs)
 #   perisif_bench_memory      peak RSS per particle, one process per size
@@ -21,3 +22,13 @@ target_link_libraries(perisif_reference_check PRIVATE perisif_core)
 foreach(t perisif_bench perisif_bench_memory perisif_reference_check)
   target_compile_definitions(${t} PRIVATE PERISIF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endforeach()
+
+# perisif's kinetic energy against the plain scalar LPS to 1e-9: the LAMMPS example's scenes, cut
+# down so that the serial reference takes about a second.
+add_test(NAME lps.reference_check_2d
+         COMMAND perisif_reference_check ${CMAKE_SOURCE_DIR}/verification/scenes/lammps_peri_example_2d.toml
+                 --steps 100 --threads 2)
+add_test(NAME lps.reference_check_3d
+         COMMAND perisif_reference_check ${CMAKE_SOURCE_DIR}/verification/scenes/lammps_peri_example.toml
+                 --set "geometry.size=[0.04, 0.04, 0.007]" --steps 30 --threads 2)
+set_tests_properties(lps.reference_check_2d lps.reference_check_3d PROPERTIES LABELS unit TIMEOUT 300)

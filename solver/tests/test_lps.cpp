@@ -397,7 +397,11 @@ TEST_P(PositionAwareForces, AreTheEnergyGradient) {
 INSTANTIATE_TEST_SUITE_P(Variants, PositionAwareForces,
                          ::testing::Values("dilatation = \"position_aware\"",
                                            "dilatation = \"position_aware\"\n"
-                                           "deviatoric = \"position_aware\""));
+                                           "deviatoric = \"position_aware\""),
+                         [](const ::testing::TestParamInfo<const char*>& p) {
+                             return std::string(p.index == 0 ? "Dilatation"
+                                                             : "DilatationAndDeviatoric");
+                         });
 
 // ------------------------------------------------------------- position-aware deviatoric part
 

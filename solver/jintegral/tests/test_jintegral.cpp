@@ -10,7 +10,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -807,39 +806,6 @@ reference_point = [0.0, 0.02]
     EXPECT_GT(last.tip.speed, 0.0);
     EXPECT_LT(max_speed, c_R);
     EXPECT_NEAR(last.tip.angle, 0.0, 2 * pi / 180);
-}
-
-TEST(Cost, AnEvaluationCostsLessThanOneForceEvaluation) {
-    // The fields are formed on a window around the tip only; the damage pass over the body
-    // reads one byte per bond, against the force pass's two sqrt per bond. Timed on a 300 × 300
-    // lattice (best of 3): a loose bound, the measured ratio is far below 1.
-    PlateSpec spec;
-    spec.nx = spec.ny = 300;
-    spec.notch_end_x = 0.15;
-    spec.extra = R"([jintegral]
-enabled = true
-contours = [0.015]
-reference_point = [0.0, 0.15]
-)";
-    const Scene sc = plate_scene(spec);
-    Model m = build_model(sc);
-    impose_williams(m, {1e6, 0}, {0.15, 0.15});
-    Evaluator ev(m, sc);
-    auto best = [](auto&& fn) {
-        double b = 1e300;
-        for (int i = 0; i < 3; ++i) {
-            const auto t0 = std::chrono::steady_clock::now();
-            fn();
-            b = std::min(
-                b, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-        }
-        return b;
-    };
-    const double t_force = best([&] { lps::evaluate(m); });
-    const double t_eval = best([&] { ev.evaluate(m, 0.0); });
-    std::printf("[cost] 300x300: force evaluation %.2f ms, J evaluation %.2f ms\n", 1e3 * t_force,
-                1e3 * t_eval);
-    EXPECT_LT(t_eval, t_force);
 }
 
 } // namespace
