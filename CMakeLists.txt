@@ -35,13 +35,17 @@ find_package(benchmark REQUIRED)
 # Provenance compiled into every program and written into every result.json: regenerated at
 # every build (cmake/build_info.cmake), so that the commit is the one built, not configured.
 set(PERISIF_BUILD_INFO ${CMAKE_BINARY_DIR}/generated/perisif/build_info.hpp)
+get_directory_property(PERISIF_COMPILE_OPTIONS COMPILE_OPTIONS)
+string(TOUPPER "${CMAKE_BUILD_TYPE}" PERISIF_BUILD_TYPE_UPPER)
+string(JOIN " " PERISIF_FLAGS ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${PERISIF_BUILD_TYPE_UPPER}}
+       ${PERISIF_COMPILE_OPTIONS})
 set(PERISIF_BUILD_INFO_ARGS
     -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${PERISIF_BUILD_INFO}
     -DTEMPLATE=${CMAKE_SOURCE_DIR}/cmake/build_info.hpp.in
     -DPROJECT_VERSION=${PROJECT_VERSION} -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE}
     -DCMAKE_CXX_COMPILER_ID=${CMAKE_CXX_COMPILER_ID}
     -DCMAKE_CXX_COMPILER_VERSION=${CMAKE_CXX_COMPILER_VERSION}
-    -DCMAKE_SOURCE_DIR=${CMAKE_SOURCE_DIR})
+    -DCMAKE_SOURCE_DIR=${CMAKE_SOURCE_DIR} "-DPERISIF_FLAGS=${PERISIF_FLAGS}")
 execute_process(COMMAND ${CMAKE_COMMAND} ${PERISIF_BUILD_INFO_ARGS} -P ${CMAKE_SOURCE_DIR}/cmake/build_info.cmake)
 add_custom_target(perisif_build_info
                   COMMAND ${CMAKE_COMMAND} ${PERISIF_BUILD_INFO_ARGS} -P ${CMAKE_SOURCE_DIR}/cmake/build_info.cmake

@@ -32,9 +32,11 @@ int main(int argc, char** argv) {
         "Runs LPS peridynamic scenes (2D plane strain or 3D periodic slab) with the dynamic "
         "J-integral and writes result.json, history.h5 and ParaView fields."};
     app.set_version_flag(
-        "--version", fmt::format("perisif {} (commit {}, {} build, {})",
-                                 perisif::build_info::version, perisif::build_info::git_commit,
-                                 perisif::build_info::build_type, perisif::build_info::compiler));
+        "--version",
+        fmt::format("perisif {} (commit {}, results fingerprint {}, {} build, {})",
+                    perisif::build_info::version, perisif::build_info::git_commit,
+                    perisif::build_info::results_fingerprint, perisif::build_info::build_type,
+                    perisif::build_info::compiler));
     app.require_subcommand(1);
 
     perisif::RunOptions ro;

@@ -21,6 +21,7 @@
 #include "jintegral/jintegral.hpp"
 #include "loads/loads.hpp"
 #include "lps/kernel.hpp"
+#include "io/this_build.hpp"
 #include "perisif/build_info.hpp"
 
 namespace perisif {
@@ -669,8 +670,7 @@ RunSummary run_scene(const RunOptions& opt) {
     if (was_interrupted) r["restart"] = fmt::format("perisif run --restart {}", out.string());
     if (restarting) r["restarted_from_step"] = first_step - 1;
     if (!failure.empty()) r["failure"] = failure;
-    r["provenance"] = io::Provenance::collect(threads, build_info::git_commit,
-                                              build_info::build_type, build_info::compiler);
+    r["provenance"] = io::Provenance::collect(threads, io::this_build());
     r["model"] = {{"dimension", model.dim()},
                   {"nx", model.lat.nx},
                   {"ny", model.lat.ny},

@@ -57,12 +57,12 @@ std::string host_name() {
     return buf.data();
 }
 
-Provenance Provenance::collect(int threads, std::string git_commit, std::string build_type,
-                               std::string compiler) {
+Provenance Provenance::collect(int threads, const BuildStamp& build) {
     Provenance p;
-    p.git_commit = std::move(git_commit);
-    p.build_type = std::move(build_type);
-    p.compiler = std::move(compiler);
+    p.git_commit = build.git_commit;
+    p.results_fingerprint = build.results_fingerprint;
+    p.build_type = build.build_type;
+    p.compiler = build.compiler;
     p.hostname = host_name();
     p.date_utc = utc_now_iso8601();
     p.cpu_model = cpu_model_name();
@@ -71,7 +71,9 @@ Provenance Provenance::collect(int threads, std::string git_commit, std::string 
 }
 
 void to_json(nlohmann::json& j, const Provenance& p) {
-    j = nlohmann::json{{"git_commit", p.git_commit}, {"build_type", p.build_type},
+    j = nlohmann::json{{"git_commit", p.git_commit},
+                       {"results_fingerprint", p.results_fingerprint},
+                       {"build_type", p.build_type},
                        {"compiler", p.compiler},     {"hostname", p.hostname},
                        {"date_utc", p.date_utc},     {"cpu_model", p.cpu_model},
                        {"threads", p.threads}};
@@ -79,6 +81,7 @@ void to_json(nlohmann::json& j, const Provenance& p) {
 
 void from_json(const nlohmann::json& j, Provenance& p) {
     j.at("git_commit").get_to(p.git_commit);
+    p.results_fingerprint = j.value("results_fingerprint", "");
     j.at("build_type").get_to(p.build_type);
     j.at("compiler").get_to(p.compiler);
     j.at("hostname").get_to(p.hostname);

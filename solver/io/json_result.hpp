@@ -18,8 +18,15 @@ nlohmann::json read_json(const std::filesystem::path& path);
 
 // Where and how a result was produced. The build fields come from the caller (the generated
 // build_info.hpp) because this module does not include other project headers.
+/// The build that wrote a result: commit, results fingerprint (cmake/build_info.cmake), build
+/// type and compiler. Programs fill it from their generated build_info.hpp.
+struct BuildStamp {
+    std::string git_commit, results_fingerprint, build_type, compiler;
+};
+
 struct Provenance {
     std::string git_commit;
+    std::string results_fingerprint; ///< a run is reused only by a build with the same one
     std::string build_type;
     std::string compiler;
     std::string hostname;
@@ -27,8 +34,7 @@ struct Provenance {
     std::string cpu_model;
     int threads = 0;
 
-    static Provenance collect(int threads, std::string git_commit, std::string build_type,
-                              std::string compiler);
+    static Provenance collect(int threads, const BuildStamp& build);
 };
 
 void to_json(nlohmann::json& j, const Provenance& p);

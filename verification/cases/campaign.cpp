@@ -13,6 +13,7 @@
 
 #include "app/run.hpp"
 #include "io/json_result.hpp"
+#include "io/this_build.hpp"
 #include "perisif/build_info.hpp"
 
 namespace fs = std::filesystem;
@@ -74,12 +75,17 @@ std::string read_text(const fs::path& p) {
     return ss.str();
 }
 
-/// A PD run is done when its directory holds a completed result of the same resolved scene.
+/// A PD run is done when its directory holds a completed result of the same resolved scene,
+/// written by a build with this build's results fingerprint (any change to the solver, committed
+/// or not, reruns it).
 bool pd_done(const fs::path& dir, const Scene& scene) {
     if (!fs::exists(dir / "result.json") || !fs::exists(dir / "scene.resolved.toml")) return false;
     try {
         const auto r = io::read_json(dir / "result.json");
         return r.value("status", "") == "completed" &&
+               r.contains("provenance") &&
+               r["provenance"].value("results_fingerprint", "") ==
+                   build_info::results_fingerprint &&
                read_text(dir / "scene.resolved.toml") == scene.resolved_toml;
     } catch (const std::exception&) {
         return false;
@@ -225,6 +231,10 @@ int run_campaign(const CampaignOptions& opt) {
     const fs::path out = opt.out.empty() ? fs::path("runs") / ("campaign-" + level) : opt.out;
     fs::create_directories(out / "runs");
     if (opt.threads > 0) omp_set_num_threads(opt.threads);
+    // No verdict of an earlier campaign may survive this one: the summary and the report are
+    // written anew or not at all.
+    fs::remove(out / "summary.json");
+    fs::remove_all(out / "report");
 
     Runs runs;
     nlohmann::json run_list = nlohmann::json::array();
@@ -305,11 +315,10 @@ int run_campaign(const CampaignOptions& opt) {
     }
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const io::Provenance prov =
-        io::Provenance::collect(omp_get_max_threads(), build_info::git_commit,
-                                build_info::build_type, build_info::compiler);
+    const io::Provenance prov = io::Provenance::collect(omp_get_max_threads(), io::this_build());
     nlohmann::json summary = {
         {"campaign", level},         {"git_commit", prov.git_commit},
+        {"results_fingerprint", prov.results_fingerprint},
         {"date_utc", prov.date_utc}, {"machine", prov.cpu_model + " (" + prov.hostname + ")"},
         {"threads", prov.threads},   {"wall_time_s", wall},
         {"checks", checks_json},     {"runs", run_list},

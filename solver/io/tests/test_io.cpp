@@ -508,9 +508,10 @@ TEST(Json, FailedWriteLeavesOldFileAndNamesPath) {
 }
 
 TEST(Json, ProvenanceIsCollectedAndSerialised) {
-    const auto p = Provenance::collect(8, "abc123-dirty", "Release", "GNU 12.2.0");
+    const auto p = Provenance::collect(8, {"abc123-dirty", "0123456789abcdef", "Release", "GNU 12.2.0"});
     EXPECT_EQ(p.threads, 8);
     EXPECT_EQ(p.git_commit, "abc123-dirty");
+    EXPECT_EQ(p.results_fingerprint, "0123456789abcdef");
     EXPECT_EQ(p.build_type, "Release");
     EXPECT_EQ(p.compiler, "GNU 12.2.0");
     EXPECT_FALSE(p.hostname.empty());
@@ -521,11 +522,12 @@ TEST(Json, ProvenanceIsCollectedAndSerialised) {
     const nlohmann::json j = p;
     EXPECT_EQ(j.at("cpu_model"), p.cpu_model);
     EXPECT_EQ(j.at("threads"), 8);
-    EXPECT_EQ(j.size(), 7u);
+    EXPECT_EQ(j.size(), 8u);
     const auto q = j.get<Provenance>();
     EXPECT_EQ(q.hostname, p.hostname);
     EXPECT_EQ(q.date_utc, p.date_utc);
     EXPECT_EQ(q.threads, p.threads);
+    EXPECT_EQ(q.results_fingerprint, p.results_fingerprint);
     // On Linux the model comes from /proc/cpuinfo when it has one.
     if (slurp("/proc/cpuinfo").find("model name") != std::string::npos) {
         EXPECT_NE(p.cpu_model, "unknown");
