@@ -71,7 +71,7 @@ add_test(NAME verification.campaign_quick
                  ${CMAKE_BINARY_DIR}/campaign-quick ${CMAKE_SOURCE_DIR}/verification/known_shortfalls.toml
                  --threads 2)
 set_tests_properties(verification.campaign_quick PROPERTIES LABELS verification TIMEOUT 1800)
-# A campaign interrupted by SIGINT resumes without recomputing its finished runs (issue 7).
+# A campaign interrupted by SIGINT resumes without recomputing its finished runs.
 add_test(NAME verification.campaign_resume
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/verification/tests/check_resume.py $<TARGET_FILE:perisif>
                  ${CMAKE_BINARY_DIR}/campaign-resume)

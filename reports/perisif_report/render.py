@@ -48,11 +48,23 @@ def fmt_num(v) -> str:
     return str(v)
 
 
-def tolerance_text(tol, kind: Optional[str], ref) -> str:
-    """The tolerance as the check applies it (checks[].tolerance_kind, default relative)."""
+def tolerance_text(tol, kind: Optional[str], ref, lo=None, hi=None) -> str:
+    """The tolerance as the check applies it (checks[].tolerance_kind with tolerance_lo/hi, as the
+    campaign writes it; `tolerance` alone in older summaries)."""
+    kind = (kind or "").lower()
+    if kind == "report":
+        return "reported (no verdict)"
+    if lo is not None or hi is not None:
+        if kind == "relative":
+            return f"± {float(lo) * 100:.3g} % (relative)"
+        if kind == "band":
+            return f"band [{fmt_num(lo)}, {fmt_num(hi)}]"
+        if kind == "upper":
+            return f"≤ {fmt_num(hi)} (upper bound)"
+        if kind == "lower":
+            return f"≥ {fmt_num(lo)} (lower bound)"
     if tol is None:
         return "—"
-    kind = (kind or "").lower()
     try:
         t = float(tol)
     except (TypeError, ValueError):
@@ -71,8 +83,6 @@ def tolerance_text(tol, kind: Optional[str], ref) -> str:
         return f"≤ {fmt_num(t if ref is None else ref)} (upper bound)"
     if kind == "lower":
         return f"≥ {fmt_num(t if ref is None else ref)} (lower bound)"
-    if kind == "report":
-        return "reported (no tolerance)"
     return fmt_num(t)
 
 
@@ -113,8 +123,15 @@ class CheckRow:
     run_dir: Optional[str]  # absolute
     run: object
     unit: str = ""
-    kind: str = ""
+    kind: str = ""  # the tolerance's kind
     note: str = ""
+    id: str = ""
+    check_kind: str = ""  # computed | paper | consistency | info
+    verdict: str = ""  # PASS | FAIL | INFO
+    tol_lo: object = None
+    tol_hi: object = None
+    resolution: str = ""
+    alternatives: list = field(default_factory=list)
 
 
 @dataclass
@@ -147,8 +164,12 @@ def build_model(inputs, ctx, out_dir) -> Model:
             m.checks.append(CheckRow(
                 name=str(ch.get("name", "?")), case=str(ch.get("case", "")), value=ch.get("value"),
                 reference=ch.get("reference"), source=str(ch.get("reference_source", "")),
-                tolerance=ch.get("tolerance"), reason=str(ch.get("tolerance_reason", "")),
+                tolerance=ch.get("tolerance"), reason=str(ch.get("tolerance_basis", ch.get("tolerance_reason", ""))),
                 passed=ch.get("pass") if isinstance(ch.get("pass"), bool) else None,
+                id=str(ch.get("id", "")), check_kind=str(ch.get("kind", "")),
+                verdict=str(ch.get("verdict") or ("PASS" if ch.get("pass") is True else "FAIL" if ch.get("pass") is False else "")),
+                tol_lo=ch.get("tolerance_lo"), tol_hi=ch.get("tolerance_hi"),
+                resolution=str(ch.get("resolution", "") or ""), alternatives=list(ch.get("alternatives") or []),
                 deviation=deviation(ch.get("value"), ch.get("reference"), ch.get("tolerance_kind")), figure=fig,
                 figure_key=ch.get("figure") or None, run_dir=rd, run=run, unit=str(ch.get("unit", "")),
                 kind=str(ch.get("tolerance_kind", "") or ""), note=str(ch.get("note", "") or "")))
@@ -163,10 +184,19 @@ def build_model(inputs, ctx, out_dir) -> Model:
 
 
 def _verdict(checks):
-    n = len(checks)
-    npass = sum(1 for c in checks if c.passed is True)
-    nfail = sum(1 for c in checks if c.passed is False)
-    return n, npass, nfail
+    """Counted checks (INFO rows carry no verdict), passed, failed."""
+    counted = [c for c in checks if c.verdict != "INFO"]
+    npass = sum(1 for c in counted if c.passed is True)
+    nfail = sum(1 for c in counted if c.passed is False)
+    return len(counted), npass, nfail
+
+
+KIND_TEXT = {
+    "computed": "a computed reference of the same scene (deal.II, analytical, LEFM)",
+    "paper": "the paper's own number or finding, at its own (often unstated) resolution: a comparison of models",
+    "consistency": "the method against itself (path independence, convergence, model equivalence)",
+    "info": "reported only: no honest way to fail, never counted as a pass",
+}
 
 
 # ---------------------------------------------------------------------------------------------
@@ -228,10 +258,13 @@ def _e(s) -> str:
 def _check_table_html(m: Model) -> str:
     if not m.checks:
         return "<p>No checks (no campaign summary given).</p>"
-    h = ["<table><tr><th>check</th><th>case</th><th>value</th><th>reference (source)</th>"
-         "<th>rel. deviation</th><th>tolerance (reason)</th><th>result</th><th>figure</th><th>run</th></tr>"]
+    h = ["<table><tr><th>check</th><th>case</th><th>kind</th><th>value</th><th>reference (source)</th>"
+         "<th>rel. deviation</th><th>tolerance (basis)</th><th>result</th><th>figure</th><th>run</th></tr>"]
     for c in m.checks:
-        cls, word = ("pass", "PASS") if c.passed is True else (("fail", "FAIL") if c.passed is False else ("na", "n/a"))
+        if c.verdict == "INFO":
+            cls, word = "na", "INFO"
+        else:
+            cls, word = ("pass", "PASS") if c.passed is True else (("fail", "FAIL") if c.passed is False else ("na", "n/a"))
         run_figs = [f for f in m.ctx.figures if c.run is not None and f.run is c.run]
         if c.figure:
             fig = f'<a href="#{_e(c.figure.anchor)}">{_e(c.figure.title)}</a>'
@@ -250,10 +283,16 @@ def _check_table_html(m: Model) -> str:
         unit = f" {_e(c.unit)}" if c.unit else ""
         dev = f"{c.deviation * 100:+.3g} %" if c.deviation is not None else "—"
         note = f"<br><span class=small>{_e(c.note)}</span>" if c.note else ""
-        h.append(f"<tr><td>{_e(c.name)}{note}</td><td>{_e(c.case)}</td><td class=num>{_e(fmt_num(c.value))}{unit}</td>"
+        cid = f"<br><span class=small><code>{_e(c.id)}</code></span>" if c.id else ""
+        res = f"<br><span class=small>{_e(c.resolution)}</span>" if c.resolution else ""
+        alts = "".join(f"<br><span class=small>earlier definition ({_e(a.get('definition', ''))}): "
+                       f"{_e(fmt_num(a.get('value')))}</span>" for a in c.alternatives)
+        h.append(f"<tr><td>{_e(c.name)}{cid}{note}</td><td>{_e(c.case)}</td>"
+                 f"<td title=\"{_e(KIND_TEXT.get(c.check_kind, ''))}\">{_e(c.check_kind or '—')}</td>"
+                 f"<td class=num>{_e(fmt_num(c.value))}{unit}{res}{alts}</td>"
                  f"<td><span class=num>{_e(fmt_num(c.reference))}{unit}</span><br><span class=small>{_e(c.source)}</span></td>"
                  f"<td class=num>{dev}</td>"
-                 f"<td><span class=num>{_e(tolerance_text(c.tolerance, c.kind, c.reference))}</span><br>"
+                 f"<td><span class=num>{_e(tolerance_text(c.tolerance, c.kind, c.reference, c.tol_lo, c.tol_hi))}</span><br>"
                  f"<span class=small>{_e(c.reason)}</span></td>"
                  f"<td class={cls}>{word}</td><td>{fig}</td><td>{run}</td></tr>")
     h.append("</table>")
@@ -338,15 +377,19 @@ def write_html(m: Model) -> str:
                      'for testing the report generator. These numbers are NOT results of PeriSIF.</div>')
     if n:
         word = "verdict-pass" if nfail == 0 and npass == n else "verdict-fail"
+        ninfo = sum(1 for c in m.checks if c.verdict == "INFO")
         parts.append(f'<p class={word}>{npass} of {n} checks pass, {nfail} fail'
-                     + (f", {n - npass - nfail} without a verdict" if n - npass - nfail else "") + ".</p>")
+                     + (f", {n - npass - nfail} without a verdict" if n - npass - nfail else "")
+                     + (f"; {ninfo} reported only (INFO)" if ninfo else "") + ".</p>")
     if m.missing:
         parts.append("<div class=bad><b>Missing inputs:</b><ul>" + "".join(f"<li>{_e(x)}</li>" for x in m.missing) + "</ul></div>")
     parts.append("<h2 id=checks>Checks</h2>")
     parts.append(_check_table_html(m))
-    parts.append("<p class=small>Pass/fail is decided by each check's reference (FE or analytical solution of the "
-                 "same scene) and tolerance; the paper's numbers are shown in the figures as comparisons, "
-                 "never as tolerances.</p>")
+    parts.append("<p class=small>Each check names its kind: "
+                 + "; ".join(f"<b>{_e(k)}</b>: {_e(v)}" for k, v in KIND_TEXT.items())
+                 + ". A paper check is a comparison with the paper's peridynamic results at the paper's "
+                 "resolution, shown beside the computed references, not a measure of the truth. Every "
+                 "tolerance states its basis.</p>")
     if m.studies:
         from .studies import tables_html
 
@@ -406,16 +449,17 @@ def write_markdown(m: Model) -> str:
         L += ["**Missing inputs:**", ""] + [f"- {_md(x)}" for x in m.missing] + [""]
     L += ["## Checks", ""]
     if m.checks:
-        L += ["| check | case | value | reference | source | rel. dev. | tolerance | reason | result | figure | run |",
-              "|---|---|---:|---:|---|---:|---:|---|:---:|---|---|"]
+        L += ["| check | id | case | kind | value | reference | source | rel. dev. | tolerance | basis | result | figure | run |",
+              "|---|---|---|---|---:|---:|---|---:|---:|---|:---:|---|---|"]
         for c in m.checks:
-            word = "PASS" if c.passed is True else ("**FAIL**" if c.passed is False else "n/a")
+            word = "INFO" if c.verdict == "INFO" else ("PASS" if c.passed is True else ("**FAIL**" if c.passed is False else "n/a"))
             fig = f"[{_md(c.figure.title)}]({c.figure.files['png']})" if c.figure else (f"missing: {_md(c.figure_key)}" if c.figure_key else "—")
             run = f"[{_md(os.path.basename(c.run_dir))}]({_rel(c.run_dir, m.out_dir)}/)" if c.run_dir else "—"
             dev = f"{c.deviation * 100:+.3g} %" if c.deviation is not None else "—"
             name = c.name + (f" ({c.note})" if c.note else "")
-            L.append(f"| {_md(name)} | {_md(c.case)} | {_md(fmt_num(c.value))} | {_md(fmt_num(c.reference))} | "
-                     f"{_md(c.source)} | {dev} | {_md(tolerance_text(c.tolerance, c.kind, c.reference))} | "
+            value = fmt_num(c.value) + "".join(f" (earlier definition: {fmt_num(a.get('value'))})" for a in c.alternatives)
+            L.append(f"| {_md(name)} | {_md(c.id)} | {_md(c.case)} | {_md(c.check_kind)} | {_md(value)} | {_md(fmt_num(c.reference))} | "
+                     f"{_md(c.source)} | {dev} | {_md(tolerance_text(c.tolerance, c.kind, c.reference, c.tol_lo, c.tol_hi))} | "
                      f"{_md(c.reason)} | {word} | {fig} | {run} |")
     else:
         L.append("No checks (no campaign summary given).")

@@ -327,9 +327,15 @@ class Generator(unittest.TestCase):
         for ch in checks:
             self.assertTrue(f"<td>{html.escape(ch['name'], quote=True)}" in self.html, ch["name"])
             self.assertTrue(f"| {ch['name'].replace('|', chr(92) + '|')}" in self.md, ch["name"])
-        self.assertEqual(self.html.count("<td class=pass>PASS</td>"), sum(c["pass"] for c in checks))
-        self.assertEqual(self.html.count("<td class=fail>FAIL</td>"), sum(not c["pass"] for c in checks))
-        self.assertIn("5 of 6 checks pass, 1 fail", self.html)
+        self.assertEqual(self.html.count("<td class=pass>PASS</td>"), sum(c["verdict"] == "PASS" for c in checks))
+        self.assertEqual(self.html.count("<td class=fail>FAIL</td>"), sum(c["verdict"] == "FAIL" for c in checks))
+        self.assertEqual(self.html.count("<td class=na>INFO</td>"), sum(c["verdict"] == "INFO" for c in checks))
+        self.assertIn("5 of 6 checks pass, 1 fail; 1 reported only (INFO)", self.html)
+        # every check's id and kind, and an earlier definition beside its value
+        for ch in checks:
+            self.assertIn(f"<code>{html.escape(ch['id'], quote=True)}</code>", self.html)
+        self.assertIn("earlier definition (min K_I of contour 0 before t_R", self.html)
+        self.assertIn("reported (no verdict)", self.html)
         # tolerance kinds as the campaign runner writes them
         self.assertIn("± 3 % (relative)", self.html)
         self.assertIn("≤ 0.02 (upper bound)", self.html)

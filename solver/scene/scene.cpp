@@ -854,7 +854,7 @@ Scene read(const toml::table& root, const std::string& file,
         j.enabled = s.boolean("enabled", false);
         if (j.enabled) {
             // Below 2δ the contour's own particles have horizons that reach the tip, so J loses
-            // path independence; a study of where that happens (issue 7) lowers the bound.
+            // path independence; the contour-size study (verification/studies/contour_size.cpp) lowers the bound.
             j.min_side_over_delta = s.number("min_side_over_delta", 2.0, 1.0, 1e3);
             j.contours = s.numbers("contours", std::vector<double>{5 * d.delta}, 1, 32);
             for (double c : j.contours) {

@@ -64,7 +64,7 @@ TEST(Dynamics, EnergyConservedOverTwoThousandSteps) {
         worst = std::max(worst, std::abs(E - E0) / E0);
     }
     const double drift = std::abs(last - first) / E0;
-    EXPECT_LT(drift, 1e-3); // the issue's bound: 0.1 % over 2000 steps at safety 0.7
+    EXPECT_LT(drift, 1e-3); // the solver's stated bound: 0.1 % over 2000 steps at safety 0.7
     EXPECT_LT(worst, 1e-2); // bounded oscillation (measured 0.44 %; it scales as Δt²)
     std::printf("2000 steps at 0.7 x limit: drift %.3e, largest excursion %.3e\n", drift, worst);
 }
@@ -195,7 +195,7 @@ TEST(Dynamics, TwoDimensionalAndPeriodicSlabAgree) {
     double c2, c3;
     const double s2 = test::wave_speed(2, c2), s3 = test::wave_speed(3, c3);
     EXPECT_NEAR(c2, c3, 1e-9 * c2);
-    // The issue asks for the same elastic response within 1 %. Measured −0.52 % with the 3D
+    // The 2D model and the slab must give the same elastic response within 1 %. Measured −0.52 % with the 3D
     // default of isotropic partial volumes (−0.35 % with exact ones); with LAMMPS' linear rule
     // the cubic lattice's deviatoric response to a uniaxial strain is 8.8 % soft (fourth-moment
     // anisotropy 0.907 at m = 3) and the fronts differed by 2.3 %.

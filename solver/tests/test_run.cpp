@@ -217,7 +217,7 @@ TEST(Run, OneAndTwoThreadsAgree) {
     for (double x : u[0])
         scale = std::max(scale, std::abs(x));
     for (std::size_t i = 0; i < u[0].size(); ++i)
-        EXPECT_NEAR(u[0][i], u[1][i], 1e-12 * scale); // issue 3
+        EXPECT_NEAR(u[0][i], u[1][i], 1e-12 * scale); // thread-count independence
 }
 
 } // namespace

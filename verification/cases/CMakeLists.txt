@@ -1,7 +1,18 @@
-# The verification cases and the campaign runner (linked into the perisif program).
-add_library(perisif_verification STATIC cases.cpp campaign.cpp case_support.cpp plate_tension.cpp
-  ${CMAKE_SOURCE_DIR}/verification/studies/stability.cpp
-  ${CMAKE_SOURCE_DIR}/verification/studies/pressurized_studies.cpp
+# The verification cases, the studies and the campaign runner (linked into the perisif program).
+add_library(perisif_verification STATIC
+  check.cpp campaign.cpp case_support.cpp registry.cpp plate_tension.cpp
+  edge_crack.cpp kalthoff_winkler.cpp pressurized_crack.cpp centre_crack.cpp
+  ${CMAKE_SOURCE_DIR}/verification/studies/study_support.cpp
+  ${CMAKE_SOURCE_DIR}/verification/studies/time_step.cpp
+  ${CMAKE_SOURCE_DIR}/verification/studies/horizon.cpp
+  ${CMAKE_SOURCE_DIR}/verification/studies/contour_size.cpp
+  ${CMAKE_SOURCE_DIR}/verification/studies/rate_branching.cpp
+  ${CMAKE_SOURCE_DIR}/verification/studies/fem_discretisation.cpp
+  ${CMAKE_SOURCE_DIR}/verification/studies/critical_stretch.cpp
+  ${CMAKE_SOURCE_DIR}/verification/studies/surface_treatment.cpp
+  ${CMAKE_SOURCE_DIR}/verification/studies/tip_weakening.cpp
+  ${CMAKE_SOURCE_DIR}/verification/studies/stiff_material.cpp
+  ${CMAKE_SOURCE_DIR}/verification/studies/absorbing_box.cpp
   ${CMAKE_SOURCE_DIR}/verification/studies/dimension_study.cpp)
 target_include_directories(perisif_verification PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(perisif_verification PUBLIC perisif_core perisif_analytical)

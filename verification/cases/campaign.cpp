@@ -5,6 +5,8 @@
 #include <csignal>
 #include <cstdlib>
 #include <fstream>
+#include <map>
+#include <set>
 #include <sstream>
 #include <sys/wait.h>
 
@@ -37,29 +39,19 @@ const io::History& RunOutcome::history() const {
     return *history_;
 }
 
-Check relative_check(std::string name, std::string case_name, double value, double reference,
-                     std::string source, double tol, std::string reason) {
-    Check c{std::move(name), std::move(case_name), value, reference, std::move(source), tol,
-            "relative",      std::move(reason)};
-    c.pass = std::isfinite(value) && std::abs(value - reference) <= tol * std::abs(reference);
-    return c;
-}
-
-Check band_check(std::string name, std::string case_name, double value, double lo, double hi,
-                 std::string source, std::string reason) {
-    Check c{std::move(name),   std::move(case_name), value,  0.5 * (lo + hi),
-            std::move(source), 0.5 * (hi - lo),      "band", std::move(reason)};
-    c.pass = std::isfinite(value) && value >= lo && value <= hi;
-    c.note = fmt::format("band [{:.4g}, {:.4g}]", lo, hi);
-    return c;
-}
-
-Check upper_check(std::string name, std::string case_name, double value, double bound,
-                  std::string source, std::string reason) {
-    Check c{std::move(name), std::move(case_name), value, bound, std::move(source), bound,
-            "upper",         std::move(reason)};
-    c.pass = std::isfinite(value) && value <= bound;
-    return c;
+const Scene& RunOutcome::scene() const {
+    if (!scene_) {
+        // PD runs and the deal.II references both write the resolved scene; older deal.II run
+        // directories named it scene.toml.
+        fs::path f = dir / "scene.resolved.toml";
+        if (!fs::exists(f)) f = dir / "scene.toml";
+        std::ifstream in(f);
+        if (!in) throw std::runtime_error("no resolved scene in " + dir.string());
+        std::stringstream ss;
+        ss << in.rdbuf();
+        scene_ = parse_scene(ss.str(), f.string());
+    }
+    return *scene_;
 }
 
 namespace {
@@ -194,21 +186,6 @@ nlohmann::json to_json(const StudyTable& t) {
             {"criterion", t.criterion}};
 }
 
-nlohmann::json to_json(const Check& c) {
-    return {{"name", c.name},
-            {"case", c.case_name},
-            {"value", c.value},
-            {"reference", c.reference},
-            {"reference_source", c.reference_source},
-            {"tolerance", c.tolerance},
-            {"tolerance_kind", c.tolerance_kind},
-            {"tolerance_reason", c.tolerance_reason},
-            {"pass", c.pass},
-            {"run_dir", c.run.empty() ? "" : "runs/" + c.run},
-            {"figure", c.figure},
-            {"note", c.note}};
-}
-
 } // namespace
 
 int make_report(const fs::path& out, const std::vector<fs::path>& inputs) {
@@ -237,6 +214,15 @@ int run_campaign(const CampaignOptions& opt) {
     fs::remove_all(out / "report");
 
     Runs runs;
+    // One registry of runs: a name shared by several cases (the deal.II references, the base
+    // rate runs) must mean one spec; a second, different spec under the same name is a bug.
+    std::map<std::string, std::string> spec_of;
+    const auto signature = [](const RunSpec& r) {
+        std::string s = fmt::format("{}|{}", int(r.method), r.scene);
+        for (const auto& o : r.overrides)
+            s += "|" + o.key + "=" + o.value;
+        return s;
+    };
     nlohmann::json run_list = nlohmann::json::array();
     std::vector<Check> checks;
     nlohmann::json studies = nlohmann::json::array();
@@ -247,7 +233,15 @@ int run_campaign(const CampaignOptions& opt) {
         if (std::find(c.levels.begin(), c.levels.end(), opt.level) == c.levels.end()) continue;
         for (const RunSpec& spec : c.runs(opt.level)) {
             // A run shared by several cases (the deal.II references) runs once per campaign.
-            if (runs.count(spec.name)) continue;
+            if (const auto it = spec_of.find(spec.name); it != spec_of.end()) {
+                if (it->second != signature(spec))
+                    throw std::logic_error(fmt::format(
+                        "campaign {}: case {} defines run {} differently from an earlier case ({} "
+                        "against {})",
+                        level, c.name, spec.name, signature(spec), it->second));
+                continue;
+            }
+            spec_of[spec.name] = signature(spec);
             if (!opt.quiet)
                 fmt::print(stderr, "campaign {}: {} / {} ...", level, c.name, spec.name);
             const Executed ex = execute(spec, out / "runs" / spec.name, opt);
@@ -289,8 +283,11 @@ int run_campaign(const CampaignOptions& opt) {
                                 {"ok", ex.outcome.ok},
                                 {"failure", ex.error}});
         }
-        for (Check& ch : c.checks(runs, opt.level))
+        for (Check& ch : c.checks(runs, opt.level)) {
+            ch.case_name = c.name;
+            ch.id = c.name + "." + ch.id;
             checks.push_back(std::move(ch));
+        }
         if (c.tables)
             for (const StudyTable& t : c.tables(runs, opt.level)) {
                 nlohmann::json j = to_json(t);
@@ -302,16 +299,22 @@ int run_campaign(const CampaignOptions& opt) {
     // check.
     for (auto& entry : run_list)
         for (const Check& c : checks)
-            if (c.primary && c.run == entry["name"] && std::isfinite(c.value) && c.reference != 0)
-                entry["rel_error"] = c.tolerance_kind == "upper"
+            if (c.primary && c.run == entry["name"] && std::isfinite(c.value) &&
+                std::isfinite(c.reference.value) && c.reference.value != 0)
+                entry["rel_error"] = c.tolerance.kind == Tolerance::Kind::AtMost
                                          ? c.value
-                                         : std::abs(c.value - c.reference) / std::abs(c.reference);
+                                         : std::abs(c.value - c.reference.value) /
+                                               std::abs(c.reference.value);
 
     nlohmann::json checks_json = nlohmann::json::array();
-    std::size_t passed = 0;
+    std::size_t passed = 0, counted = 0;
+    std::set<std::string> ids;
     for (const Check& c : checks) {
+        if (!ids.insert(c.id).second)
+            throw std::logic_error(fmt::format("campaign {}: two checks share the id {}", level, c.id));
         checks_json.push_back(to_json(c));
-        passed += c.pass;
+        counted += c.counted();
+        passed += c.counted() && c.pass;
     }
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -323,15 +326,15 @@ int run_campaign(const CampaignOptions& opt) {
         {"threads", prov.threads},   {"wall_time_s", wall},
         {"checks", checks_json},     {"runs", run_list},
         {"studies", studies},        {"passed", passed},
-        {"total", checks.size()}};
+        {"total", counted},          {"reported", checks.size() - counted}};
     io::write_json_atomic(out / "summary.json", summary);
 
-    fmt::print(stderr, "\ncampaign {}: {} of {} checks pass ({:.0f} s)\n", level, passed,
-               checks.size(), wall);
+    fmt::print(stderr, "\ncampaign {}: {} of {} checks pass, {} reported ({:.0f} s)\n", level,
+               passed, counted, checks.size() - counted, wall);
     for (const Check& c : checks)
-        fmt::print(stderr, "  {} {:<48} value {:<12.5g} reference {:<12.5g} ({})\n",
-                   c.pass ? "PASS" : "FAIL", c.case_name + ": " + c.name, c.value, c.reference,
-                   c.reference_source);
+        fmt::print(stderr, "  {} {:<11} {:<56} value {:<12.5g} reference {:<12.5g} ({})\n",
+                   c.verdict(), kind_name(c.kind), c.id, c.value, c.reference.value,
+                   c.reference.source);
     if (opt.report) {
         if (make_report(out / "report", {out}) == 0)
             fmt::print(stderr, "report: {}\n", (out / "report" / "index.html").string());
@@ -339,8 +342,8 @@ int run_campaign(const CampaignOptions& opt) {
             fmt::print(stderr, "report: the generator failed (summary.json is complete)\n");
     }
     // The plain closing line (also read by CI's log reader).
-    fmt::print("{} passed, {} failed\n", passed, checks.size() - passed);
-    return passed == checks.size() && !checks.empty() ? 0 : 1;
+    fmt::print("{} passed, {} failed\n", passed, counted - passed);
+    return passed == counted && counted > 0 ? 0 : 1;
 }
 
 } // namespace perisif::verification

@@ -1,9 +1,11 @@
 #pragma once
-// Verification cases and campaigns. Each case is defined once (cases.cpp): the runs it needs at
-// each campaign level (scene file + overrides, peridynamic or deal.II) and the checks computed
-// from those runs' directories. `perisif campaign quick|full` runs every case, skipping runs
-// whose directory already holds a completed result of the same resolved scene (so an
-// interrupted campaign resumes), writes summary.json and the report.
+// Verification cases and campaigns. Each case is defined once, in its own file under
+// verification/cases/ or verification/studies/: its parameters, the runs it needs at each
+// campaign level (scene file + overrides, peridynamic or deal.II) and the checks computed from
+// those runs' directories. `perisif campaign quick|full|stability` runs every case, skipping
+// runs whose directory already holds a completed result of the same resolved scene written by a
+// build of the same results fingerprint (so an interrupted campaign resumes), writes
+// summary.json and the report.
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -15,6 +17,7 @@
 
 #include "io/history.hpp"
 #include "scene/scene.hpp"
+#include "verification/cases/check.hpp"
 
 namespace perisif::verification {
 
@@ -40,32 +43,16 @@ struct RunSpec {
     std::function<nlohmann::json()> compute; ///< Method::Computed only
 };
 
-/// A finished run as the checks see it.
+/// A finished run as the checks see it. Checks take every scene constant they use (material,
+/// geometry, loads) from scene(), the run's own resolved scene, never from a typed-in number.
 struct RunOutcome {
     std::filesystem::path dir;
     nlohmann::json result;
     bool ok = false;
     const io::History& history() const; ///< loaded on first use
+    const Scene& scene() const;         ///< the run's scene.resolved.toml, parsed on first use
     mutable std::optional<io::History> history_;
-};
-
-/// One pass/fail check: every number with its reference, source, tolerance and the reason.
-struct Check {
-    Check() = default;
-    Check(std::string name_, std::string case_, double value_, double reference_,
-          std::string source, double tolerance_, std::string kind, std::string reason)
-        : name(std::move(name_)), case_name(std::move(case_)), value(value_), reference(reference_),
-          reference_source(std::move(source)), tolerance(tolerance_),
-          tolerance_kind(std::move(kind)), tolerance_reason(std::move(reason)) {}
-    std::string name, case_name;
-    double value = 0, reference = 0;
-    std::string reference_source;
-    double tolerance = 0;
-    std::string tolerance_kind = "relative"; ///< relative | absolute | band | upper | lower
-    std::string tolerance_reason;
-    bool pass = false;
-    std::string run, figure, note;
-    bool primary = false; ///< this check's relative error is the run's error in the cost chart
+    mutable std::optional<Scene> scene_;
 };
 
 using Runs = std::map<std::string, RunOutcome>;
@@ -112,13 +99,5 @@ int run_campaign(const CampaignOptions& options);
 
 /// Builds the HTML report of campaign or run directories with reports/perisif_report.py.
 int make_report(const std::filesystem::path& out, const std::vector<std::filesystem::path>& inputs);
-
-// Check helpers shared by the case definitions.
-Check relative_check(std::string name, std::string case_name, double value, double reference,
-                     std::string source, double tol, std::string reason);
-Check band_check(std::string name, std::string case_name, double value, double lo, double hi,
-                 std::string source, std::string reason);
-Check upper_check(std::string name, std::string case_name, double value, double bound,
-                  std::string source, std::string reason);
 
 } // namespace perisif::verification

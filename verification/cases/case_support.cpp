@@ -3,18 +3,17 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <stdexcept>
+
+#include <filesystem>
 
 #include <fmt/format.h>
 
+#include "perisif/build_info.hpp"
+
 namespace perisif::verification {
 
-Check missing(const std::string& name, const std::string& case_name, const std::string& run) {
-    Check c{name, case_name, NAN, NAN, "run " + run, 0, "relative", "the run did not complete"};
-    c.pass = false;
-    c.run = run;
-    c.note = "run missing or failed";
-    return c;
-}
+namespace fs = std::filesystem;
 
 const RunOutcome* get(const Runs& runs, const std::string& name) {
     auto it = runs.find(name);
@@ -39,6 +38,40 @@ double slope(const std::vector<double>& x, const std::vector<double>& y, bool or
     return sxx > 0 ? sxy / sxx : NAN;
 }
 
+LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y) {
+    LineFit f;
+    const std::size_t n = x.size();
+    if (n < 2) return f;
+    f.slope = slope(x, y, false);
+    if (n < 3 || !std::isfinite(f.slope)) return f;
+    const double mx = std::accumulate(x.begin(), x.end(), 0.0) / n;
+    const double my = std::accumulate(y.begin(), y.end(), 0.0) / n;
+    double sxx = 0, ssr = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double r = y[i] - my - f.slope * (x[i] - mx);
+        sxx += (x[i] - mx) * (x[i] - mx), ssr += r * r;
+    }
+    f.slope_error = std::sqrt(ssr / double(n - 2) / sxx);
+    return f;
+}
+
+double load_value(const Scene& s, Load::Kind kind) {
+    for (const Load& l : s.loads)
+        if (l.kind == kind) return l.value;
+    throw std::runtime_error("scene " + s.file + " has no load of the kind a check needs");
+}
+
+double notch_length(const Scene& s) {
+    if (s.geometry.notches.empty())
+        throw std::runtime_error("scene " + s.file + " has no notch");
+    const Notch& n = s.geometry.notches.front();
+    return std::hypot(n.end[0] - n.start[0], n.end[1] - n.start[1]);
+}
+
+Elastic elastic(const Scene& s) {
+    return elastic_constants(s.material, s.discretization);
+}
+
 std::string pd_name(const std::string& base, double dx, double m) {
     return fmt::format("{}_dx{:g}mm_m{:g}", base, dx * 1e3, m);
 }
@@ -51,6 +84,52 @@ RunSpec pd(const std::string& base, const std::string& scene, double dx, double 
     for (auto& o : extra)
         r.overrides.push_back(o);
     return r;
+}
+
+const char* model_name(PdModel model) {
+    return model == PdModel::Slab ? "3D periodic slab" : "2D plane strain";
+}
+
+std::vector<Override> slab_overrides(const std::string& scene, double dx, double m) {
+    const Scene s = load_scene(fs::path(build_info::source_dir) / "verification" / "scenes" / scene,
+                               {{"discretization.dx", fmt::format("{:.17g}", dx)},
+                                {"discretization.m", fmt::format("{:g}", m)}});
+    const int layers = 2 * int(std::floor(m * (1 + 1e-10))) + 1;
+    const auto& g = s.geometry;
+    std::vector<Override> o = {
+        {"discretization.dimension", "3"},
+        {"discretization.periodic_z", "true"},
+        {"discretization.layers_z", fmt::format("{}", layers)},
+        {"geometry.size", fmt::format("[{:.17g}, {:.17g}, {:.17g}]", g.size[0], g.size[1], layers * dx)},
+        {"geometry.origin", fmt::format("[{:.17g}, {:.17g}, 0]", g.origin[0], g.origin[1])}};
+    const auto v3 = [](const Vec3& v, double z) {
+        return fmt::format("[{:.17g}, {:.17g}, {:.17g}]", v[0], v[1], z);
+    };
+    constexpr double big = 1e300; // the scene's own "unbounded"
+    for (std::size_t i = 0; i < s.sets.size(); ++i) {
+        const ParticleSet& ps = s.sets[i];
+        const std::string k = fmt::format("set[{}].", i);
+        if (ps.kind == ParticleSet::Kind::Box || ps.kind == ParticleSet::Kind::Face) {
+            o.push_back({k + "min", v3(ps.min, -big)});
+            o.push_back({k + "max", v3(ps.max, big)});
+        } else if (ps.kind == ParticleSet::Kind::HalfPlane) {
+            o.push_back({k + "point", v3(ps.point, 0)});
+            o.push_back({k + "normal", v3(ps.normal, 0)});
+        }
+    }
+    return o;
+}
+
+std::string pd_name_in(PdModel model, const std::string& base, double dx, double m) {
+    return pd_name(model == PdModel::Slab ? base + "_3d" : base, dx, m);
+}
+
+RunSpec pd_in(PdModel model, const std::string& base, const std::string& scene, double dx, double m,
+              std::vector<Override> extra) {
+    if (model == PdModel::PlaneStrain) return pd(base, scene, dx, m, std::move(extra));
+    std::vector<Override> o = slab_overrides(scene, dx, m);
+    o.insert(o.end(), extra.begin(), extra.end());
+    return pd(base + "_3d", scene, dx, m, o);
 }
 
 std::optional<std::size_t> initiation_row(const RunOutcome& r, double dx) {
@@ -178,6 +257,7 @@ PressurizedMetrics pressurized_metrics(const RunOutcome& r, double dx) {
     // The peak K_I up to initiation: at the initiation row the contour is already centred on the
     // advanced tip and reads the drop that follows initiation (at t0 = 10 … 100 ms that sample
     // is 0.98–1.11 MPa√m, the one before it 1.19–1.23).
+    if (valid[*i0] == 1) p.K_at_init = K[*i0];
     p.K_Icr = -INFINITY;
     for (std::size_t i = 0; i <= *i0; ++i)
         if (valid[i] == 1) p.K_Icr = std::max(p.K_Icr, K[i]);
@@ -188,7 +268,10 @@ PressurizedMetrics pressurized_metrics(const RunOutcome& r, double dx) {
         if (t[i] >= p.t_init + 0.2e-3 && valid[i] == 1)
             tt.push_back(t[i]), ll.push_back(len[i]), sum += K[i];
     if (!tt.empty()) p.K_Id = sum / tt.size();
-    if (tt.size() >= 3) p.speed = slope(tt, ll, false);
+    if (tt.size() >= 3) {
+        const LineFit f = fit_line(tt, ll);
+        p.speed = f.slope, p.speed_error = f.slope_error;
+    }
     return p;
 }
 

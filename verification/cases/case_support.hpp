@@ -12,18 +12,46 @@ namespace perisif::verification {
 
 constexpr double kPi = 3.14159265358979323846;
 
-/// A failing check for a run that is missing or failed, so that nothing passes silently.
-Check missing(const std::string& name, const std::string& case_name, const std::string& run);
 /// The run if it completed, else null.
 const RunOutcome* get(const Runs& runs, const std::string& name);
 std::vector<double> col(const RunOutcome& r, const std::string& name);
 /// Least-squares slope of y against x (through the origin when `origin`).
 double slope(const std::vector<double>& x, const std::vector<double>& y, bool origin);
+/// Least-squares line y = a + b x: the slope b and its standard error (from the residuals).
+struct LineFit {
+    double slope = NAN, slope_error = NAN;
+};
+LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y);
+
+// The scene constants a check uses, read from a run's resolved scene (RunOutcome::scene()).
+/// The value of the first load of this kind (a traction's σ, a pressure's P0); throws if none.
+double load_value(const Scene& s, Load::Kind kind);
+/// The length of the first notch, |end − start|.
+double notch_length(const Scene& s);
+/// The elastic constants and wave speeds of the scene's material (2D sense; the 3D slab is in
+/// plane strain).
+Elastic elastic(const Scene& s);
 
 std::string pd_name(const std::string& base, double dx, double m);
+
+/// The model a peridynamic run uses: the scene's 2D plane strain, or the paper's own, the 3D
+/// periodic slab (simple cubic lattice, 2 floor(m) + 1 layers through a periodic thickness;
+/// the paper's LAMMPS set-up, 122 bonds at m = 3).
+enum class PdModel { PlaneStrain, Slab };
+const char* model_name(PdModel model);
+/// The overrides that turn a 2D scene into its slab at (dx, m): dimension 3, periodic in z,
+/// 2 floor(m) + 1 layers, the thickness they fill, and every box and half-plane set extended
+/// through the thickness.
+std::vector<Override> slab_overrides(const std::string& scene, double dx, double m);
 /// A peridynamic run of `scene` at spacing dx and horizon ratio m, named pd_name(base, dx, m).
 RunSpec pd(const std::string& base, const std::string& scene, double dx, double m,
            std::vector<Override> extra = {});
+/// The same run in `model`: PlaneStrain is pd(); Slab appends slab_overrides and "_3d" to the
+/// base name.
+RunSpec pd_in(PdModel model, const std::string& base, const std::string& scene, double dx, double m,
+              std::vector<Override> extra = {});
+/// The run name pd_in gives.
+std::string pd_name_in(PdModel model, const std::string& base, double dx, double m);
 
 /// Initiation: the first history row at which the tracked tip has advanced at least one lattice
 /// spacing beyond the notch tip.
@@ -91,6 +119,10 @@ namespace perisif::verification {
 ///   branched:    the tracker flagged a second front (first time: t_branch).
 struct PressurizedMetrics {
     double t_first_bond = NAN, t_init = NAN, dt_f = NAN, K_Icr = NAN, K_Id = NAN, speed = NAN;
+    double speed_error = NAN; ///< the standard error of the speed fit
+    /// K_Icr as first defined: K_I (contour 0) at the initiation output itself, where the
+    /// contour is already centred on the advanced tip (kept to be shown beside K_Icr).
+    double K_at_init = NAN;
     double t_branch = NAN;
     bool branched = false;
 };

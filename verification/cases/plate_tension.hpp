@@ -1,5 +1,5 @@
 #pragma once
-// The plate under uniform tension (issue 3's test of FIRE; verification/scenes/plate_tension.toml),
+// The plate under uniform tension (the test of FIRE; verification/scenes/plate_tension.toml),
 // defined once for its unit test (verification/tests/test_plate_tension.cpp) and the stability
 // campaign's surface study: solve the quasi-static step as `perisif run` does (linear CG
 // predictor, then FIRE at the scene's tolerance and Δt = safety × the computed limit) and
@@ -32,7 +32,7 @@ PlateTension solve_plate_tension(const Scene& scene, bool predictor = true);
 /// verification/scenes/plate_tension.toml with overrides (as `perisif run --set`).
 Scene plate_tension_scene(const std::vector<Override>& overrides = {});
 
-/// The configuration that meets the issue's 0.5 % (docs/solver.md, "Free surfaces").
+/// The configuration that meets FIRE's 0.5 % on the plate (docs/solver.md, "Free surfaces").
 std::vector<Override> surface_accurate_material();
 
 } // namespace perisif::verification

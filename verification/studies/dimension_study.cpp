@@ -1,6 +1,6 @@
 // The 2D plane-strain model against the 3D periodic slab (the paper's own setting: LAMMPS, a
 // simple cubic lattice, 2m + 1 layers, periodic in z), on the Kalthoff–Winkler SIF scene at
-// dx = 1 mm, fracture off, 0–30 µs: the same K_II(t) within 2 % (issue 5), and what the 2D
+// dx = 1 mm, fracture off, 0–30 µs: the same K_II(t) within 2 %, and what the 2D
 // saves (wall time, particles and bonds). The 3D run is the one-key change a user makes, so it
 // takes the 3D default of isotropic partial volumes (2D keeps LAMMPS' rule; docs/solver.md).
 //   K_II difference: RMS over 10–25 µs of |K_II(3D)| − |K_II(2D)| over the peak |K_II(2D)|, on
@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "verification/cases/case_support.hpp"
+#include "verification/cases/cases.hpp"
 #include "verification/studies/studies.hpp"
 
 namespace perisif::verification {
@@ -52,27 +53,31 @@ Case dimension_study() {
         return std::vector<RunSpec>{
             slab_run(2),
             slab_run(3),
-            {"kw_fem", RunSpec::Method::FemKalthoff, "kalthoff_winkler.toml", {}, 0, 0}};
+            kalthoff_fem_run(Level::Full)};
     };
-    c.checks = [name = c.name](const Runs& runs, Level) {
+    c.checks = [](const Runs& runs, Level) {
         std::vector<Check> out;
         const std::string n2 = pd_name("kw_sif_2d", kDx, 3), n3 = pd_name("kw_sif_3d", kDx, 3);
         const RunOutcome *r2 = get(runs, n2), *r3 = get(runs, n3);
-        if (!r2 || !r3) return std::vector<Check>{missing("2D vs 3D", name, !r2 ? n2 : n3)};
+        if (!r2 || !r3)
+            return std::vector<Check>{missing({"kii_3d_vs_2d", "2D vs 3D", CheckKind::Consistency}, !r2 ? n2 : n3)};
         const auto sides = contour_sides(*r2);
         for (std::size_t k = 0; k < sides.size(); ++k) {
-            Check ch = upper_check(
-                fmt::format("|K_II| 3D slab vs 2D, RMS 10–25 µs / peak, 2r = {:g} mm",
-                            sides[k] * 1e3),
-                name, kii_difference(*r3, *r2, k), 0.02, "the 2D plane-strain run (kw_sif_2d)",
-                "issue 5: both give the same K within 2 %");
-            ch.run = n3;
+            const std::string side = fmt::format("{:g}", sides[k] * 1e3);
+            Check ch = at_most(
+                {"kii_3d_vs_2d.2r" + side + "mm",
+                 "|K_II| 3D slab vs 2D, RMS 10–25 µs / peak, 2r = " + side + " mm",
+                 CheckKind::Consistency, n3},
+                kii_difference(*r3, *r2, k), 0.02, "the 2D plane-strain run (kw_sif_2d)",
+                "2D stands for the slab when they differ by under a third of the 7.4 % K_II "
+                "error tolerated against deal.II at dx = 1 mm; measured 0.48 / 0.82 %");
             // Peak RSS is per process (a campaign runs many scenes in one): bonds and wall time
             // measure what the 2D saves.
             ch.note = fmt::format(
                 "3D/2D: wall time {:.0f}×, bonds {:.0f}×",
                 r3->result.value("wall_time_s", NAN) / r2->result.value("wall_time_s", NAN),
                 r3->result["model"].value("bonds", NAN) / r2->result["model"].value("bonds", NAN));
+            ch.resolution = "dx = 1 mm, m = 3; 3D slab of 7 layers";
             out.push_back(ch);
         }
         return out;
@@ -86,7 +91,7 @@ Case dimension_study() {
                       "|K_II| error vs deal.II, 2r = 7.5 mm (%)", "|K_II| 3D vs 2D (%)"},
                      {},
                      "|K_II| within 10 % of deal.II; 3D within 2 % of 2D"};
-        const RunOutcome* fem = get(runs, "kw_fem");
+        const RunOutcome* fem = get(runs, kKalthoffFem);
         const RunOutcome* r2 = get(runs, pd_name("kw_sif_2d", kDx, 3));
         for (int dim : {2, 3}) {
             const std::string n = pd_name(dim == 3 ? "kw_sif_3d" : "kw_sif_2d", kDx, 3);

@@ -1,6 +1,7 @@
 #pragma once
-// The studies of where the methods fail (issue 7), run by `perisif campaign stability` (the
-// time-step study also by the quick and full campaigns). Each is a Case: its runs, its checks and
+// The studies, one file each in verification/studies/. Where the methods fail, run by `perisif
+// campaign stability` (the time-step study also by the quick and full campaigns), and the
+// paper's further studies, run by the full campaign. Each is a Case: its runs, its checks and
 // its tables, which the report turns into a table and a works/fails map per method.
 #include "verification/cases/campaign.hpp"
 

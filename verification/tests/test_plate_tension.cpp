@@ -1,4 +1,4 @@
-// FIRE on a plate under uniform tension (issue 3; verification/scenes/plate_tension.toml): the
+// FIRE on a plate under uniform tension (verification/scenes/plate_tension.toml): the
 // quasi-static solve converges, meets its criterion (max|f + b| ≤ 1e-6 max|b|, reported with the
 // iteration count), and the converged displacement is the classical one within 0.5 % away from
 // the surfaces (the gauge of plate_tension.hpp), on the 120 × 90 plate and on a 240 × 60 strip.

@@ -286,7 +286,8 @@ TEST_P(WilliamsField, KWithinOnePercentOnEveryContour) {
     Model m = build_model(plate_scene(spec));
     const Vec2 tip{0.06, 0.06};
     impose_williams(m, {c.K_I, c.K_II}, tip);
-    // The target of the brief: 1 % of |K| on each contour, 1 % spread over the contours.
+    // The J-integral's stated accuracy (docs/verification.md): 1 % of |K| on each contour, 1 %
+    // spread over the contours.
     const KErrors with = williams_errors(m, {c.K_I, c.K_II}, tip, {true}, {}, "skin");
     EXPECT_LT(with.max_err, 0.01);
     EXPECT_LT(with.spread_I, 0.01);
@@ -554,7 +555,7 @@ TEST_P(FreundField, KWithinTwoPercentWithTheDerivedAreaTerm) {
         const ContourResult rs = evaluate_contour(m, f, fr, side, no_inertia);
         ASSERT_TRUE(r.valid && r.moving);
         const double eI = rel(r.K_I, c.K_I, Kn), eII = rel(r.K_II, c.K_II, Kn);
-        // The brief's target: 2 % of |K| with the running-crack relations.
+        // The stated accuracy for a running crack: 2 % of |K| with the running-crack relations.
         EXPECT_LT(std::abs(eI), 0.02) << side;
         EXPECT_LT(std::abs(eII), 0.02) << side;
         // The area integrand ρ(ü·u,1 − u̇·u̇,1) of a steady field vanishes pointwise

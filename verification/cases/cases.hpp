@@ -1,0 +1,26 @@
+#pragma once
+// The paper's cases (one file each in verification/cases/) and the reference runs that several
+// cases and studies share. A shared run is defined here once; the campaign refuses two different
+// specs under one name.
+#include <string>
+
+#include "verification/cases/campaign.hpp"
+
+namespace perisif::verification {
+
+Case edge_crack();        ///< edge_crack.cpp
+Case kalthoff_winkler();  ///< kalthoff_winkler.cpp
+Case pressurized_crack(); ///< pressurized_crack.cpp
+Case centre_crack();      ///< centre_crack.cpp
+
+/// The deal.II edge-crack reference: levels 0–1 in the quick campaign, the scene's 0–3 else.
+inline const std::string kEdgeCrackFem = "edge_crack_fem";
+RunSpec edge_crack_fem_run(Level level);
+
+/// The deal.II Kalthoff–Winkler SIF reference (200 MPa step): 1 and 0.5 mm cells in the quick
+/// and stability campaigns (K_II at 20/25 µs within 0.3 % of the 0.25 mm mesh:
+/// reference/fem/README.md), the scene's 2, 1, 0.5 mm and the Δt/2 run in the full one.
+inline const std::string kKalthoffFem = "kw_fem";
+RunSpec kalthoff_fem_run(Level level);
+
+} // namespace perisif::verification

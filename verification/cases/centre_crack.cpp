@@ -1,0 +1,59 @@
+// Quasi-static centre crack under remote tension: K_I of each contour against σ sqrt(πa) F(2a/W)
+// with Tada's centre-crack factor (reference/analytical), every constant from the run's scene.
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "analytical/analytical.hpp"
+#include "verification/cases/case_support.hpp"
+#include "verification/cases/cases.hpp"
+
+namespace perisif::verification {
+namespace {
+
+struct CentreCrack {
+    std::string scene = "centre_crack.toml";
+    double dx = 0.2e-3;
+    /// Twice the error measured at dx = 0.2 mm (+0.7 %); Tada's factor is exact to 0.1 % at
+    /// 2a/W = 0.1 (Tada, Paris & Irwin), so the tolerance is the PD discretisation's.
+    double tolerance = 0.015;
+};
+const CentreCrack kCc;
+
+} // namespace
+
+Case centre_crack() {
+    Case c;
+    c.name = "centre_crack";
+    c.description = "Centre crack 2a/W = 0.1 under remote tension, quasi-static (FIRE), three contours";
+    c.runs = [](Level) { return std::vector<RunSpec>{pd("centre_crack", kCc.scene, kCc.dx, 3)}; };
+    c.checks = [](const Runs& runs, Level) {
+        std::vector<Check> out;
+        const std::string run = pd_name("centre_crack", kCc.dx, 3);
+        const RunOutcome* r = get(runs, run);
+        if (!r) return std::vector<Check>{missing({"k", "K_I", CheckKind::Computed}, run)};
+        const Scene& sc = r->scene();
+        const double a = 0.5 * notch_length(sc), W = sc.geometry.size[0];
+        const double sigma = load_value(sc, Load::Kind::Traction);
+        const Reference ref{sigma * std::sqrt(kPi * a) * analytical::tada_centre_factor(2 * a / W),
+                            fmt::format("σ sqrt(πa) F(2a/W), Tada's centre-crack factor, 2a/W = {:g} "
+                                        "(reference/analytical)",
+                                        2 * a / W)};
+        for (const auto& k : r->result["jintegral"]["last"]) {
+            const double side = k["side"].get<double>();
+            const std::string s = fmt::format("{:g}", side * 1e3);
+            Check ch = relative({"k.2r" + s + "mm", "K_I, 2r = " + s + " mm", CheckKind::Computed, run},
+                                k["K_I"].get<double>(), ref, kCc.tolerance,
+                                "twice the error measured at dx = 0.2 mm (+0.7 %); Tada's factor "
+                                "is exact to 0.1 % here");
+            ch.resolution = fmt::format("2D plane strain, dx = {:g} mm, m = 3", kCc.dx * 1e3);
+            ch.figure = "k_vs_load";
+            ch.primary = side > 4e-3 && side < 5e-3;
+            out.push_back(ch);
+        }
+        return out;
+    };
+    return c;
+}
+
+} // namespace perisif::verification

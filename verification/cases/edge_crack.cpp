@@ -1,0 +1,155 @@
+// Edge crack (docs/cases.md §1; the paper's Fig. 5): K_I/σ of the PD J-integral against the
+// converged deal.II factor of the same plate on three contours, their spread, and K at
+// initiation against the input toughness K_f.
+//   K/σ:        least-squares slope (through the origin) of K_I against σ over the load steps
+//               before the first broken bond (k_over_sigma);
+//   initiation: the first load step after which the tracked tip has advanced ≥ dx;
+//   K_Icr:      (K/σ) × σ at the initiation step, contour 2r = 40 mm. The crack initiates between
+//               the last two load steps, so K_Icr overestimates the critical K by at most one
+//               step's ΔK = (K/σ) Δσ.
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include <fmt/format.h>
+
+#include "verification/cases/case_support.hpp"
+#include "verification/cases/cases.hpp"
+
+namespace perisif::verification {
+namespace {
+
+/// The case's parameters, from which its runs and checks are derived.
+struct EdgeCrack {
+    std::string scene = "edge_crack.toml";
+    /// Quick: dx = 2 mm and 0.1 MPa load steps; full: the paper's 0.05 MPa steps at 2 and 1 mm.
+    std::vector<double> dx(Level l) const {
+        return l == Level::Quick ? std::vector<double>{2e-3} : std::vector<double>{2e-3, 1e-3};
+    }
+    std::vector<Override> load_stepping(Level l) const {
+        // The initiation step of a load-controlled plate runs the crack through it: FIRE cannot
+        // converge there, so its budget is capped (the step is marked unconverged).
+        if (l == Level::Quick)
+            return {{"solver.load_increment", "0.1"},
+                    {"solver.fire_tolerance", "1e-4"},
+                    {"solver.fire_max_iterations", "3000"}};
+        return {};
+    }
+    /// |K/σ − deal.II| over deal.II: twice the largest error measured at dx = 2 mm (−0.53 % on
+    /// the 20 mm contour; −0.29 % at 1 mm), so that a doubling of the discretisation error fails.
+    double k_tolerance = 0.01;
+    /// Contour spread of K/σ (path independence): measured 0.24 % at 2 mm, 0.07 % at 1 mm; the
+    /// exact Williams field spreads ≤ 0.2 % in mode I over 2r = 2δ … 12δ.
+    double spread_tolerance = 0.01;
+    std::size_t k_contour = 1; ///< the contour whose K/σ gives K_Icr (2r = 40 mm)
+};
+const EdgeCrack kEdge;
+
+std::string pd_run(double dx) {
+    return pd_name("edge_crack", dx, 3);
+}
+
+} // namespace
+
+RunSpec edge_crack_fem_run(Level level) {
+    std::vector<Override> o;
+    if (level == Level::Quick) o = {{"fem.levels", "[0, 1]"}};
+    return {kEdgeCrackFem, RunSpec::Method::FemEdgeCrack, kEdge.scene, o, 0, 0};
+}
+
+Case edge_crack() {
+    Case c;
+    c.name = "edge_crack";
+    c.description = "Quasi-static edge crack, 200 × 200 mm, a = 40 mm (cases.md §1, paper Fig. 5)";
+    c.runs = [](Level level) {
+        std::vector<RunSpec> r;
+        for (double dx : kEdge.dx(level))
+            r.push_back(pd("edge_crack", kEdge.scene, dx, 3, kEdge.load_stepping(level)));
+        r.push_back(edge_crack_fem_run(level));
+        return r;
+    };
+    c.checks = [](const Runs& runs, Level level) {
+        std::vector<Check> out;
+        const RunOutcome* fem = get(runs, kEdgeCrackFem);
+        const double dx = kEdge.dx(level).back(); // the finest of the level
+        const std::string run = pd_run(dx);
+        const RunOutcome* r = get(runs, run);
+        if (!fem) out.push_back(missing({"fem", "deal.II reference", CheckKind::Computed}, kEdgeCrackFem));
+        if (!r) {
+            out.push_back(missing({"k_over_sigma", "K_I/σ", CheckKind::Computed}, run));
+            return out;
+        }
+        const Scene& sc = r->scene();
+        const double sigma_unit = load_value(sc, Load::Kind::Traction); // σ at load factor 1
+        const std::string res = fmt::format("2D plane strain, dx = {:g} mm, m = 3", dx * 1e3);
+        const Reference ref{fem ? fem->result["final"]["K_I_over_sigma"].get<double>() : NAN,
+                            "deal.II, same plate, finest level (" + kEdgeCrackFem + ")"};
+        std::vector<double> ratios;
+        const auto sides = contour_sides(*r);
+        for (std::size_t k = 0; k < sides.size(); ++k) {
+            const double ratio = k_over_sigma(*r, k, sigma_unit);
+            ratios.push_back(ratio);
+            const std::string side = fmt::format("{:g}", sides[k] * 1e3);
+            Check ch = relative({"k_over_sigma.2r" + side + "mm", "K_I/σ, 2r = " + side + " mm",
+                                 CheckKind::Computed, run},
+                                ratio, ref, kEdge.k_tolerance,
+                                "twice the largest error measured at dx = 2 mm (−0.53 %, 2r = 20 "
+                                "mm; −0.29 % at 1 mm): a doubled discretisation error fails");
+            ch.resolution = res;
+            ch.figure = "k_vs_load";
+            ch.primary = k == kEdge.k_contour;
+            out.push_back(ch);
+        }
+        const auto [lo, hi] = std::minmax_element(ratios.begin(), ratios.end());
+        const double mean = std::accumulate(ratios.begin(), ratios.end(), 0.0) / ratios.size();
+        Check spread = at_most({"contour_spread", "contour spread of K_I/σ", CheckKind::Consistency, run},
+                               (*hi - *lo) / std::abs(mean), kEdge.spread_tolerance,
+                               "path independence: J does not depend on the contour",
+                               "measured 0.24 % at dx = 2 mm and 0.07 % at 1 mm; the exact "
+                               "Williams field spreads ≤ 0.2 % (mode I) over 2r = 2δ … 12δ");
+        spread.resolution = res;
+        spread.figure = "path_independence";
+        out.push_back(spread);
+
+        const auto lf = col(*r, "load_factor");
+        const auto init = initiation_row(*r, sc.discretization.dx);
+        const double K_f = sc.material.K_f;
+        const double ks = ratios.size() > kEdge.k_contour ? ratios[kEdge.k_contour] : NAN;
+        const double K_init = init ? ks * lf[*init] * sigma_unit : NAN;
+        const double dK = init && *init > 0 ? ks * (lf[*init] - lf[*init - 1]) * sigma_unit : NAN;
+        Check ki = band({"k_icr_over_k_f", "K_Icr at the initiation step (MPa√m)", CheckKind::Computed, run},
+                        K_init / 1e6, K_f * (1 - kEdge.k_tolerance) / 1e6,
+                        (K_f * (1 + kEdge.k_tolerance) + dK) / 1e6,
+                        fmt::format("LEFM: initiation at K_I = K_f = {:.4g} MPa√m, the scene's "
+                                    "input toughness (paper: 1.2892 at initiation, +2.3 %)",
+                                    K_f / 1e6),
+                        "the crack initiates between the last two load steps, so K at the "
+                        "initiation step exceeds the critical K by at most one step's ΔK; ± the "
+                        "K/σ tolerance (1 %)");
+        ki.resolution = res + fmt::format(", load steps of {:g} MPa",
+                                          sc.solver.load_increment * sigma_unit / 1e6);
+        ki.note = init ? fmt::format("initiation at σ = {:.4g} MPa; the step before: {:.4g} MPa",
+                                     lf[*init] * sigma_unit / 1e6,
+                                     (*init > 0 ? lf[*init - 1] : 0.0) * sigma_unit / 1e6)
+                       : "no initiation";
+        ki.alternatives.push_back(
+            {"the same K_Icr within ± 5 % of K_f (the tolerance before the load-step bracket)",
+             K_init / K_f - 1});
+        out.push_back(ki);
+        if (fem) {
+            // The reference itself: its change between the two finest levels bounds its own
+            // error, and must stay below a tenth of the PD tolerance it supports.
+            Check conv = at_most(
+                {"fem_convergence", "deal.II F change between the two finest levels",
+                 CheckKind::Consistency, kEdgeCrackFem},
+                std::abs(fem->result["final"].value("F_change_from_previous_level", NAN)),
+                0.1 * kEdge.k_tolerance, "mesh convergence of the reference",
+                "a tenth of the K/σ tolerance it supports (1 %)");
+            out.push_back(conv);
+        }
+        return out;
+    };
+    return c;
+}
+
+} // namespace perisif::verification

@@ -1,0 +1,222 @@
+// Kalthoff–Winkler (docs/cases.md §2): the crack path under the 16.5 m/s impact against the
+// paper's findings, and K_II(t) under the 200 MPa step against the deal.II elastodynamic
+// reference of the same half model. The metrics (initiation, angle, speed, branching, the K_II
+// error) are defined once in case_support.hpp.
+#include <cmath>
+#include <map>
+
+#include <fmt/format.h>
+
+#include "verification/cases/case_support.hpp"
+#include "verification/cases/cases.hpp"
+
+namespace perisif::verification {
+namespace {
+
+struct Kalthoff {
+    std::string impact_scene = "kalthoff_winkler_impact.toml", sif_scene = "kalthoff_winkler.toml";
+    /// The paper's contours 2r = 3.75, 7.5, 15 mm (Fig. 11); a run keeps those at least 2δ wide.
+    std::vector<double> contours = {3.75e-3, 7.5e-3, 15e-3};
+    /// δ-convergence at m = 3 (Figs. 8, 12).
+    std::vector<double> dxs = {2e-3, 1e-3, 0.5e-3, 0.25e-3};
+    /// The full campaign's crack-path runs: δ-convergence at m = 3, then m-convergence (Figs. 9,
+    /// 13): δ = 3 mm with dx = 1, 0.75, 0.5 mm and δ = 0.75 mm with dx = 0.25, 0.1875, 0.125 mm.
+    std::vector<std::pair<double, double>> path_runs = {{2e-3, 3},      {1e-3, 3},    {0.5e-3, 3},
+                                                        {0.25e-3, 3},   {0.75e-3, 4}, {0.5e-3, 6},
+                                                        {0.1875e-3, 4}, {0.125e-3, 6}};
+    double quick_dx = 0.5e-3;
+    double sif_end_time = 30e-6;
+    /// The paper's findings (cases.md §2): initiation 23 µs; crack at 68–70° (its principal
+    /// stress direction 68°, the experiment ≈ 70°); 1725 m/s, against 1600 (DEM) and 1800 m/s
+    /// (XFEM) of the methods it compares with; one crack.
+    double t_init_paper = 23e-6, angle_lo = 68, angle_hi = 70, v_lo = 1600, v_hi = 1800;
+    /// RMS K_II error tolerance at dx: the error measured one refinement coarser in the full
+    /// campaign's δ-convergence (15 mm contour: 7.4, 4.5, 2.4, 1.4 % at dx = 2, 1, 0.5,
+    /// 0.25 mm), so that losing one level of resolution fails.
+    std::map<double, double> kii_tolerance = {{1e-3, 0.074}, {0.5e-3, 0.045}, {0.25e-3, 0.024}};
+    double min_order = 0.5; ///< observed order of the K_II error in dx (measured 0.81)
+
+    std::vector<double> dx_of(Level l) const {
+        return l == Level::Quick ? std::vector<double>{quick_dx} : dxs;
+    }
+    std::string contour_list(double dx, double m) const {
+        std::string c;
+        for (double side : contours)
+            if (side >= 2 * m * dx * (1 - 1e-12))
+                c += (c.empty() ? "" : ", ") + fmt::format("{:g}", side);
+        return "[" + c + "]";
+    }
+    /// J (and so the tip) every 5 steps: ~1.5 mm of growth between samples at 0.6 c_R.
+    RunSpec impact(double dx, double m) const {
+        return pd("kw_impact", impact_scene, dx, m,
+                  {{"jintegral.contours", contour_list(dx, m)},
+                   {"jintegral.interval", "5"},
+                   {"output.history_interval", "5"}});
+    }
+    RunSpec sif(double dx) const {
+        return pd("kw_sif", sif_scene, dx, 3,
+                  {{"solver.end_time", fmt::format("{:g}", sif_end_time)},
+                   {"fracture.enabled", "false"},
+                   {"jintegral.contours", contour_list(dx, 3)},
+                   {"jintegral.interval", "5"},
+                   {"output.history_interval", "5"}});
+    }
+};
+const Kalthoff kKw;
+
+/// The crack-path checks of one impact run (the paper's findings, in the run's model).
+std::vector<Check> path_checks(const RunOutcome& r, const std::string& run) {
+    const Scene& sc = r.scene();
+    const double dx = sc.discretization.dx, c_R = elastic(sc).c_R;
+    const std::string res =
+        fmt::format("{}, dx = {:g} mm, m = {:g}",
+                    sc.discretization.dimension == 3 ? "3D periodic slab" : "2D plane strain",
+                    dx * 1e3, sc.discretization.m);
+    const CrackPath p = kalthoff_path(r, dx);
+    std::vector<Check> out;
+    Check ci = band({"initiation_time", "initiation time (µs)", CheckKind::Paper, run},
+                    p.t_init * 1e6, 0.9 * kKw.t_init_paper * 1e6, 1.1 * kKw.t_init_paper * 1e6,
+                    "paper §3.2: initiation at 23 µs (its own PD, resolution unstated)",
+                    "± 10 %: the relative scatter of the crack speeds of the methods the paper "
+                    "compares with (1600–1800 m/s around its 1725)");
+    // The angle of a path fitted over 20 mm of growth on a lattice of spacing dx resolves to
+    // about atan(3 dx / 20 mm) (the tip is a damaged particle averaged with its neighbours).
+    const double resolution = std::atan(3 * dx / 0.020) * 180 / kPi;
+    Check ca = band({"crack_angle", "crack angle from the notch (deg)", CheckKind::Paper, run},
+                    p.angle_deg, kKw.angle_lo - resolution, kKw.angle_hi + resolution,
+                    "paper §3.2: 68° (its maximum principal stress); the experiment ≈ 70°",
+                    fmt::format("68–70° ± {:.1f}°: the angle a 20 mm path resolves on the lattice, "
+                                "atan(3 dx / 20 mm)",
+                                resolution));
+    ca.figure = "damage";
+    Check cv = band({"crack_speed", "crack speed / c_R", CheckKind::Paper, run}, p.speed / c_R,
+                    kKw.v_lo / c_R, kKw.v_hi / c_R,
+                    fmt::format("paper §3.2: 1725 m/s ≈ 0.6 c_R (c_R = {:.0f} m/s, the scene's)", c_R),
+                    "the methods the paper compares with: DEM 1600, XFEM 1800 m/s");
+    Check cb = at_most({"branched", "branched (secondary front flagged)", CheckKind::Paper, run},
+                       p.branched ? 1.0 : 0.0, 0.0, "paper §3.2 and the experiment: one crack",
+                       "no second front at any time");
+    for (Check* c : {&ci, &ca, &cv, &cb}) {
+        c->resolution = res;
+        out.push_back(*c);
+    }
+    return out;
+}
+
+} // namespace
+
+RunSpec kalthoff_fem_run(Level level) {
+    std::vector<Override> o;
+    if (level != Level::Full) o = {{"fem.cell_sizes", "[1e-3, 5e-4]"}, {"fem.dt_halving", "false"}};
+    return {kKalthoffFem, RunSpec::Method::FemKalthoff, kKw.sif_scene, o, 0, 0};
+}
+
+Case kalthoff_winkler() {
+    Case c;
+    c.name = "kalthoff_winkler";
+    c.description = "Kalthoff–Winkler half model: crack path (16.5 m/s) and SIFs (200 MPa step)";
+    c.runs = [](Level level) {
+        std::vector<RunSpec> r;
+        if (level == Level::Quick)
+            r.push_back(kKw.impact(kKw.quick_dx, 3));
+        else
+            for (auto [dx, m] : kKw.path_runs)
+                r.push_back(kKw.impact(dx, m));
+        for (double dx : kKw.dx_of(level))
+            r.push_back(kKw.sif(dx));
+        r.push_back(kalthoff_fem_run(level));
+        return r;
+    };
+    c.checks = [](const Runs& runs, Level level) {
+        std::vector<Check> out;
+        const double dx = kKw.dx_of(level).back(); // the finest of the level
+        const std::string imp = pd_name("kw_impact", dx, 3), sif = pd_name("kw_sif", dx, 3);
+        if (const RunOutcome* r = get(runs, imp))
+            for (Check& ch : path_checks(*r, imp))
+                out.push_back(ch);
+        else
+            out.push_back(missing({"crack_path", "crack path", CheckKind::Paper}, imp));
+        const RunOutcome* fem = get(runs, kKalthoffFem);
+        const RunOutcome* ps = get(runs, sif);
+        if (!fem || !ps) {
+            out.push_back(missing({"kii_error", "K_II(t) against deal.II", CheckKind::Computed},
+                                  !fem ? kKalthoffFem : sif));
+            return out;
+        }
+        const auto sides = contour_sides(*ps);
+        const double tol = kKw.kii_tolerance.at(dx);
+        for (std::size_t k = 0; k < sides.size(); ++k) {
+            const std::string side = fmt::format("{:g}", sides[k] * 1e3);
+            Check ck = at_most(
+                {"kii_error.2r" + side + "mm", "RMS |K_II| error 10–25 µs / peak, 2r = " + side + " mm",
+                 CheckKind::Computed, sif},
+                kalthoff_kii_error(*ps, *fem, k), tol,
+                "deal.II elastodynamic, same half model, finest mesh (" + kKalthoffFem + ")",
+                fmt::format("{:.1f} %: the error measured at dx = {:g} mm, one refinement coarser "
+                            "(full campaign, 15 mm contour)",
+                            100 * tol, 2 * dx * 1e3));
+            ck.resolution = fmt::format("2D plane strain, dx = {:g} mm, m = 3", dx * 1e3);
+            ck.figure = "k_vs_time";
+            ck.primary = k == 0;
+            out.push_back(ck);
+        }
+        if (level != Level::Full) return out;
+        // δ-convergence of K_II(t) (m = 3): the error on the 15 mm contour (valid at every dx);
+        // the observed order is the least-squares slope of log error against log dx.
+        std::vector<double> ldx, lerr;
+        std::string values;
+        for (double h : kKw.dxs)
+            if (const RunOutcome* r = get(runs, pd_name("kw_sif", h, 3))) {
+                const double e = kalthoff_kii_error(*r, *fem, contour_sides(*r).size() - 1);
+                values += fmt::format("{}dx {:g} mm: {:.2f} %", values.empty() ? "" : "; ", h * 1e3,
+                                      100 * e);
+                if (std::isfinite(e) && e > 0) ldx.push_back(std::log(h)), lerr.push_back(std::log(e));
+            }
+        Check cr = at_least({"kii_error_order", "observed order of the K_II(t) error in dx (2r = 15 mm)",
+                             CheckKind::Consistency},
+                            ldx.size() == kKw.dxs.size() ? slope(ldx, lerr, false) : NAN,
+                            kKw.min_order, "deal.II finest mesh; kw_sif at dx = 2, 1, 0.5, 0.25 mm",
+                            "the error falls at least as dx^0.5 (measured 0.81): a stalled "
+                            "convergence fails");
+        cr.note = values;
+        out.push_back(cr);
+        return out;
+    };
+    c.tables = [](const Runs& runs, Level level) {
+        if (level != Level::Full) return std::vector<StudyTable>{};
+        StudyTable t{"kalthoff_convergence",
+                     "Kalthoff–Winkler δ- and m-convergence: crack path and K_II(t)",
+                     "PD crack path",
+                     "dx (mm), m",
+                     {"δ (mm)", "initiation (µs)", "angle (°)", "speed / c_R", "branched",
+                      "K_II error, 2r = 15 mm (%)"},
+                     {},
+                     "every path check of the case passes (the paper's findings)"};
+        const RunOutcome* fem = get(runs, kKalthoffFem);
+        for (auto [dx, m] : kKw.path_runs) {
+            StudyTable::Row row{fmt::format("{:g}, {:g}", dx * 1e3, m), {m * dx * 1e3}, false, ""};
+            const std::string name = pd_name("kw_impact", dx, m);
+            if (const RunOutcome* r = get(runs, name)) {
+                const CrackPath p = kalthoff_path(*r, dx);
+                row.values.insert(row.values.end(),
+                                  {p.t_init * 1e6, p.angle_deg, p.speed / elastic(r->scene()).c_R,
+                                   p.branched ? 1.0 : 0.0});
+                row.works = true;
+                for (const Check& ch : path_checks(*r, name))
+                    row.works = row.works && ch.pass;
+                row.note = p.branched ? "second front" : "";
+            } else {
+                row.values.insert(row.values.end(), {NAN, NAN, NAN, NAN});
+                row.note = "run missing or failed";
+            }
+            const RunOutcome* s = m == 3 ? get(runs, pd_name("kw_sif", dx, 3)) : nullptr;
+            row.values.push_back(
+                s && fem ? 100 * kalthoff_kii_error(*s, *fem, contour_sides(*s).size() - 1) : NAN);
+            t.rows.push_back(row);
+        }
+        return std::vector<StudyTable>{t};
+    };
+    return c;
+}
+
+} // namespace perisif::verification

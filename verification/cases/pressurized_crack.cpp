@@ -1,0 +1,292 @@
+// Pressurized crack (docs/cases.md §3; the paper's §4, Figs. 16–18, Table 2): the static K of the
+// scene, the early K(t) under the t0 = 10 ms ramp, and the loading-rate study with the paper's
+// claims as checks. The metrics are pressurized_metrics (case_support.hpp).
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include <fmt/format.h>
+
+#include "analytical/analytical.hpp"
+#include "verification/cases/case_support.hpp"
+#include "verification/cases/cases.hpp"
+
+namespace perisif::verification {
+namespace {
+
+struct Pressurized {
+    std::string scene = "pressurized_crack.toml";
+    double quick_dx = 0.1, full_dx = 0.05;
+    /// The rate study (paper Fig. 18, Table 2): t0 = 100 … 1 ms, P0/t0 = 0.1 … 10 MPa/ms.
+    std::vector<double> rate_t0 = {100e-3, 50e-3, 20e-3, 10e-3, 5e-3, 4e-3, 2e-3, 1e-3};
+    /// "Insensitive to rate" over t0 ≥ 10 ms (t_i ≈ 2.3 ms and more in the paper): a spread of at
+    /// most 5 %, a quarter of the +21 % the paper reports at 1 MPa/ms over the quasi-static K_f
+    /// (1.53 against 1.26 MPa√m).
+    double insensitive = 0.05;
+    /// "Rises markedly": four times the spread allowed for insensitivity.
+    double marked_rise = 1.2;
+    /// The mean running K_Id "is not sensitive to loading rate": twice the K_Icr spread, as the
+    /// running K is oscillatory (the paper: high-frequency waves from each broken bond).
+    double kid_insensitive = 0.10;
+    double branching_rate = 2.5; ///< MPa/ms: "branching for all loading rates above 2.5 MPa/ms"
+
+    double dx(Level l) const { return l == Level::Quick ? quick_dx : full_dx; }
+    static double rate(double t0) { return 10e6 / t0 / 1e9; } ///< P0/t0 in MPa/ms (P0 = 10 MPa)
+};
+const Pressurized kPc;
+
+/// The quasi-static run of the same scene (FIRE), fracture off, at P0.
+RunSpec static_run(double dx) {
+    return pd("pc_static", kPc.scene, dx, 3,
+              {{"solver.mode", "quasi_static"},
+               {"solver.load_increment", "1"},
+               {"solver.load_steps", "1"},
+               {"fracture.enabled", "false"},
+               {"solver.fire_tolerance", "1e-5"},
+               {"solver.fire_max_iterations", "200000"}});
+}
+
+std::string resolution(const Scene& sc) {
+    return fmt::format("{}, dx = {:g} m, m = {:g}",
+                       sc.discretization.dimension == 3 ? "3D periodic slab" : "2D plane strain",
+                       sc.discretization.dx, sc.discretization.m);
+}
+
+/// The samples bracketing the K_Icr peak: the K_I rise between the two samples before
+/// initiation, the resolution of a sampled K_Icr (its "noise").
+double kicr_sampling(const RunOutcome& r, double dx) {
+    const auto i0 = initiation_row(r, dx);
+    const auto K = col(r, "J/contour0/K_I");
+    if (!i0 || *i0 < 2) return NAN;
+    return std::abs(K[*i0 - 1] - K[*i0 - 2]);
+}
+
+std::vector<Check> rate_checks(const Runs& runs, double dx) {
+    std::vector<Check> out;
+    std::map<double, PressurizedMetrics> pm; // by t0, ascending: fastest loading first
+    std::map<double, const RunOutcome*> run_of;
+    for (double t0 : kPc.rate_t0)
+        if (const RunOutcome* r = get(runs, pressurized_rate_name(t0, dx)))
+            pm[t0] = pressurized_metrics(*r, dx), run_of[t0] = r;
+    // Every rate run must be there: a missing run makes the rate checks NaN (failing), never a
+    // verdict over the runs that happened to finish.
+    const bool all = pm.size() == kPc.rate_t0.size();
+    const std::string res = all ? resolution(run_of.begin()->second->scene()) : "";
+    const auto finish = [&](Check c) {
+        c.resolution = res;
+        c.note += fmt::format("{}{} of {} rate runs", c.note.empty() ? "" : "; ", pm.size(),
+                              kPc.rate_t0.size());
+        out.push_back(std::move(c));
+    };
+    // (a) insensitive for t0 ≥ 10 ms.
+    double lo = INFINITY, hi = -INFINITY, noise = 0;
+    for (const auto& [t0, p] : pm)
+        if (t0 >= 10e-3) {
+            lo = std::min(lo, p.K_Icr), hi = std::max(hi, p.K_Icr);
+            noise = std::max(noise, kicr_sampling(*run_of[t0], dx));
+        }
+    double lo0 = INFINITY, hi0 = -INFINITY; // the same with K_Icr as first defined
+    for (const auto& [t0, p] : pm)
+        if (t0 >= 10e-3) lo0 = std::min(lo0, p.K_at_init), hi0 = std::max(hi0, p.K_at_init);
+    Check a = at_most({"kicr_insensitive", "K_Icr spread over t0 ≥ 10 ms / lowest", CheckKind::Paper},
+                      all ? (hi - lo) / lo : NAN, kPc.insensitive,
+                      "paper §4: K_Icr insensitive to rate while t_i is on the order of 1 ms and above",
+                      "a quarter of the +21 % the paper reports at 1 MPa/ms over K_f");
+    a.note = fmt::format("K_Icr sampling step up to {:.3g} MPa√m", noise / 1e6);
+    a.alternatives.push_back({"K_Icr = K_I at the initiation output", all ? (hi0 - lo0) / lo0 : NAN});
+    finish(a);
+    // (b) a marked rise at high rates.
+    const double fast = pm.count(1e-3) ? pm[1e-3].K_Icr : NAN,
+                 slow = pm.count(10e-3) ? pm[10e-3].K_Icr : NAN;
+    Check b = at_least({"kicr_rise", "K_Icr(t0 = 1 ms) / K_Icr(t0 = 10 ms)", CheckKind::Paper},
+                       all ? fast / slow : NAN, kPc.marked_rise,
+                       "paper §4: with higher loading rates K_Icr increases markedly",
+                       "four times the 5 % spread allowed for 'insensitive'");
+    if (all)
+        b.alternatives.push_back({"K_Icr = K_I at the initiation output",
+                                  pm[1e-3].K_at_init / pm[10e-3].K_at_init});
+    finish(b);
+    // (c) Δt_f falls with rate (paper: 8, 0.6, 0.2 ms at 0.1, 1, 10 MPa/ms): each step down by
+    // more than two history samples, the resolution of a time read off the history.
+    for (auto [slower, faster] : {std::pair{100e-3, 10e-3}, std::pair{10e-3, 1e-3}}) {
+        double d = NAN, sample = NAN;
+        if (all) {
+            d = pm[slower].dt_f - pm[faster].dt_f;
+            const auto t = col(*run_of[faster], "time");
+            sample = t.size() > 1 ? t[1] - t[0] : NAN;
+        }
+        Check c = at_least({fmt::format("dtf_falls.{:g}_to_{:g}MPa_per_ms", kPc.rate(slower),
+                                        kPc.rate(faster)),
+                            fmt::format("Δt_f at {:g} MPa/ms − Δt_f at {:g} MPa/ms (ms)",
+                                        kPc.rate(slower), kPc.rate(faster)),
+                            CheckKind::Paper},
+                           d * 1e3, 2 * sample * 1e3,
+                           "paper §4: Δt_f = 8, 0.6, 0.2 ms at 0.1, 1, 10 MPa/ms (falls with rate)",
+                           "two history samples: a fall the history can resolve");
+        if (all)
+            c.note = fmt::format("Δt_f {:.3g} and {:.3g} ms", pm[slower].dt_f * 1e3,
+                                 pm[faster].dt_f * 1e3);
+        finish(c);
+    }
+    // (d) the crack speed rises with rate: the fastest unbranched-window speed over the
+    // slowest's, above 1 by twice the fits' combined standard error.
+    double v_fast = NAN, v_slow = NAN, e_fast = NAN, e_slow = NAN, t_fast = NAN, t_slow = NAN;
+    for (const auto& [t0, p] : pm)
+        if (std::isfinite(p.speed)) {
+            if (!std::isfinite(v_fast)) v_fast = p.speed, e_fast = p.speed_error, t_fast = t0;
+            v_slow = p.speed, e_slow = p.speed_error, t_slow = t0;
+        }
+    const double ratio = v_fast / v_slow;
+    const double ratio_err = ratio * std::hypot(e_fast / v_fast, e_slow / v_slow);
+    Check d = at_least({"speed_rises", "crack speed, fastest / slowest loading", CheckKind::Paper},
+                       all ? ratio : NAN, 1 + 2 * ratio_err,
+                       "paper §4, Table 2: 360 m/s at 0.1 MPa/ms to ≈ 0.55 c_R at 2.5 MPa/ms",
+                       "1 plus twice the standard error of the ratio (from the two speed fits)");
+    d.note = fmt::format("t0 = {:g} ms against {:g} ms (the fastest and slowest rates with a "
+                         "running window)",
+                         t_fast * 1e3, t_slow * 1e3);
+    finish(d);
+    // (e) branching above 2.5 MPa/ms and not below.
+    int below = 0, above = 0, n_above = 0;
+    for (const auto& [t0, p] : pm) {
+        if (kPc.rate(t0) <= kPc.branching_rate) below += p.branched;
+        else above += p.branched, ++n_above;
+    }
+    finish(at_most({"no_branching_at_or_below_2.5", "runs at ≤ 2.5 MPa/ms that branch", CheckKind::Paper},
+                   all ? double(below) : NAN, 0,
+                   "paper §4: branching for all loading rates above 2.5 MPa/ms",
+                   "none below the paper's threshold"));
+    finish(at_least({"branching_above_2.5", "runs above 2.5 MPa/ms that branch", CheckKind::Paper},
+                    all ? double(above) : NAN, n_above,
+                    "paper §4: branching for all loading rates above 2.5 MPa/ms",
+                    "every run above the paper's threshold"));
+    // (f) the mean running K_Id insensitive to rate.
+    double klo = INFINITY, khi = -INFINITY, ksum = 0;
+    int kn = 0;
+    for (const auto& [t0, p] : pm)
+        if (std::isfinite(p.K_Id)) klo = std::min(klo, p.K_Id), khi = std::max(khi, p.K_Id), ksum += p.K_Id, ++kn;
+    Check f = at_most({"kid_insensitive", "mean K_Id spread over the rates / mean", CheckKind::Paper},
+                      all && kn >= 2 ? (khi - klo) / (ksum / kn) : NAN, kPc.kid_insensitive,
+                      "paper §4: the mean running K_Id is not sensitive to loading rate",
+                      "twice the K_Icr spread allowed, the running K being oscillatory");
+    f.note = fmt::format("{} rates have a running window", kn);
+    finish(f);
+    return out;
+}
+
+/// The paper's Table 2 for the rate runs (full campaign only).
+std::vector<StudyTable> rate_table(const Runs& runs, double dx) {
+    StudyTable t{"rate_study",
+                 fmt::format("Pressurized crack: loading rate (paper Fig. 18, Table 2; dx = {:g} m)", dx),
+                 "PD J-integral and tracker",
+                 "P0/t0 (MPa/ms)",
+                 {"first bond (ms)", "t_i (ms)", "Δt_f (ms)", "K_Icr (MPa√m)", "mean K_Id (MPa√m)",
+                  "speed (m/s)", "branch flag (ms)"},
+                 {},
+                 "initiation found and a single front over the run"};
+    for (double t0 : kPc.rate_t0) {
+        StudyTable::Row row{fmt::format("{:g}", kPc.rate(t0)), {}, false, ""};
+        if (const RunOutcome* r = get(runs, pressurized_rate_name(t0, dx))) {
+            const PressurizedMetrics p = pressurized_metrics(*r, dx);
+            row.values = {p.t_first_bond * 1e3, p.t_init * 1e3, p.dt_f * 1e3,    p.K_Icr / 1e6,
+                          p.K_Id / 1e6,         p.speed,        p.t_branch * 1e3};
+            row.works = std::isfinite(p.t_init) && !p.branched;
+            row.note = p.branched ? "branched" : "";
+        } else {
+            row.values.assign(7, NAN);
+            row.note = "run missing or failed";
+        }
+        t.rows.push_back(row);
+    }
+    return {t};
+}
+
+} // namespace
+
+Case pressurized_crack() {
+    Case c;
+    c.name = "pressurized_crack";
+    c.description = "Centre crack 3 m in a 30 m box, faces pressurised, ramp to 10 MPa (cases.md §3)";
+    c.runs = [](Level level) {
+        const double dx = kPc.dx(level);
+        std::vector<RunSpec> r{pressurized_dynamic_run(dx)};
+        if (level == Level::Full)
+            for (double t0 : kPc.rate_t0)
+                r.push_back(pressurized_rate_run(t0, dx));
+        r.push_back(static_run(dx));
+        return r;
+    };
+    c.tables = [](const Runs& runs, Level level) {
+        return level == Level::Full ? rate_table(runs, kPc.full_dx) : std::vector<StudyTable>{};
+    };
+    c.checks = [](const Runs& runs, Level level) {
+        std::vector<Check> out;
+        const double dx = kPc.dx(level);
+        const std::string dyn = pd_name("pc_t0_10ms", dx, 3);
+        if (const RunOutcome* r = get(runs, dyn)) {
+            const Scene& sc = r->scene();
+            const Elastic el = elastic(sc);
+            // The loaded part of the faces ends 0.75 m before the tip (the set's range): the
+            // Rayleigh wave from there arrives at t_R.
+            const double tR = 0.75 / el.c_R;
+            const auto t = col(*r, "time"), J = col(*r, "J/contour0/J1"),
+                       K = col(*r, "J/contour0/K_I");
+            double kmin = INFINITY, kmin_old = INFINITY;
+            for (std::size_t i = 0; i < t.size(); ++i)
+                if (t[i] > 0 && t[i] < tR) {
+                    kmin = std::min(kmin, std::copysign(std::sqrt(el.E_prime * std::abs(J[i])), J[i]));
+                    kmin_old = std::min(kmin_old, K[i]);
+                }
+            // The sign alone says little: a verdict on the dip needs the deal.II K(t) of the
+            // same ramp.
+            Check dip = report_only(
+                {"k_dip", "min sgn(J) sqrt(E'|J|) before the Rayleigh arrival (MPa√m)",
+                 CheckKind::Info, dyn},
+                kmin / 1e6, "paper §4: K first dips negative (the bulge of the loaded faces)",
+                "a sign, not a magnitude: reported until a computed K(t) of the ramp stands beside it");
+            dip.note = fmt::format("t_R = {:.3g} ms", tR * 1e3);
+            dip.alternatives.push_back({"min K_I of contour 0 before t_R (MPa√m), the first "
+                                        "definition",
+                                        kmin_old / 1e6});
+            dip.resolution = resolution(sc);
+            dip.figure = "k_vs_time";
+            out.push_back(dip);
+            Check end = report_only({"k_end", "K_I at the end of the run (MPa√m)", CheckKind::Info, dyn},
+                                    K.back() / 1e6, "paper §4: K rises after the Rayleigh arrival",
+                                    "a sign, not a magnitude");
+            end.resolution = resolution(sc);
+            out.push_back(end);
+        } else {
+            out.push_back(missing({"k_dip", "K_I(t) dip", CheckKind::Info}, dyn));
+        }
+        const std::string st = pd_name("pc_static", dx, 3);
+        if (const RunOutcome* r = get(runs, st)) {
+            const Scene& sc = r->scene();
+            const auto lf = col(*r, "load_factor"), K = col(*r, "J/contour0/K_I");
+            const double p = load_value(sc, Load::Kind::Pressure) * lf.back();
+            const auto& range = sc.find_set("faces")->range;
+            const double a = 0.5 * notch_length(sc), b = 0.5 * ((*range)[1] - (*range)[0]);
+            const double K_inf = analytical::partially_pressurised_K({a, b, 1.0});
+            Check cs = relative({"static_k_over_p", "static K_I / p (m^½)", CheckKind::Computed, st},
+                                K.back() / p,
+                                {K_inf, fmt::format("2p sqrt(a/π) arcsin(b/a), a = {:g} m, b = {:g} m: "
+                                                    "the infinite plate",
+                                                    a, b)},
+                                0.03,
+                                "the J-integral's 3 % for a centre crack; the finite box (2a/W = "
+                                "0.1) is not in the reference");
+            cs.resolution = resolution(sc);
+            cs.primary = true;
+            out.push_back(cs);
+        } else {
+            out.push_back(missing({"static_k_over_p", "static K_I/p", CheckKind::Computed}, st));
+        }
+        if (level == Level::Full)
+            for (Check& ch : rate_checks(runs, dx))
+                out.push_back(ch);
+        return out;
+    };
+    return c;
+}
+
+} // namespace perisif::verification

@@ -1,0 +1,122 @@
+// A smaller box with absorbing layers against the 30 m box (t0 = 10 ms, 0 – 4 ms, fracture on).
+//   K(t) difference: RMS over the window of K_I(small) − K_I(30 m), the latter interpolated at
+//   the small box's times, over the peak |K_I(30 m)| in the window; also over the window
+//   before the 30 m box's initiation (the deterministic, elastic part).
+//   Cost fraction: wall time (and particles) of the small box over the 30 m box's.
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "verification/studies/studies.hpp"
+#include "verification/studies/study_support.hpp"
+
+namespace perisif::verification {
+
+
+namespace {
+struct Box {
+    double size, layer; ///< m; layer 0: no absorbing layers
+    std::string base() const {
+        return layer > 0 ? fmt::format("pc_box{:g}m_layer{:g}m", size, layer)
+                         : fmt::format("pc_box{:g}m_free", size);
+    }
+};
+const std::vector<Box> kBoxes = {{12, 0}, {12, 2.5}, {20, 0}, {20, 3}};
+
+RunSpec box_run(const Box& b) {
+    const double c = 0.5 * b.size; // the crack stays centred
+    std::vector<Override> o = {{"geometry.size", fmt::format("[{:g}, {:g}]", b.size, b.size)},
+                               {"geometry.notch[0].start", fmt::format("[{:g}, {:g}]", c - 1.5, c)},
+                               {"geometry.notch[0].end", fmt::format("[{:g}, {:g}]", c + 1.5, c)},
+                               {"jintegral.reference_point", fmt::format("[{:g}, {:g}]", c, c)}};
+    if (b.layer > 0) {
+        o.push_back({"absorbing.enabled", "true"});
+        o.push_back({"absorbing.thickness", fmt::format("{:g}", b.layer)});
+    }
+    return pressurized_dynamic_run(kVariantDx, o, b.base());
+}
+
+struct KDifference {
+    double window = NAN, before_initiation = NAN;
+};
+KDifference k_difference(const RunOutcome& small, const RunOutcome& big) {
+    const KHistory ks = pd_k(small, "K_I", 0), kb = pd_k(big, "K_I", 0);
+    const double t_init = pressurized_metrics(big, kVariantDx).t_init;
+    KDifference d;
+    d.window = rms_difference(ks, kb, {});
+    // Before the 30 m box's initiation (t < t_i; every sample when it does not initiate); an
+    // invalid sample anywhere voids both, as the window's does.
+    const double before = std::isfinite(t_init) ? std::nextafter(t_init, -INFINITY) : INFINITY;
+    if (std::isfinite(d.window)) d.before_initiation = rms_difference(ks, kb, {-INFINITY, before});
+    return d;
+}
+} // namespace
+
+Case absorbing_box_study() {
+    Case c;
+    c.name = "absorbing_box";
+    c.description = "Pressurized crack: 12 and 20 m boxes, with and without absorbing layers, "
+                    "against the 30 m box (K(t) over 0–4 ms and cost)";
+    c.levels = {Level::Full};
+    c.runs = [](Level) {
+        std::vector<RunSpec> r{pressurized_dynamic_run(kVariantDx)};
+        for (const Box& b : kBoxes)
+            r.push_back(box_run(b));
+        return r;
+    };
+    c.checks = [](const Runs& runs, Level) {
+        const std::string big_name = pd_name("pc_t0_10ms", kVariantDx, 3);
+        const RunOutcome* big = get(runs, big_name);
+        // The claim: the smallest box with layers that the study offers (12 m, 16 % of the
+        // particles) reproduces K(t) within 2 %; the 20 m box is reported in the table.
+        const Box& b = kBoxes[1];
+        const std::string n = pd_name(b.base(), kVariantDx, 3);
+        const RunOutcome* r = get(runs, n);
+        const What what{"k_difference_12m_layers", "K(t) difference 0–4 ms / peak, 12 m box with 2.5 m layers",
+                        CheckKind::Consistency, n};
+        if (!big || !r) return std::vector<Check>{missing(what, !big ? big_name : n)};
+        const KDifference d = k_difference(*r, *big);
+        Check ch = at_most(what, d.window, 0.02, "the 30 m box, same scene and resolution",
+                           "a small box stands for the large one when K(t) agrees to the 2 % "
+                           "at which the rate study's K_Icr trends are read");
+        ch.note = fmt::format("cost {:.0f} % of the 30 m box's wall time",
+                              100 * r->result.value("wall_time_s", NAN) /
+                                  big->result.value("wall_time_s", NAN));
+        ch.resolution = fmt::format("2D plane strain, dx = {:g} m, m = 3", kVariantDx);
+        return std::vector<Check>{ch};
+    };
+    c.tables = [](const Runs& runs, Level) {
+        StudyTable t{"absorbing_box",
+                     "Smaller boxes against the 30 m box (t0 = 10 ms, 0–4 ms, dx = 0.05 m)",
+                     "PD absorbing layers",
+                     "box, layer (m)",
+                     {"particles / 30 m box", "wall time / 30 m box",
+                      "K(t) difference 0–4 ms / peak (%)", "before initiation (%)"},
+                     {},
+                     "K(t) within 2 % of the 30 m box over the window"};
+        const RunOutcome* big = get(runs, pd_name("pc_t0_10ms", kVariantDx, 3));
+        for (const Box& b : kBoxes) {
+            const std::string n = pd_name(b.base(), kVariantDx, 3);
+            StudyTable::Row row{fmt::format("{:g}, {:g}", b.size, b.layer), {}, false, ""};
+            const RunOutcome* r = get(runs, n);
+            if (r && big) {
+                const KDifference d = k_difference(*r, *big);
+                row.values = {r->result["model"].value("particles", NAN) /
+                                  big->result["model"].value("particles", NAN),
+                              r->result.value("wall_time_s", NAN) /
+                                  big->result.value("wall_time_s", NAN),
+                              100 * d.window, 100 * d.before_initiation};
+                row.works = d.window < 0.02;
+            } else {
+                row.values.assign(4, NAN);
+                row.note = "run missing or failed";
+            }
+            t.rows.push_back(row);
+        }
+        return std::vector<StudyTable>{t};
+    };
+    return c;
+}
+
+} // namespace perisif::verification
