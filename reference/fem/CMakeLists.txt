@@ -1,5 +1,8 @@
 # The deal.II finite-element references (physics.md §7): perisif_fem_edge_crack (static edge
-# crack, cases.md §1) and perisif_fem_kalthoff (elastodynamic Kalthoff–Winkler, cases.md §2).
+# crack, cases.md §1), perisif_fem_kalthoff (elastodynamic Kalthoff–Winkler, both loads, with the
+# LEFM initiation of physics.md §9, cases.md §2), perisif_fem_pressurized and
+# perisif_fem_pressurized_ramps (the pressurised centre crack, static and under the ramp-hold
+# loads, cases.md §3).
 #
 # deal.II is kept in few translation units (fem_common, static_crack, elastodynamics), because
 # its headers compile slowly; everything else (mains, scene adapter, tests) sees only the plain
@@ -13,12 +16,12 @@ endif()
 # Not DEAL_II_SETUP_TARGET: it would add deal.II's own flags (-std=c++17, -g -O2) on top of the
 # project's C++20 Release flags. The release library, its include directories and NDEBUG (which
 # deal.II's release configuration defines) are what the macro would give us.
-add_library(perisif_fem STATIC fem_common.cpp static_crack.cpp elastodynamics.cpp scene_adapter.cpp
+add_library(perisif_fem STATIC fem_common.cpp static_crack.cpp elastodynamics.cpp scene_adapter.cpp fem_json.cpp
                                run_support.cpp)
 target_include_directories(perisif_fem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(perisif_fem SYSTEM PRIVATE ${DEAL_II_INCLUDE_DIRS})
 target_compile_definitions(perisif_fem PRIVATE NDEBUG)
-target_link_libraries(perisif_fem PUBLIC perisif_scene nlohmann_json::nlohmann_json fmt::fmt
+target_link_libraries(perisif_fem PUBLIC perisif_scene perisif_io_json nlohmann_json::nlohmann_json fmt::fmt
                                          PkgConfig::TOMLPP CLI11::CLI11
                                   PRIVATE ${DEAL_II_TARGET_RELEASE})
 
@@ -26,5 +29,9 @@ add_executable(perisif_fem_edge_crack edge_crack_main.cpp)
 target_link_libraries(perisif_fem_edge_crack PRIVATE perisif_fem)
 add_executable(perisif_fem_kalthoff kalthoff_main.cpp)
 target_link_libraries(perisif_fem_kalthoff PRIVATE perisif_fem)
+add_executable(perisif_fem_pressurized pressurized_main.cpp)
+target_link_libraries(perisif_fem_pressurized PRIVATE perisif_fem)
+add_executable(perisif_fem_pressurized_ramps pressurized_ramps_main.cpp)
+target_link_libraries(perisif_fem_pressurized_ramps PRIVATE perisif_fem)
 
 add_subdirectory(tests)

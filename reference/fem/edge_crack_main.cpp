@@ -5,6 +5,7 @@
 // Solves the scene's plate at every mesh level of [fem] levels and writes result.json (K_I, F
 // and the ring values per level: the convergence table), history.h5 (the same table) and the
 // finest level's fields (fields/level_<n>.vtu). See README.md for the discussion of results.
+#include "fem_json.hpp"
 #include "run_support.hpp"
 #include "scene_adapter.hpp"
 
@@ -16,11 +17,6 @@ namespace perisif::fem {
 namespace {
 
 using nlohmann::json;
-
-json ring_json(const RingResult& r) {
-    return {
-        {"side", r.side}, {"K_I", r.K_I}, {"K_II", r.K_II}, {"J", r.J}, {"K_from_J", r.K_from_J}};
-}
 
 json edge_crack_json(const StaticSetup& setup, const StaticResult& result) {
     const StaticProblem& p = setup.problem;
@@ -39,7 +35,7 @@ json edge_crack_json(const StaticSetup& setup, const StaticResult& result) {
     const StaticOptions& o = setup.options;
     j["fem"] = {
         {"degree", o.degree},
-        {"coarse_cell", o.coarse_cell},
+        {"coarse_cell", o.coarse.h},
         {"levels", o.levels},
         {"tip_refinements", o.tip_refinements},
         {"tip_radius", o.tip_radius},

@@ -16,9 +16,11 @@
 //    across cells, as step-37/step-48) instead of an assembled sparse matrix: the product is the
 //    whole cost of a time step, and streaming a 40M-entry matrix through memory every step was
 //    several times slower than recomputing the cell integrals.
-//  - Uniform meshes (no local tip refinement): the stable step is set by the smallest cell, and a
-//    uniform mesh scatters no spurious waves at refinement interfaces. The smallest ring
-//    (2r = 3.75 mm) still spans several cells at the study's finer levels.
+//  - Tensor-grid meshes without hanging nodes: uniform (Kalthoff–Winkler: the stable step is set
+//    by the smallest cell anyway, and a uniform mesh scatters no spurious waves at refinement
+//    interfaces; the smallest ring, 2r = 3.75 mm, still spans several cells at the study's finer
+//    levels), or graded geometrically toward the tip where the body is large against the rings
+//    (the 30 m box of the pressurised crack), refined globally level by level.
 //  - Δt from the element eigenvalue bound (Irons: λ_max(M⁻¹K) <= max over cells of the element
 //    λ_max), times a safety factor, then shortened so that it divides the sampling interval: every
 //    mesh level and the Δt/2 run sample K at the same instants.
@@ -107,9 +109,11 @@ private:
     unsigned degree_ = 2;
 };
 
-/// One run of the study: a uniform mesh of cell size h and a time step dt_factor × the chosen one.
+/// One run of the study: the coarse grid refined `level` times, and a time step dt_factor × the
+/// chosen one.
 struct RunSpec {
-    double h = 0;
+    CoarseGrid grid;
+    unsigned level = 0;
     double dt_factor = 1;
     std::string label;
     bool write_fields = false;
@@ -159,6 +163,7 @@ private:
     double dt = 0, dt_stable = 0;
     double work = 0, power = 0;
     std::unique_ptr<InteractionIntegral> integral;
+    std::vector<TimeProfile> face_profiles; ///< of the crack-face loads, in the integral's order
     DynamicRunResult result;
     std::vector<std::pair<double, std::string>> frames;
 };
@@ -170,7 +175,11 @@ ExplicitElastodynamics::ExplicitElastodynamics(const DynamicProblem& problem,
       fe(FE_Q<2>(QGaussLobatto<1>(options.degree + 1)), 2), dof_handler(triangulation) {}
 
 void ExplicitElastodynamics::make_grid() {
-    make_slit_rectangle(triangulation, problem.geometry, spec.h);
+    std::vector<double> xb, yb;
+    load_breaks(problem.geometry, problem.tractions, problem.dirichlet, xb, yb);
+    make_slit_rectangle(triangulation, problem.geometry,
+                        grid_lines(problem.geometry, spec.grid, xb, yb));
+    triangulation.refine_global(spec.level);
 }
 
 void ExplicitElastodynamics::setup_system() {
@@ -189,9 +198,11 @@ void ExplicitElastodynamics::setup_system() {
             fixed_dofs.insert(fixed_dofs.end(), dofs.begin(), dofs.end());
     }
     const Point2 tip = problem.geometry.tip();
-    integral = std::make_unique<InteractionIntegral>(dof_handler, problem.material,
-                                                     Point<2>(tip[0], tip[1]),
-                                                     Tensor<1, 2>({1.0, 0.0}), problem.rings, true);
+    integral = std::make_unique<InteractionIntegral>(
+        dof_handler, problem.material, Point<2>(tip[0], tip[1]), Tensor<1, 2>({1.0, 0.0}),
+        problem.rings, integral_options(problem.geometry, problem.tractions, true));
+    for (const auto& t : problem.tractions)
+        if (t.surface != TractionLoad::Surface::BodyFace) face_profiles.push_back(t.profile);
 }
 
 // The stiffness is applied matrix-free (ElasticityOperator); what is assembled here is the lumped
@@ -294,7 +305,10 @@ void ExplicitElastodynamics::accelerations(double t) {
 }
 
 void ExplicitElastodynamics::postprocess(double t) {
-    const std::vector<RingResult> rings = integral->evaluate(u, &a);
+    std::vector<double> factors;
+    for (const auto& profile : face_profiles)
+        factors.push_back(profile(t));
+    const std::vector<RingResult> rings = integral->evaluate(u, &a, factors);
     result.t.push_back(t);
     for (unsigned k = 0; k < rings.size(); ++k) {
         result.K_I[k].push_back(rings[k].K_I);
@@ -375,7 +389,17 @@ DynamicRunResult ExplicitElastodynamics::run() {
     dt_stable = stable_time_step();
     const unsigned n_rings = problem.rings.sides.size();
     result.label = spec.label;
-    result.h = spec.h;
+    result.h = (spec.grid.graded() ? spec.grid.h_tip : spec.grid.h) / std::pow(2.0, spec.level);
+    result.level = spec.level;
+    result.h_min = 1e300;
+    result.h_max = 0;
+    for (const auto& cell : triangulation.active_cell_iterators()) {
+        const auto box = cell->bounding_box();
+        for (unsigned d = 0; d < 2; ++d) {
+            result.h_min = std::min(result.h_min, box.side_length(d));
+            result.h_max = std::max(result.h_max, box.side_length(d));
+        }
+    }
     result.n_cells = triangulation.n_active_cells();
     result.n_dofs = dof_handler.n_dofs();
     result.K_I.assign(n_rings, {});
@@ -410,6 +434,10 @@ std::string label_of(double h, double dt_factor) {
     return buf;
 }
 
+std::string level_label(unsigned level, double dt_factor) {
+    return "level" + std::to_string(level) + (dt_factor == 1 ? "" : "_dt_half");
+}
+
 } // namespace
 
 DynamicResult solve_elastodynamic_crack(const DynamicProblem& problem,
@@ -419,18 +447,28 @@ DynamicResult solve_elastodynamic_crack(const DynamicProblem& problem,
     result.threads = MultithreadInfo::n_threads();
     result.report_times = options.report_times;
     std::vector<RunSpec> specs;
-    for (const double h : options.cell_sizes)
-        specs.push_back({h, 1.0, label_of(h, 1.0), false});
+    if (options.graded.graded())
+        for (const unsigned level : options.levels)
+            specs.push_back({options.graded, level, 1.0, level_label(level, 1.0), false});
+    else
+        for (const double h : options.cell_sizes)
+            specs.push_back({CoarseGrid{h}, 0, 1.0, label_of(h, 1.0), false});
     specs.back().write_fields = true;
     if (options.dt_halving) {
-        const double h = options.cell_sizes.back();
-        specs.push_back({h, 0.5, label_of(h, 0.5), false});
+        RunSpec half = specs.back();
+        half.dt_factor = 0.5;
+        half.write_fields = false;
+        half.label =
+            options.graded.graded() ? level_label(half.level, 0.5) : label_of(half.grid.h, 0.5);
+        specs.push_back(half);
     }
     if (output.verbose) {
         std::printf("%-16s %8s %9s %10s %10s %8s", "run", "cells", "dofs", "dt [s]", "dt/dt_crit",
                     "steps");
+        // The dominant mode: K_I in a mirrored (mode-I) model, K_II otherwise.
+        const char* mode = problem.geometry.mirrored ? "K_I" : "K_II";
         for (const double tr : options.report_times)
-            std::printf("  K_II(%.3gµs)", tr * 1e6);
+            std::printf("  %4s(%.4gs)", mode, tr);
         std::printf(" %8s\n", "time [s]");
     }
     for (const auto& spec : specs) {
@@ -439,7 +477,7 @@ DynamicResult solve_elastodynamic_crack(const DynamicProblem& problem,
         if (output.verbose) {
             std::printf("%-16s %8u %9u %10.3e %10.3f %8lu", r.label.c_str(), r.n_cells, r.n_dofs,
                         r.dt, r.dt / r.dt_stable, r.n_steps);
-            for (const double k : r.K_II_at)
+            for (const double k : problem.geometry.mirrored ? r.K_I_at : r.K_II_at)
                 std::printf("  %12.5e", k);
             std::printf(" %8.2f\n", r.seconds);
             std::fflush(stdout);

@@ -32,15 +32,76 @@ using namespace dealii;
 
 namespace {
 
-/// Grid lines of [a, c] with a line at b: both pieces split into ≈ equal cells of edge ≈ h.
-std::vector<double> grid_lines(double a, double b, double c, double h) {
-    std::vector<double> x{a};
-    for (const auto& [from, to] : {std::pair{a, b}, std::pair{b, c}}) {
+/// The break points of [a, c] strictly inside it, with `tip`, sorted and without repeats.
+std::vector<double> breakpoints(double a, double c, double tip, std::vector<double> breaks,
+                                double tol) {
+    breaks.push_back(tip);
+    std::vector<double> out{a};
+    std::sort(breaks.begin(), breaks.end());
+    for (const double b : breaks)
+        if (b > a + tol && b < c - tol && b > out.back() + tol) out.push_back(b);
+    out.push_back(c);
+    return out;
+}
+
+/// Uniform: every piece between break points split into ≈ equal cells of edge ≈ h.
+std::vector<double> uniform_lines(const std::vector<double>& points, double h) {
+    std::vector<double> x{points.front()};
+    for (std::size_t k = 0; k + 1 < points.size(); ++k) {
+        const double from = points[k], to = points[k + 1];
         const long n = std::max(1L, std::lround((to - from) / h));
         for (long i = 1; i <= n; ++i)
             x.push_back(i == n ? to : from + (to - from) * i / n);
     }
     return x;
+}
+
+/// Graded toward `tip` (one of the points): walking away from it piece by piece, the cell edges
+/// continue the sequence h_tip, h_tip·growth, ... capped at h_max; each piece takes the number
+/// of cells whose edges, scaled to fill it exactly, need the scale nearest to 1.
+std::vector<double> graded_lines(const std::vector<double>& points, double tip,
+                                 const CoarseGrid& grid) {
+    const auto walk = [&](std::vector<double> pts) { // pts[0] = tip, away from it
+        std::vector<double> x{pts.front()};
+        double s = grid.h_tip;
+        for (std::size_t k = 0; k + 1 < pts.size(); ++k) {
+            const double length = std::abs(pts[k + 1] - pts[k]);
+            std::vector<double> sizes;
+            double sum = 0, next = s;
+            while (sum < length) {
+                sizes.push_back(next);
+                sum += next;
+                next = std::min(next * grid.growth, grid.h_max);
+            }
+            // With the last cell, the scale is length/sum < 1; without it length/(sum − last).
+            if (sizes.size() > 1) {
+                const double without = sum - sizes.back();
+                if (std::abs(std::log(length / without)) < std::abs(std::log(length / sum))) {
+                    sizes.pop_back();
+                    sum = without;
+                }
+            }
+            const double scale = length / sum;
+            const double dir = pts[k + 1] > pts[k] ? 1 : -1;
+            double at = pts[k];
+            for (std::size_t i = 0; i < sizes.size(); ++i) {
+                at += dir * sizes[i] * scale;
+                x.push_back(i + 1 == sizes.size() ? pts[k + 1] : at);
+            }
+            s = std::min(sizes.back() * scale * grid.growth, grid.h_max);
+        }
+        return x;
+    };
+    const auto it = std::min_element(points.begin(), points.end(), [tip](double a, double b) {
+        return std::abs(a - tip) < std::abs(b - tip);
+    });
+    const std::vector<double> right = walk(std::vector<double>(it, points.end()));
+    std::vector<double> left = walk(std::vector<double>(
+        std::make_reverse_iterator(it + 1), std::make_reverse_iterator(points.begin())));
+    std::reverse(left.begin(), left.end());
+    left.pop_back(); // the tip, first of `right`
+    left.insert(left.end(), right.begin(), right.end());
+    return left;
 }
 
 } // namespace
@@ -49,16 +110,53 @@ double geometric_tolerance(const SlitRectangle& g) {
     return 1e-9 * std::max(g.Lx, g.Ly);
 }
 
-void make_slit_rectangle(Triangulation<2>& tria, const SlitRectangle& g, double cell_size) {
+GridLines grid_lines(const SlitRectangle& g, const CoarseGrid& grid, std::vector<double> x_breaks,
+                     std::vector<double> y_breaks) {
+    const double tol = geometric_tolerance(g);
     const Point2 tip = g.tip();
-    if (!(g.crack_y > g.y0 && g.crack_y < g.y0 + g.Ly && g.crack_length > 0 &&
-          g.crack_length < g.Lx))
-        throw std::invalid_argument("make_slit_rectangle: the slit must run inside the body");
-    const std::vector<double> xs = grid_lines(g.x0, tip[0], g.x0 + g.Lx, cell_size);
-    const std::vector<double> ys = grid_lines(g.y0, g.crack_y, g.y0 + g.Ly, cell_size);
+    const std::vector<double> px = breakpoints(g.x0, g.x0 + g.Lx, tip[0], x_breaks, tol);
+    const std::vector<double> py = breakpoints(g.y0, g.y0 + g.Ly, g.crack_y, y_breaks, tol);
+    if (!grid.graded()) return {uniform_lines(px, grid.h), uniform_lines(py, grid.h)};
+    if (!(grid.growth >= 1 && grid.h_max >= grid.h_tip))
+        throw std::invalid_argument("grid_lines: expected growth >= 1 and h_max >= h_tip");
+    return {graded_lines(px, tip[0], grid), graded_lines(py, g.crack_y, grid)};
+}
+
+void load_breaks(const SlitRectangle& g, const std::vector<TractionLoad>& tractions,
+                 const std::vector<DirichletLoad>& dirichlet, std::vector<double>& xb,
+                 std::vector<double>& yb) {
+    const auto add = [&](const Region& r) {
+        if (r.kind != Region::Kind::Box) return;
+        for (const double x : {r.min[0], r.max[0]})
+            if (x > g.x0 && x < g.x0 + g.Lx) xb.push_back(x);
+        for (const double y : {r.min[1], r.max[1]})
+            if (y > g.y0 && y < g.y0 + g.Ly) yb.push_back(y);
+    };
+    for (const auto& t : tractions)
+        add(t.region);
+    for (const auto& d : dirichlet)
+        add(d.region);
+}
+
+void make_slit_rectangle(Triangulation<2>& tria, const SlitRectangle& g, const GridLines& lines) {
+    const Point2 tip = g.tip();
+    const double tol = geometric_tolerance(g);
+    const bool inside = g.crack_y > g.y0 && g.crack_y < g.y0 + g.Ly;
+    if (!(g.mirrored ? std::abs(g.crack_y - g.y0) < tol : inside) || !(g.crack_length > 0) ||
+        !(g.crack_length < g.Lx))
+        throw std::invalid_argument(
+            "make_slit_rectangle: the crack must run inside the body (mirrored: on its bottom "
+            "edge) from the left edge");
+    const std::vector<double>& xs = lines.x;
+    const std::vector<double>& ys = lines.y;
+    const auto index_of = [tol](const std::vector<double>& v, double x) {
+        for (unsigned i = 0; i < v.size(); ++i)
+            if (std::abs(v[i] - x) < tol) return i;
+        throw std::logic_error("make_slit_rectangle: no grid line through the crack or the tip");
+    };
     const unsigned nx = xs.size() - 1, ny = ys.size() - 1;
-    const unsigned ic = std::find(xs.begin(), xs.end(), tip[0]) - xs.begin();
-    const unsigned jc = std::find(ys.begin(), ys.end(), g.crack_y) - ys.begin();
+    const unsigned ic = index_of(xs, tip[0]);
+    const unsigned jc = index_of(ys, g.crack_y);
 
     std::vector<Point<2>> vertices;
     for (unsigned j = 0; j <= ny; ++j)
@@ -66,8 +164,9 @@ void make_slit_rectangle(Triangulation<2>& tria, const SlitRectangle& g, double 
             vertices.emplace_back(xs[i], ys[j]);
     // Lower copies of the crack-line vertices, from the crack mouth up to the tip (exclusive).
     const unsigned first_copy = vertices.size();
-    for (unsigned i = 0; i < ic; ++i)
-        vertices.emplace_back(xs[i], ys[jc]);
+    if (!g.mirrored)
+        for (unsigned i = 0; i < ic; ++i)
+            vertices.emplace_back(xs[i], ys[jc]);
 
     auto vertex = [&](unsigned i, unsigned j, bool below_crack) {
         if (below_crack && j == jc && i < ic) return first_copy + i;
@@ -77,7 +176,7 @@ void make_slit_rectangle(Triangulation<2>& tria, const SlitRectangle& g, double 
     for (unsigned j = 0; j < ny; ++j)
         for (unsigned i = 0; i < nx; ++i) {
             CellData<2> c;
-            const bool below = (j + 1 == jc); // this row's top edge lies on the crack plane
+            const bool below = !g.mirrored && (j + 1 == jc); // top edge on the crack plane
             c.vertices = {vertex(i, j, below), vertex(i + 1, j, below), vertex(i, j + 1, below),
                           vertex(i + 1, j + 1, below)};
             cells.push_back(c);
@@ -85,12 +184,14 @@ void make_slit_rectangle(Triangulation<2>& tria, const SlitRectangle& g, double 
     tria.clear();
     tria.create_triangulation(vertices, cells, SubCellData());
 
-    const double tol = geometric_tolerance(g);
     for (const auto& cell : tria.active_cell_iterators())
         for (const auto& face : cell->face_iterators()) {
             if (!face->at_boundary()) continue;
             const Point<2> c = face->center();
-            if (std::abs(c[0] - g.x0) < tol)
+            if (std::abs(c[1] - g.crack_y) < tol && c[0] < tip[0])
+                face->set_boundary_id(cell->center()[1] > g.crack_y ? boundary_id::crack_upper
+                                                                    : boundary_id::crack_lower);
+            else if (std::abs(c[0] - g.x0) < tol)
                 face->set_boundary_id(boundary_id::left);
             else if (std::abs(c[0] - g.x0 - g.Lx) < tol)
                 face->set_boundary_id(boundary_id::right);
@@ -98,9 +199,6 @@ void make_slit_rectangle(Triangulation<2>& tria, const SlitRectangle& g, double 
                 face->set_boundary_id(boundary_id::bottom);
             else if (std::abs(c[1] - g.y0 - g.Ly) < tol)
                 face->set_boundary_id(boundary_id::top);
-            else if (std::abs(c[1] - g.crack_y) < tol && c[0] < tip[0])
-                face->set_boundary_id(cell->center()[1] > g.crack_y ? boundary_id::crack_upper
-                                                                    : boundary_id::crack_lower);
             else
                 throw std::logic_error("make_slit_rectangle: a boundary face on no known edge");
         }
@@ -247,12 +345,23 @@ private:
 
 } // namespace
 
+IntegralOptions integral_options(const SlitRectangle& g, const std::vector<TractionLoad>& tractions,
+                                 bool with_inertia) {
+    IntegralOptions o;
+    o.with_inertia = with_inertia;
+    o.mirrored = g.mirrored;
+    o.geometry = g;
+    for (const auto& t : tractions)
+        if (t.surface != TractionLoad::Surface::BodyFace) o.crack_face_loads.push_back(t);
+    return o;
+}
+
 InteractionIntegral::InteractionIntegral(const DoFHandler<2>& dof, const ElasticMaterial& material,
                                          const Point<2>& tip, const Tensor<1, 2>& direction,
-                                         const Rings& rings, bool with_inertia)
-    : dof_(dof), material_(material), rings_(rings), with_inertia_(with_inertia),
+                                         const Rings& rings, const IntegralOptions& options)
+    : dof_(dof), material_(material), rings_(rings), options_(options),
       // Two orders above the element's own rule: the auxiliary fields are not polynomials.
-      quadrature_(dof.get_fe().degree + 3) {
+      quadrature_(dof.get_fe().degree + 3), face_quadrature_(dof.get_fe().degree + 3) {
     const Tensor<1, 2> e1 = direction / direction.norm();
     to_local_[0][0] = e1[0];
     to_local_[0][1] = e1[1];
@@ -268,8 +377,10 @@ InteractionIntegral::InteractionIntegral(const DoFHandler<2>& dof, const Elastic
     hanging.close();
     FEValues<2> qv(fe_q, quadrature_,
                    update_values | update_gradients | update_quadrature_points | update_JxW_values);
-    const unsigned nq = quadrature_.size();
-    std::vector<double> q_value(nq);
+    FEFaceValues<2> qf(fe_q, face_quadrature_,
+                       update_values | update_quadrature_points | update_JxW_values);
+    const unsigned nq = quadrature_.size(), nf = face_quadrature_.size();
+    std::vector<double> q_value(nq), qf_value(nf);
     std::vector<Tensor<1, 2>> grad_q(nq);
     std::vector<types::global_dof_index> dofs(fe_q.n_dofs_per_cell());
     const double mu = material.mu(), kappa = material.kappa();
@@ -282,13 +393,15 @@ InteractionIntegral::InteractionIntegral(const DoFHandler<2>& dof, const Elastic
         // Cells that contribute: q varies on them (the q_,j terms), or, with the inertia term,
         // q > 0. Both handlers share the triangulation, so they walk the same cells in step.
         Ring ring;
+        for (unsigned k = 0; k < options.crack_face_loads.size(); ++k)
+            ring.faces.push_back(FaceData{k, {}, {}, {0, 0}});
         auto cell = dof.begin_active();
         for (const auto& qcell : q_dof.active_cell_iterators()) {
             qcell->get_dof_indices(dofs);
             double qmin = 1, qmax = 0;
             for (const auto i : dofs)
                 qmin = std::min(qmin, q(i)), qmax = std::max(qmax, q(i));
-            if (qmax > 0 && (with_inertia || qmin < qmax)) {
+            if (qmax > 0 && (options.with_inertia || qmin < qmax)) {
                 ring.cells.push_back(cell);
                 // The auxiliary fields, q and the weights at this cell's quadrature points do not
                 // change during a run: computed once.
@@ -318,25 +431,66 @@ InteractionIntegral::InteractionIntegral(const DoFHandler<2>& dof, const Elastic
                     ring.points.push_back(a);
                 }
             }
+            // Crack-face term: the boundary faces of every crack-face load where q > 0.
+            if (qmax > 0)
+                for (const auto f : qcell->face_indices()) {
+                    if (!qcell->face(f)->at_boundary()) continue;
+                    for (FaceData& fd : ring.faces) {
+                        const TractionLoad& load = options.crack_face_loads[fd.load];
+                        if (!traction_acts_on(qcell->face(f), options.geometry, load)) continue;
+                        qf.reinit(qcell, f);
+                        qf.get_function_values(q, qf_value);
+                        bool any = false;
+                        for (unsigned p = 0; p < nf; ++p)
+                            any = any || qf_value[p] > 0;
+                        if (!any) continue;
+                        fd.faces.emplace_back(cell, f);
+                        Tensor<1, 2> t_global;
+                        t_global[load.component] = load.value;
+                        const Tensor<1, 2> t = R * t_global;
+                        const bool lower = load.surface == TractionLoad::Surface::CrackLower;
+                        for (unsigned p = 0; p < nf; ++p) {
+                            const FacePoint fp{qf_value[p] * qf.JxW(p), {t[0], t[1]}};
+                            fd.points.push_back(fp);
+                            Tensor<1, 2> x = R * (qf.quadrature_point(p) - tip);
+                            // On the faces θ = +π (upper) or −π (lower): the sign of the zero.
+                            x[1] = lower ? -0.0 : 0.0;
+                            for (unsigned m = 0; m < 2; ++m) {
+                                const auto aux =
+                                    williams::field(m == 0 ? williams::Mode::I : williams::Mode::II,
+                                                    {x[0], x[1]}, mu, kappa);
+                                fd.I_unit[m] -=
+                                    (fp.t[0] * aux.grad[0][0] + fp.t[1] * aux.grad[1][0]) * fp.qJxW;
+                            }
+                        }
+                    }
+                }
             ++cell;
         }
+        std::erase_if(ring.faces, [](const FaceData& fd) { return fd.faces.empty(); });
         rings_data_.push_back(std::move(ring));
     }
 }
 
 std::vector<RingResult> InteractionIntegral::evaluate(const Vector<double>& u,
-                                                      const Vector<double>* acceleration) const {
-    if (acceleration && !with_inertia_)
+                                                      const Vector<double>* acceleration,
+                                                      const std::vector<double>& factors) const {
+    if (acceleration && !options_.with_inertia)
         throw std::logic_error("InteractionIntegral: built without the inertia term's cells");
+    if (!factors.empty() && factors.size() != options_.crack_face_loads.size())
+        throw std::logic_error("InteractionIntegral: one factor per crack-face load expected");
     const FiniteElement<2>& fe = dof_.get_fe();
     FEValues<2> fv(fe, quadrature_, update_values | update_gradients);
+    FEFaceValues<2> ff(fe, face_quadrature_, update_gradients);
     const FEValuesExtractors::Vector displacement(0);
-    const unsigned nq = quadrature_.size();
-    std::vector<Tensor<2, 2>> grad(nq);
+    const unsigned nq = quadrature_.size(), nf = face_quadrature_.size();
+    std::vector<Tensor<2, 2>> grad(nq), face_grad(nf);
     std::vector<Tensor<1, 2>> acc(nq);
     const Tensor<2, 2>& R = to_local_;
     const Tensor<2, 2> Rt = transpose(R);
     const double rho = material_.rho, Ep = material_.E_prime();
+    // The upper half of a mirror-symmetric ring carries half of each mode-I integral.
+    const double half = options_.mirrored ? 2.0 : 1.0;
 
     std::vector<RingResult> out;
     for (unsigned k = 0; k < rings_data_.size(); ++k) {
@@ -372,12 +526,32 @@ std::vector<RingResult> InteractionIntegral::evaluate(const Vector<double>& u,
                 }
             }
         }
+        // Crack-face terms: −∫ t_i u^aux_i,1 q ds (precomputed per unit load) and −∫ t_i u_i,1 q
+        // ds.
+        double I_face = 0;
+        for (const FaceData& fd : ring.faces) {
+            const double factor = factors.empty() ? 1.0 : factors[fd.load];
+            for (unsigned m = 0; m < 2; ++m)
+                I[m] += factor * fd.I_unit[m];
+            I_face += factor * fd.I_unit[0];
+            for (unsigned f = 0; f < fd.faces.size(); ++f) {
+                ff.reinit(fd.faces[f].first, fd.faces[f].second);
+                ff[displacement].get_function_gradients(u, face_grad);
+                for (unsigned p = 0; p < nf; ++p) {
+                    const FacePoint& fp = fd.points[f * nf + p];
+                    const Tensor<2, 2> G = R * face_grad[p] * Rt;
+                    J -= factor * (fp.t[0] * G[0][0] + fp.t[1] * G[1][0]) * fp.qJxW;
+                }
+            }
+        }
         RingResult r;
         r.side = rings_.sides[k];
-        r.K_I = 0.5 * Ep * I[0];
-        r.K_II = 0.5 * Ep * I[1];
-        r.J = J;
-        r.K_from_J = std::sqrt(Ep * std::max(J, 0.0));
+        r.K_I = 0.5 * Ep * I[0] * half;
+        r.K_II = options_.mirrored ? 0.0 : 0.5 * Ep * I[1];
+        r.J = J * half;
+        r.K_from_J = std::sqrt(Ep * std::max(r.J, 0.0));
+        r.reaches_loaded_face = !ring.faces.empty();
+        r.K_I_face = 0.5 * Ep * I_face * half;
         out.push_back(r);
     }
     return out;
@@ -554,7 +728,8 @@ std::vector<RingResult> check_exact_williams_field(const ExactFieldCheck& c) {
     SlitRectangle g{-c.half_width,    -c.half_width, 2 * c.half_width,
                     2 * c.half_width, 0.0,           c.half_width};
     Triangulation<2> tria;
-    make_slit_rectangle(tria, g, 2 * c.half_width / c.cells_per_side);
+    make_slit_rectangle(tria, g,
+                        grid_lines(g, CoarseGrid{2 * c.half_width / c.cells_per_side}, {}, {}));
     tria.refine_global(c.refinements);
     refine_towards(tria, Point<2>(0, 0), c.tip_refinements, c.half_width / 4);
     const FESystem<2> fe(FE_Q<2>(QGaussLobatto<1>(c.degree + 1)), 2);
@@ -634,7 +809,7 @@ std::vector<RingResult> check_exact_williams_field(const ExactFieldCheck& c) {
 
     Rings rings{c.ring_sides, 0.5};
     InteractionIntegral integral(dof, c.material, Point<2>(0, 0), Tensor<1, 2>({1.0, 0.0}), rings,
-                                 false);
+                                 IntegralOptions{});
     return integral.evaluate(u);
 }
 

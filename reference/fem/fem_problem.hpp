@@ -4,10 +4,14 @@
 // compile quickly; the finite-element work lives in fem_common.cpp, static_crack.cpp and
 // elastodynamics.cpp.
 //
-// Both references solve the same body: the rectangle [x0, x0 + Lx] × [y0, y0 + Ly] with one
-// zero-width slit running from the left edge (x = x0) along y = crack_y to the tip at
-// x = x0 + crack_length. That covers the edge-crack plate (cases.md §1) and the Kalthoff–Winkler
-// half model (cases.md §2); scene_adapter.cpp rejects any other notch.
+// Every reference solves the same kind of body: the rectangle [x0, x0 + Lx] × [y0, y0 + Ly] with
+// one straight crack from the left edge (x = x0) along y = crack_y to the tip at
+// x = x0 + crack_length. Either the crack is a zero-width slit inside the body (the edge-crack
+// plate, cases.md §1; the Kalthoff–Winkler half model, cases.md §2), or the crack plane is the
+// bottom edge (crack_y = y0) of a model that is mirror-symmetric about it: the upper half, with
+// the crack face on the bottom edge up to the tip and u_y = 0 on the ligament beyond (the
+// quarter model of the pressurised centre crack, cases.md §3). scene_adapter.cpp maps the scenes
+// onto these bodies and rejects any other notch.
 #include <array>
 #include <cmath>
 #include <filesystem>
@@ -40,7 +44,25 @@ struct SlitRectangle {
     double x0 = 0, y0 = 0, Lx = 0, Ly = 0;
     double crack_y = 0;      ///< height of the slit
     double crack_length = 0; ///< from the left edge to the tip
+    /// The crack plane is the bottom edge (crack_y = y0): the upper half of a body symmetric
+    /// about it. K_II = 0 by symmetry, the interaction integral over the upper half of each ring
+    /// is doubled (its integrand is even in x2 for a mode-I field), and the model needs u_y = 0
+    /// on the ligament (a symmetry load the adapter adds).
+    bool mirrored = false;
     Point2 tip() const { return {x0 + crack_length, crack_y}; }
+};
+
+/// The coarse mesh, before the global refinements of a study: a tensor grid of rectangles with
+/// lines through the crack plane, the tip and the ends of every load's region (no hanging
+/// nodes). Uniform: cells of edge ≈ h. Graded (h_tip > 0): cells of edge h_tip at the tip,
+/// growing by `growth` from cell to cell away from it up to h_max; a global refinement halves
+/// every cell, so the grading ratio between neighbours is kept and the tip cells halve.
+struct CoarseGrid {
+    double h = 0;        ///< uniform: target cell edge, m
+    double h_tip = 0;    ///< graded, when > 0: cell edge next to the tip, m
+    double growth = 1.2; ///< graded: ratio of neighbouring cell edges (> 1)
+    double h_max = 0;    ///< graded: largest cell edge, m
+    bool graded() const { return h_tip > 0; }
 };
 
 /// A part of the boundary, chosen like the scene's particle sets: a box or a half-plane.
@@ -58,12 +80,15 @@ struct Region {
 
 using TimeProfile = std::function<double(double)>;
 
-/// Traction t_component = value × profile(t) on the part of body face (face_axis, face_sign)
-/// whose boundary faces have their centres inside `region`.
+/// Traction t_component = value × profile(t) on the boundary faces whose centres lie inside
+/// `region`: of body face (face_axis, face_sign), or of one face of the crack. A pressure p on
+/// the crack faces is the traction +p e_y on the upper face and −p e_y on the lower one (it
+/// pushes them apart).
 struct TractionLoad {
+    enum class Surface { BodyFace, CrackUpper, CrackLower } surface = Surface::BodyFace;
     std::string set;
     Region region;
-    int face_axis = 1, face_sign = 1;
+    int face_axis = 1, face_sign = 1; ///< body face only
     int component = 1;
     double value = 0; ///< Pa
     TimeProfile profile = [](double) { return 1.0; };
@@ -83,6 +108,8 @@ struct DirichletLoad {
 
 /// The near-tip domains of the interaction integral: q = 1 inside the square of half-width
 /// (1 − ring_width)·r, q = 0 outside the square of half-width r (r = contour side / 2).
+/// A ring whose q reaches a loaded crack face gets the face term −∫ t_i u^aux_i,1 q ds
+/// (fem_common.hpp), so every ring is valid.
 struct Rings {
     std::vector<double> sides; ///< 2r, m (the scene's [jintegral] contours)
     double ring_width = 0.5;   ///< fraction of r over which q falls from 1 to 0
@@ -100,7 +127,7 @@ struct RunOutput {
 
 struct StaticOptions {
     unsigned degree = 2;
-    double coarse_cell = 0.01;             ///< target edge of the coarse cells, m
+    CoarseGrid coarse{0.01};               ///< the level-0 mesh before the tip cycles
     std::vector<unsigned> levels{0, 1, 2}; ///< global refinements, one solve each
     unsigned tip_refinements = 6;          ///< local refinement cycles around the tip
     double tip_radius = 0.02; ///< radius refined by the first cycle (halved each cycle), m
@@ -123,6 +150,10 @@ struct RingResult {
     double K_I = 0, K_II = 0; ///< interaction integral, Pa m^½
     double J = 0;             ///< domain J integral, J/m²
     double K_from_J = 0;      ///< sqrt(E' J), Pa m^½
+    /// q > 0 on a loaded part of a crack face: the face term −∫ t_i u^aux_i,1 q ds enters K,
+    /// and K_I_face is its share of K_I (0 for a ring that does not reach a loaded face).
+    bool reaches_loaded_face = false;
+    double K_I_face = 0;
 };
 
 struct StaticLevelResult {
@@ -152,7 +183,11 @@ StaticResult solve_static_crack(const StaticProblem& problem, const StaticOption
 
 struct DynamicOptions {
     unsigned degree = 2;
-    std::vector<double> cell_sizes{2e-3, 1e-3, 5e-4}; ///< uniform meshes of the study, m
+    /// The meshes of the study, coarse to fine: uniform meshes of these cell sizes, or (when
+    /// `graded` is set) the graded grid refined globally `levels` times.
+    std::vector<double> cell_sizes{2e-3, 1e-3, 5e-4}; ///< uniform meshes, m
+    CoarseGrid graded;                                ///< graded.graded(): use `levels`
+    std::vector<unsigned> levels;
     double end_time = 30e-6;
     double sample_interval = 0.1e-6; ///< K(t) is evaluated on this grid; Δt divides it
     double dt_safety = 0.9;          ///< fraction of the element (Irons) stability bound
@@ -172,7 +207,10 @@ struct DynamicProblem {
 
 struct DynamicRunResult {
     std::string label;
-    double h = 0, dt = 0, dt_stable = 0;
+    double h = 0;                ///< uniform cell size, or the graded grid's tip cell, m
+    unsigned level = 0;          ///< graded: global refinements of the coarse grid
+    double h_min = 0, h_max = 0; ///< smallest and largest cell edge, m
+    double dt = 0, dt_stable = 0;
     unsigned n_cells = 0, n_dofs = 0;
     unsigned long n_steps = 0;
     std::vector<double> t;

@@ -1,14 +1,16 @@
 // Command line, caching and provenance of the FEM programs (see run_support.hpp).
 #include "run_support.hpp"
 
-#include "perisif/build_info.hpp"
+#include "io/atomic_file.hpp"
+#include "io/json_result.hpp"
+#include "io/run_dir.hpp"
+#include "io/this_build.hpp"
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
 #include <chrono>
 #include <cstdio>
-#include <ctime>
 #include <fstream>
 #include <iostream>
 
@@ -17,7 +19,8 @@ namespace perisif::fem {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::string scene_hash(const std::string& program, const Scene& scene) {
+std::string scene_hash(const std::string& program, const std::string& results_fingerprint,
+                       const Scene& scene) {
     std::uint64_t h = 14695981039346656037ull;
     auto feed = [&h](const std::string& s) {
         for (const unsigned char c : s) {
@@ -28,46 +31,31 @@ std::string scene_hash(const std::string& program, const Scene& scene) {
         h *= 1099511628211ull;
     };
     feed(program);
-    feed(fem_version);
+    feed(results_fingerprint);
     feed(scene.resolved_toml);
     return fmt::format("{:016x}", h);
 }
 
 namespace {
 
-/// result.json of an earlier run in `dir`, if it is complete and was made from the same scene.
+/// result.json of an earlier run in `dir`, if it is complete and was made from the same scene by
+/// a build of the same results fingerprint (both in the hash).
 bool up_to_date(const fs::path& dir, const std::string& hash) {
     std::ifstream in(dir / "result.json");
-    if (!in) return false;
+    if (!in || fs::exists(dir / io::RunDirectory::failed_marker)) return false;
     try {
         const json j = json::parse(in);
-        return j.value("status", "") == "ok" && j.value("scene_hash", "") == hash;
+        return j.value("status", "") == "completed" && j.value("scene_hash", "") == hash;
     } catch (const std::exception&) {
         return false;
     }
 }
 
-/// Write through a temporary and rename, so a reader never sees half a file.
-void write_atomically(const fs::path& file, const std::string& text) {
-    const fs::path tmp = file.string() + ".tmp";
-    {
-        std::ofstream out(tmp);
-        out << text;
-        if (!out) throw std::runtime_error("cannot write " + tmp.string());
-    }
-    fs::rename(tmp, file);
-}
-
-void copy_tree(const fs::path& from, const fs::path& to) {
-    fs::create_directories(to);
-    fs::copy(from, to, fs::copy_options::recursive | fs::copy_options::overwrite_existing);
-}
-
-std::string utc_now() {
-    const std::time_t t = std::time(nullptr);
-    char buf[32];
-    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
-    return buf;
+/// Copy a complete run directory to `to`, through a partial directory and a rename.
+void copy_run(const fs::path& from, const fs::path& to) {
+    io::RunDirectory dir(to, true);
+    fs::copy(from, dir.path(), fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+    dir.commit();
 }
 
 } // namespace
@@ -107,7 +95,8 @@ int program_main(int argc, char** argv, const Program& program) {
         }
         const Scene scene = load_scene(scene_file, overrides);
         const PreparedRun run = program.prepare(scene);
-        const std::string hash = scene_hash(program.name, scene);
+        const io::BuildStamp build = io::this_build();
+        const std::string hash = scene_hash(program.name, build.results_fingerprint, scene);
         const fs::path out(out_dir);
         const fs::path cached =
             cache_dir.empty() ? fs::path{} : fs::path(cache_dir) / (program.name + "-" + hash);
@@ -118,42 +107,42 @@ int program_main(int argc, char** argv, const Program& program) {
             return 0;
         }
         if (!force && !cached.empty() && up_to_date(cached, hash)) {
-            copy_tree(cached, out);
+            copy_run(cached, out);
             std::printf("%s: taken from the cache %s\n", program.name.c_str(), cached.c_str());
             return 0;
         }
 
-        fs::create_directories(out);
-        fs::remove(out / "result.json"); // a stale result must not survive a failed run
-        fs::remove_all(out / "fields");  // nor frames of an earlier run
-        write_atomically(out / "scene.toml", scene.resolved_toml);
+        // An earlier result in --out is of another scene or another build: replaced, but only
+        // once this run is complete.
+        io::RunDirectory dir(out, true);
+        io::write_file_atomic(dir.file("scene.resolved.toml"), scene.resolved_toml);
         if (threads > 0) set_thread_limit(threads);
-        RunOutput output{out, !no_fields, !quiet};
+        RunOutput output{dir.path(), !no_fields, !quiet};
         json result = run(output);
 
         json j;
         j["program"] = program.name;
-        j["status"] = "ok";
+        j["status"] = "completed";
+        j["results_format"] = results_format;
         j["scene"] = scene.info.name;
         j["scene_file"] = scene.file;
         j["scene_hash"] = hash;
         j["overrides"] = sets;
-        j["fem_version"] = fem_version;
-        j["git_commit"] = build_info::git_commit;
-        j["build_type"] = build_info::build_type;
-        j["compiler"] = build_info::compiler;
-        j["threads"] = n_threads();
-        j["finished_utc"] = utc_now();
+        j["provenance"] = io::Provenance::collect(static_cast<int>(n_threads()), build);
         j["wall_time_s"] =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         j["history"] = "history.h5";
         j.update(result);
-        write_atomically(out / "result.json", j.dump(2) + "\n");
-        if (!cached.empty()) copy_tree(out, cached);
+        io::write_json_atomic(dir.file("result.json"), j);
+        dir.commit();
+        if (!cached.empty()) copy_run(out, cached);
         std::printf("%s: wrote %s\n", program.name.c_str(), (out / "result.json").c_str());
         return 0;
     } catch (const SceneError& e) {
         std::fprintf(stderr, "%s\n", e.what());
+        return 2;
+    } catch (const io::RunDirError& e) {
+        std::fprintf(stderr, "%s: %s\n", program.name.c_str(), e.what());
         return 2;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "%s: error: %s\n", program.name.c_str(), e.what());

@@ -1,9 +1,14 @@
 #pragma once
-// What the two FEM programs share around the solve: the command line, scene loading, caching by
-// scene hash, provenance, and writing result.json. One place, so that no main() repeats the
-// try/catch and the exit-status rules:
+// What the FEM programs share around the solve: the command line, scene loading, caching by
+// scene hash, provenance, and writing the run directory. One place, so that no main() repeats
+// the try/catch and the exit-status rules:
 //   0  done (or already up to date), 1  a failure while computing, 2  bad input (the scene, a
-//   --set override or the command line), with the SceneError message on stderr.
+//   --set override, the command line or an unusable --out), with the message on stderr.
+//
+// A run directory has the layout of the peridynamic runs (solver/io/run_dir.hpp): it is written
+// as DIR.partial-<pid> and renamed to DIR only when complete, so a failed or interrupted run never
+// replaces an earlier result; it holds result.json (status "completed", "provenance" from
+// io::Provenance::collect), scene.resolved.toml, history.h5 and fields/.
 #include "fem_problem.hpp"
 #include "scene/scene.hpp"
 
@@ -14,9 +19,10 @@
 
 namespace perisif::fem {
 
-/// Bumped whenever a change to the FEM code changes its numbers: part of the scene hash, so
-/// cached results of older code are not reused.
-inline constexpr const char* fem_version = "2";
+/// The layout of the FEM result.json (bumped when keys are renamed or moved, for its readers). It
+/// is not what decides reuse: the scene hash includes the build's results fingerprint, which
+/// changes with every source that can change a number (cmake/build_info.cmake).
+inline constexpr int results_format = 3;
 
 /// A validated run: calling it solves and returns the case's results (result.json body); it may
 /// write fields and history.h5 into RunOutput::dir.
@@ -31,8 +37,10 @@ struct Program {
 
 int program_main(int argc, char** argv, const Program& program);
 
-/// FNV-1a (64 bit) of program name, fem_version and the resolved scene (every default filled in,
-/// overrides applied, [fem] included), as 16 hex digits.
-std::string scene_hash(const std::string& program, const Scene& scene);
+/// FNV-1a (64 bit) of the program name, the build's results fingerprint and the resolved scene
+/// (every default filled in, overrides applied, [fem] included), as 16 hex digits. A run is
+/// reused (up to date in --out, or from --cache) only when its result.json carries this hash.
+std::string scene_hash(const std::string& program, const std::string& results_fingerprint,
+                       const Scene& scene);
 
 } // namespace perisif::fem

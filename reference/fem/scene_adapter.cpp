@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <numbers>
 #include <set>
 #include <sstream>
 
@@ -22,15 +23,25 @@ constexpr double inf = std::numeric_limits<double>::infinity();
 /// looked up in the scene file itself (0 when the key came from --set or is absent).
 class FemTable {
 public:
-    explicit FemTable(const Scene& scene) : file_(scene.file) {
+    /// The [fem] table, or its subtable [fem.<sub>] (absent: empty).
+    explicit FemTable(const Scene& scene, const std::string& sub = "")
+        : file_(scene.file), prefix_(sub.empty() ? "fem." : "fem." + sub + ".") {
         try {
             table_ = toml::parse(scene.fem_toml);
         } catch (const toml::parse_error& e) {
             throw SceneError(file_, 0, "fem", std::string(e.description()));
         }
+        if (!sub.empty()) {
+            const toml::node* n = table_.get(sub);
+            if (n && !n->is_table())
+                throw SceneError(file_, 0, "fem." + sub, "expected a table [fem." + sub + "]");
+            table_ = n ? *n->as_table() : toml::table{};
+        }
         try {
             const toml::table original = toml::parse_file(scene.file);
-            if (const toml::table* t = original["fem"].as_table()) {
+            const toml::table* t = original["fem"].as_table();
+            if (t && !sub.empty()) t = (*t)[sub].as_table();
+            if (t) {
                 table_line_ = static_cast<int>(t->source().begin.line);
                 // A key's line counts only while its value is still the file's: a value set by
                 // --set has no line (reported as line 0).
@@ -45,10 +56,15 @@ public:
         }
     }
 
+    /// A subtable [fem.<k>] that another FemTable reads: known here.
+    void subtable(const std::string& k) {
+        read_.insert(k);
+        if (has(k) && !table_.get(k)->is_table()) fail(k, "expected a table");
+    }
     [[noreturn]] void fail(const std::string& k, const std::string& what) const {
         const auto it = lines_.find(k);
         const int line = it != lines_.end() ? it->second : has(k) ? 0 : table_line_;
-        throw SceneError(file_, line, "fem." + k, what);
+        throw SceneError(file_, line, prefix_ + k, what);
     }
     bool has(const std::string& k) const { return table_.contains(k); }
 
@@ -129,7 +145,7 @@ public:
         for (const auto& [k, node] : table_) {
             const std::string name(k.str());
             if (!read_.count(name))
-                fail(name, fmt::format("unknown key; known keys of this program's [fem] table: {}",
+                fail(name, fmt::format("unknown key; known keys of this table: {}",
                                        fmt::join(read_, ", ")));
         }
     }
@@ -146,7 +162,7 @@ private:
                                 hi, v));
     }
 
-    std::string file_;
+    std::string file_, prefix_;
     toml::table table_;
     int table_line_ = 0;
     std::map<std::string, int> lines_;
@@ -289,8 +305,9 @@ Rings rings_of(const Scene& s, FemTable& fem, const SlitRectangle& g) {
     const Point2 tip = g.tip();
     for (const double side : r.sides) {
         const double h = side / 2;
-        if (tip[0] - h <= g.x0 || tip[0] + h >= g.x0 + g.Lx || tip[1] - h <= g.y0 ||
-            tip[1] + h >= g.y0 + g.Ly) {
+        // A mirrored model holds the upper half of each ring (its lower half is the mirror image).
+        if (tip[0] - h <= g.x0 || tip[0] + h >= g.x0 + g.Lx ||
+            (!g.mirrored && tip[1] - h <= g.y0) || tip[1] + h >= g.y0 + g.Ly) {
             const std::string what =
                 fmt::format("the ring of side {} m around the tip ({}, {}) leaves the body", side,
                             tip[0], tip[1]);
@@ -301,7 +318,241 @@ Rings rings_of(const Scene& s, FemTable& fem, const SlitRectangle& g) {
     return r;
 }
 
+/// The quarter model of a pressurised centre crack (see scene_adapter.hpp): geometry, the
+/// symmetry loads and the pressure on the upper face, from the scene alone.
+struct Quarter {
+    PressurizedCrack crack;
+    SlitRectangle geometry;
+    std::vector<TractionLoad> tractions;
+    std::vector<DirichletLoad> dirichlet;
+};
+
+Quarter quarter_of(const Scene& s) {
+    if (s.discretization.dimension != 2)
+        scene_fail(s, "discretization.dimension", "the deal.II references are two-dimensional");
+    const Geometry& g = s.geometry;
+    if (g.notches.size() != 1)
+        scene_fail(s, "geometry.notch", "the deal.II references expect exactly one notch");
+    const Notch& n = g.notches.front();
+    const double tol = 1e-9 * std::max(g.size[0], g.size[1]);
+    const double xc = 0.5 * (n.start[0] + n.end[0]), yc = n.start[1];
+    const double len = std::abs(n.end[0] - n.start[0]);
+    if (std::abs(n.start[1] - n.end[1]) > tol || !n.tip_at_start || !n.tip_at_end || !(len > 0))
+        scene_fail(s, "geometry.notch[0]",
+                   "the pressurised-crack reference supports a horizontal centre crack with two "
+                   "tips (start = [x1, y], end = [x2, y], tips = \"both\")");
+    if (std::abs(g.origin[0] + 0.5 * g.size[0] - xc) > tol ||
+        std::abs(g.origin[1] + 0.5 * g.size[1] - yc) > tol)
+        scene_fail(s, "geometry.notch[0]",
+                   fmt::format("the quarter model needs the body symmetric about the crack "
+                               "centre ({}, {}); the body's centre is ({}, {})",
+                               xc, yc, g.origin[0] + 0.5 * g.size[0],
+                               g.origin[1] + 0.5 * g.size[1]));
+    Quarter q;
+    q.geometry = {xc,        yc,  g.origin[0] + g.size[0] - xc, g.origin[1] + g.size[1] - yc, yc,
+                  0.5 * len, true};
+    q.crack.a = 0.5 * len;
+    q.crack.K_f = s.material.K_f;
+
+    if (s.loads.size() != 1 || s.loads.front().kind != Load::Kind::Pressure)
+        scene_fail(s, "load",
+                   "the pressurised-crack reference expects exactly one load: a pressure on the "
+                   "crack faces");
+    const Load& l = s.loads.front();
+    const ParticleSet* ps = s.find_set(l.set);
+    if (!ps || ps->kind != ParticleSet::Kind::NotchFace || ps->notch != n.name ||
+        ps->side != ParticleSet::Side::Both)
+        scene_fail(s, "load[0].set",
+                   "the pressure must act on both faces of the crack (a notch_face set with "
+                   "side = \"both\")");
+    const std::array<double, 2> range = ps->range.value_or(std::array<double, 2>{0.0, len});
+    const std::size_t set_index = static_cast<std::size_t>(ps - s.sets.data());
+    if (std::abs(range[0] + range[1] - len) > tol)
+        scene_fail(s, fmt::format("set[{}].range", set_index),
+                   fmt::format("the quarter model needs the loaded range symmetric about the "
+                               "crack centre (from + to = {} m), got [{}, {}]",
+                               len, range[0], range[1]));
+    q.crack.b = range[1] - 0.5 * len;
+    q.crack.pressure = l.value;
+    q.crack.profile = l.profile;
+
+    const SlitRectangle& qg = q.geometry;
+    const double x_end = qg.x0 + qg.Lx, y_end = qg.y0 + qg.Ly, tip = qg.tip()[0];
+    TractionLoad t;
+    t.surface = TractionLoad::Surface::CrackUpper;
+    t.set = l.set;
+    t.region.min = {xc, yc};
+    t.region.max = {xc + q.crack.b, yc};
+    t.component = 1;
+    t.value = l.value; // +p e_y on the upper face: the faces are pushed apart
+    const Profile profile = l.profile;
+    t.profile = [profile](double time) { return profile(time); };
+    q.tractions.push_back(t);
+
+    DirichletLoad mid; // u_x = 0 on the crack's mid-perpendicular
+    mid.set = "symmetry x = x_c";
+    mid.component = 0;
+    mid.region.min = {xc, yc};
+    mid.region.max = {xc, y_end};
+    DirichletLoad ligament; // u_y = 0 on the crack plane ahead of the tip
+    ligament.set = "symmetry y = y_c (ligament)";
+    ligament.component = 1;
+    ligament.region.min = {tip, yc};
+    ligament.region.max = {x_end, yc};
+    q.dirichlet = {mid, ligament};
+    return q;
+}
+
+CoarseGrid graded_grid_of(FemTable& fem, double h_tip, double h_max) {
+    CoarseGrid c;
+    c.h_tip = fem.number("h_tip", h_tip, 0, inf);
+    c.growth = fem.number("growth", 1.2, 1, 4, false);
+    c.h_max = fem.number("h_max", h_max, 0, inf);
+    if (c.h_max < c.h_tip) fem.fail("h_max", "expected h_max >= h_tip");
+    return c;
+}
+
+std::vector<unsigned> levels_of(FemTable& fem, std::vector<long> def) {
+    const std::vector<long> levels = fem.integers("levels", def, 0, 8);
+    for (std::size_t i = 1; i < levels.size(); ++i)
+        if (levels[i] <= levels[i - 1]) fem.fail("levels", "expected strictly increasing levels");
+    return {levels.begin(), levels.end()};
+}
+
+StaticOptions pressurized_static_options(const Scene& s, const Quarter& q, bool& write_fields) {
+    FemTable fem(s, "static");
+    StaticOptions o;
+    const double a = q.crack.a;
+    o.degree = static_cast<unsigned>(fem.integer("degree", 2, 1, 4));
+    o.coarse = graded_grid_of(fem, a / 50, a / 3);
+    o.levels = levels_of(fem, {0, 1, 2});
+    o.tip_refinements = static_cast<unsigned>(fem.integer("tip_refinements", 4, 0, 20));
+    o.tip_radius = fem.number("tip_radius", a / 10, 0, inf);
+    o.linear_solver = fem.choice("linear_solver", "direct", {"direct", "cg"}) == "cg"
+                          ? StaticOptions::LinearSolver::CG
+                          : StaticOptions::LinearSolver::Direct;
+    write_fields = fem.boolean("write_fields", true);
+    fem.finish();
+    return o;
+}
+
+struct RampOptions {
+    DynamicOptions options;
+    std::vector<double> ramp_times;
+    double window_factor = 1.5;
+    bool write_fields = true;
+};
+
+RampOptions pressurized_dynamic_options(const Scene& s, const Quarter& q) {
+    FemTable fem(s, "dynamic");
+    RampOptions r;
+    DynamicOptions& o = r.options;
+    const double a = q.crack.a;
+    o.degree = static_cast<unsigned>(fem.integer("degree", 2, 1, 4));
+    o.graded = graded_grid_of(fem, a / 40, a / 3);
+    o.levels = levels_of(fem, {0, 1, 2});
+    const double default_end =
+        s.solver.mode == Solver::Mode::Dynamic && s.solver.end_time > 0 ? s.solver.end_time : 0.0;
+    if (!fem.has("end_time") && default_end == 0)
+        fem.fail("end_time", "missing (the scene's solver has no end_time)");
+    o.end_time = fem.number("end_time", default_end, 0, 10.0);
+    o.sample_interval = fem.number("sample_interval", o.end_time / 2000, 0, o.end_time);
+    const auto multiple = [](double x, double unit) {
+        const double n = x / unit;
+        return std::abs(n - std::round(n)) <= 1e-6 * std::max(1.0, n);
+    };
+    if (!multiple(o.end_time, o.sample_interval))
+        fem.fail("sample_interval", "expected an interval that divides fem.dynamic.end_time");
+    o.dt_safety = fem.number("dt_safety", 0.9, 0, 1);
+    o.dt_halving = fem.boolean("dt_halving", true);
+    o.report_times = fem.numbers("report_times", {o.end_time}, 0, o.end_time, false);
+    o.field_interval = fem.number("field_interval", 0, 0, o.end_time, false);
+    r.write_fields = fem.boolean("write_fields", true);
+    const std::vector<double> def = q.crack.profile.kind == Profile::Kind::RampHold
+                                        ? std::vector<double>{q.crack.profile.t0}
+                                        : std::vector<double>{};
+    if (def.empty() && !fem.has("ramp_times"))
+        fem.fail("ramp_times", "missing (the scene's load is not a ramp_hold)");
+    r.ramp_times = fem.numbers("ramp_times", def, 0, inf);
+    for (const double t0 : r.ramp_times)
+        if (!multiple(t0, o.sample_interval))
+            fem.fail("ramp_times",
+                     fmt::format("t0 = {} s is not a multiple of fem.dynamic.sample_interval = {} "
+                                 "s (the ramp-hold response is a difference of sampled responses)",
+                                 t0, o.sample_interval));
+    r.window_factor = fem.number("window_factor", 1.5, 1, 100, false);
+    fem.finish();
+    return r;
+}
+
+/// The [fem] table of the pressurised crack: rings and the two programs' subtables.
+Rings pressurized_rings(const Scene& s, const Quarter& q) {
+    FemTable fem(s);
+    Rings r = rings_of(s, fem, q.geometry);
+    fem.subtable("static");
+    fem.subtable("dynamic");
+    fem.finish();
+    return r;
+}
+
 } // namespace
+
+double PressurizedCrack::infinite_plate_K_over_p() const {
+    return 2 * std::sqrt(a / std::numbers::pi) * std::asin(b / a);
+}
+
+PressurizedStaticSetup pressurized_static_setup(const Scene& s) {
+    const Quarter q = quarter_of(s);
+    PressurizedStaticSetup out;
+    out.crack = q.crack;
+    StaticProblem& p = out.setup.problem;
+    p.name = s.info.name;
+    p.geometry = q.geometry;
+    p.material = material_of(s);
+    p.tractions = q.tractions;
+    p.dirichlet = q.dirichlet;
+    p.sigma_nominal = q.crack.pressure;
+    if (p.sigma_nominal == 0) scene_fail(s, "load[0].value", "the pressure is zero");
+    p.rings = pressurized_rings(s, q);
+    out.setup.options = pressurized_static_options(s, q, out.setup.write_fields);
+    pressurized_dynamic_options(s, q); // the other program's table must be valid too
+    return out;
+}
+
+PressurizedDynamicSetup pressurized_dynamic_setup(const Scene& s) {
+    const Quarter q = quarter_of(s);
+    PressurizedDynamicSetup out;
+    out.crack = q.crack;
+    DynamicProblem& p = out.setup.problem;
+    p.name = s.info.name;
+    p.geometry = q.geometry;
+    p.material = material_of(s);
+    p.tractions = q.tractions;
+    p.dirichlet = q.dirichlet;
+    p.rings = pressurized_rings(s, q);
+    bool unused = true;
+    pressurized_static_options(s, q, unused); // the other program's table must be valid too
+    RampOptions r = pressurized_dynamic_options(s, q);
+    out.setup.options = r.options;
+    out.setup.write_fields = r.write_fields;
+    out.setup.K_f = s.material.K_f;
+    out.setup.G_c = s.material.G_c;
+    out.ramp_times = r.ramp_times;
+    out.window_factor = r.window_factor;
+    return out;
+}
+
+DynamicProblem unit_rate_ramp(const DynamicProblem& problem) {
+    DynamicProblem p = problem;
+    for (auto& t : p.tractions) {
+        t.value = 1.0;
+        t.profile = [](double time) { return std::max(time, 0.0); };
+    }
+    for (auto& d : p.dirichlet)
+        if (d.kind == DirichletLoad::Kind::Velocity)
+            throw std::invalid_argument("unit_rate_ramp: velocity loads are not supported");
+    return p;
+}
 
 StaticSetup static_setup(const Scene& s) {
     FemTable fem(s);
@@ -327,7 +578,7 @@ StaticSetup static_setup(const Scene& s) {
     StaticOptions& o = out.options;
     const double a = p.geometry.crack_length;
     o.degree = static_cast<unsigned>(fem.integer("degree", 2, 1, 4));
-    o.coarse_cell = fem.number("coarse_cell", a / 4, 0, std::min(p.geometry.Lx, p.geometry.Ly));
+    o.coarse.h = fem.number("coarse_cell", a / 4, 0, std::min(p.geometry.Lx, p.geometry.Ly));
     const std::vector<long> levels = fem.integers("levels", {0, 1, 2, 3}, 0, 8);
     for (std::size_t i = 1; i < levels.size(); ++i)
         if (levels[i] <= levels[i - 1]) fem.fail("levels", "expected strictly increasing levels");
@@ -385,6 +636,8 @@ DynamicSetup dynamic_setup(const Scene& s) {
     o.field_interval = fem.number("field_interval", 0, 0, o.end_time, false);
     out.write_fields = fem.boolean("write_fields", true);
     fem.finish();
+    out.K_f = s.material.K_f;
+    out.G_c = s.material.G_c;
     return out;
 }
 

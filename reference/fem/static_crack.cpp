@@ -95,7 +95,10 @@ StaticCrackSolver::StaticCrackSolver(const StaticProblem& problem, const StaticO
 // The coarse grid puts lines through the crack plane and the tip; the global level refines it
 // uniformly, then the tip cycles grade it toward the tip.
 void StaticCrackSolver::make_grid(unsigned level) {
-    make_slit_rectangle(triangulation, problem.geometry, options.coarse_cell);
+    std::vector<double> xb, yb;
+    load_breaks(problem.geometry, problem.tractions, problem.dirichlet, xb, yb);
+    make_slit_rectangle(triangulation, problem.geometry,
+                        grid_lines(problem.geometry, options.coarse, xb, yb));
     triangulation.refine_global(level);
     const Point2 tip = problem.geometry.tip();
     refine_towards(triangulation, Point<2>(tip[0], tip[1]), options.tip_refinements,
@@ -215,8 +218,9 @@ StaticLevelResult StaticCrackSolver::postprocess(unsigned level) {
     }
 
     const Point2 tip = problem.geometry.tip();
-    const InteractionIntegral integral(dof_handler, problem.material, Point<2>(tip[0], tip[1]),
-                                       Tensor<1, 2>({1.0, 0.0}), problem.rings, false);
+    const InteractionIntegral integral(
+        dof_handler, problem.material, Point<2>(tip[0], tip[1]), Tensor<1, 2>({1.0, 0.0}),
+        problem.rings, integral_options(problem.geometry, problem.tractions, false));
     r.rings = integral.evaluate(solution);
     double lo = r.rings.front().K_I, hi = lo, sum = 0, sum2 = 0;
     for (const auto& ring : r.rings) {

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace perisif::fem {
 namespace {
 
@@ -57,6 +59,111 @@ TEST(FemScene, KalthoffSceneGivesTheHalfModelOfCasesMd) {
     EXPECT_EQ(s.problem.dirichlet.front().component, 1);
     EXPECT_EQ(s.problem.rings.sides,
               (std::vector<double>{3.75e-3, 7.5e-3, 15e-3})); // paper Fig. 11
+}
+
+TEST(FemScene, KalthoffImpactSceneGivesTheVelocityLoadAndTheToughness) {
+    // cases.md §2: the crack-path scene imposes 16.5 m/s on x = 0 below the notch, sustained;
+    // K_f = sqrt(E' G_c) of the scene's G_c = 2.2e4 J/m² (plane strain).
+    const DynamicSetup s = dynamic_setup(scene("kalthoff_winkler_impact.toml"));
+    EXPECT_TRUE(s.problem.tractions.empty());
+    ASSERT_EQ(s.problem.dirichlet.size(), 2u);
+    const DirichletLoad& v = s.problem.dirichlet[1];
+    EXPECT_EQ(v.kind, DirichletLoad::Kind::Velocity);
+    EXPECT_EQ(v.component, 0);
+    EXPECT_DOUBLE_EQ(v.value, 16.5);
+    EXPECT_DOUBLE_EQ(v.profile(0.0), 1.0);
+    EXPECT_DOUBLE_EQ(v.profile(50e-6), 1.0);
+    EXPECT_TRUE(v.region.contains({0.0, 0.02}, 0));
+    EXPECT_FALSE(v.region.contains({0.0, 0.03}, 0));
+    const double E_prime = 190e9 / (1 - 0.3 * 0.3);
+    EXPECT_NEAR(s.K_f, std::sqrt(E_prime * 2.2e4), 1e-9 * s.K_f);
+    EXPECT_EQ(s.problem.rings.sides, (std::vector<double>{3.75e-3, 7.5e-3, 15e-3}));
+}
+
+TEST(FemScene, PressurizedSceneGivesTheQuarterModel) {
+    // cases.md §3: 30 m box, crack 13.5 < x < 16.5 m at y = 15 m, pressure 10 MPa on both faces
+    // over |x − 15| < 0.75 m. The quarter: x >= 15, y >= 15, the crack face on the bottom edge
+    // up to the tip at x = 16.5, u_x = 0 on x = 15, u_y = 0 on the ligament.
+    const PressurizedStaticSetup ps = pressurized_static_setup(scene("pressurized_crack.toml"));
+    const StaticProblem& p = ps.setup.problem;
+    const SlitRectangle& g = p.geometry;
+    EXPECT_TRUE(g.mirrored);
+    EXPECT_DOUBLE_EQ(g.x0, 15.0);
+    EXPECT_DOUBLE_EQ(g.y0, 15.0);
+    EXPECT_DOUBLE_EQ(g.Lx, 15.0);
+    EXPECT_DOUBLE_EQ(g.Ly, 15.0);
+    EXPECT_DOUBLE_EQ(g.crack_y, 15.0);
+    EXPECT_DOUBLE_EQ(g.tip()[0], 16.5);
+    EXPECT_DOUBLE_EQ(ps.crack.a, 1.5);
+    EXPECT_DOUBLE_EQ(ps.crack.b, 0.75);
+    EXPECT_DOUBLE_EQ(ps.crack.pressure, 10e6);
+    EXPECT_DOUBLE_EQ(ps.crack.K_f, 1.26e6);
+    // Tada's infinite-plate value for a = 1.5 m, b = 0.75 m: 2 sqrt(a/π) arcsin(1/2) = 0.7236.
+    EXPECT_NEAR(ps.crack.infinite_plate_K_over_p(), 0.7236013, 1e-7);
+    ASSERT_EQ(p.tractions.size(), 1u);
+    const TractionLoad& t = p.tractions.front();
+    EXPECT_EQ(t.surface, TractionLoad::Surface::CrackUpper);
+    EXPECT_EQ(t.component, 1);
+    EXPECT_DOUBLE_EQ(t.value, 10e6); // +p e_y on the upper face: pushes the faces apart
+    EXPECT_TRUE(t.region.contains({15.7, 15.0}, 1e-9));
+    EXPECT_FALSE(t.region.contains({15.8, 15.0}, 1e-9));
+    EXPECT_DOUBLE_EQ(t.profile(5e-3), 0.5); // the scene's ramp_hold, t0 = 10 ms
+    ASSERT_EQ(p.dirichlet.size(), 2u);
+    EXPECT_EQ(p.dirichlet[0].component, 0); // x = 15
+    EXPECT_TRUE(p.dirichlet[0].region.contains({15.0, 20.0}, 1e-9));
+    EXPECT_FALSE(p.dirichlet[0].region.contains({15.1, 20.0}, 1e-9));
+    EXPECT_EQ(p.dirichlet[1].component, 1); // the ligament only
+    EXPECT_TRUE(p.dirichlet[1].region.contains({20.0, 15.0}, 1e-9));
+    EXPECT_FALSE(p.dirichlet[1].region.contains({16.0, 15.0}, 1e-9));
+    EXPECT_EQ(p.rings.sides, (std::vector<double>{0.45, 0.75, 1.5}));
+
+    const PressurizedDynamicSetup pd = pressurized_dynamic_setup(scene("pressurized_crack.toml"));
+    EXPECT_EQ(pd.ramp_times.size(), 8u);
+    EXPECT_DOUBLE_EQ(pd.ramp_times.back(), 1e-3);
+    EXPECT_TRUE(pd.setup.options.graded.graded());
+    const DynamicProblem unit = unit_rate_ramp(pd.setup.problem);
+    EXPECT_DOUBLE_EQ(unit.tractions.front().value * unit.tractions.front().profile(2e-3), 2e-3);
+}
+
+TEST(FemScene, PressurizedSceneRejectsWhatTheQuarterModelCannotRepresent) {
+    // An off-centre crack, a range not centred on the crack, a misspelt key in either program's
+    // table (both programs validate both tables).
+    EXPECT_EQ(error_key([] {
+                  pressurized_static_setup(scene("pressurized_crack.toml",
+                                                 {{"geometry.notch[0].start", "[13.0, 15.0]"}}));
+              }),
+              "geometry.notch[0]");
+    EXPECT_EQ(error_key([] {
+                  pressurized_static_setup(
+                      scene("pressurized_crack.toml", {{"set[0].range", "[0.5, 2.25]"}}));
+              }),
+              "set[0].range");
+    EXPECT_EQ(error_key([] {
+                  pressurized_static_setup(
+                      scene("pressurized_crack.toml", {{"fem.dynamic.levelz", "[0]"}}));
+              }),
+              "fem.dynamic.levelz");
+    EXPECT_EQ(error_key([] {
+                  pressurized_dynamic_setup(
+                      scene("pressurized_crack.toml", {{"fem.static.h_tip", "-1.0"}}));
+              }),
+              "fem.static.h_tip");
+    EXPECT_EQ(error_key([] {
+                  pressurized_dynamic_setup(
+                      scene("pressurized_crack.toml", {{"fem.dynamic.ramp_times", "[1.0001e-3]"}}));
+              }),
+              "fem.dynamic.ramp_times");
+    EXPECT_EQ(error_key([] {
+                  pressurized_dynamic_setup(
+                      scene("pressurized_crack.toml", {{"fem.stattic", "{ levels = [0] }"}}));
+              }),
+              "fem.stattic");
+    // A ring of side 3.2 m around the tip at x = 16.5 m crosses the symmetry line x = 15 m.
+    EXPECT_EQ(error_key([] {
+                  pressurized_static_setup(
+                      scene("pressurized_crack.toml", {{"fem.contours", "[0.75, 3.2]"}}));
+              }),
+              "fem.contours");
 }
 
 TEST(FemScene, BadFemKeysNameTheKey) {
