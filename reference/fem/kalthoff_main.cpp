@@ -64,11 +64,13 @@ json initiation_json(const DynamicSetup& setup, const DynamicResult& result, boo
                         {"theta_deg", in[i].theta * deg},
                         {"K_I", in[i].K_I},
                         {"K_II", in[i].K_II}});
-    json j = {{"runs", runs},
-              {"t_init", in[finest].t},
-              {"theta_deg", in[finest].theta * deg},
-              {"K_I", in[finest].K_I},
-              {"K_II", in[finest].K_II}};
+    double max_K_eq = 0;
+    for (const double k : in[finest].K_eq)
+        max_K_eq = std::max(max_K_eq, k);
+    json j = {
+        {"runs", runs},           {"reached", std::isfinite(in[finest].t)}, {"max_K_eq", max_K_eq},
+        {"t_init", in[finest].t}, {"theta_deg", in[finest].theta * deg},    {"K_I", in[finest].K_I},
+        {"K_II", in[finest].K_II}};
     if (finest > 0) {
         j["t_init_change_from_previous_mesh"] = (in[finest].t - in[finest - 1].t) / in[finest].t;
         j["theta_change_from_previous_mesh_deg"] = (in[finest].theta - in[finest - 1].theta) * deg;
@@ -198,10 +200,16 @@ json kalthoff_json(const DynamicSetup& setup, const DynamicResult& result) {
         json clipped = initiation_json(setup, result, true);
         clipped["criterion"] = "as initiation, with K_I replaced by max(K_I, 0)";
         j["initiation_with_contact"] = clipped;
-        std::printf("LEFM initiation (maximum hoop stress, K_f = %.4e Pa m^0.5): t = %.4g us, "
-                    "kink %.2f deg (K_I clipped at 0: %.4g us, %.2f deg)\n",
-                    setup.K_f, init["t_init"].get<double>() * 1e6, init["theta_deg"].get<double>(),
-                    clipped["t_init"].get<double>() * 1e6, clipped["theta_deg"].get<double>());
+        if (init["reached"].get<bool>())
+            std::printf("LEFM initiation (maximum hoop stress, K_f = %.4e Pa m^0.5): t = %.4g us, "
+                        "kink %.2f deg (K_I clipped at 0: %.4g us, %.2f deg)\n",
+                        setup.K_f, init["t_init"].get<double>() * 1e6,
+                        init["theta_deg"].get<double>(), clipped["t_init"].get<double>() * 1e6,
+                        clipped["theta_deg"].get<double>());
+        else
+            std::printf("LEFM initiation: K_eq stays below K_f = %.4e Pa m^0.5 up to %.4g us "
+                        "(largest K_eq %.4e)\n",
+                        setup.K_f, o.end_time * 1e6, init["max_K_eq"].get<double>());
     }
     j["wall_time_solve_s"] = result.seconds;
     for (std::size_t k = 0; k < result.report_times.size(); ++k)

@@ -16,7 +16,8 @@ target_compile_definitions(test_fem_unit PRIVATE ${fem_programs})
 add_dependencies(test_fem_unit ${fem_program_targets})
 
 perisif_add_test(NAME test_fem_verification LABELS verification
-                 SOURCES test_edge_crack.cpp test_kalthoff.cpp test_pressurized_box.cpp
+                 SOURCES test_edge_crack.cpp test_kalthoff.cpp test_kalthoff_impact.cpp
+                         test_pressurized_box.cpp
                  LIBS perisif_fem TIMEOUT 300)
 
 perisif_add_test(NAME test_fem_campaign LABELS campaign SOURCES test_fem_campaign.cpp

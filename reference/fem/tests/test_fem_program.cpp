@@ -88,6 +88,11 @@ TEST(FemProgram, WritesResultHistoryAndSkipsAnUnchangedScene) {
     }
     EXPECT_TRUE(fs::exists(out / "scene.resolved.toml"));
     EXPECT_FALSE(fs::exists(out / "scene.toml"));
+    // Written as <out>.partial-<pid> and renamed: nothing of the partial directory is left.
+    for (const auto& e : fs::directory_iterator(out.parent_path()))
+        EXPECT_EQ(e.path().filename().string().find(out.filename().string() + ".partial-"),
+                  std::string::npos)
+            << e.path();
     const auto j = read_json(out / "result.json");
     EXPECT_EQ(j.at("status"), "completed");
     EXPECT_EQ(j.at("results_format"), results_format);
