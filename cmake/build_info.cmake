@@ -6,11 +6,12 @@
 # CMAKE_CXX_COMPILER_ID, CMAKE_CXX_COMPILER_VERSION, CMAKE_SOURCE_DIR, PERISIF_FLAGS passed through.
 #
 # The results fingerprint: SHA-256 over the content of every source that can change a result
-# (solver/ and reference/ outside their tests/, cmake/, every CMakeLists.txt, the presets), the
-# compiler, the build type and the compile flags (with -march=native, the build machine's CPU
-# model too). A campaign reuses a run only when the run was written by a build of the same
-# fingerprint, so any edit of the solver or a reference, committed or not, reruns it; an edit of
-# a check, a scene comment or the report does not.
+# (solver/ and reference/ outside their tests/ and their Markdown documents, cmake/, every
+# CMakeLists.txt, the presets), the compiler, the build type and the compile flags (with
+# -march=native, the build machine's CPU model too). A campaign reuses a run only when the run
+# was written by a build of the same fingerprint, so any edit of the solver or a reference,
+# committed or not, reruns it; an edit of a check, a scene comment, a document or the report does
+# not.
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${SRC}
                 OUTPUT_VARIABLE PERISIF_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
 execute_process(COMMAND git status --porcelain --untracked-files=no WORKING_DIRECTORY ${SRC}
@@ -24,6 +25,7 @@ file(GLOB_RECURSE PERISIF_RESULT_SOURCES RELATIVE ${SRC}
      ${SRC}/solver/* ${SRC}/reference/* ${SRC}/cmake/* ${SRC}/CMakeLists.txt
      ${SRC}/*/CMakeLists.txt ${SRC}/CMakePresets.json)
 list(FILTER PERISIF_RESULT_SOURCES EXCLUDE REGEX "(^|/)tests/")
+list(FILTER PERISIF_RESULT_SOURCES EXCLUDE REGEX "\\.md$") # documents (README.md) change no result
 list(SORT PERISIF_RESULT_SOURCES)
 set(PERISIF_FINGERPRINT_INPUT "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION} ${CMAKE_BUILD_TYPE} ${PERISIF_FLAGS}\n")
 if(PERISIF_FLAGS MATCHES "native" AND EXISTS /proc/cpuinfo)
