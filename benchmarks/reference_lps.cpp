@@ -146,6 +146,7 @@ Reference make_reference(const perisif::Scene& sc) {
         refuse("exact or isotropic partial volumes (set partial_volume = \"lammps\")");
     if (mat.position_aware || mat.position_aware_deviatoric)
         refuse("the position-aware dilatation or deviatoric part");
+    if (mat.linear_kinematics) refuse("linear kinematics (the reference is peri/lps' nonlinear stretch)");
     if (!sc.solver.dt) refuse("a computed time step (give solver.dt)");
     Reference r;
     r.D = d.dimension;

@@ -64,13 +64,13 @@ BondSums bond_pass(const Model& m, std::size_t i) {
         const Offset& o = m.stencil.offsets[k];
         std::size_t j = 0;
         partner(m.lat, i, o, j); // an intact bond always has its partner
-        // y-vector rounded as the kernel does (ξ + u_j − u_i, left to right): e = y − |ξ|
-        // amplifies any other rounding by |ξ|/e.
-        const double yv[3] = {o.xi[0] + m.u[0][j] - m.u[0][i], o.xi[1] + m.u[1][j] - m.u[1][i],
-                              o.xi[2] + m.u[2][j] - m.u[2][i]};
+        // The kernel's bond state (ξ + (u_j − u_i): e = y − |ξ| amplifies any other rounding
+        // by |ξ|/e), or its linear-kinematics form.
+        const lps::BondState bs = lps::bond_state(m, o, i, j);
+        const double* yv = bs.yv;
         const double eta[2] = {m.u[0][j] - m.u[0][i], m.u[1][j] - m.u[1][i]};
-        const double y = std::sqrt(yv[0] * yv[0] + yv[1] * yv[1] + yv[2] * yv[2]);
-        const double e = y - o.length, ed = e - th * o.length * inv_d;
+        const double y = bs.y;
+        const double e = bs.e, ed = e - th * o.length * inv_d;
         const double cdev = lps::deviatoric_coefficient(m, i, o);
         const double t = o.omega * (lps::dilatational_coefficient(m, i, o) * o.length + cdev * ed);
         const double st = t * o.beta * V / y;

@@ -4,11 +4,16 @@
 //   f_i += (t_ij + t_ji) (ξ + η)/y · β V.
 #include "lps/kernel.hpp"
 
+#include <algorithm>
 #include <array>
-
 #include <cmath>
 
 #include <omp.h>
+
+#if defined(__AVX512F__) && defined(__AVX512BW__) && defined(__AVX512VL__) && defined(__AVX512DQ__)
+#define PERISIF_LPS_SIMD 1
+#include <immintrin.h>
+#endif
 
 namespace perisif::lps {
 namespace {
@@ -149,7 +154,7 @@ struct PositionAwareSums {
 /// The dilatation loop over one span for one offset; with Fracture, bonds past the critical
 /// stretch break first. Branch-free so that g++ vectorises it (bond bytes become 0/1 factors).
 /// Every sum of the position-aware forms comes from the same stretch, one sqrt per bond.
-template <int D, bool Fracture, Form F>
+template <int D, bool Fracture, Form F, bool Linear = false>
 static inline long dilatation_span(const Offset& o, std::size_t i0, std::size_t i1,
                                    std::ptrdiff_t sh, double w, const double* __restrict ux,
                                    const double* __restrict uy, const double* __restrict uz,
@@ -157,7 +162,9 @@ static inline long dilatation_span(const Offset& o, std::size_t i0, std::size_t 
                                    double* __restrict th, const PositionAwareSums& pa) {
     static_assert(F != Form::PositionAwareDeviatoric || D == 2,
                   "the position-aware deviatoric part is 2D");
+    static_assert(!Linear || F == Form::Lps, "linear kinematics: the LPS form only");
     const double xi0 = o.xi[0], xi1 = o.xi[1], xi2 = o.xi[2], x = o.length, x2 = x * x;
+    const double n0 = xi0 / x, n1 = xi1 / x, n2 = xi2 / x;
     const auto q = tensor_weights(o);
     const auto b = deviatoric_basis(o);
     const double wq0 = w * q[0], wq1 = w * q[1], wq2 = w * q[2], wq3 = w * q[3], wq4 = w * q[4],
@@ -173,21 +180,21 @@ static inline long dilatation_span(const Offset& o, std::size_t i0, std::size_t 
     long broken = 0;
     for (std::size_t i = i0; i < i1; ++i) {
         const std::size_t j = std::size_t(std::ptrdiff_t(i) + sh);
-        const double yx = xi0 + ux[j] - ux[i];
-        const double yy = xi1 + uy[j] - uy[i];
-        const double yz = D == 3 ? xi2 + uz[j] - uz[i] : 0.0;
+        const double ex = ux[j] - ux[i], ey = uy[j] - uy[i], ez = D == 3 ? uz[j] - uz[i] : 0.0;
+        const double yx = xi0 + ex, yy = xi1 + ey, yz = xi2 + ez;
         const double y2 = yx * yx + yy * yy + (D == 3 ? yz * yz : 0.0);
+        const double el = n0 * ex + n1 * ey + (D == 3 ? n2 * ez : 0.0); // linear: ξ·η/|ξ|
         uint8_t alive = bk[i];
         if constexpr (Fracture) {
-            // Both ends see the same y² bit for bit (ξ and η flip sign exactly), and the
-            // threshold uses min(s0_i, s0_j): the pair breaks on both sides at once.
+            // Both ends see the same y² (and ξ·η) bit for bit (ξ and η flip sign exactly), and
+            // the threshold uses min(s0_i, s0_j): the pair breaks on both sides at once.
             const double sc = std::min(s0[i], s0[j]);
-            const uint8_t keep = y2 <= (1 + sc) * (1 + sc) * x2;
+            const uint8_t keep = Linear ? el <= sc * x : y2 <= (1 + sc) * (1 + sc) * x2;
             broken += alive & (keep ^ 1);
             alive &= keep;
             bk[i] = alive;
         }
-        const double e = std::sqrt(y2) - x, a = double(alive);
+        const double e = Linear ? el : std::sqrt(y2) - x, a = double(alive);
         th[i] += a * (w * e);
         if constexpr (F != Form::Lps) {
             T0[i] += a * (wq0 * e);
@@ -208,14 +215,16 @@ static inline long dilatation_span(const Offset& o, std::size_t i0, std::size_t 
 }
 
 template <int D, bool Fracture>
-static inline long dilatation_span_as(Form f, const Offset& o, std::size_t i0, std::size_t i1,
-                                      std::ptrdiff_t sh, double w, const double* ux,
+static inline long dilatation_span_as(Form f, bool linear, const Offset& o, std::size_t i0,
+                                      std::size_t i1, std::ptrdiff_t sh, double w, const double* ux,
                                       const double* uy, const double* uz, const double* s0,
                                       uint8_t* bk, double* th, const PositionAwareSums& pa) {
     switch (f) {
     case Form::Lps:
-        return dilatation_span<D, Fracture, Form::Lps>(o, i0, i1, sh, w, ux, uy, uz, s0, bk, th,
-                                                       pa);
+        return linear ? dilatation_span<D, Fracture, Form::Lps, true>(o, i0, i1, sh, w, ux, uy, uz,
+                                                                      s0, bk, th, pa)
+                      : dilatation_span<D, Fracture, Form::Lps>(o, i0, i1, sh, w, ux, uy, uz, s0,
+                                                                bk, th, pa);
     case Form::PositionAware:
         return dilatation_span<D, Fracture, Form::PositionAware>(o, i0, i1, sh, w, ux, uy, uz, s0,
                                                                  bk, th, pa);
@@ -227,6 +236,260 @@ static inline long dilatation_span_as(Form f, const Offset& o, std::size_t i0, s
     }
 }
 
+// --------------------------------------------------------------------------- the LPS fast path
+//
+// The LPS form (no position-aware terms) has its own pair of loops, written with AVX-512
+// intrinsics where the compiler targets AVX-512 (F, BW, VL, DQ: Intel since Skylake-SP, AMD
+// since Zen 4); elsewhere the span loops above serve every form. Three differences from those:
+//  * the offsets run innermost: 8 particles of a row (one vector) visit every stencil offset in
+//    stencil order with their sums (θ, or f) held in registers, so the per-offset load and
+//    store of the sums goes away; partners are unaligned loads at i + shift, no gathers;
+//  * 1/|ξ+η| comes from the approximate reciprocal square root (rsqrt14, relative error
+//    < 2⁻¹⁴) corrected by the cubic (1 − ε)^(−½) ≈ 1 + ε/2 + 3ε²/8 + 5ε³/16 with
+//    ε = 1 − y² r₀²: the truncation error is below 35ε⁴/128 < 2⁻⁵⁴, so r is within about
+//    one ulp of the correctly rounded value, without the divider (one sqrt and one division per
+//    bond were the throughput limit of the span loops);
+//  * the extension is e = y² r − |ξ| in one rounding (a fused multiply–add): the same
+//    precision as √(y²) − |ξ|, and the force factor t/y = t r needs no division.
+// Dead bonds (and the lanes past the row end) are masked: their loads are suppressed and
+// their sums untouched, so no value of a missing partner is ever read. Each particle's
+// arithmetic and summation order depend neither on the thread count nor on the partition.
+#ifdef PERISIF_LPS_SIMD
+// g++ 12 flags the intrinsics' own _mm512_undefined_pd() placeholders (a known false positive).
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
+/// The offsets whose partner row exists for one row of particles, with what the loops read.
+struct RowOffset {
+    uint8_t* bond; ///< the offset's bond states for this row's first particle
+    std::ptrdiff_t shift;
+    double xi[3]; ///< ξ (linear kinematics: ξ/|ξ|)
+    double x;     ///< |ξ|
+    double w;     ///< dilatation: ω |ξ| β V; force: ω β V
+};
+/// Offsets are taken in batches of this many (the sums go through memory between batches,
+/// which rounds nothing: the order of the additions is unchanged).
+constexpr int kRowBatch = 256;
+
+/// Fills out[] with the offsets k0 ≤ k < k1 whose partner row of row (iy, iz) exists, in
+/// stencil order; `dil` selects the dilatation weight. Returns how many.
+template <bool Linear>
+inline int row_offsets(Model& m, int k0, int k1, int iy, int iz, std::size_t row, bool dil,
+                       RowOffset* out) {
+    const Lattice& lat = m.lat;
+    const std::size_t N = m.size();
+    const double V = lat.volume;
+    int n = 0;
+    for (int k = k0; k < k1; ++k) {
+        const Offset& o = m.stencil.offsets[k];
+        RowSpan s;
+        if (!row_span(lat, o, iy, iz, s)) continue;
+        RowOffset& r = out[n++];
+        r.bond = m.bond.data() + std::size_t(k) * N + row;
+        r.shift = s.shift;
+        for (int a = 0; a < 3; ++a)
+            r.xi[a] = Linear ? o.xi[a] / o.length : o.xi[a];
+        r.x = o.length;
+        r.w = dil ? o.omega * o.length * o.beta * V : o.omega * o.beta * V;
+    }
+    return n;
+}
+
+/// The lanes of a row's chunk that hold particles of the row.
+inline __mmask8 lane_mask(int left) {
+    return left >= 8 ? __mmask8(0xFF) : __mmask8((1u << left) - 1);
+}
+
+/// The intact bonds of the chunk's lanes for one offset (bytes ≠ 0).
+inline __mmask8 alive_mask(const uint8_t* b, __mmask8 lanes) {
+    const __m128i v = _mm_maskz_loadu_epi8(__mmask16(lanes), b);
+    return __mmask8(_mm_test_epi8_mask(v, v));
+}
+
+/// 1/√y2 to about one ulp (see the section comment).
+inline __m512d rsqrt_full(__m512d y2) {
+    const __m512d r0 = _mm512_rsqrt14_pd(y2);
+    const __m512d eps = _mm512_fnmadd_pd(_mm512_mul_pd(y2, r0), r0, _mm512_set1_pd(1.0));
+    __m512d p = _mm512_fmadd_pd(eps, _mm512_set1_pd(5.0 / 16.0), _mm512_set1_pd(3.0 / 8.0));
+    p = _mm512_fmadd_pd(p, eps, _mm512_set1_pd(0.5));
+    return _mm512_fmadd_pd(_mm512_mul_pd(r0, eps), p, r0);
+}
+
+/// The chunk's displacement differences η = u_j − u_i (masked loads) and y = ξ + η.
+template <int D>
+struct BondVectors {
+    __m512d eta[3], y[3];
+};
+template <int D>
+inline BondVectors<D> bond_vectors(const RowOffset& ro, __mmask8 alive, const double* const* u,
+                                   std::size_t i, const __m512d* ui) {
+    BondVectors<D> b;
+    for (int a = 0; a < D; ++a) {
+        const __m512d uj = _mm512_maskz_loadu_pd(alive, u[a] + std::ptrdiff_t(i) + ro.shift);
+        b.eta[a] = _mm512_sub_pd(uj, ui[a]);
+        b.y[a] = _mm512_add_pd(_mm512_set1_pd(ro.xi[a]), b.eta[a]);
+    }
+    return b;
+}
+
+/// The bond extension e (and, nonlinear, r = 1/|ξ + η|): nonlinear e = |ξ + η| − |ξ|, linear
+/// e = ξ·η/|ξ| (ro.xi holds ξ/|ξ| then).
+template <int D, bool Linear>
+inline __m512d extension(const RowOffset& ro, const BondVectors<D>& b, __m512d& r) {
+    if constexpr (Linear) {
+        __m512d e = _mm512_mul_pd(_mm512_set1_pd(ro.xi[0]), b.eta[0]);
+        for (int a = 1; a < D; ++a)
+            e = _mm512_fmadd_pd(_mm512_set1_pd(ro.xi[a]), b.eta[a], e);
+        return e;
+    } else {
+        __m512d y2 = _mm512_mul_pd(b.y[0], b.y[0]);
+        for (int a = 1; a < D; ++a)
+            y2 = _mm512_fmadd_pd(b.y[a], b.y[a], y2);
+        r = rsqrt_full(y2);
+        return _mm512_fmsub_pd(y2, r, _mm512_set1_pd(ro.x));
+    }
+}
+
+/// The dilatation pass over rows [r0, r1): bonds past the critical stretch break (Fracture),
+/// θ_i = (d/m_i) Σ ω |ξ| e β V over the intact bonds, P_i = θ_i (c_dil/m_i − B_i/d).
+template <int D, bool Fracture, bool Linear>
+long dilatation_rows_simd(Model& m, int r0, int r1) {
+    const Lattice& lat = m.lat;
+    const int K = int(m.stencil.offsets.size());
+    const double* u[3] = {m.u[0].data(), m.u[1].data(), m.u[2].data()};
+    const double* s0 = m.s0.data();
+    double* th = m.theta.data();
+    double* P = m.coef_force.data();
+    const double* mv = m.mvol.data();
+    const double* cdil = m.coef_dil.data();
+    const double* cdev = m.coef_dev.data();
+    const __m512d dnorm = _mm512_set1_pd(m.lps.theta_norm);
+    const __m512d zero = _mm512_setzero_pd();
+    RowOffset ro[kRowBatch];
+    long broken = 0;
+    for (int r = r0; r < r1; ++r) {
+        const int iy = r % lat.ny, iz = r / lat.ny;
+        const std::size_t row = std::size_t(r) * lat.nx;
+        for (int k0 = 0; k0 < K; k0 += kRowBatch) {
+            const int k1 = std::min(K, k0 + kRowBatch);
+            const int n = row_offsets<Linear>(m, k0, k1, iy, iz, row, true, ro);
+            for (int c = 0; c < lat.nx; c += 8) {
+                const std::size_t i = row + c;
+                const __mmask8 lanes = lane_mask(lat.nx - c);
+                __m512d ui[3];
+                for (int a = 0; a < D; ++a)
+                    ui[a] = _mm512_maskz_loadu_pd(lanes, u[a] + i);
+                __m512d s0i = zero;
+                if constexpr (Fracture) s0i = _mm512_maskz_loadu_pd(lanes, s0 + i);
+                __m512d sum = k0 == 0 ? zero : _mm512_maskz_loadu_pd(lanes, th + i);
+                for (int q = 0; q < n; ++q) {
+                    const RowOffset& o = ro[q];
+                    __mmask8 alive = alive_mask(o.bond + c, lanes);
+                    if (!alive) continue;
+                    const BondVectors<D> b = bond_vectors<D>(o, alive, u, i, ui);
+                    __m512d rinv;
+                    const __m512d e = extension<D, Linear>(o, b, rinv);
+                    if constexpr (Fracture) {
+                        // e ≤ s0 |ξ| with s0 = min(s0_i, s0_j): both ends of a pair compute the
+                        // same y² and e bit for bit (ξ and η flip sign exactly), so the pair
+                        // breaks on both sides in the same pass.
+                        const __m512d s0j =
+                            _mm512_maskz_loadu_pd(alive, s0 + std::ptrdiff_t(i) + o.shift);
+                        const __m512d lim =
+                            _mm512_mul_pd(_mm512_min_pd(s0i, s0j), _mm512_set1_pd(o.x));
+                        const __mmask8 gone = _mm512_mask_cmp_pd_mask(alive, e, lim, _CMP_NLE_UQ);
+                        if (gone) {
+                            broken += __builtin_popcount(unsigned(gone));
+                            _mm_mask_storeu_epi8(o.bond + c, __mmask16(gone), _mm_setzero_si128());
+                            alive = __mmask8(alive & ~gone);
+                        }
+                    }
+                    sum = _mm512_mask3_fmadd_pd(_mm512_set1_pd(o.w), e, sum, alive);
+                }
+                if (k1 < K) {
+                    _mm512_mask_storeu_pd(th + i, lanes, sum);
+                    continue;
+                }
+                // θ_i = d Σ / m_i (0 for a particle without a family), P_i = θ_i (c_dil/m_i −
+                // B_i/d).
+                const __m512d mvi = _mm512_maskz_loadu_pd(lanes, mv + i);
+                const __mmask8 has = _mm512_mask_cmp_pd_mask(lanes, mvi, zero, _CMP_GT_OQ);
+                const __m512d t = _mm512_maskz_div_pd(has, _mm512_mul_pd(dnorm, sum), mvi);
+                const __m512d cd = _mm512_maskz_loadu_pd(lanes, cdil + i);
+                const __m512d cv = _mm512_maskz_loadu_pd(lanes, cdev + i);
+                _mm512_mask_storeu_pd(th + i, lanes, t);
+                _mm512_mask_storeu_pd(
+                    P + i, lanes, _mm512_mul_pd(t, _mm512_sub_pd(cd, _mm512_div_pd(cv, dnorm))));
+            }
+        }
+    }
+    return broken;
+}
+
+/// The force pass over rows [r0, r1): f_i = Σ ω β V [(P_i + P_j)|ξ| + (B_i + B_j) e] M over the
+/// intact bonds, M = (ξ + η)/|ξ + η| (linear kinematics: ξ/|ξ|).
+template <int D, bool Linear>
+void force_rows_simd(Model& m, int r0, int r1) {
+    const Lattice& lat = m.lat;
+    const int K = int(m.stencil.offsets.size());
+    const double* u[3] = {m.u[0].data(), m.u[1].data(), m.u[2].data()};
+    const double* P = m.coef_force.data();
+    const double* B = m.coef_dev.data();
+    double* f[3] = {m.f[0].data(), m.f[1].data(), m.f[2].data()};
+    const __m512d zero = _mm512_setzero_pd();
+    RowOffset ro[kRowBatch];
+    for (int r = r0; r < r1; ++r) {
+        const int iy = r % lat.ny, iz = r / lat.ny;
+        const std::size_t row = std::size_t(r) * lat.nx;
+        for (int k0 = 0; k0 < K; k0 += kRowBatch) {
+            const int k1 = std::min(K, k0 + kRowBatch);
+            const int n = row_offsets<Linear>(m, k0, k1, iy, iz, row, false, ro);
+            for (int c = 0; c < lat.nx; c += 8) {
+                const std::size_t i = row + c;
+                const __mmask8 lanes = lane_mask(lat.nx - c);
+                __m512d ui[3], fi[3];
+                for (int a = 0; a < D; ++a) {
+                    ui[a] = _mm512_maskz_loadu_pd(lanes, u[a] + i);
+                    fi[a] = k0 == 0 ? zero : _mm512_maskz_loadu_pd(lanes, f[a] + i);
+                }
+                const __m512d Pi = _mm512_maskz_loadu_pd(lanes, P + i);
+                const __m512d Bi = _mm512_maskz_loadu_pd(lanes, B + i);
+                for (int q = 0; q < n; ++q) {
+                    const RowOffset& o = ro[q];
+                    const __mmask8 alive = alive_mask(o.bond + c, lanes);
+                    if (!alive) continue;
+                    const std::ptrdiff_t j = std::ptrdiff_t(i) + o.shift;
+                    const BondVectors<D> b = bond_vectors<D>(o, alive, u, i, ui);
+                    __m512d rinv;
+                    const __m512d e = extension<D, Linear>(o, b, rinv);
+                    const __m512d Pj = _mm512_maskz_loadu_pd(alive, P + j);
+                    const __m512d Bj = _mm512_maskz_loadu_pd(alive, B + j);
+                    // t_ij + t_ji = ω [(P_i + P_j)|ξ| + (B_i + B_j) e]; times β V / y.
+                    const __m512d t =
+                        _mm512_fmadd_pd(_mm512_add_pd(Bi, Bj), e,
+                                        _mm512_mul_pd(_mm512_add_pd(Pi, Pj), _mm512_set1_pd(o.x)));
+                    if constexpr (Linear) {
+                        const __m512d Fb = _mm512_mul_pd(t, _mm512_set1_pd(o.w));
+                        for (int a = 0; a < D; ++a)
+                            fi[a] =
+                                _mm512_mask3_fmadd_pd(Fb, _mm512_set1_pd(o.xi[a]), fi[a], alive);
+                    } else {
+                        const __m512d Fb =
+                            _mm512_mul_pd(t, _mm512_mul_pd(rinv, _mm512_set1_pd(o.w)));
+                        for (int a = 0; a < D; ++a)
+                            fi[a] = _mm512_mask3_fmadd_pd(Fb, b.y[a], fi[a], alive);
+                    }
+                }
+                for (int a = 0; a < D; ++a)
+                    _mm512_mask_storeu_pd(f[a] + i, lanes, fi[a]);
+                if constexpr (D == 2)
+                    if (k1 == K) _mm512_mask_storeu_pd(f[2] + i, lanes, zero);
+            }
+        }
+    }
+}
+
+#endif // PERISIF_LPS_SIMD
+
 template <int D>
 static long bonds_and_dilatation_d(Model& m) {
     const Lattice& lat = m.lat;
@@ -234,7 +497,24 @@ static long bonds_and_dilatation_d(Model& m) {
     const double V = lat.volume;
     const double dnorm = m.lps.theta_norm;
     long broken = 0;
-    const bool fracture = m.fracture;
+#ifdef PERISIF_LPS_SIMD
+    if (form_of(m) == Form::Lps) {
+        const Blocks bl = blocks(lat);
+        const bool fr = m.fracture, lin = m.linear_kinematics;
+#pragma omp parallel for schedule(static) reduction(+ : broken)
+        for (int blk = 0; blk < bl.count; ++blk) {
+            const int r0 = blk * bl.rows_per_block,
+                      r1 = std::min(rows(lat), r0 + bl.rows_per_block);
+            broken += fr ? (lin ? dilatation_rows_simd<D, true, true>(m, r0, r1)
+                                : dilatation_rows_simd<D, true, false>(m, r0, r1))
+                         : (lin ? dilatation_rows_simd<D, false, true>(m, r0, r1)
+                                : dilatation_rows_simd<D, false, false>(m, r0, r1));
+        }
+        m.bonds_broken += broken;
+        return broken;
+    }
+#endif
+    const bool fracture = m.fracture, linear = m.linear_kinematics;
     const double* ux = m.u[0].data();
     const double* uy = m.u[1].data();
     const double* uz = m.u[2].data();
@@ -269,10 +549,10 @@ static long bonds_and_dilatation_d(Model& m) {
             uint8_t* bk = m.bond.data() + k * N;
             const double w = o.omega * o.length * o.beta * V;
             for_each_span(lat, o, r0, r1, [&](std::size_t i0, std::size_t i1, std::ptrdiff_t sh) {
-                broken += fracture ? dilatation_span_as<D, true>(form, o, i0, i1, sh, w, ux, uy,
-                                                                 uz, s0, bk, th, pa)
-                                   : dilatation_span_as<D, false>(form, o, i0, i1, sh, w, ux, uy,
-                                                                  uz, s0, bk, th, pa);
+                broken += fracture ? dilatation_span_as<D, true>(form, linear, o, i0, i1, sh, w, ux,
+                                                                 uy, uz, s0, bk, th, pa)
+                                   : dilatation_span_as<D, false>(form, linear, o, i0, i1, sh, w,
+                                                                  ux, uy, uz, s0, bk, th, pa);
             });
         }
         const double* mv = m.mvol.data();
@@ -332,7 +612,7 @@ struct ForceInputs {
 ///                   the quadratic form is even in ξ);
 ///   and deviatoric: ω [Σ_c (G_c,i + G_c,j) q_c |ξ| + h_i e_d,i + h_j e_d,j], h_i = Σ_c E_c,i
 ///                   b_c, e_d,i = e − θ_i|ξ|/2 (P and B are not used).
-template <int D, Form F>
+template <int D, Form F, bool Linear = false>
 static inline void force_span(const Offset& o, std::size_t i0, std::size_t i1, std::ptrdiff_t sh,
                               const ForceInputs& in, const uint8_t* __restrict bk,
                               double* __restrict fx, double* __restrict fy, double* __restrict fz) {
@@ -355,16 +635,21 @@ static inline void force_span(const Offset& o, std::size_t i0, std::size_t i1, s
     const double* __restrict th = in.theta;
     const auto q = tensor_weights(o);
     const auto b = deviatoric_basis(o);
+    static_assert(!Linear || F == Form::Lps, "linear kinematics: the LPS form only");
     const double xi0 = o.xi[0], xi1 = o.xi[1], xi2 = o.xi[2], x = o.length, xh = 0.5 * x;
+    const double n0 = xi0 / x, n1 = xi1 / x, n2 = xi2 / x;
     const double wbv = o.omega * o.beta * in.V;
     for (std::size_t i = i0; i < i1; ++i) {
         const std::size_t j = std::size_t(std::ptrdiff_t(i) + sh);
-        const double yx = xi0 + ux[j] - ux[i];
-        const double yy = xi1 + uy[j] - uy[i];
-        const double yz = D == 3 ? xi2 + uz[j] - uz[i] : 0.0;
+        const double ex = ux[j] - ux[i], ey = uy[j] - uy[i], ez = D == 3 ? uz[j] - uz[i] : 0.0;
+        // Linear kinematics: e = ξ·η/|ξ| and the force along ξ/|ξ| (y stands for |ξ| then).
+        const double yx = Linear ? xi0 : xi0 + ex;
+        const double yy = Linear ? xi1 : xi1 + ey;
+        const double yz = Linear ? xi2 : xi2 + ez;
         // max(): a dead bond between coincident particles must give 0, not 0·∞.
-        const double y = std::max(std::sqrt(yx * yx + yy * yy + (D == 3 ? yz * yz : 0.0)), 1e-300);
-        const double e = y - x;
+        const double y =
+            Linear ? x : std::max(std::sqrt(yx * yx + yy * yy + (D == 3 ? yz * yz : 0.0)), 1e-300);
+        const double e = Linear ? n0 * ex + n1 * ey + (D == 3 ? n2 * ez : 0.0) : y - x;
         double t;
         if constexpr (F == Form::Lps) {
             t = (P[i] + P[j]) * x + (cdev[i] + cdev[j]) * e;
@@ -391,6 +676,22 @@ template <int D>
 static void internal_force_d(Model& m) {
     const Lattice& lat = m.lat;
     const std::size_t N = m.size();
+#ifdef PERISIF_LPS_SIMD
+    if (form_of(m) == Form::Lps) {
+        const Blocks bl = blocks(lat);
+        const bool lin = m.linear_kinematics;
+#pragma omp parallel for schedule(static)
+        for (int blk = 0; blk < bl.count; ++blk) {
+            const int r0 = blk * bl.rows_per_block,
+                      r1 = std::min(rows(lat), r0 + bl.rows_per_block);
+            if (lin)
+                force_rows_simd<D, true>(m, r0, r1);
+            else
+                force_rows_simd<D, false>(m, r0, r1);
+        }
+        return;
+    }
+#endif
     ForceInputs in{m.u[0].data(),       m.u[1].data(),     m.u[2].data(),
                    m.coef_force.data(), m.coef_dev.data(), lat.volume,
                    {},                  {},                m.theta.data()};
@@ -401,6 +702,7 @@ static void internal_force_d(Model& m) {
         for (int c = 0; c < 3; ++c)
             in.E[c] = m.pa_E[c].data();
     const Form form = form_of(m);
+    const bool linear = m.linear_kinematics;
     double* fx = m.f[0].data();
     double* fy = m.f[1].data();
     double* fz = m.f[2].data();
@@ -416,7 +718,10 @@ static void internal_force_d(Model& m) {
             for_each_span(lat, o, r0, r1, [&](std::size_t i0, std::size_t i1, std::ptrdiff_t sh) {
                 switch (form) {
                 case Form::Lps:
-                    force_span<D, Form::Lps>(o, i0, i1, sh, in, bk, fx, fy, fz);
+                    if (linear)
+                        force_span<D, Form::Lps, true>(o, i0, i1, sh, in, bk, fx, fy, fz);
+                    else
+                        force_span<D, Form::Lps>(o, i0, i1, sh, in, bk, fx, fy, fz);
                     break;
                 case Form::PositionAware:
                     force_span<D, Form::PositionAware>(o, i0, i1, sh, in, bk, fx, fy, fz);
@@ -439,8 +744,8 @@ void internal_force(Model& m) {
         internal_force_d<2>(m);
 }
 
-/// Walks every intact bond of every particle with its deformed geometry; used by the
-/// (not hot) post-processing passes below. fn(i, offset, y-vector, y, e).
+/// Walks every intact bond of every particle with its deformed geometry (bond_state); used by
+/// the (not hot) post-processing passes below. fn(i, offset, y-vector, y, e).
 template <class Fn>
 static void for_each_bond(const Model& m, Fn&& fn) {
     const Lattice& lat = m.lat;
@@ -458,11 +763,8 @@ static void for_each_bond(const Model& m, Fn&& fn) {
                 if (!bk[ix]) continue;
                 const std::size_t i = row + ix;
                 const std::size_t j = std::size_t(std::ptrdiff_t(i) + s.shift);
-                const double yv[3] = {o.xi[0] + m.u[0][j] - m.u[0][i],
-                                      o.xi[1] + m.u[1][j] - m.u[1][i],
-                                      o.xi[2] + m.u[2][j] - m.u[2][i]};
-                const double y = std::sqrt(yv[0] * yv[0] + yv[1] * yv[1] + yv[2] * yv[2]);
-                fn(i, o, yv, y, y - o.length);
+                const BondState b = bond_state(m, o, i, j);
+                fn(i, o, b.yv, b.y, b.e);
             }
         }
     }

@@ -4,6 +4,7 @@
 // Rows are shared among OpenMP threads; every particle's sum is formed in the same order
 // whatever the thread count, so results do not depend on it.
 #include <array>
+#include <cmath>
 
 #include "lps/model.hpp"
 
@@ -15,6 +16,33 @@ inline std::array<double, 3> deviatoric_basis(const Offset& o) {
     const double x2 = o.xi[0] * o.xi[0], y2 = o.xi[1] * o.xi[1], r4 = (x2 + y2) * (x2 + y2);
     return {1.0, (x2 * x2 - 6 * x2 * y2 + y2 * y2) / r4,
             4 * o.xi[0] * o.xi[1] * (x2 - y2) / r4};
+}
+
+/// One bond's deformed state as the force state sees it (the post-processing passes' form of
+/// the kernel's per-bond maths): η = u_j − u_i and
+///   nonlinear kinematics: yv = ξ + η, y = |yv|, e = y − |ξ|;
+///   linear kinematics:    yv = ξ,     y = |ξ|,  e = (ξ/|ξ|)·η;
+/// the force acts along yv / y.
+struct BondState {
+    double yv[3];
+    double y, e;
+};
+inline BondState bond_state(const Model& m, const Offset& o, std::size_t i, std::size_t j) {
+    const double eta[3] = {m.u[0][j] - m.u[0][i], m.u[1][j] - m.u[1][i], m.u[2][j] - m.u[2][i]};
+    BondState b;
+    if (m.linear_kinematics) {
+        for (int a = 0; a < 3; ++a)
+            b.yv[a] = o.xi[a];
+        b.y = o.length;
+        b.e =
+            o.xi[0] / o.length * eta[0] + o.xi[1] / o.length * eta[1] + o.xi[2] / o.length * eta[2];
+    } else {
+        for (int a = 0; a < 3; ++a)
+            b.yv[a] = o.xi[a] + eta[a];
+        b.y = std::sqrt(b.yv[0] * b.yv[0] + b.yv[1] * b.yv[1] + b.yv[2] * b.yv[2]);
+        b.e = b.y - o.length;
+    }
+    return b;
 }
 
 /// m_i = Σ_j ω x² β V over the intact bonds (physics.md §1); done once, after the notches.

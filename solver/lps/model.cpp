@@ -223,6 +223,9 @@ Model build_model(const Scene& scene) {
             m.coef_dil[i] = m.lps.c_dil / m.mvol[i];
             m.coef_dev[i] = m.surface_factor[i] * m.lps.c_dev / m.mvol[i];
         }
+    m.linear_kinematics = scene.material.linear_kinematics;
+    if (m.linear_kinematics && scene.material.position_aware) // the scene refuses it already
+        throw std::invalid_argument("linear kinematics needs the LPS dilatation");
     m.position_aware = scene.material.position_aware;
     if (m.position_aware) position_aware_tensors(m);
     m.pa_deviatoric = scene.material.position_aware_deviatoric;

@@ -30,6 +30,9 @@ struct Model {
     LpsConstants lps;
     double rho = 0;
     bool plane_strain = true; ///< 2D: plane strain (σ_zz = λθ) or plane stress
+    /// material.kinematics = "linear": the bond extension is e = ξ·η/|ξ| and the force acts
+    /// along ξ (small strain, small rotation); otherwise e = |ξ + η| − |ξ| along ξ + η.
+    bool linear_kinematics = false;
 
     // Per particle.
     std::vector<uint8_t> exists; ///< 0: deleted (on a notch plane) — no bonds, no output

@@ -647,6 +647,11 @@ Scene read(const toml::table& root, const std::string& file,
             s.fail("deviatoric", "deviatoric = \"position_aware\" is 2D only: in 3D the six "
                                  "components of H_i cannot match the fifteen of the deviatoric "
                                  "fourth moment");
+        mat.linear_kinematics =
+            s.choice<bool>("kinematics", "nonlinear", {{"nonlinear", false}, {"linear", true}});
+        if (mat.linear_kinematics && mat.position_aware)
+            s.fail("kinematics", "kinematics = \"linear\" is implemented for the LPS dilatation "
+                                 "only (dilatation = \"lps\")");
         mat.surface_correction =
             s.choice<SurfaceCorrection>("surface_correction", "none",
                                         {{"none", SurfaceCorrection::None},

@@ -75,6 +75,8 @@ struct Material {
     SurfaceCorrection surface_correction = SurfaceCorrection::None;
     bool position_aware = false; ///< dilatation = "position_aware" (docs/solver.md)
     bool position_aware_deviatoric = false; ///< deviatoric = "position_aware" (2D; docs/solver.md)
+    /// kinematics = "linear": bond extension ξ·η/|ξ|, force along ξ (small strain; docs/solver.md)
+    bool linear_kinematics = false;
 };
 
 enum class StretchRule { Paper, BondBased2D, OSB2D, OSB3D, Given };

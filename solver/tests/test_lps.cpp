@@ -516,5 +516,333 @@ TEST(PositionAwareDeviatoric, RefusedWhereItCannotHold) {
         }
 }
 
+// ------------------------------------------------------------- the kernel against the formulas
+
+/// θ, f and the bond states from the formulas (physics.md §1), one particle and one bond at a
+/// time (lps::bond_state, exact sqrt and division): what the kernel's vectorised row loops
+/// (chunks of a row, masked dead bonds and row ends, the corrected reciprocal square root)
+/// must reproduce. Breaks bonds with e > s0 |ξ| (s0 = min of the two ends) first.
+struct PlainLps {
+    Field theta;
+    VecField f;
+    std::vector<uint8_t> bond;
+    long broken = 0;
+};
+PlainLps plain_lps(const Model& m) {
+    const std::size_t N = m.size(), K = m.stencil.offsets.size();
+    const double V = m.lat.volume, d = m.lps.theta_norm;
+    PlainLps r;
+    r.bond = m.bond;
+    r.theta.assign(N, 0.0);
+    for (auto& c : r.f)
+        c.assign(N, 0.0);
+    Field P(N, 0.0);
+    for (std::size_t i = 0; i < N; ++i) {
+        double sum = 0;
+        for (std::size_t k = 0; k < K; ++k) {
+            if (!r.bond[k * N + i]) continue;
+            const Offset& o = m.stencil.offsets[k];
+            std::size_t j = 0;
+            partner(m.lat, i, o, j);
+            const lps::BondState b = lps::bond_state(m, o, i, j);
+            if (m.fracture && !(b.e <= std::min(m.s0[i], m.s0[j]) * o.length)) {
+                r.bond[k * N + i] = 0;
+                ++r.broken;
+                continue;
+            }
+            sum += o.omega * o.length * o.beta * V * b.e;
+        }
+        r.theta[i] = m.mvol[i] > 0 ? d * sum / m.mvol[i] : 0.0;
+        P[i] = r.theta[i] * (m.coef_dil[i] - m.coef_dev[i] / d);
+    }
+    for (std::size_t i = 0; i < N; ++i)
+        for (std::size_t k = 0; k < K; ++k) {
+            if (!r.bond[k * N + i]) continue;
+            const Offset& o = m.stencil.offsets[k];
+            std::size_t j = 0;
+            partner(m.lat, i, o, j);
+            const lps::BondState b = lps::bond_state(m, o, i, j);
+            const double t = (P[i] + P[j]) * o.length + (m.coef_dev[i] + m.coef_dev[j]) * b.e;
+            for (int a = 0; a < 3; ++a)
+                r.f[a][i] += o.omega * o.beta * V * t / b.y * b.yv[a];
+        }
+    return r;
+}
+
+struct KernelCase {
+    const char* name;
+    int dim, nx, ny, nz;
+    bool periodic, linear, fracture;
+};
+
+class KernelAgainstFormulas : public ::testing::TestWithParam<KernelCase> {};
+
+TEST_P(KernelAgainstFormulas, ThetaForcesAndBrokenBonds) {
+    const KernelCase c = GetParam();
+    // Rows whose length is not a multiple of the vector width, a notch (deleted particles and
+    // cut bonds), a surface correction (per-particle B), and random displacements of 2e-3 dx
+    // (with fracture: s0 = 1e-3, so that some bonds break).
+    const std::string notch =
+        c.dim == 2
+            ? "[[geometry.notch]]\nname = \"n\"\nstart = [0.0, 0.0115]\nend = [0.009, 0.0115]\n"
+            : "";
+    const std::string fr =
+        c.fracture ? "[fracture]\nenabled = true\ncritical_stretch = \"given\"\ns0 = 1e-3\n" : "";
+    const std::string mat = std::string("surface_correction = \"volume\"\n") +
+                            (c.linear ? "kinematics = \"linear\"\n" : "");
+    Model m = build_model(test::scene_from(
+        test::block_scene(c.dim, c.nx, c.ny, c.nz, 1e-3, 3.0, notch + fr, mat, c.periodic)));
+    ASSERT_EQ(m.linear_kinematics, c.linear);
+    uint64_t seed = 7;
+    for (std::size_t i = 0; i < m.size(); ++i)
+        for (int d = 0; d < c.dim; ++d) {
+            seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+            m.u[d][i] = 2e-6 * (double(seed >> 11) / double(1ull << 53) - 0.5);
+        }
+    const PlainLps ref = plain_lps(m);
+    const long broken = lps::evaluate(m);
+    if (c.fracture) EXPECT_GT(ref.broken, 0);
+    EXPECT_EQ(broken, ref.broken);
+    EXPECT_EQ(m.bond, ref.bond);
+    double tmax = 0, fmax = 0;
+    for (std::size_t i = 0; i < m.size(); ++i) {
+        tmax = std::max(tmax, std::abs(ref.theta[i]));
+        for (int a = 0; a < 3; ++a)
+            fmax = std::max(fmax, std::abs(ref.f[a][i]));
+    }
+    ASSERT_GT(fmax, 0.0);
+    for (std::size_t i = 0; i < m.size(); ++i) {
+        ASSERT_NEAR(m.theta[i], ref.theta[i], 1e-12 * tmax) << "particle " << i;
+        for (int a = 0; a < 3; ++a)
+            ASSERT_NEAR(m.f[a][i], ref.f[a][i], 1e-11 * fmax) << "particle " << i << " comp " << a;
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Lattices, KernelAgainstFormulas,
+    ::testing::Values(KernelCase{"square_37x23", 2, 37, 23, 1, false, false, false},
+                      KernelCase{"square_37x23_linear", 2, 37, 23, 1, false, true, false},
+                      KernelCase{"square_37x23_fracture", 2, 37, 23, 1, false, false, true},
+                      KernelCase{"square_37x23_linear_fracture", 2, 37, 23, 1, false, true, true},
+                      KernelCase{"slab_13x11x7_periodic", 3, 13, 11, 7, true, false, false},
+                      KernelCase{"slab_13x11x7_periodic_fracture", 3, 13, 11, 7, true, false, true},
+                      KernelCase{"cube_11x9x8", 3, 11, 9, 8, false, false, false},
+                      KernelCase{"cube_11x9x8_linear", 3, 11, 9, 8, false, true, false}),
+    [](const ::testing::TestParamInfo<KernelCase>& p) { return std::string(p.param.name); });
+
+TEST(Kernel, OneAndTwoThreadsAgreeWithFracture) {
+    // Bond breaking, both kinematics, 3D periodic: the bond states, θ and f bit for bit.
+    for (bool linear : {false, true}) {
+        Model a = build_model(test::scene_from(test::block_scene(
+            3, 21, 17, 7, 1e-3, 3.0,
+            "[fracture]\nenabled = true\ncritical_stretch = \"given\"\ns0 = 1e-3\n",
+            linear ? "kinematics = \"linear\"" : "")));
+        uint64_t seed = 3;
+        for (std::size_t i = 0; i < a.size(); ++i)
+            for (int d = 0; d < 3; ++d) {
+                seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+                a.u[d][i] = 2e-6 * (double(seed >> 11) / double(1ull << 53) - 0.5);
+            }
+        Model b = a;
+        omp_set_num_threads(1);
+        const long ba = lps::evaluate(a);
+        omp_set_num_threads(2);
+        const long bb = lps::evaluate(b);
+        EXPECT_GT(ba, 0);
+        EXPECT_EQ(ba, bb);
+        EXPECT_EQ(a.bond, b.bond);
+        for (std::size_t i = 0; i < a.size(); ++i) {
+            ASSERT_EQ(a.theta[i], b.theta[i]);
+            for (int d = 0; d < 3; ++d)
+                ASSERT_EQ(a.f[d][i], b.f[d][i]);
+        }
+    }
+}
+
+// ------------------------------------------------------------- linear kinematics
+
+Model kin_block(int dim, bool linear, const std::string& extra = "") {
+    const int n = dim == 2 ? 24 : 12;
+    return build_model(test::scene_from(test::block_scene(
+        dim, n, n, n, 1e-3, 3.0, "", (linear ? "kinematics = \"linear\"\n" : "") + extra, false)));
+}
+
+/// A smooth, non-homogeneous displacement of amplitude a (m).
+void wavy(Model& m, double a) {
+    for (std::size_t i = 0; i < m.size(); ++i) {
+        const auto x = m.lat.position(i);
+        m.u[0][i] = a * std::sin(300 * x[0] + 100 * x[1] + 50 * x[2]);
+        m.u[1][i] = a * std::cos(200 * x[0] - 150 * x[1]);
+        m.u[2][i] = m.dim() == 3 ? a * std::sin(250 * x[2] + 50 * x[0]) : 0.0;
+    }
+}
+
+TEST(LinearKinematics, ResponseIsExactlyLinear) {
+    // f(u1 + α u2) = f(u1) + α f(u2) and the same for θ, to round-off, at every particle
+    // (surfaces included), at displacements of 1 % strain where the nonlinear stretch is
+    // visibly not linear.
+    for (int dim : {2, 3}) {
+        for (bool linear : {true, false}) {
+            Model m1 = kin_block(dim, linear), m2 = m1, m12 = m1;
+            wavy(m1, 1e-5);
+            for (std::size_t i = 0; i < m2.size(); ++i) {
+                const auto x = m2.lat.position(i);
+                m2.u[0][i] = 2e-5 * std::cos(170 * x[1] + 60 * x[2]);
+                m2.u[1][i] = 1e-5 * std::sin(220 * x[0] + 90 * x[1]);
+                m2.u[2][i] = dim == 3 ? 1e-5 * std::cos(130 * x[0] + 210 * x[2]) : 0.0;
+            }
+            const double alpha = 0.37;
+            for (int a = 0; a < 3; ++a)
+                for (std::size_t i = 0; i < m12.size(); ++i)
+                    m12.u[a][i] = m1.u[a][i] + alpha * m2.u[a][i];
+            for (Model* m : {&m1, &m2, &m12})
+                lps::evaluate(*m);
+            double fmax = 0, tmax = 0, worst_f = 0, worst_t = 0;
+            for (std::size_t i = 0; i < m1.size(); ++i) {
+                tmax = std::max(tmax, std::abs(m12.theta[i]));
+                worst_t =
+                    std::max(worst_t, std::abs(m12.theta[i] - m1.theta[i] - alpha * m2.theta[i]));
+                for (int a = 0; a < dim; ++a) {
+                    fmax = std::max(fmax, std::abs(m12.f[a][i]));
+                    worst_f =
+                        std::max(worst_f, std::abs(m12.f[a][i] - m1.f[a][i] - alpha * m2.f[a][i]));
+                }
+            }
+            std::printf("%dD %s: superposition error θ %.2e, f %.2e (relative to the largest)\n",
+                        dim, linear ? "linear" : "nonlinear", worst_t / tmax, worst_f / fmax);
+            if (linear) {
+                EXPECT_LT(worst_t, 1e-12 * tmax) << dim << "D";
+                EXPECT_LT(worst_f, 1e-11 * fmax) << dim << "D";
+            } else { // what the option changes: the nonlinear stretch is not additive
+                EXPECT_GT(worst_f, 1e-4 * fmax) << dim << "D";
+            }
+        }
+    }
+}
+
+TEST(LinearKinematics, InfinitesimalRotationIsStressFree) {
+    // u = W x + c with W antisymmetric: ξ·Wξ = 0, so e = 0 on every bond and θ = 0, f = 0
+    // everywhere to round-off (the linear theory's rigid motions); the nonlinear stretch sees
+    // the bonds lengthen by O(|W|²) and pushes back.
+    for (int dim : {2, 3}) {
+        for (bool linear : {true, false}) {
+            Model m = kin_block(dim, linear);
+            const double w[3] = {2e-3, -1e-3, 3e-3}; // rotation vector (2D: w_z only)
+            for (std::size_t i = 0; i < m.size(); ++i) {
+                const auto x = m.lat.position(i);
+                const double wx = dim == 3 ? w[0] : 0.0, wy = dim == 3 ? w[1] : 0.0, wz = w[2];
+                m.u[0][i] = wy * x[2] - wz * x[1] + 1e-4;
+                m.u[1][i] = wz * x[0] - wx * x[2] - 2e-4;
+                m.u[2][i] = dim == 3 ? wx * x[1] - wy * x[0] + 5e-5 : 0.0;
+            }
+            lps::evaluate(m);
+            const double scale = m.elastic.K * 1e-3 / 1e-3; // a 0.1 % strain's force density
+            double worst = 0, worst_t = 0;
+            for (std::size_t i = 0; i < m.size(); ++i) {
+                worst_t = std::max(worst_t, std::abs(m.theta[i]));
+                for (int a = 0; a < dim; ++a)
+                    worst = std::max(worst, std::abs(m.f[a][i]));
+            }
+            std::printf("%dD %s: rotation of 3.7e-3 rad: max |θ| %.2e, max |f| %.2e of a 0.1 %% "
+                        "strain's\n",
+                        dim, linear ? "linear" : "nonlinear", worst_t, worst / scale);
+            if (linear) {
+                EXPECT_LT(worst_t, 1e-13) << dim << "D";
+                EXPECT_LT(worst, 1e-10 * scale) << dim << "D";
+            } else {
+                EXPECT_GT(worst_t, 1e-7) << dim << "D"; // ½|W|² ≈ 7e-6 of stretch
+            }
+        }
+    }
+}
+
+TEST(LinearKinematics, MatchesTheNonlinearStretchToSecondOrder) {
+    // The two kinematics differ by O(η²): halving the displacement quarters the difference of
+    // θ and of f, while θ and f themselves halve. Interior and surface particles alike.
+    for (int dim : {2, 3}) {
+        double diff[2] = {0, 0}, size[2] = {0, 0};
+        for (int s = 0; s < 2; ++s) {
+            const double a = s == 0 ? 2e-6 : 1e-6;
+            Model lin = kin_block(dim, true), nl = kin_block(dim, false);
+            wavy(lin, a);
+            wavy(nl, a);
+            lps::evaluate(lin);
+            lps::evaluate(nl);
+            for (std::size_t i = 0; i < lin.size(); ++i)
+                for (int c = 0; c < dim; ++c) {
+                    diff[s] = std::max(diff[s], std::abs(lin.f[c][i] - nl.f[c][i]));
+                    size[s] = std::max(size[s], std::abs(nl.f[c][i]));
+                }
+        }
+        const double order = std::log2(diff[0] / diff[1]);
+        std::printf("%dD: |f_lin − f_nl| / |f| = %.2e at 2 µm, %.2e at 1 µm: order %.3f\n", dim,
+                    diff[0] / size[0], diff[1] / size[1], order);
+        EXPECT_NEAR(std::log2(size[0] / size[1]), 1.0, 1e-3) << dim << "D";
+        EXPECT_NEAR(order, 2.0, 0.05) << dim << "D";
+        EXPECT_LT(diff[0], 1e-2 * size[0]) << dim << "D";
+    }
+}
+
+TEST(LinearKinematics, ThetaOfAHomogeneousStrainIsItsTraceAtAnyMagnitude) {
+    // Bulk particles: θ = tr ε exactly for the linear extension (the lattice's second moment is
+    // isotropic), also at a 5 % strain, where the nonlinear stretch is off by O(ε).
+    for (int dim : {2, 3}) {
+        for (bool linear : {true, false}) {
+            Model m = kin_block(dim, linear);
+            const Strain s{
+                {{5e-2, 2e-2, 1e-2}, {2e-2, -3e-2, 1.5e-2}, {1e-2, 1.5e-2, dim == 3 ? 4e-2 : 0.0}}};
+            impose(m, s);
+            lps::evaluate(m);
+            const double tr = 5e-2 - 3e-2 + (dim == 3 ? 4e-2 : 0.0);
+            const double margin = 3e-3 + 1e-3;
+            double worst = 0;
+            for (std::size_t i = 0; i < m.size(); ++i)
+                if (interior(m, i, margin)) worst = std::max(worst, std::abs(m.theta[i] / tr - 1));
+            std::printf("%dD %s: worst |θ/tr ε − 1| at 5 %% strain %.2e\n", dim,
+                        linear ? "linear" : "nonlinear", worst);
+            if (linear)
+                EXPECT_LT(worst, 1e-12) << dim << "D";
+            else
+                EXPECT_GT(worst, 1e-3) << dim << "D";
+        }
+    }
+}
+
+class LinearKinematicsForces : public ::testing::TestWithParam<int> {};
+
+TEST_P(LinearKinematicsForces, AreTheEnergyGradient) {
+    // f_i V = −∂E/∂u_i with E = Σ W_i V, W from the linear extension: E is a quadratic form in
+    // u, so the central difference is exact up to round-off (surface and corner particles
+    // included, with the surface correction's per-particle B).
+    const int dim = GetParam();
+    Model m = kin_block(dim, true, "surface_correction = \"volume\"\n");
+    wavy(m, 1e-5);
+    lps::evaluate(m);
+    const VecField f0 = m.f;
+    const double V = m.lat.volume, h = 1e-8;
+    const int n = m.lat.nx;
+    const std::size_t sites[] = {m.lat.index(0, 0, 0), m.lat.index(1, 5, dim == 3 ? 2 : 0),
+                                 m.lat.index(n / 2, 0, 0),
+                                 m.lat.index(n / 2, n / 2, dim == 3 ? n / 2 : 0)};
+    for (std::size_t i : sites)
+        for (int c = 0; c < dim; ++c) {
+            const double u0 = m.u[c][i];
+            m.u[c][i] = u0 + h;
+            lps::evaluate(m);
+            const double Ep = lps::total_strain_energy(m);
+            m.u[c][i] = u0 - h;
+            lps::evaluate(m);
+            const double Em = lps::total_strain_energy(m);
+            m.u[c][i] = u0;
+            const double f = f0[c][i] * V, g = -(Ep - Em) / (2 * h);
+            EXPECT_NEAR(f, g, 1e-6 * std::abs(f) + 1e-9) << "particle " << i << " comp " << c;
+        }
+}
+
+INSTANTIATE_TEST_SUITE_P(Dims, LinearKinematicsForces, ::testing::Values(2, 3),
+                         [](const ::testing::TestParamInfo<int>& p) {
+                             return std::to_string(p.param) + "D";
+                         });
+
 } // namespace
 } // namespace perisif

@@ -59,6 +59,12 @@ TEST(Scene, ValidSceneResolvesDefaults) {
     EXPECT_EQ(again.resolved_toml, s.resolved_toml);
 }
 
+TEST(Scene, KinematicsDefaultsToNonlinear) {
+    EXPECT_FALSE(parse_scene(kValid, "valid.toml").material.linear_kinematics);
+    EXPECT_TRUE(parse_scene(kValid, "valid.toml", {{"material.kinematics", "\"linear\""}})
+                    .material.linear_kinematics);
+}
+
 TEST(Scene, OverrideReplacesValue) {
     const Scene s =
         parse_scene(kValid, "valid.toml", {{"material.E", "2.1e11"}, {"load[0].value", "4.42"}});
@@ -466,6 +472,20 @@ INSTANTIATE_TEST_SUITE_P(
             {},
             "material.G_c",
             "not both",
+            0},
+        Bad{"unknown kinematics",
+            "G_c = 2.2e4",
+            "G_c = 2.2e4\nkinematics = \"small\"",
+            {},
+            "material.kinematics",
+            "expected one of nonlinear",
+            0},
+        Bad{"linear kinematics with the position-aware dilatation",
+            "G_c = 2.2e4",
+            "G_c = 2.2e4\nkinematics = \"linear\"\ndilatation = \"position_aware\"",
+            {},
+            "material.kinematics",
+            "LPS dilatation only",
             0},
         Bad{"unknown top-level key",
             "[scene]",
