@@ -42,6 +42,7 @@ struct SiteValues {
     double u[2] = {0, 0};
 };
 
+/// Every field of a site.
 SiteValues values(const Model& m, const ParticleFields& f, std::size_t p, std::size_t l) {
     SiteValues s;
     s.W = f.W[l];
@@ -143,6 +144,52 @@ std::vector<FacePair> face_pairs(const Model& m, const ParticleFields& f, const 
     return out;
 }
 
+/// The fields of a site that the area integrand reads (as values() gives them).
+SiteValues area_values(const Model& m, const ParticleFields& f, std::size_t p, std::size_t l) {
+    SiteValues s;
+    for (int c = 0; c < 4; ++c) {
+        s.g[c] = f.grad_u[c][l];
+        s.gv[c] = f.grad_v[c][l];
+    }
+    for (int c = 0; c < 2; ++c) {
+        s.v[c] = m.v[c][p];
+        s.a[c] = f.accel[c][l];
+    }
+    return s;
+}
+
+/// How evaluate_contour reads the fields: `line` for the sites whose σ and W enter (Γ and the
+/// crack faces), `area` for the sites of Ω (gradients, velocities and accelerations only).
+struct ReadFields {
+    const Model& m;
+    const ParticleFields& f;
+    static constexpr bool recording = false;
+    SiteValues line(std::size_t p, std::size_t l) const { return values(m, f, p, l); }
+    SiteValues area(std::size_t p, std::size_t l) const { return area_values(m, f, p, l); }
+};
+/// The same walk, noting the window sites whose σ and W it reads (the area term is skipped:
+/// it reads neither).
+struct NoteLineSites {
+    const Model& m;
+    const ParticleFields& f;
+    std::vector<std::size_t>& sites;
+    static constexpr bool recording = true;
+    SiteValues line(std::size_t p, std::size_t l) const {
+        sites.push_back(l);
+        return values(m, f, p, l);
+    }
+    SiteValues area(std::size_t p, std::size_t l) const { return area_values(m, f, p, l); }
+};
+
+/// |(X, Y)| < R as std::hypot decides it, with hypot called only near the boundary (X² + Y²
+/// is within a relative 2⁻⁵¹ of the true square, hypot within an ulp of the true length).
+bool within(double X, double Y, double R) {
+    const double d2 = X * X + Y * Y, R2 = R * R;
+    if (d2 < R2 * (1 - 1e-12)) return true;
+    if (d2 > R2 * (1 + 1e-12)) return false;
+    return std::hypot(X, Y) < R;
+}
+
 analytical::Material analytical_material(const Model& m) {
     const double K = m.elastic.K, mu = m.elastic.mu;
     const double E = 9 * K * mu / (3 * K + mu), nu = (3 * K - 2 * mu) / (2 * (3 * K + mu));
@@ -194,8 +241,11 @@ ModeSplit split_modes(const Model& m, double J1c, double J2c, std::array<double,
     return out;
 }
 
-ContourResult evaluate_contour(const Model& m, const ParticleFields& f, const CrackFrame& fr,
-                               double side, const ContourOptions& opt) {
+namespace {
+
+template <class Read>
+ContourResult contour(const Model& m, const ParticleFields& f, const CrackFrame& fr, double side,
+                      const ContourOptions& opt, const Read& read) {
     ContourResult res;
     res.side = side;
     const Lattice& lat = m.lat;
@@ -253,23 +303,23 @@ ContourResult evaluate_contour(const Model& m, const ParticleFields& f, const Cr
                 std::size_t p, l;
                 if (!site(i, j, p, l)) continue;
                 const double w = (q == lo[run] || q == hi[run]) ? 0.5 * dx : dx;
-                const auto F = contour_integrand(values(m, f, p, l), sd.n, opt.inertia);
+                const auto F = contour_integrand(read.line(p, l), sd.n, opt.inertia);
                 J[0] += w * F[0];
                 J[1] += w * F[1];
             }
         }
         // Ω: trapezoidal weights over the enclosed particles.
-        if (opt.inertia)
+        if (opt.inertia && !Read::recording)
             for (int j = lo[1]; j <= hi[1]; ++j)
                 for (int i = lo[0]; i <= hi[0]; ++i) {
                     std::size_t p, l;
                     if (!site(i, j, p, l)) continue;
-                    if (std::hypot(g.x(i, 0) - fr.tip[0], g.x(j, 1) - fr.tip[1]) <
-                        opt.area_exclusion * delta)
+                    if (within(g.x(i, 0) - fr.tip[0], g.x(j, 1) - fr.tip[1],
+                               opt.area_exclusion * delta))
                         continue;
                     const double w = dx * dx * ((i == lo[0] || i == hi[0]) ? 0.5 : 1.0) *
                                      ((j == lo[1] || j == hi[1]) ? 0.5 : 1.0);
-                    const auto H = area_integrand(m, values(m, f, p, l), opt.paper_area_sign);
+                    const auto H = area_integrand(m, read.area(p, l), opt.paper_area_sign);
                     A[0] += w * H[0];
                     A[1] += w * H[1];
                 }
@@ -293,12 +343,12 @@ ContourResult evaluate_contour(const Model& m, const ParticleFields& f, const Cr
                 std::size_t p, l;
                 if (!site(i, j, p, l)) continue;
                 const double w = (q == 0 || q == ns) ? 0.5 * h : h;
-                const auto F = contour_integrand(values(m, f, p, l), n, opt.inertia);
+                const auto F = contour_integrand(read.line(p, l), n, opt.inertia);
                 J[0] += w * F[0];
                 J[1] += w * F[1];
             }
         }
-        if (opt.inertia)
+        if (opt.inertia && !Read::recording)
             for (int j = lo[1]; j <= hi[1]; ++j)
                 for (int i = lo[0]; i <= hi[0]; ++i) {
                     std::size_t p, l;
@@ -306,8 +356,8 @@ ContourResult evaluate_contour(const Model& m, const ParticleFields& f, const Cr
                     const double X = g.x(i, 0) - fr.tip[0], Y = g.x(j, 1) - fr.tip[1];
                     const double xl = ct * X + st * Y, yl = -st * X + ct * Y;
                     if (std::abs(xl) > r || std::abs(yl) > r) continue;
-                    if (std::hypot(X, Y) < opt.area_exclusion * delta) continue;
-                    const auto H = area_integrand(m, values(m, f, p, l), opt.paper_area_sign);
+                    if (within(X, Y, opt.area_exclusion * delta)) continue;
+                    const auto H = area_integrand(m, read.area(p, l), opt.paper_area_sign);
                     A[0] += dx * dx * H[0];
                     A[1] += dx * dx * H[1];
                 }
@@ -327,7 +377,7 @@ ContourResult evaluate_contour(const Model& m, const ParticleFields& f, const Cr
     FaceMean near[2], any[2]; // [0] upper, [1] lower
     const double e2[2] = {-st, ct};
     for (const FacePair& fp : pairs) {
-        const SiteValues up = values(m, f, fp.up.p, fp.up.l), dn = values(m, f, fp.lo.p, fp.lo.l);
+        const SiteValues up = read.line(fp.up.p, fp.up.l), dn = read.line(fp.lo.p, fp.lo.l);
         const double w = fp.weight * (fp.on_side ? 0.5 : 1.0);
         const double eu = up.W + (opt.inertia ? up.kin : 0.0),
                      ed = dn.W + (opt.inertia ? dn.kin : 0.0);
@@ -337,8 +387,10 @@ ContourResult evaluate_contour(const Model& m, const ParticleFields& f, const Cr
             const std::size_t p = side == 0 ? fp.up.p : fp.lo.p;
             const auto x = lat.position(p);
             const double s_behind = -((x[0] - fr.tip[0]) * ct + (x[1] - fr.tip[1]) * st);
-            const double ul[2] = {ct * m.u[0][p] + st * m.u[1][p],
-                                  -st * m.u[0][p] + ct * m.u[1][p]};
+            // Fused explicitly (as g++ fuses the plain expression): the rounding of the face
+            // jump, and so K, does not depend on how the surrounding code is compiled.
+            const double ul[2] = {std::fma(ct, m.u[0][p], st * m.u[1][p]),
+                                  std::fma(-st, m.u[0][p], ct * m.u[1][p])};
             any[side].add(ul);
             if (s_behind >= delta - 1e-9 * dx && s_behind <= r + 1e-9 * dx) near[side].add(ul);
         }
@@ -363,6 +415,18 @@ ContourResult evaluate_contour(const Model& m, const ParticleFields& f, const Cr
     res.moving = ks.moving;
     res.valid = true;
     return res;
+}
+
+} // namespace
+
+ContourResult evaluate_contour(const Model& m, const ParticleFields& f, const CrackFrame& fr,
+                               double side, const ContourOptions& opt) {
+    return contour(m, f, fr, side, opt, ReadFields{m, f});
+}
+
+void contour_line_sites(const Model& m, const ParticleFields& f, const CrackFrame& frame,
+                        double side, const ContourOptions& opt, std::vector<std::size_t>& sites) {
+    contour(m, f, frame, side, opt, NoteLineSites{m, f, sites});
 }
 
 } // namespace perisif::jint

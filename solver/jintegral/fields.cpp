@@ -1,5 +1,5 @@
 // Particle fields for the J-integral (physics.md §5), evaluated on a window of sites only.
-// One pass over the intact bonds of each site forms, with the kernel's own per-bond maths
+// The intact bonds of each site form, with the kernel's own per-bond maths
 // (lps/kernel.cpp: t_ij = ω (D_ij x + B_ij e^d), D_ij = lps::dilatational_coefficient (c_dil θ_i /
 // m_i for LPS), B_ij = lps::deviatoric_coefficient (g_i c_dev / m_i, times h_ij with the
 // position-aware deviatoric part)):
@@ -7,8 +7,18 @@
 //   W_i  = (bulk/2) θ² + ½ Σ B_ij ω (e^d)² β V   (= lps::strain_energy)
 //   K_i  = Σ ω ξ⊗ξ β V,  ∇u_i = (Σ ω η⊗ξ β V) K_i⁻¹,  ∇u̇_i likewise with u̇_j − u̇_i
 // The in-plane 2×2 blocks are solved: exact for a field that does not vary along z.
+// Two passes: K, ∇u, ∇u̇ for every site of the window (row chunks, no square roots), and σ, W
+// where they are read (every site, or with FieldOptions::stress_and_energy = false only the
+// sites that add_stress_and_energy is given: the J-integral's contour lines and crack faces).
 #include <algorithm>
 #include <cmath>
+
+#if defined(__AVX512F__) && defined(__AVX512BW__) && defined(__AVX512VL__) && defined(__AVX512DQ__)
+#define PERISIF_FIELDS_SIMD 1
+#include <immintrin.h>
+// g++ 12 flags the intrinsics' own _mm512_undefined_pd() placeholders (a known false positive).
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 
 #include "jintegral/jintegral.hpp"
 #include "lps/kernel.hpp"
@@ -45,17 +55,28 @@ Window window_around(const Lattice& lat, Vec2 c, double half_side, int layer) {
 
 namespace {
 
-/// Sums of one site's bond pass.
-struct BondSums {
+/// The partner of site (i, j, k) across o (as lattice.hpp's partner(), from the site's lattice
+/// coordinates: no divisions).
+inline bool partner_of(const Lattice& lat, int i, int j, int k, const Offset& o, std::size_t& q) {
+    const int a = i + o.di, b = j + o.dj;
+    int c = k + o.dk;
+    if (a < 0 || a >= lat.nx || b < 0 || b >= lat.ny) return false;
+    if (c < 0 || c >= lat.nz) {
+        if (!lat.periodic_z) return false;
+        c = (c + lat.nz) % lat.nz;
+    }
+    q = lat.index(a, b, c);
+    return true;
+}
+
+/// σ and the deviatoric energy of one site, from its intact bonds.
+struct ElasticSums {
     double sigma[6] = {0, 0, 0, 0, 0, 0};
     double W_dev = 0;
-    double K[3] = {0, 0, 0};                           ///< shape tensor xx, xy, yy (symmetric)
-    double Nu[4] = {0, 0, 0, 0}, Nv[4] = {0, 0, 0, 0}; ///< Σ ω η⊗ξ β V: xx, xy, yx, yy
-    int intact = 0;
 };
 
-BondSums bond_pass(const Model& m, std::size_t i) {
-    BondSums s;
+ElasticSums elastic_pass(const Model& m, std::size_t i, int ix, int iy, int iz) {
+    ElasticSums s;
     const std::size_t N = m.size();
     const double V = m.lat.volume, inv_d = 1.0 / m.lps.theta_norm;
     const double th = m.theta[i];
@@ -63,12 +84,11 @@ BondSums bond_pass(const Model& m, std::size_t i) {
         if (!m.bond[k * N + i]) continue;
         const Offset& o = m.stencil.offsets[k];
         std::size_t j = 0;
-        partner(m.lat, i, o, j); // an intact bond always has its partner
+        partner_of(m.lat, ix, iy, iz, o, j); // an intact bond always has its partner
         // The kernel's bond state (ξ + (u_j − u_i): e = y − |ξ| amplifies any other rounding
         // by |ξ|/e), or its linear-kinematics form.
         const lps::BondState bs = lps::bond_state(m, o, i, j);
         const double* yv = bs.yv;
-        const double eta[2] = {m.u[0][j] - m.u[0][i], m.u[1][j] - m.u[1][i]};
         const double y = bs.y;
         const double e = bs.e, ed = e - th * o.length * inv_d;
         const double cdev = lps::deviatoric_coefficient(m, i, o);
@@ -81,31 +101,158 @@ BondSums bond_pass(const Model& m, std::size_t i) {
         s.sigma[4] += st * yv[1] * o.xi[2];
         s.sigma[5] += st * yv[0] * o.xi[2];
         s.W_dev += 0.5 * cdev * o.omega * ed * ed * o.beta * V;
-        const double wv = o.omega * o.beta * V;
-        s.K[0] += wv * o.xi[0] * o.xi[0];
-        s.K[1] += wv * o.xi[0] * o.xi[1];
-        s.K[2] += wv * o.xi[1] * o.xi[1];
-        const double dv[2] = {m.v[0][j] - m.v[0][i], m.v[1][j] - m.v[1][i]};
-        for (int a = 0; a < 2; ++a)
-            for (int b = 0; b < 2; ++b) {
-                s.Nu[2 * a + b] += wv * eta[a] * o.xi[b];
-                s.Nv[2 * a + b] += wv * dv[a] * o.xi[b];
-            }
-        ++s.intact;
     }
     return s;
 }
 
+/// The shape tensor and the displacement and velocity moments of the sites of one window row,
+/// each site's sums in stencil order: K = Σ ω ξ⊗ξ β V (xx, xy, yy), N_u = Σ ω η⊗ξ β V and N_v
+/// likewise with u̇ (xx, xy, yx, yy), and the intact bonds.
+struct RowGradients {
+    std::vector<double> K[3], Nu[4], Nv[4];
+    std::vector<int> intact;
+    void reset(int n) {
+        for (auto* g :
+             {&K[0], &K[1], &K[2], &Nu[0], &Nu[1], &Nu[2], &Nu[3], &Nv[0], &Nv[1], &Nv[2], &Nv[3]})
+            g->assign(n, 0.0);
+        intact.assign(n, 0);
+    }
+};
+
+#ifdef PERISIF_FIELDS_SIMD
+/// gradient_row with AVX-512 intrinsics: the chunk's sums in registers, the same operations in
+/// the same order per site as the scalar form (so the same bits).
+void gradient_row(const Model& m, int i0, int i1, int j, int k, RowGradients& g) {
+    const Lattice& lat = m.lat;
+    const std::size_t N = m.size();
+    const double V = lat.volume;
+    g.reset(i1 - i0);
+    const std::size_t row = lat.index(0, j, k);
+    const double* u0 = m.u[0].data() + row;
+    const double* u1 = m.u[1].data() + row;
+    const double* v0 = m.v[0].data() + row;
+    const double* v1 = m.v[1].data() + row;
+    auto range = [](int a, int b) { // lanes a ≤ l < b of a chunk
+        return __mmask8(((1u << b) - 1) & ~((1u << a) - 1));
+    };
+    // The bond states of the next row, one stream per offset (more streams than the hardware
+    // prefetcher follows): requested now, read by the next call.
+    if (j + 1 < lat.ny)
+        for (std::size_t q = 0; q < m.stencil.offsets.size(); ++q)
+            for (int c = i0; c < i1 + 64; c += 64)
+                __builtin_prefetch(m.bond.data() + q * N + row + lat.nx + std::min(c, i1 - 1));
+    for (int c = i0; c < i1; c += 8) {
+        const int ce = std::min(i1, c + 8);
+        const __mmask8 lanes = range(0, ce - c);
+        __m512d K[3], Nu[4], Nv[4], n = _mm512_setzero_pd();
+        for (auto* a :
+             {&K[0], &K[1], &K[2], &Nu[0], &Nu[1], &Nu[2], &Nu[3], &Nv[0], &Nv[1], &Nv[2], &Nv[3]})
+            *a = _mm512_setzero_pd();
+        const __m512d ui0 = _mm512_maskz_loadu_pd(lanes, u0 + c);
+        const __m512d ui1 = _mm512_maskz_loadu_pd(lanes, u1 + c);
+        const __m512d vi0 = _mm512_maskz_loadu_pd(lanes, v0 + c);
+        const __m512d vi1 = _mm512_maskz_loadu_pd(lanes, v1 + c);
+        for (std::size_t q = 0; q < m.stencil.offsets.size(); ++q) {
+            const Offset& o = m.stencil.offsets[q];
+            const int jj = j + o.dj;
+            int kk = k + o.dk;
+            if (jj < 0 || jj >= lat.ny) continue;
+            if (kk < 0 || kk >= lat.nz) {
+                if (!lat.periodic_z) continue;
+                kk = (kk + lat.nz) % lat.nz;
+            }
+            const int a0 = std::max(c, -o.di), a1 = std::min(ce, lat.nx - o.di);
+            if (a0 >= a1) continue;
+            const std::ptrdiff_t sh =
+                std::ptrdiff_t(lat.index(0, jj, kk)) - std::ptrdiff_t(row) + o.di;
+            const __mmask8 in = range(a0 - c, a1 - c);
+            const __m128i bytes =
+                _mm_maskz_loadu_epi8(__mmask16(in), m.bond.data() + q * N + row + c);
+            const __mmask8 alive = __mmask8(_mm_test_epi8_mask(bytes, bytes));
+            if (!alive) continue; // adds nothing
+            const __m512d on = _mm512_cvtepi64_pd(_mm512_cvtepu8_epi64(bytes));
+            const double wv = o.omega * o.beta * V, x0 = o.xi[0], x1 = o.xi[1];
+            const __m512d vwv = _mm512_set1_pd(wv), vx0 = _mm512_set1_pd(x0),
+                          vx1 = _mm512_set1_pd(x1);
+            const std::ptrdiff_t cj = std::ptrdiff_t(c) + sh;
+            const __m512d e0 = _mm512_sub_pd(_mm512_maskz_loadu_pd(alive, u0 + cj), ui0);
+            const __m512d e1 = _mm512_sub_pd(_mm512_maskz_loadu_pd(alive, u1 + cj), ui1);
+            const __m512d d0 = _mm512_sub_pd(_mm512_maskz_loadu_pd(alive, v0 + cj), vi0);
+            const __m512d d1 = _mm512_sub_pd(_mm512_maskz_loadu_pd(alive, v1 + cj), vi1);
+            const __m512d wk0 = _mm512_mul_pd(_mm512_set1_pd(wv * x0), on);
+            const __m512d wk1 = _mm512_mul_pd(_mm512_set1_pd(wv * x1), on);
+            const __m512d we0 = _mm512_mul_pd(_mm512_mul_pd(vwv, e0), on);
+            const __m512d we1 = _mm512_mul_pd(_mm512_mul_pd(vwv, e1), on);
+            const __m512d wd0 = _mm512_mul_pd(_mm512_mul_pd(vwv, d0), on);
+            const __m512d wd1 = _mm512_mul_pd(_mm512_mul_pd(vwv, d1), on);
+            K[0] = _mm512_fmadd_pd(wk0, vx0, K[0]);
+            K[1] = _mm512_fmadd_pd(wk0, vx1, K[1]);
+            K[2] = _mm512_fmadd_pd(wk1, vx1, K[2]);
+            Nu[0] = _mm512_fmadd_pd(we0, vx0, Nu[0]);
+            Nu[1] = _mm512_fmadd_pd(we0, vx1, Nu[1]);
+            Nu[2] = _mm512_fmadd_pd(we1, vx0, Nu[2]);
+            Nu[3] = _mm512_fmadd_pd(we1, vx1, Nu[3]);
+            Nv[0] = _mm512_fmadd_pd(wd0, vx0, Nv[0]);
+            Nv[1] = _mm512_fmadd_pd(wd0, vx1, Nv[1]);
+            Nv[2] = _mm512_fmadd_pd(wd1, vx0, Nv[2]);
+            Nv[3] = _mm512_fmadd_pd(wd1, vx1, Nv[3]);
+            n = _mm512_add_pd(n, on);
+        }
+        const int r = c - i0;
+        for (int a = 0; a < 3; ++a)
+            _mm512_mask_storeu_pd(g.K[a].data() + r, lanes, K[a]);
+        for (int a = 0; a < 4; ++a) {
+            _mm512_mask_storeu_pd(g.Nu[a].data() + r, lanes, Nu[a]);
+            _mm512_mask_storeu_pd(g.Nv[a].data() + r, lanes, Nv[a]);
+        }
+        _mm256_mask_storeu_epi32(g.intact.data() + r, lanes, _mm512_cvtpd_epi32(n));
+    }
+}
+#else
+/// gradient_row, one site at a time (the same operations in the same order as the vector form).
+void gradient_row(const Model& m, int i0, int i1, int j, int k, RowGradients& g) {
+    const Lattice& lat = m.lat;
+    const std::size_t N = m.size();
+    const double V = lat.volume;
+    g.reset(i1 - i0);
+    for (int i = i0; i < i1; ++i) {
+        const std::size_t p = lat.index(i, j, k);
+        const int r = i - i0;
+        for (std::size_t q = 0; q < m.stencil.offsets.size(); ++q) {
+            if (!m.bond[q * N + p]) continue;
+            const Offset& o = m.stencil.offsets[q];
+            std::size_t pj = 0;
+            partner_of(lat, i, j, k, o, pj); // an intact bond always has its partner
+            const double wv = o.omega * o.beta * V, x0 = o.xi[0], x1 = o.xi[1];
+            const double wx0 = wv * x0, wx1 = wv * x1;
+            const double e0 = m.u[0][pj] - m.u[0][p], e1 = m.u[1][pj] - m.u[1][p];
+            const double d0 = m.v[0][pj] - m.v[0][p], d1 = m.v[1][pj] - m.v[1][p];
+            const double we0 = wv * e0, we1 = wv * e1, wd0 = wv * d0, wd1 = wv * d1;
+            g.K[0][r] = std::fma(wx0, x0, g.K[0][r]);
+            g.K[1][r] = std::fma(wx0, x1, g.K[1][r]);
+            g.K[2][r] = std::fma(wx1, x1, g.K[2][r]);
+            g.Nu[0][r] = std::fma(we0, x0, g.Nu[0][r]);
+            g.Nu[1][r] = std::fma(we0, x1, g.Nu[1][r]);
+            g.Nu[2][r] = std::fma(we1, x0, g.Nu[2][r]);
+            g.Nu[3][r] = std::fma(we1, x1, g.Nu[3][r]);
+            g.Nv[0][r] = std::fma(wd0, x0, g.Nv[0][r]);
+            g.Nv[1][r] = std::fma(wd0, x1, g.Nv[1][r]);
+            g.Nv[2][r] = std::fma(wd1, x0, g.Nv[2][r]);
+            g.Nv[3][r] = std::fma(wd1, x1, g.Nv[3][r]);
+            ++g.intact[r];
+        }
+    }
+}
+#endif
+
 /// G = N K⁻¹ for the 2×2 blocks (K symmetric); zero when K is singular (a lone particle).
-void solve_gradient(const double N[4], const double K[3], double G[4]) {
+/// (K⁻¹ is taken as 0 when singular, so G = N·0 = ±0: no branch, and the loops vectorise.)
+inline void solve_gradient(const double N[4], const double K[3], double G[4]) {
     const double det = K[0] * K[2] - K[1] * K[1];
     const double scale = K[0] * K[2];
-    if (!(std::abs(det) > 1e-12 * scale)) {
-        for (int a = 0; a < 4; ++a)
-            G[a] = 0;
-        return;
-    }
-    const double inv[3] = {K[2] / det, -K[1] / det, K[0] / det};
+    const bool ok = std::abs(det) > 1e-12 * scale;
+    const double i0 = K[2] / det, i1 = -K[1] / det, i2 = K[0] / det;
+    const double inv[3] = {ok ? i0 : 0.0, ok ? i1 : 0.0, ok ? i2 : 0.0};
     for (int a = 0; a < 2; ++a) {
         G[2 * a + 0] = N[2 * a + 0] * inv[0] + N[2 * a + 1] * inv[1];
         G[2 * a + 1] = N[2 * a + 0] * inv[1] + N[2 * a + 1] * inv[2];
@@ -116,6 +263,21 @@ void solve_gradient(const double N[4], const double K[3], double G[4]) {
 
 ParticleFields compute_fields(const Model& m, const FieldOptions& opt) {
     return compute_fields(m, opt, whole_lattice(m.lat));
+}
+
+/// σ and W of site (i, j, k) into window index l (the skin correction scales them by the
+/// site's bond ratio, already in f).
+static void store_elastic(const Model& m, const FieldOptions& opt, int i, int j, int k,
+                          std::size_t l, ParticleFields& f) {
+    const std::size_t p = m.lat.index(i, j, k);
+    const ElasticSums s = elastic_pass(m, p, i, j, k);
+    // The paper's compensation: the particle's elastic response scaled by its bond ratio.
+    const double skin = opt.skin_correction ? f.bond_ratio[l] : 1.0;
+    for (int c = 0; c < 6; ++c)
+        f.stress[c][l] = skin * s.sigma[c];
+    if (m.dim() == 2) // σ_zz = λ θ in plane strain, 0 in plane stress (as lps::partial_stress)
+        f.stress[2][l] = m.plane_strain ? skin * m.elastic.lambda * m.theta[p] : 0.0;
+    f.W[l] = skin * (s.W_dev + 0.5 * m.lps.bulk * m.theta[p] * m.theta[p]);
 }
 
 ParticleFields compute_fields(const Model& m, const FieldOptions& opt, const Window& w) {
@@ -132,39 +294,106 @@ ParticleFields compute_fields(const Model& m, const FieldOptions& opt, const Win
     const double bulk_bonds = double(m.stencil.offsets.size());
     const int dim = m.dim();
     const int rows = (w.j1 - w.j0) * (w.k1 - w.k0);
-#pragma omp parallel for schedule(dynamic, 4)
-    for (int r = 0; r < rows; ++r) {
-        const int j = w.j0 + r % (w.j1 - w.j0), k = w.k0 + r / (w.j1 - w.j0);
-        for (int i = w.i0; i < w.i1; ++i) {
-            const std::size_t p = m.lat.index(i, j, k), l = w.local(i, j, k);
-            if (!m.exists[p]) continue;
-            const BondSums s = bond_pass(m, p);
-            const double ratio = s.intact / bulk_bonds;
-            // The paper's compensation: the particle's elastic response scaled by its bond ratio.
-            const double skin = opt.skin_correction ? ratio : 1.0;
-            for (int c = 0; c < 6; ++c)
-                f.stress[c][l] = skin * s.sigma[c];
-            if (dim == 2) // σ_zz = λ θ in plane strain, 0 in plane stress (as lps::partial_stress)
-                f.stress[2][l] = m.plane_strain ? skin * m.elastic.lambda * m.theta[p] : 0.0;
-            f.W[l] = skin * (s.W_dev + 0.5 * m.lps.bulk * m.theta[p] * m.theta[p]);
-            double G[4];
-            solve_gradient(s.Nu, s.K, G);
-            for (int c = 0; c < 4; ++c)
-                f.grad_u[c][l] = G[c];
-            solve_gradient(s.Nv, s.K, G);
-            for (int c = 0; c < 4; ++c)
-                f.grad_v[c][l] = G[c];
-            double v2 = 0;
-            for (int c = 0; c < dim; ++c)
-                v2 += m.v[c][p] * m.v[c][p];
-            f.kinetic[l] = 0.5 * m.rho * v2;
-            for (int c = 0; c < 2; ++c)
-                f.accel[c][l] = (m.f[c][p] + m.b[c][p]) / m.rho;
-            f.damage[l] = m.bonds0[p] > 0 ? 1.0 - double(s.intact) / m.bonds0[p] : 0.0;
-            f.bond_ratio[l] = ratio;
+    if (w.i1 <= w.i0) return f;
+#pragma omp parallel
+    {
+        RowGradients g;
+#pragma omp for schedule(dynamic, 4)
+        for (int r = 0; r < rows; ++r) {
+            const int j = w.j0 + r % (w.j1 - w.j0), k = w.k0 + r / (w.j1 - w.j0);
+            gradient_row(m, w.i0, w.i1, j, k, g);
+            if (opt.stress_and_energy)
+                for (int i = w.i0; i < w.i1; ++i) {
+                    const std::size_t p = m.lat.index(i, j, k), l = w.local(i, j, k);
+                    if (!m.exists[p]) continue;
+                    f.bond_ratio[l] = g.intact[i - w.i0] / bulk_bonds;
+                    store_elastic(m, opt, i, j, k, l, f);
+                }
+            // The row's sites are consecutive in the window and in the lattice: one vectorisable
+            // loop (deleted particles keep their zeros).
+            const std::size_t p0 = m.lat.index(w.i0, j, k), l0 = w.local(w.i0, j, k);
+            const uint8_t* __restrict ex = m.exists.data() + p0;
+            const int* __restrict b0 = m.bonds0.data() + p0;
+            const double* __restrict v0 = m.v[0].data() + p0;
+            const double* __restrict v1 = m.v[1].data() + p0;
+            const double* __restrict v2 = m.v[2].data() + p0;
+            const double* __restrict f0 = m.f[0].data() + p0;
+            const double* __restrict f1 = m.f[1].data() + p0;
+            const double* __restrict bf0 = m.b[0].data() + p0;
+            const double* __restrict bf1 = m.b[1].data() + p0;
+            double* __restrict gu[4] = {f.grad_u[0].data() + l0, f.grad_u[1].data() + l0,
+                                        f.grad_u[2].data() + l0, f.grad_u[3].data() + l0};
+            double* __restrict gv[4] = {f.grad_v[0].data() + l0, f.grad_v[1].data() + l0,
+                                        f.grad_v[2].data() + l0, f.grad_v[3].data() + l0};
+            double* __restrict kin = f.kinetic.data() + l0;
+            double* __restrict a0 = f.accel[0].data() + l0;
+            double* __restrict a1 = f.accel[1].data() + l0;
+            double* __restrict dmg = f.damage.data() + l0;
+            double* __restrict ratio = f.bond_ratio.data() + l0;
+            const double rho = m.rho;
+            auto row_fields = [&](auto three_d) {
+#pragma GCC ivdep
+                for (int c = 0; c < w.i1 - w.i0; ++c) {
+                    const double K[3] = {g.K[0][c], g.K[1][c], g.K[2][c]};
+                    const double Nu[4] = {g.Nu[0][c], g.Nu[1][c], g.Nu[2][c], g.Nu[3][c]};
+                    const double Nv[4] = {g.Nv[0][c], g.Nv[1][c], g.Nv[2][c], g.Nv[3][c]};
+                    const int intact = g.intact[c];
+                    double Gu[4], Gv[4];
+                    solve_gradient(Nu, K, Gu);
+                    solve_gradient(Nv, K, Gv);
+                    for (int q = 0; q < 4; ++q) {
+                        gu[q][c] = Gu[q];
+                        gv[q][c] = Gv[q];
+                    }
+                    double vv = 0;
+                    vv += v0[c] * v0[c];
+                    vv += v1[c] * v1[c];
+                    if constexpr (decltype(three_d)::value) vv += v2[c] * v2[c];
+                    kin[c] = 0.5 * rho * vv;
+                    a0[c] = (f0[c] + bf0[c]) / rho;
+                    a1[c] = (f1[c] + bf1[c]) / rho;
+                    const double phi = 1.0 - double(intact) / b0[c];
+                    dmg[c] = b0[c] > 0 ? phi : 0.0;
+                    ratio[c] = intact / bulk_bonds;
+                }
+            };
+            if (dim == 3)
+                row_fields(std::true_type{});
+            else
+                row_fields(std::false_type{});
+            for (int c = 0; c < w.i1 - w.i0; ++c) // deleted particles: zeros
+                if (!ex[c]) {
+                    for (int q = 0; q < 4; ++q)
+                        gu[q][c] = gv[q][c] = 0.0;
+                    kin[c] = a0[c] = a1[c] = dmg[c] = ratio[c] = 0.0;
+                }
         }
     }
     return f;
+}
+
+void add_stress_and_energy(const Model& m, const FieldOptions& opt,
+                           const std::vector<std::size_t>& sites, ParticleFields& f) {
+    const Window& w = f.window;
+    const int ni = w.i1 - w.i0, nj = w.j1 - w.j0;
+    const std::size_t N = m.size(), K = m.stencil.offsets.size();
+    auto site = [&](std::size_t l, int& i, int& j, int& k) {
+        i = w.i0 + int(l % ni);
+        j = w.j0 + int((l / ni) % nj);
+        k = w.k0 + int(l / (std::size_t(ni) * nj));
+        return m.lat.index(i, j, k);
+    };
+    for (std::size_t n = 0; n < sites.size(); ++n) {
+        int i, j, k;
+        if (n + 1 < sites.size()) {
+            // The next site's bond states: one cache line per offset (the array is offset-major).
+            int i1, j1, k1;
+            const std::size_t q = site(sites[n + 1], i1, j1, k1);
+            for (std::size_t b = 0; b < K; ++b)
+                __builtin_prefetch(m.bond.data() + b * N + q);
+        }
+        if (m.exists[site(sites[n], i, j, k)]) store_elastic(m, opt, i, j, k, sites[n], f);
+    }
 }
 
 } // namespace perisif::jint

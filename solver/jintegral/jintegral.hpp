@@ -59,12 +59,19 @@ struct FieldOptions {
     /// their bond-count ratio (intact / bulk). Tests: without it K_II of a Williams field is
     /// 3 % high on the 5δ contour, with it 0.4 % low.
     bool skin_correction = true;
+    /// σ and W at every site; false leaves them zero for add_stress_and_energy to fill where
+    /// they are read (the J-integral: the contour lines and the crack faces, not the area,
+    /// whose integrand needs the gradients, velocities and accelerations only).
+    bool stress_and_energy = true;
 };
 /// Every site of the lattice (the writers' use).
 ParticleFields compute_fields(const Model& m, const FieldOptions& opt);
 /// Only the sites of `w` (the J-integral's use: a window around the tip keeps the cost of an
 /// evaluation below that of one time step).
 ParticleFields compute_fields(const Model& m, const FieldOptions& opt, const Window& w);
+/// σ and W at the given sites of f's window (window indices), as compute_fields forms them.
+void add_stress_and_energy(const Model& m, const FieldOptions& opt,
+                           const std::vector<std::size_t>& sites, ParticleFields& f);
 
 struct ContourResult {
     double side = 0;                   ///< 2r, m
@@ -139,6 +146,12 @@ struct ContourOptions {
 ContourResult evaluate_contour(const Model& m, const ParticleFields& f, const CrackFrame& frame,
                                double side, const ContourOptions& opt);
 
+/// Appends the window sites whose σ and W evaluate_contour reads for this square (its lines and
+/// the crack-face particles; the area term reads neither): the J-integral computes σ and W
+/// there only (FieldOptions::stress_and_energy).
+void contour_line_sites(const Model& m, const ParticleFields& f, const CrackFrame& frame,
+                        double side, const ContourOptions& opt, std::vector<std::size_t>& sites);
+
 /// K_I, K_II from the crack-axis J components and the face jump (Δu_1', Δu_2') behind the tip.
 struct ModeSplit {
     double K_I = 0, K_II = 0;
@@ -151,7 +164,8 @@ ModeSplit split_modes(const Model& m, double J1c, double J2c, std::array<double,
 struct CrackCluster {
     std::vector<std::size_t> particles; ///< damaged (> threshold), connected to the notch tip
     std::vector<uint8_t> member;        ///< member[p] = 1 for p in particles (size N)
-    std::vector<uint8_t> damaged;       ///< damaged[p] = 1 for every damaged particle (size N)
+    std::vector<uint8_t> damaged;       ///< damaged[p] = 1 for every damaged particle (size N; the
+                                        ///< lazy find_crack: for those it examined)
     std::vector<std::array<double, 2>> fronts; ///< the extremities (branch tips)
 };
 
@@ -166,6 +180,9 @@ struct TrackerSettings {
 /// tip, on the layer s.layer. Fronts: the members with the largest geodesic distance from the
 /// notch tip within 2δ of themselves, at least 3δ from it (geodesically) and ahead of it.
 CrackCluster find_crack(const Model& m, const Field& damage, const TrackerSettings& s);
+/// The same cluster with the damage formed only for the particles the walk reaches (from the
+/// bond states, as fracture::damage forms it): c.damaged is then set for those only.
+CrackCluster find_crack(const Model& m, const TrackerSettings& s);
 /// The paper's tip: the member furthest from s.reference, averaged with the members within dx/2
 /// of that distance and 2dx of it (the two face particles of a crack between lattice rows); the
 /// notch tip while no member lies further than it.

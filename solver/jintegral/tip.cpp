@@ -54,19 +54,18 @@ std::vector<std::array<int, 2>> disc_offsets(double radius) {
 
 } // namespace
 
-CrackCluster find_crack(const Model& m, const Field& damage, const TrackerSettings& s) {
+namespace {
+
+/// find_crack's walk, with `is_damaged(p)` deciding (and noting in c.damaged) whether a particle
+/// of the layer is damaged: the whole layer up front, or only the particles the walk reaches.
+template <class Damaged>
+void find_crack_with(const Model& m, const TrackerSettings& s, Damaged&& is_damaged,
+                     CrackCluster& c) {
     const Lattice& lat = m.lat;
     const std::size_t N = m.size();
     const double dx = lat.dx, delta = horizon_reach(m);
-    CrackCluster c;
     c.member.assign(N, 0);
-    c.damaged.assign(N, 0);
     const int k = s.layer;
-    for (int j = 0; j < lat.ny; ++j)
-        for (int i = 0; i < lat.nx; ++i) {
-            const std::size_t p = lat.index(i, j, k);
-            c.damaged[p] = m.exists[p] && damage[p] > s.threshold;
-        }
     const auto nbr = disc_offsets(2.0);
     auto ij = [&](std::size_t p) {
         return std::array<int, 2>{int(p % lat.nx), int((p / lat.nx) % lat.ny)};
@@ -83,7 +82,7 @@ CrackCluster find_crack(const Model& m, const Field& damage, const TrackerSettin
         for (int i = std::max(0, ci - R); i <= std::min(lat.nx - 1, ci + R); ++i) {
             const std::size_t p = lat.index(i, j, k);
             const double d = dist(pos2(lat, p), s.notch_tip);
-            if (c.damaged[p] && d <= delta) {
+            if (d <= delta && is_damaged(p)) {
                 g[p] = d;
                 pq.push({d, p});
             }
@@ -99,7 +98,7 @@ CrackCluster find_crack(const Model& m, const Field& damage, const TrackerSettin
             const int i = a[0] + o[0], j = a[1] + o[1];
             if (i < 0 || i >= lat.nx || j < 0 || j >= lat.ny) continue;
             const std::size_t q = lat.index(i, j, k);
-            if (!c.damaged[q] || c.member[q]) continue;
+            if (c.member[q] || !is_damaged(q)) continue;
             const double dq = d + dx * std::hypot(double(o[0]), double(o[1]));
             if (dq < g[q]) {
                 g[q] = dq;
@@ -131,6 +130,43 @@ CrackCluster find_crack(const Model& m, const Field& damage, const TrackerSettin
         }
         if (top) c.fronts.push_back(x);
     }
+}
+
+} // namespace
+
+CrackCluster find_crack(const Model& m, const Field& damage, const TrackerSettings& s) {
+    const Lattice& lat = m.lat;
+    CrackCluster c;
+    c.damaged.assign(m.size(), 0);
+    for (int j = 0; j < lat.ny; ++j)
+        for (int i = 0; i < lat.nx; ++i) {
+            const std::size_t p = lat.index(i, j, s.layer);
+            c.damaged[p] = m.exists[p] && damage[p] > s.threshold;
+        }
+    find_crack_with(
+        m, s, [&](std::size_t p) { return c.damaged[p] != 0; }, c);
+    return c;
+}
+
+CrackCluster find_crack(const Model& m, const TrackerSettings& s) {
+    // The damage of a particle (fracture::damage's φ = 1 − intact/reference bonds, the same
+    // arithmetic) when the walk first asks for it, noted in c.damaged (`known` marks it done).
+    const std::size_t N = m.size(), K = m.stencil.offsets.size();
+    std::vector<uint8_t> known(N, 0);
+    CrackCluster c;
+    c.damaged.assign(N, 0);
+    auto is_damaged = [&](std::size_t p) {
+        if (!known[p]) {
+            int intact = 0;
+            for (std::size_t k = 0; k < K; ++k)
+                intact += m.bond[k * N + p];
+            const double phi = m.bonds0[p] > 0 ? 1.0 - double(intact) / m.bonds0[p] : 0.0;
+            c.damaged[p] = m.exists[p] && phi > s.threshold;
+            known[p] = 1;
+        }
+        return c.damaged[p] != 0;
+    };
+    find_crack_with(m, s, is_damaged, c);
     return c;
 }
 
@@ -253,15 +289,15 @@ Evaluation Evaluator::evaluate(const Model& m, double time) {
     Evaluation ev;
     ev.time = time;
 
-    Field phi;
-    fracture::damage(m, phi);
     TrackerSettings ts;
     ts.threshold = scene_.jintegral.damage_threshold;
     ts.reference = scene_.jintegral.reference_point;
     ts.notch_tip = notch_tip_;
     ts.notch_direction = notch_direction_;
     ts.layer = layer;
-    const CrackCluster cc = find_crack(m, phi, ts);
+    // The damage only where the walk from the notch tip goes (the crack and its rim): the cost
+    // follows the crack, not the body.
+    const CrackCluster cc = find_crack(m, ts);
 
     TipState& tip = ev.tip;
     tip.found = true;
@@ -310,8 +346,20 @@ Evaluation Evaluator::evaluate(const Model& m, double time) {
         rmax = std::max(rmax, 0.5 * s);
     const double half = (contour_opt_.align_with_crack ? std::sqrt(2.0) : 1.0) * rmax + 2 * dx;
     const Window w = window_around(lat, tip.position, half, layer);
-    const ParticleFields f = compute_fields(m, field_opt_, w);
+    // σ and W (a square root per bond) only at the sites the contours read them: their lines
+    // and the crack faces; the window's other fields everywhere (the area term needs them).
+    FieldOptions lean = field_opt_;
+    lean.stress_and_energy = false;
+    ParticleFields f = compute_fields(m, lean, w);
     CrackFrame frame{tip.position, tip.angle, tip.speed};
+    {
+        std::vector<std::size_t> sites;
+        for (double side : scene_.jintegral.contours)
+            contour_line_sites(m, f, frame, side, contour_opt_, sites);
+        std::sort(sites.begin(), sites.end());
+        sites.erase(std::unique(sites.begin(), sites.end()), sites.end());
+        add_stress_and_energy(m, field_opt_, sites, f);
+    }
     for (double side : scene_.jintegral.contours) {
         ContourResult r = evaluate_contour(m, f, frame, side, contour_opt_);
         if (r.valid) {
@@ -324,7 +372,10 @@ Evaluation Evaluator::evaluate(const Model& m, double time) {
                 for (int i = w.i0; i < w.i1; ++i) {
                     const std::size_t p = lat.index(i, j, layer);
                     const Vec2 x = pos2(lat, p);
-                    if (cc.damaged[p] && !cc.member[p] && x[0] >= lo[0] && x[0] <= hi[0] &&
+                    // Damaged as find_crack decides it (the window's φ is fracture::damage's).
+                    const bool damaged =
+                        m.exists[p] && f.damage[w.local(i, j, layer)] > ts.threshold;
+                    if (damaged && !cc.member[p] && x[0] >= lo[0] && x[0] <= hi[0] &&
                         x[1] >= lo[1] && x[1] <= hi[1]) {
                         r.valid = false;
                         r.invalid_reason =

@@ -770,19 +770,12 @@ static void for_each_bond(const Model& m, Fn&& fn) {
     }
 }
 
-double dilatational_coefficient(const Model& m, std::size_t i, const Offset& o) {
-    if (!m.position_aware) return m.coef_dil[i] * m.theta[i];
+double position_aware_dilatational_coefficient(const Model& m, std::size_t i, const Offset& o) {
     const auto q = tensor_weights(o);
     double g = 0;
     for (int c = 0; c < 6; ++c)
         g += m.pa_G[c][i] * q[c];
     return g;
-}
-
-double deviatoric_coefficient(const Model& m, std::size_t i, const Offset& o) {
-    if (!m.pa_deviatoric) return m.coef_dev[i];
-    const auto b = deviatoric_basis(o);
-    return m.pa_E[0][i] * b[0] + m.pa_E[1][i] * b[1] + m.pa_E[2][i] * b[2];
 }
 
 void strain_energy(const Model& m, Field& W) {

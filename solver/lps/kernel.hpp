@@ -66,10 +66,18 @@ inline long evaluate(Model& m) {
 /// Strain energy density W_i = (bulk/2) θ² + (g c_dev / 2m) Σ ω (e^d)² β V (physics.md §1).
 /// The dilatational part of particle i's force state along offset o, per unit ω |ξ| (t_ij =
 /// ω (this · |ξ| + B_i e^d)): c_dil θ_i / m_i, or Q_i c_ik with the position-aware dilatation.
-double dilatational_coefficient(const Model& m, std::size_t i, const Offset& o);
+double position_aware_dilatational_coefficient(const Model& m, std::size_t i, const Offset& o);
+inline double dilatational_coefficient(const Model& m, std::size_t i, const Offset& o) {
+    return m.position_aware ? position_aware_dilatational_coefficient(m, i, o)
+                            : m.coef_dil[i] * m.theta[i];
+}
 /// The deviatoric part's coefficient, t_ij ∋ ω (this · e^d_i): B_i, or B_i h_ik with the
 /// position-aware deviatoric part.
-double deviatoric_coefficient(const Model& m, std::size_t i, const Offset& o);
+inline double deviatoric_coefficient(const Model& m, std::size_t i, const Offset& o) {
+    if (!m.pa_deviatoric) return m.coef_dev[i];
+    const auto b = deviatoric_basis(o);
+    return m.pa_E[0][i] * b[0] + m.pa_E[1][i] * b[1] + m.pa_E[2][i] * b[2];
+}
 void strain_energy(const Model& m, Field& W);
 
 /// Partial stress σ_i = Σ_j t_ij M_ij ⊗ ξ β V (physics.md §5), components xx yy zz xy yz xz;

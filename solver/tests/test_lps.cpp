@@ -601,7 +601,9 @@ TEST_P(KernelAgainstFormulas, ThetaForcesAndBrokenBonds) {
         }
     const PlainLps ref = plain_lps(m);
     const long broken = lps::evaluate(m);
-    if (c.fracture) EXPECT_GT(ref.broken, 0);
+    if (c.fracture) {
+        EXPECT_GT(ref.broken, 0);
+    }
     EXPECT_EQ(broken, ref.broken);
     EXPECT_EQ(m.bond, ref.bond);
     double tmax = 0, fmax = 0;
@@ -800,10 +802,11 @@ TEST(LinearKinematics, ThetaOfAHomogeneousStrainIsItsTraceAtAnyMagnitude) {
                 if (interior(m, i, margin)) worst = std::max(worst, std::abs(m.theta[i] / tr - 1));
             std::printf("%dD %s: worst |θ/tr ε − 1| at 5 %% strain %.2e\n", dim,
                         linear ? "linear" : "nonlinear", worst);
-            if (linear)
+            if (linear) {
                 EXPECT_LT(worst, 1e-12) << dim << "D";
-            else
+            } else {
                 EXPECT_GT(worst, 1e-3) << dim << "D";
+            }
         }
     }
 }

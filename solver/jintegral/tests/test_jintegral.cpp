@@ -808,4 +808,93 @@ reference_point = [0.0, 0.02]
     EXPECT_NEAR(last.tip.angle, 0.0, 2 * pi / 180);
 }
 
+TEST(Evaluator, LocalFieldsGiveTheWholeLatticeResultsBitForBit) {
+    // The evaluator forms the damage only along the crack and σ, W only on the contours' lines
+    // and faces: every tip, J and K must equal those from the whole lattice's damage and fields
+    // (find_crack on fracture::damage, compute_fields everywhere), bit for bit, on a running
+    // crack (area term, faces, moving-crack relations), lattice-aligned and rotated squares.
+    const std::string extra = R"([fracture]
+enabled = true
+critical_stretch = "given"
+s0 = 1e-3
+no_fail = ["top", "bottom"]
+[[set]]
+name = "top"
+kind = "box"
+min = [0.0, 0.0375]
+[[set]]
+name = "bottom"
+kind = "box"
+max = [0.08, 0.0025]
+[[load]]
+set = "top"
+kind = "velocity"
+component = "y"
+value = 0.3
+[[load]]
+set = "bottom"
+kind = "velocity"
+component = "y"
+value = -0.3
+[jintegral]
+enabled = true
+contours = [0.009, 0.015]
+reference_point = [0.0, 0.02]
+)";
+    const int threads = omp_get_max_threads();
+    omp_set_num_threads(1);
+    PlateSpec spec;
+    spec.nx = 80;
+    spec.ny = 40;
+    spec.notch_end_x = 0.02;
+    spec.notch_mode = "delete_and_cut";
+    spec.extra = extra;
+    const Scene sc = plate_scene(spec);
+    const Model m = build_model(sc);
+    const LoadSet loads = bind_loads(m, sc);
+    for (bool rotated : {false, true}) {
+        Model mr = m;
+        Verlet vr(mr, loads, 0.7 * stable_time_step(mr, loads).dt_limit);
+        vr.initialize();
+        Evaluator ev(mr, sc);
+        ev.contour_options().align_with_crack = rotated;
+        int compared = 0;
+        for (int s = 1; s <= 200; ++s) {
+            ASSERT_TRUE(vr.step());
+            if (s % 20) continue;
+            const Evaluation e = ev.evaluate(mr, mr.time);
+            // The tip from the whole damage field.
+            Field phi;
+            fracture::damage(mr, phi);
+            TrackerSettings ts;
+            ts.threshold = sc.jintegral.damage_threshold;
+            ts.reference = sc.jintegral.reference_point;
+            ts.notch_tip = {0.02, 0.02};
+            ts.layer = 0;
+            const CrackCluster full = find_crack(mr, phi, ts), lazy = find_crack(mr, ts);
+            EXPECT_EQ(full.particles, lazy.particles) << s;
+            EXPECT_EQ(full.fronts, lazy.fronts) << s;
+            EXPECT_EQ(locate_tip(mr, full, ts), e.tip.position) << s;
+            const ParticleFields f = compute_fields(mr, ev.field_options());
+            const CrackFrame frame{e.tip.position, e.tip.angle, e.tip.speed};
+            ASSERT_EQ(e.contours.size(), sc.jintegral.contours.size());
+            for (std::size_t c = 0; c < e.contours.size(); ++c) {
+                const ContourResult r =
+                    evaluate_contour(mr, f, frame, sc.jintegral.contours[c], ev.contour_options());
+                const ContourResult& q = e.contours[c];
+                EXPECT_EQ(q.J1, r.J1) << s << " " << c;
+                EXPECT_EQ(q.J2, r.J2) << s << " " << c;
+                EXPECT_EQ(q.K_I, r.K_I) << s << " " << c;
+                EXPECT_EQ(q.K_II, r.K_II) << s << " " << c;
+                EXPECT_EQ(q.area_term, r.area_term) << s << " " << c;
+                EXPECT_EQ(q.face_J1, r.face_J1) << s << " " << c;
+                EXPECT_EQ(q.opening, r.opening) << s << " " << c;
+                compared += r.valid;
+            }
+        }
+        EXPECT_GT(compared, 10) << (rotated ? "rotated" : "aligned");
+    }
+    omp_set_num_threads(threads);
+}
+
 } // namespace
