@@ -305,6 +305,15 @@ inline __mmask8 alive_mask(const uint8_t* b, __mmask8 lanes) {
     return __mmask8(_mm_test_epi8_mask(v, v));
 }
 
+/// Requests the next row's bond states for every offset of the batch: one stream per offset,
+/// more than the hardware prefetchers follow (122 in the 3D slab).
+inline void prefetch_next_row(const RowOffset* ro, int n, int nx, bool last_row) {
+    if (last_row) return;
+    for (int q = 0; q < n; ++q)
+        for (int c = 0; c < nx; c += 64)
+            __builtin_prefetch(ro[q].bond + nx + c);
+}
+
 /// 1/√y2 to about one ulp (see the section comment).
 inline __m512d rsqrt_full(__m512d y2) {
     const __m512d r0 = _mm512_rsqrt14_pd(y2);
@@ -372,6 +381,7 @@ long dilatation_rows_simd(Model& m, int r0, int r1) {
         for (int k0 = 0; k0 < K; k0 += kRowBatch) {
             const int k1 = std::min(K, k0 + kRowBatch);
             const int n = row_offsets<Linear>(m, k0, k1, iy, iz, row, true, ro);
+            prefetch_next_row(ro, n, lat.nx, r + 1 == rows(lat));
             for (int c = 0; c < lat.nx; c += 8) {
                 const std::size_t i = row + c;
                 const __mmask8 lanes = lane_mask(lat.nx - c);
@@ -443,6 +453,7 @@ void force_rows_simd(Model& m, int r0, int r1) {
         for (int k0 = 0; k0 < K; k0 += kRowBatch) {
             const int k1 = std::min(K, k0 + kRowBatch);
             const int n = row_offsets<Linear>(m, k0, k1, iy, iz, row, false, ro);
+            prefetch_next_row(ro, n, lat.nx, r + 1 == rows(lat));
             for (int c = 0; c < lat.nx; c += 8) {
                 const std::size_t i = row + c;
                 const __mmask8 lanes = lane_mask(lat.nx - c);
