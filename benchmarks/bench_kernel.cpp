@@ -67,8 +67,10 @@ void perturb(Model& m) {
     }
 }
 
-Scene block(int dim, int side, double m) {
-    return parse_scene(impact_block(dim, side, side, dim == 3 ? 7 : 1, m), "bench_block.toml");
+Scene block(int dim, int side, double m, bool linear = false) {
+    return parse_scene(impact_block(dim, side, side, dim == 3 ? 7 : 1, m,
+                                    linear ? "kinematics = \"linear\"" : ""),
+                       "bench_block.toml");
 }
 
 /// The counters every benchmark reports (see the header comment). `evals` = force evaluations
@@ -95,11 +97,11 @@ void report(benchmark::State& st, const Model& m, double evals, const Meter& met
 
 enum class Pass { Both, Dilatation, Force };
 
-void BM_Kernel(benchmark::State& st, int dim, double mh, Pass pass) {
+void BM_Kernel(benchmark::State& st, int dim, double mh, Pass pass, bool linear = false) {
     const int side = int(st.range(0));
     omp_set_num_threads(int(st.range(1)));
-    Case& c = cached_case(fmt::format("block {} {} {}", dim, side, mh),
-                          [&] { return block(dim, side, mh); });
+    Case& c = cached_case(fmt::format("block {} {} {} {}", dim, side, mh, linear),
+                          [&] { return block(dim, side, mh, linear); });
     Model& m = c.model;
     perturb(m);
     lps::evaluate(m); // warm-up: OpenMP team, first touch, θ for the force-only pass
@@ -119,9 +121,52 @@ void BM_Kernel(benchmark::State& st, int dim, double mh, Pass pass) {
         benchmark::ClobberMemory();
     }
     report(st, m, 1.0, meter,
-           pass == Pass::Both         ? "evaluate"
-           : pass == Pass::Dilatation ? "dilatation"
-                                      : "force");
+           std::string(pass == Pass::Both         ? "evaluate"
+                       : pass == Pass::Dilatation ? "dilatation"
+                                                  : "force") +
+               (linear ? " linear kinematics" : ""));
+}
+
+// --- the machine's peak -------------------------------------------------------------------------
+
+/// Double-precision fused multiply–add throughput: 16 independent chains of the widest vector
+/// the compiler targets (GCC vector extension of 64 bytes: AVX-512 where -march allows it,
+/// otherwise pairs of AVX2 or SSE2 operations), 2 flops per lane. The kernel figures' "fraction
+/// of peak" divides by this (per thread; 2 threads run two copies).
+void BM_PeakFma(benchmark::State& st) {
+    using v8 = double __attribute__((vector_size(64)));
+    const int threads = int(st.range(0));
+    omp_set_num_threads(threads);
+    constexpr long kIters = 1 << 22;
+    constexpr int kChains = 16;
+    double flops = 0;
+    const Meter meter;
+    for (auto _ : st) {
+#pragma omp parallel reduction(+ : flops)
+        {
+            v8 acc[kChains], a, b;
+            for (int l = 0; l < 8; ++l) {
+                a[l] = 0.999999 + 1e-9 * l;
+                b[l] = 1e-7;
+            }
+            for (int c = 0; c < kChains; ++c)
+                acc[c] = a + c;
+            for (long i = 0; i < kIters; ++i)
+                for (int c = 0; c < kChains; ++c)
+                    acc[c] = acc[c] * a + b; // contracted to one FMA (-ffp-contract=fast)
+            double sum = 0;
+            for (int c = 0; c < kChains; ++c)
+                for (int l = 0; l < 8; ++l)
+                    sum += acc[c][l];
+            benchmark::DoNotOptimize(sum);
+            flops += 2.0 * 8 * kChains * double(kIters);
+        }
+    }
+    using C = benchmark::Counter;
+    st.counters["flops_per_s"] = C(flops, C::kIsRate);
+    st.counters["threads"] = threads;
+    st.counters["cpu_share"] = meter.cpu_share(threads);
+    st.SetLabel(fmt::format("64-byte vectors, {} chains, threads={}", kChains, threads));
 }
 
 // --- one velocity-Verlet step -----------------------------------------------------------------
@@ -272,6 +317,22 @@ void register_default_benchmarks() {
         ->ArgNames({"side", "threads"})
         ->Args({101, 1})
         ->Args({101, 2});
+    // The same with linear kinematics (material.kinematics = "linear").
+    common(benchmark::RegisterBenchmark("BM_Evaluate2D/linear/m:3", BM_Kernel, 2, 3.0,
+                                        Pass::Both, true))
+        ->ArgNames({"side", "threads"})
+        ->Args({256, 1})
+        ->Args({256, 2});
+    common(benchmark::RegisterBenchmark("BM_Evaluate3D/linear/m:3", BM_Kernel, 3, 3.0,
+                                        Pass::Both, true))
+        ->ArgNames({"side", "threads"})
+        ->Args({101, 1})
+        ->Args({101, 2});
+    // The machine's double-precision FMA peak, for the kernels' fraction of it.
+    common(benchmark::RegisterBenchmark("BM_PeakFma", BM_PeakFma))
+        ->ArgNames({"threads"})
+        ->Arg(1)
+        ->Arg(2);
     // The two passes alone.
     common(benchmark::RegisterBenchmark("BM_Dilatation2D/m:3", BM_Kernel, 2, 3.0, Pass::Dilatation))
         ->ArgNames({"side", "threads"})

@@ -22,14 +22,16 @@ std::uint64_t allocation_count();
 /// The benchmark block: nx × ny (× nz, periodic in z) particles at dx = 1 mm, horizon m·dx,
 /// the LAMMPS PERI example's steel, and its load: the particles with x < 10 mm, y < 25 mm
 /// driven at 16.5 m/s in x (a sustained prescribed velocity), Δt = 10 ns (well below the stable
-/// limit, about 0.1 µs at dx = 1 mm). The same scene in every benchmark, driver and script.
-inline std::string impact_block(int dim, int nx, int ny, int nz, double m) {
+/// limit, about 0.1 µs at dx = 1 mm). The same scene in every benchmark, driver and script;
+/// `material_extra` adds [material] keys (kinematics = "linear").
+inline std::string impact_block(int dim, int nx, int ny, int nz, double m,
+                                const std::string& material_extra = "") {
     const std::string box = dim == 2 ? "min = [-1.0, -1.0]\nmax = [0.010, 0.025]\n"
                                      : "min = [-1.0, -1.0, -1.0]\nmax = [0.010, 0.025, 1.0]\n";
     const std::string extra = "[[set]]\nname = \"impact\"\nkind = \"box\"\n" + box +
                               "[[load]]\nset = \"impact\"\nkind = \"velocity\"\ncomponent = \"x\"\n"
                               "value = 16.5\n[solver]\nsteps = 1\ndt = 1.0e-8\n";
-    return test::block_scene(dim, nx, ny, nz, 1.0e-3, m, extra);
+    return test::block_scene(dim, nx, ny, nz, 1.0e-3, m, extra, material_extra);
 }
 
 /// The same block pulled by a traction of 1 MPa on its top edge (y = max), bottom edge fixed:
