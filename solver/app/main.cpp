@@ -6,7 +6,9 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "app/post.hpp"
 #include "app/run.hpp"
+#include "io/particle_frames.hpp"
 #include "io/run_dir.hpp"
 #include "perisif/build_info.hpp"
 #include "verification/cases/campaign.hpp"
@@ -78,6 +80,30 @@ int main(int argc, char** argv) {
     campaign->add_flag("--no-report", no_report, "Skip the HTML report");
     campaign->add_flag("--quiet", co.quiet, "Only the summary");
 
+    perisif::PostOptions po;
+    std::vector<std::string> post_sets, post_dumps, post_fields;
+    std::string post_scene, post_out, post_log;
+    auto* post = app.add_subcommand(
+        "post", "Post-process another code's particle states (LAMMPS text dumps, or .vtu/.pvd "
+                "frames in the exchange format of docs/exchange-format.md) on a scene's lattice "
+                "and bonds: the J-integral, K_I, K_II and the fields, in a run directory like "
+                "`perisif run` writes");
+    auto* post_lammps = post->add_option("--lammps", post_dumps,
+                                         "LAMMPS text dumps (dump custom; any number of files "
+                                         "and frames, taken by increasing timestep)");
+    post->add_option("--fields", post_fields,
+                     "Frames in the exchange format: .vtu files or a .pvd collection")
+        ->excludes(post_lammps);
+    post->add_option("--scene", post_scene, "The scene the frames were computed from")->required();
+    post->add_option("--set", post_sets, "Override a scene key, as for run (repeatable)");
+    post->add_option("--out", post_out, "Run directory (default runs/<scene name>-post)");
+    post->add_option("--lammps-log", post_log,
+                     "The LAMMPS log of the run (its version and loop time go into result.json)");
+    post->add_option("--code", po.code, "Name of the code that wrote the frames (result.json)");
+    post->add_option("--threads", po.threads, "OpenMP threads")->check(CLI::Range(1, 1024));
+    post->add_flag("--quiet", po.quiet, "No progress output");
+    post->add_flag("--force", po.force, "Replace an existing completed run directory");
+
     std::vector<std::string> report_inputs;
     std::string report_out = "report";
     auto* report = app.add_subcommand(
@@ -108,6 +134,19 @@ int main(int argc, char** argv) {
             }
             return 0;
         }
+        if (*post) {
+            if (post_dumps.empty() && post_fields.empty())
+                throw perisif::SceneError("(command line)", 0, "post",
+                                          "give --lammps DUMP... or --fields FILE...");
+            po.scene_file = post_scene;
+            po.overrides = parse_overrides(post_sets);
+            po.lammps_dumps.assign(post_dumps.begin(), post_dumps.end());
+            po.field_files.assign(post_fields.begin(), post_fields.end());
+            po.lammps_log = post_log;
+            po.out_dir = post_out;
+            perisif::post_process(po);
+            return 0;
+        }
         if (*campaign) {
             using perisif::verification::Level;
             co.level = level == "quick"  ? Level::Quick
@@ -122,6 +161,9 @@ int main(int argc, char** argv) {
             return perisif::verification::make_report(report_out, in);
         }
     } catch (const perisif::SceneError& e) {
+        fmt::print(stderr, "perisif: error: {}\n", e.what());
+        return 2;
+    } catch (const perisif::io::DataFileError& e) {
         fmt::print(stderr, "perisif: error: {}\n", e.what());
         return 2;
     } catch (const perisif::io::RunDirError& e) {

@@ -5,6 +5,7 @@ add_library(perisif_io STATIC
   h5_file.cpp
   history.cpp
   json_result.cpp
+  particle_frames.cpp
   run_dir.cpp
   vtk_fields.cpp)
 target_include_directories(perisif_io PUBLIC ${CMAKE_SOURCE_DIR}/solver)
