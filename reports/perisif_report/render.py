@@ -354,6 +354,9 @@ def write_html(m: Model) -> str:
         if m.study_maps:
             parts.append("<p>Maps: " + ", ".join(f'<a href="#{_e(f.anchor)}">{_e(f.title)}</a>'
                                                  for f in m.study_maps) + "</p>")
+    from .lammps import section_html
+
+    parts.append(section_html(m.inputs))
     parts.append("<h2 id=provenance>Provenance</h2><table>"
                  + "".join(f"<tr><th>{_e(k)}</th><td>{_e(v)}</td></tr>" for k, v in provenance_rows(m.inputs)) + "</table>")
     for w in commit_warnings(m.inputs):
@@ -423,6 +426,9 @@ def write_markdown(m: Model) -> str:
         from .studies import tables_markdown
 
         L += [""] + tables_markdown(m.studies)
+    from .lammps import section_markdown
+
+    L += section_markdown(m.inputs)
     L += ["", "## Provenance", "", "| | |", "|---|---|"]
     L += [f"| {_md(k)} | {_md(v)} |" for k, v in provenance_rows(m.inputs)]
     L += [""] + [f"> {_md(w)}" for w in commit_warnings(m.inputs)]

@@ -168,7 +168,7 @@ RunSummary post_process(const PostOptions& opt) {
     std::string first_file, last_file;
     const auto t_loop = Clock::now();
     while (from_lammps ? dumps->next(f) : vtus->next(f)) {
-        const long line0 = f.line.empty() ? 0 : f.line.front();
+        const long line0 = f.header_line;
         if (!f.has_velocity && !quasi_static)
             throw io::DataFileError(
                 f.file, line0,

@@ -228,6 +228,7 @@ bool LammpsDumpReader::next(ParticleFrame& f) {
                              item));
     }
     const long header_line = line_;
+    f.header_line = header_line;
     if (!have_step) fail("the frame header has no ITEM: TIMESTEP");
     if (natoms < 0) fail("the frame header has no ITEM: NUMBER OF ATOMS");
     if (cols.empty()) fail("ITEM: ATOMS names no column (expected a dump custom file)");

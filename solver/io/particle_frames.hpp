@@ -41,8 +41,10 @@ struct ParticleFrame {
     std::vector<std::array<double, 3>> reference, displacement, velocity;
     std::vector<double> damage; ///< empty when the file has none
     bool has_velocity = false;
-    /// The line of each particle in `file` (LAMMPS dumps; 0 for .vtu), for error messages.
+    /// The line of each particle in `file` (LAMMPS dumps; 0 for .vtu), and of the column header
+    /// ("ITEM: ATOMS ..."), for error messages.
     std::vector<long> line;
+    long header_line = 0;
     std::size_t size() const { return reference.size(); }
 };
 
