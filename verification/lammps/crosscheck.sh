@@ -52,6 +52,9 @@ while IFS= read -r line; do
   sets+=(--set "$line")
 done < "$SETS"
 sets+=(--set "discretization.dx=$DX")
+if [[ "$CASE" == kw ]]; then
+  sets+=(--set "geometry.size=[0.1, 0.1, $($PY -c "print(7*$DX)")]")  # 7 layers of dx
+fi
 if [[ "$CASE" == edge_crack ]]; then
   # 7 layers of dx; contours of at least 2δ = 6 dx that fit the body beside the 40 mm notch.
   sets+=(--set "geometry.size=[0.2, 0.2, $($PY -c "print(7*$DX)")]")

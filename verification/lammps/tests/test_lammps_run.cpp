@@ -34,15 +34,15 @@ std::string read(const fs::path& p) {
     return ss.str();
 }
 
-/// The cross-check's overrides (kw_sif_slab.set), coarsened to dx = 2 mm (δ = 6 mm: only the
-/// 15 mm contour is 2δ wide) and 10 µs.
+/// The cross-check's overrides (kw_sif_slab.set), coarsened to dx = 2 mm (7 layers of 2 mm;
+/// δ = 6 mm: only the 15 mm contour is 2δ wide) and 10 µs.
 std::string scene_args() {
     std::string args;
     std::istringstream in(read(kSource / "verification/lammps/kw_sif_slab.set"));
     for (std::string line; std::getline(in, line);)
         if (!line.empty() && line[0] != '#') args += " --set '" + line + "'";
-    return args + " --set discretization.dx=2e-3 --set 'jintegral.contours=[15e-3]'"
-                  " --set solver.end_time=10e-6";
+    return args + " --set discretization.dx=2e-3 --set 'geometry.size=[0.1, 0.1, 0.014]'"
+                  " --set 'jintegral.contours=[15e-3]' --set solver.end_time=10e-6";
 }
 
 double replay(const fs::path& dir, bool lammps_volume, const char* quantity) {
