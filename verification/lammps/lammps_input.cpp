@@ -367,6 +367,12 @@ nlohmann::json write_lammps_input(const Scene& scene, const GeneratorOptions& op
 
     // Sets and loads. Body forces first, constraints after: the constraint zeroes its
     // component last, as perisif prescribes the velocity over any body force.
+    struct QsForce {
+        std::string fix, group;
+        std::array<double, 3> b;
+    };
+    std::vector<QsForce> qs_forces;
+    std::vector<std::string> constraint_ids;
     std::map<std::string, bool> grouped;
     std::string groups, force_fixes, constraint_fixes, velocities;
     for (std::size_t li = 0; li < loads.loads.size(); ++li) {
@@ -391,9 +397,12 @@ nlohmann::json write_lammps_input(const Scene& scene, const GeneratorOptions& op
                 if (by_force.size() > 1) groups += group_command(gp, ids);
                 const std::string fid = fmt::format("load{}_{}", li, part++);
                 const std::array<double, 3> b = {l.value * uf[0], l.value * uf[1], l.value * uf[2]};
-                // Quasi-static: scaled by the load step's factor (v_lam); dynamic: the profile.
-                const bool constant = !quasi_static && l.profile.kind == Profile::Kind::Step;
-                const std::string scale = quasi_static ? "v_lam" : profile_formula(l.profile);
+                if (quasi_static) { // written per load step, scaled by its load factor
+                    qs_forces.push_back({fid, gp, b});
+                    continue;
+                }
+                const bool constant = l.profile.kind == Profile::Kind::Step;
+                const std::string scale = profile_formula(l.profile);
                 std::string args;
                 for (int c = 0; c < 3; ++c) {
                     if (constant || b[std::size_t(c)] == 0.0) {
@@ -416,6 +425,7 @@ nlohmann::json write_lammps_input(const Scene& scene, const GeneratorOptions& op
                                       v[1], v[2]);
             constraint_fixes += fmt::format("fix             vel{} {} setforce {} {} {}\n", li, g,
                                             f[0], f[1], f[2]);
+            constraint_ids.push_back(fmt::format("vel{}", li));
             break;
         }
         case Load::Kind::Symmetry: {
@@ -423,11 +433,13 @@ nlohmann::json write_lammps_input(const Scene& scene, const GeneratorOptions& op
             f[std::size_t(l.component)] = "0.0";
             constraint_fixes += fmt::format("fix             sym{} {} setforce {} {} {}\n", li, g,
                                             f[0], f[1], f[2]);
+            constraint_ids.push_back(fmt::format("sym{}", li));
             break;
         }
         case Load::Kind::Fixed:
             constraint_fixes +=
                 fmt::format("fix             fixed{} {} setforce 0.0 0.0 0.0\n", li, g);
+            constraint_ids.push_back(fmt::format("fixed{}", li));
             break;
         }
     }
@@ -455,12 +467,15 @@ nlohmann::json write_lammps_input(const Scene& scene, const GeneratorOptions& op
         s += fmt::format("run             {}\n", steps);
     } else {
         // FIRE per load step, the residual as perisif's: max |f + b| <= tolerance x max |b|
-        // (min_modify norm inf: the largest force component).
-        s += "variable        lam equal 0.0\n";
-        s += force_fixes + constraint_fixes;
+        // (min_modify norm inf: the largest force component). The body forces are constants
+        // of each load step (addforce with variables needs an energy variable to minimise),
+        // defined again before the constraints, which must act after them.
         s += fmt::format("timestep        {:.17g}\n", dt);
         s += "min_style       fire\nmin_modify      norm inf\n";
-        s += "thermo_style    custom step fnorm fmax\nthermo          1000\n";
+        // A dump between runs needs its computes current: run 0 after each minimisation, with
+        // c_u in the thermo output through a reduction, brings them to the load step's timestep.
+        s += "compute         umax all reduce max c_u[4]\n";
+        s += "thermo_style    custom step fnorm fmax c_umax\nthermo          1000\n";
         double bmax = 0;
         for (const auto& bl : loads.loads)
             for (const auto& uf : bl.unit_force)
@@ -469,11 +484,20 @@ nlohmann::json write_lammps_input(const Scene& scene, const GeneratorOptions& op
         for (long n = 1; n <= scene.solver.load_steps; ++n) {
             const double lambda = double(n) * scene.solver.load_increment;
             s += fmt::format("\n# load step {}: load factor {:.17g}\n", n, lambda);
-            s += fmt::format("variable        lam equal {:.17g}\n", lambda);
+            if (n > 1) {
+                for (const auto& q : qs_forces)
+                    s += fmt::format("unfix           {}\n", q.fix);
+                for (const auto& c : constraint_ids)
+                    s += fmt::format("unfix           {}\n", c);
+            }
+            for (const auto& q : qs_forces)
+                s += fmt::format("fix             {} {} addforce {:.17g} {:.17g} {:.17g}\n", q.fix,
+                                 q.group, lambda * q.b[0], lambda * q.b[1], lambda * q.b[2]);
+            s += constraint_fixes;
             s += fmt::format(
                 "minimize        0.0 {:.17g} {} {}\n", scene.solver.fire_tolerance * lambda * bmax,
                 scene.solver.fire_max_iterations, 10 * scene.solver.fire_max_iterations);
-            s += fmt::format("reset_timestep  {}\n", n);
+            s += fmt::format("reset_timestep  {}\nrun             0 post no\n", n);
             s +=
                 fmt::format("write_dump      all custom dumps/dump.qs.{:05d}.txt {} modify sort id "
                             "format float %.17g units yes\n",
