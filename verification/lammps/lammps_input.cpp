@@ -362,8 +362,15 @@ nlohmann::json write_lammps_input(const Scene& scene, const GeneratorOptions& op
             s += fmt::format("pair_coeff      {} {} {:.17g} {:.17g} {:.17g} {:.17g} 0.0\n", a + 1,
                              b + 1, el.K, el.mu, cut ? 0.5 * dx : delta_lmp, s0);
         }
+    // peri/lps also applies a short-range contact force to every neighbour-list pair closer
+    // than min(0.9 |x0_i - x0_j|, 1.35 dx), with a stiffness ∝ 1/horizon⁴ of the pair's types:
+    // across the notch (horizon dx/2) 1296 times the body's, and perisif has no contact. A
+    // skin of 0.1 dx keeps the cut pairs (at least dx apart) out of the neighbour list (dx/2
+    // + skin < dx), so the notch faces pass as in perisif; inside the body contact would need a
+    // 10 % compression. (With the skin at dx, the 0.5 mm slab's notch faces close to 0.9 of
+    // their spacing near the mouth at 13 µs and the contact blows the run up.)
     s += fmt::format("neighbor        {:.17g} bin\nneigh_modify    every 1 delay 0 check yes\n\n",
-                     dx);
+                     0.1 * dx);
 
     // Sets and loads. Body forces first, constraints after: the constraint zeroes its
     // component last, as perisif prescribes the velocity over any body force.
