@@ -14,6 +14,7 @@ target_link_libraries(perisif_io_json PUBLIC nlohmann_json::nlohmann_json fmt::f
 add_library(perisif_io STATIC
   h5_file.cpp
   history.cpp
+  particle_frames.cpp
   vtk_fields.cpp)
 target_include_directories(perisif_io PUBLIC ${CMAKE_SOURCE_DIR}/solver)
 target_link_libraries(perisif_io PUBLIC perisif_io_json hdf5::hdf5 ${VTK_LIBRARIES}
