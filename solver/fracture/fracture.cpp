@@ -5,7 +5,8 @@
 
 namespace perisif::fracture {
 
-double critical_stretch(const Scene& scene) {
+namespace {
+double rule_stretch(const Scene& scene) {
     const Elastic c = elastic_constants(scene.material, scene.discretization);
     const double G = scene.material.G_c, delta = scene.discretization.delta;
     constexpr double pi = std::numbers::pi;
@@ -23,6 +24,11 @@ double critical_stretch(const Scene& scene) {
         return scene.fracture.s0;
     }
     return 0;
+}
+} // namespace
+
+double critical_stretch(const Scene& scene) {
+    return scene.fracture.stretch_scale * rule_stretch(scene);
 }
 
 namespace {

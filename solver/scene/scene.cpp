@@ -805,6 +805,7 @@ Scene read(const toml::table& root, const std::string& file,
         else if (f.enabled && !(mat.G_c > 0))
             s.fail("critical_stretch", "a toughness rule needs material.K_f or material.G_c");
         f.tip_weakening = s.number("tip_weakening", 1.0, 0, 1, true);
+        f.stretch_scale = s.number("stretch_scale", 1.0, 0, 100, true);
         f.no_fail_sets = s.strings("no_fail", {});
         for (const auto& n : f.no_fail_sets)
             check_set(s, "no_fail", n);

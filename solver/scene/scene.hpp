@@ -84,6 +84,9 @@ struct Fracture {
     StretchRule rule = StretchRule::Paper;
     double s0 = 0;              ///< resolved critical stretch (given when rule == Given)
     double tip_weakening = 1.0; ///< S0*/S0 on the particle ahead of every notch tip
+    /// A factor on the rule's critical stretch (1: the rule itself), for studies that fit a rule
+    /// to a target (verification/studies/critical_stretch.cpp).
+    double stretch_scale = 1.0;
     std::vector<std::string> no_fail_sets;
 };
 

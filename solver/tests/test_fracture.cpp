@@ -71,6 +71,12 @@ TEST(Fracture, CriticalStretchRules) {
     sc.fracture.rule = StretchRule::BondBased2D;
     EXPECT_DOUBLE_EQ(fracture::critical_stretch(sc),
                      std::sqrt(M_PI * 2.2e4 / (3 * c.kappa2d * 3e-3)));
+    // stretch_scale multiplies whichever rule is chosen.
+    const Scene scaled = test::scene_from(notched("cut_only", 0.01) +
+                                          "\n[fracture]\ncritical_stretch = \"bond_based_2d\"\n"
+                                          "stretch_scale = 1.25\n");
+    EXPECT_DOUBLE_EQ(fracture::critical_stretch(scaled),
+                     1.25 * std::sqrt(M_PI * 2.2e4 / (3 * c.kappa2d * 3e-3)));
 }
 
 TEST(Fracture, OverstretchedBondsBreakOnBothSidesAndTipIsWeakened) {

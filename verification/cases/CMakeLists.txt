@@ -13,7 +13,8 @@ add_library(perisif_verification STATIC
   ${CMAKE_SOURCE_DIR}/verification/studies/tip_weakening.cpp
   ${CMAKE_SOURCE_DIR}/verification/studies/stiff_material.cpp
   ${CMAKE_SOURCE_DIR}/verification/studies/absorbing_box.cpp
-  ${CMAKE_SOURCE_DIR}/verification/studies/dimension_study.cpp)
+  ${CMAKE_SOURCE_DIR}/verification/studies/dimension_study.cpp
+  ${CMAKE_SOURCE_DIR}/verification/studies/model_equivalence.cpp)
 target_include_directories(perisif_verification PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(perisif_verification PUBLIC perisif_core perisif_analytical)
 if(TARGET perisif_fem_edge_crack)

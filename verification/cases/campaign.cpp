@@ -186,6 +186,53 @@ nlohmann::json to_json(const StudyTable& t) {
             {"criterion", t.criterion}};
 }
 
+nlohmann::json number_or_null(double v) {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+/// A cost point with the run's variant and cost (the point's own for a deal.II level).
+nlohmann::json cost_point_json(const CostPoint& p, const std::map<std::string, RunSpec>& specs,
+                               const Runs& runs) {
+    nlohmann::json j = {{"quantity", p.quantity},
+                        {"run", p.run},
+                        {"family", p.family},
+                        {"level", p.level},
+                        {"error", number_or_null(p.error)},
+                        {"reference", number_or_null(p.reference.value)},
+                        {"reference_source", p.reference.source},
+                        {"reference_error", number_or_null(p.reference_error)}};
+    const auto s = specs.find(p.run);
+    const auto r = runs.find(p.run);
+    nlohmann::json variant = nlohmann::json::object();
+    if (s != specs.end()) {
+        const RunSpec& spec = s->second;
+        j["method"] = spec.method == RunSpec::Method::PD ? "pd" : "fem";
+        nlohmann::json options = nlohmann::json::object();
+        for (const auto& o : spec.overrides)
+            if (o.key != "discretization.dx" && o.key != "discretization.m") options[o.key] = o.value;
+        variant = {{"dx", spec.dx}, {"m", spec.m}, {"options", options}};
+    }
+    const nlohmann::json res = r != runs.end() && r->second.result.is_object()
+                                   ? r->second.result
+                                   : nlohmann::json::object();
+    if (res.contains("model")) {
+        variant["dimension"] = res["model"].value("dimension", 2);
+        j["particles"] = res["model"].value("particles", 0);
+        j["bonds"] = res["model"].value("bonds", 0.0);
+        j["steps"] = res.value("steps", 0);
+    } else {
+        variant["dimension"] = 2;
+    }
+    j["variant"] = variant;
+    j["threads"] = res.value("threads", res.contains("provenance")
+                                            ? res["provenance"].value("threads", 0)
+                                            : 0);
+    j["wall_time_s"] = number_or_null(std::isfinite(p.wall_time_s) ? p.wall_time_s
+                                                                   : res.value("wall_time_s", NAN));
+    if (std::isfinite(p.size)) j["dofs"] = p.size;
+    return j;
+}
+
 } // namespace
 
 int make_report(const fs::path& out, const std::vector<fs::path>& inputs) {
@@ -226,6 +273,8 @@ int run_campaign(const CampaignOptions& opt) {
     nlohmann::json run_list = nlohmann::json::array();
     std::vector<Check> checks;
     nlohmann::json studies = nlohmann::json::array();
+    std::vector<CostPoint> points;
+    std::map<std::string, RunSpec> spec_by_name;
     for (const Case& c : cases()) {
         if (!opt.only.empty() &&
             std::find(opt.only.begin(), opt.only.end(), c.name) == opt.only.end())
@@ -242,6 +291,7 @@ int run_campaign(const CampaignOptions& opt) {
                 continue;
             }
             spec_of[spec.name] = signature(spec);
+            spec_by_name[spec.name] = spec;
             if (!opt.quiet)
                 fmt::print(stderr, "campaign {}: {} / {} ...", level, c.name, spec.name);
             const Executed ex = execute(spec, out / "runs" / spec.name, opt);
@@ -306,6 +356,18 @@ int run_campaign(const CampaignOptions& opt) {
                                          : std::abs(c.value - c.reference.value) /
                                                std::abs(c.reference.value);
 
+    // The cost points once every run is done: a case may chart runs that a later case defines
+    // (the 3D slab runs of the model-equivalence study).
+    for (const Case& c : cases())
+        if (c.cost_points &&
+            (opt.only.empty() || std::find(opt.only.begin(), opt.only.end(), c.name) != opt.only.end()) &&
+            std::find(c.levels.begin(), c.levels.end(), opt.level) != c.levels.end())
+            for (CostPoint& p : c.cost_points(runs, opt.level))
+                points.push_back(std::move(p));
+    nlohmann::json cost_json = nlohmann::json::array();
+    for (const CostPoint& p : points)
+        cost_json.push_back(cost_point_json(p, spec_by_name, runs));
+
     nlohmann::json checks_json = nlohmann::json::array();
     std::size_t passed = 0, counted = 0;
     std::set<std::string> ids;
@@ -325,7 +387,8 @@ int run_campaign(const CampaignOptions& opt) {
         {"date_utc", prov.date_utc}, {"machine", prov.cpu_model + " (" + prov.hostname + ")"},
         {"threads", prov.threads},   {"wall_time_s", wall},
         {"checks", checks_json},     {"runs", run_list},
-        {"studies", studies},        {"passed", passed},
+        {"studies", studies},        {"accuracy_cost", cost_json},
+        {"passed", passed},
         {"total", counted},          {"reported", checks.size() - counted}};
     io::write_json_atomic(out / "summary.json", summary);
 

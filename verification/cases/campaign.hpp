@@ -73,6 +73,25 @@ struct StudyTable {
     std::string criterion; ///< what "works" means, with its threshold
 };
 
+/// One point of an accuracy-against-cost chart: a run's (or one deal.II level's) error on one of
+/// the headline quantities against that quantity's reference. The campaign adds the cost (wall
+/// time, threads, particles or dofs, bonds, steps) and the variant (dx, m, dimension, options)
+/// from the run and writes the list to summary.json ("accuracy_cost").
+struct CostPoint {
+    CostPoint(std::string quantity_, std::string run_, std::string family_, double error_,
+              Reference reference_, double reference_error_)
+        : quantity(std::move(quantity_)), run(std::move(run_)), family(std::move(family_)),
+          error(error_), reference(std::move(reference_)), reference_error(reference_error_) {}
+    std::string quantity; ///< e.g. "edge crack K_I/σ"
+    std::string run;      ///< the run directory's name
+    std::string family;   ///< the points of one family form a line: "PD 2D, m = 3", "deal.II Q2"
+    double error = NAN;   ///< relative error against the reference
+    Reference reference;
+    double reference_error = NAN; ///< the reference's own error: a PD error below it is not resolved
+    std::string level;            ///< a deal.II level of the run ("" for the run itself) ...
+    double size = NAN, wall_time_s = NAN; ///< ... with its own dofs and wall time
+};
+
 struct Case {
     std::string name, description;
     std::vector<Level> levels = {Level::Quick, Level::Full}; ///< the campaigns that run it
@@ -80,6 +99,8 @@ struct Case {
     std::function<std::vector<Check>(const Runs&, Level)> checks;
     /// Studies only: their tables (empty for the plain cases).
     std::function<std::vector<StudyTable>(const Runs&, Level)> tables;
+    /// The points this case adds to the accuracy-against-cost charts (may be empty).
+    std::function<std::vector<CostPoint>(const Runs&, Level)> cost_points;
 };
 
 /// Every verification case (edge crack, Kalthoff–Winkler, pressurized crack, elastic block).

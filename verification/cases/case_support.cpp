@@ -279,27 +279,39 @@ PressurizedMetrics pressurized_metrics(const RunOutcome& r, double dx) {
 
 namespace perisif::verification {
 
-RunSpec pressurized_dynamic_run(double dx, std::vector<Override> extra, const std::string& base) {
-    std::vector<Override> o = {
-        {"solver.end_time", "4e-3"}, {"jintegral.interval", "2"}, {"output.history_interval", "2"}};
+std::string pressurized_contours(double dx) {
+    return fmt::format("[{:.17g}]", std::max(0.75, 2 * 3 * dx));
+}
+
+RunSpec pressurized_dynamic_run(PdModel model, double dx, std::vector<Override> extra,
+                                const std::string& base) {
+    std::vector<Override> o = {{"solver.end_time", "4e-3"},
+                               {"jintegral.interval", "2"},
+                               {"output.history_interval", "2"},
+                               {"jintegral.contours", pressurized_contours(dx)}};
     o.insert(o.end(), extra.begin(), extra.end());
-    return pd(base, "pressurized_crack.toml", dx, 3, o);
+    return pd_in(model, base, "pressurized_crack.toml", dx, 3, o);
 }
 
-std::string pressurized_rate_name(double t0, double dx, const std::string& base) {
-    return pd_name(fmt::format("{}_t0_{:g}ms", base, t0 * 1e3), dx, 3);
+namespace {
+std::string rate_base(const PressurizedRun& r) {
+    return fmt::format("{}_t0_{:g}ms", r.variant.empty() ? "pc_rate" : r.variant, r.t0 * 1e3);
+}
+} // namespace
+
+std::string pressurized_rate_name(const PressurizedRun& r) {
+    return pd_name_in(r.model, rate_base(r), r.dx, 3);
 }
 
-RunSpec pressurized_rate_run(double t0, double dx, std::vector<Override> extra,
-                             const std::string& base) {
-    std::vector<Override> o = {{"load[0].t0", fmt::format("{:g}", t0)},
-                               {"solver.end_time", fmt::format("{:g}", 0.3 * t0 + 3e-3)},
+RunSpec pressurized_rate_run(const PressurizedRun& r) {
+    std::vector<Override> o = {{"load[0].t0", fmt::format("{:g}", r.t0)},
+                               {"solver.end_time", fmt::format("{:g}", 0.3 * r.t0 + 3e-3)},
                                {"jintegral.interval", "5"},
                                {"output.history_interval", "5"},
-                               {"output.field_interval", "2000"}};
-    o.insert(o.end(), extra.begin(), extra.end());
-    RunSpec r = pd(fmt::format("{}_t0_{:g}ms", base, t0 * 1e3), "pressurized_crack.toml", dx, 3, o);
-    return r;
+                               {"output.field_interval", "2000"},
+                               {"jintegral.contours", pressurized_contours(r.dx)}};
+    o.insert(o.end(), r.extra.begin(), r.extra.end());
+    return pd_in(r.model, rate_base(r), "pressurized_crack.toml", r.dx, 3, o);
 }
 
 } // namespace perisif::verification

@@ -132,16 +132,25 @@ PressurizedMetrics pressurized_metrics(const RunOutcome& r, double dx);
 
 namespace perisif::verification {
 
-/// The pressurized-crack runs shared by the case and its studies (one definition each):
-/// the dynamic run at t0 = 10 ms to 4 ms with J every 2 steps (the dip before the Rayleigh
-/// arrival at 0.37 ms needs samples) ...
-RunSpec pressurized_dynamic_run(double dx, std::vector<Override> extra = {},
+/// The pressurized-crack runs shared by the case and its studies (one definition each).
+/// The J contour: the scene's 0.75 m, or 2δ where that is wider (dx > 0.125 m); either stays
+/// clear of the loaded part of the faces, which ends 0.75 m before the tip.
+std::string pressurized_contours(double dx);
+/// The dynamic run at t0 = 10 ms to 4 ms with J every 2 steps (the dip before the Rayleigh
+/// arrival at 0.37 ms needs samples).
+RunSpec pressurized_dynamic_run(PdModel model, double dx, std::vector<Override> extra = {},
                                 const std::string& base = "pc_t0_10ms");
-/// ... and a rate run ramped over t0, run to 0.3 t0 + 3 ms (past initiation: K_I ≈ 0.72 P(t)
-/// reaches K_Icr ≈ 1.5 MPa√m near P = 2 MPa, i.e. t ≈ 0.2 t0), J every 5 steps.
-RunSpec pressurized_rate_run(double t0, double dx, std::vector<Override> extra = {},
-                             const std::string& base = "pc_rate");
-/// Its run name: "<base>_t0_<t0 in ms>ms_dx<dx in mm>mm_m3".
-std::string pressurized_rate_name(double t0, double dx, const std::string& base = "pc_rate");
+/// A rate run: a ramp over t0 to P0, run to 0.3 t0 + 3 ms (past initiation: K_I ≈ 0.72 P(t)
+/// reaches K_Icr ≈ 1.5 MPa√m near P = 2 MPa, i.e. t ≈ 0.2 t0), J every 5 steps. `variant`
+/// names a study's variant of the scene ("" the scene itself) and `extra` its overrides.
+struct PressurizedRun {
+    PdModel model = PdModel::PlaneStrain;
+    double dx = 0.05, t0 = 10e-3;
+    std::string variant;
+    std::vector<Override> extra;
+};
+RunSpec pressurized_rate_run(const PressurizedRun& r);
+/// Its run name: "<variant or pc_rate>_t0_<t0 in ms>ms[_3d]_dx<dx in mm>mm_m3".
+std::string pressurized_rate_name(const PressurizedRun& r);
 
 } // namespace perisif::verification

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "verification/cases/campaign.hpp"
+#include "verification/cases/case_support.hpp"
 
 namespace perisif::verification {
 
@@ -12,6 +13,10 @@ Case edge_crack();        ///< edge_crack.cpp
 Case kalthoff_winkler();  ///< kalthoff_winkler.cpp
 Case pressurized_crack(); ///< pressurized_crack.cpp
 Case centre_crack();      ///< centre_crack.cpp
+
+/// A PD edge-crack run in either model, with the level's load stepping (quick: 0.1 MPa steps,
+/// FIRE capped at the initiation step; else the scene's 0.05 MPa).
+RunSpec edge_crack_run(PdModel model, double dx, Level level);
 
 /// The deal.II edge-crack reference: levels 0–1 in the quick campaign, the scene's 0–3 else.
 inline const std::string kEdgeCrackFem = "edge_crack_fem";
@@ -22,5 +27,10 @@ RunSpec edge_crack_fem_run(Level level);
 /// reference/fem/README.md), the scene's 2, 1, 0.5 mm and the Δt/2 run in the full one.
 inline const std::string kKalthoffFem = "kw_fem";
 RunSpec kalthoff_fem_run(Level level);
+
+/// The Kalthoff–Winkler PD runs, one definition each: the impact (16.5 m/s, fracture on, to 90 µs)
+/// and the SIF run (200 MPa step, fracture off, to 30 µs), in either model.
+RunSpec kalthoff_impact_run(PdModel model, double dx, double m);
+RunSpec kalthoff_sif_run(PdModel model, double dx);
 
 } // namespace perisif::verification

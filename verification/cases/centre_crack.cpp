@@ -1,5 +1,6 @@
 // Quasi-static centre crack under remote tension: K_I of each contour against σ sqrt(πa) F(2a/W)
 // with Tada's centre-crack factor (reference/analytical), every constant from the run's scene.
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -50,6 +51,22 @@ Case centre_crack() {
             ch.figure = "k_vs_load";
             ch.primary = side > 4e-3 && side < 5e-3;
             out.push_back(ch);
+        }
+        return out;
+    };
+    c.cost_points = [](const Runs& runs, Level) {
+        std::vector<CostPoint> out;
+        const std::string run = pd_name("centre_crack", kCc.dx, 3);
+        if (const RunOutcome* r = get(runs, run)) {
+            const Scene& sc = r->scene();
+            const double a = 0.5 * notch_length(sc), W = sc.geometry.size[0];
+            const Reference ref{load_value(sc, Load::Kind::Traction) * std::sqrt(kPi * a) *
+                                    analytical::tada_centre_factor(2 * a / W),
+                                "Tada's centre-crack factor"};
+            const auto& last = r->result["jintegral"]["last"];
+            if (last.size() > 1)
+                out.push_back({"centre crack K_I", run, "PD 2D, m = 3, 2r = 4.8 mm",
+                               std::abs(last[1]["K_I"].get<double>() / ref.value - 1), ref, 0.001});
         }
         return out;
     };

@@ -51,6 +51,10 @@ std::string pd_run(double dx) {
 
 } // namespace
 
+RunSpec edge_crack_run(PdModel model, double dx, Level level) {
+    return pd_in(model, "edge_crack", kEdge.scene, dx, 3, kEdge.load_stepping(level));
+}
+
 RunSpec edge_crack_fem_run(Level level) {
     std::vector<Override> o;
     if (level == Level::Quick) o = {{"fem.levels", "[0, 1]"}};
@@ -64,7 +68,7 @@ Case edge_crack() {
     c.runs = [](Level level) {
         std::vector<RunSpec> r;
         for (double dx : kEdge.dx(level))
-            r.push_back(pd("edge_crack", kEdge.scene, dx, 3, kEdge.load_stepping(level)));
+            r.push_back(edge_crack_run(PdModel::PlaneStrain, dx, level));
         r.push_back(edge_crack_fem_run(level));
         return r;
     };
@@ -146,6 +150,41 @@ Case edge_crack() {
                 0.1 * kEdge.k_tolerance, "mesh convergence of the reference",
                 "a tenth of the K/σ tolerance it supports (1 %)");
             out.push_back(conv);
+        }
+        return out;
+    };
+    c.cost_points = [](const Runs& runs, Level level) {
+        std::vector<CostPoint> out;
+        const RunOutcome* fem = get(runs, kEdgeCrackFem);
+        if (!fem) return out;
+        const auto& final = fem->result["final"];
+        const Reference ref{final["K_I_over_sigma"].get<double>(),
+                            "deal.II, same plate, finest level (" + kEdgeCrackFem + ")"};
+        const double ref_error = std::abs(final.value("F_change_from_previous_level", NAN));
+        const std::string q = "edge crack K_I/σ";
+        std::vector<double> dxs = kEdge.dx(level);
+        if (level == Level::Full) dxs.push_back(2e-3); // the slab's (model equivalence)
+        for (PdModel model : {PdModel::PlaneStrain, PdModel::Slab})
+            for (double dx : dxs)
+                if (const RunOutcome* r = get(runs, edge_crack_run(model, dx, level).name)) {
+                    const double ks = k_over_sigma(*r, kEdge.k_contour,
+                                                   load_value(r->scene(), Load::Kind::Traction));
+                    CostPoint p{q, edge_crack_run(model, dx, level).name,
+                                fmt::format("PD {}, m = 3", model_name(model)),
+                                std::abs(ks / ref.value - 1), ref, ref_error};
+                    if (std::none_of(out.begin(), out.end(), [&](const CostPoint& o) { return o.run == p.run; }))
+                        out.push_back(p);
+                }
+        // The deal.II levels against the finest (which is the reference itself).
+        const double F_ref = final["F"].get<double>();
+        for (const auto& l : fem->result["levels"]) {
+            if (l["level"] == final["level"]) continue;
+            CostPoint p{q, kEdgeCrackFem, "deal.II Q2, tip-graded", std::abs(l["F"].get<double>() / F_ref - 1),
+                        ref, ref_error};
+            p.level = fmt::format("level {}", l["level"].get<int>());
+            p.size = l["n_dofs"].get<double>();
+            p.wall_time_s = l["seconds"].get<double>();
+            out.push_back(p);
         }
         return out;
     };

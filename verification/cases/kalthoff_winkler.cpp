@@ -4,6 +4,7 @@
 // error) are defined once in case_support.hpp.
 #include <cmath>
 #include <map>
+#include <tuple>
 
 #include <fmt/format.h>
 
@@ -24,6 +25,9 @@ struct Kalthoff {
     std::vector<std::pair<double, double>> path_runs = {{2e-3, 3},      {1e-3, 3},    {0.5e-3, 3},
                                                         {0.25e-3, 3},   {0.75e-3, 4}, {0.5e-3, 6},
                                                         {0.1875e-3, 4}, {0.125e-3, 6}};
+    /// The paper's own model, the 3D slab: its crack-path findings are checked there (2D
+    /// initiates 7 µs early and branches; the model-equivalence table), at dx = 1, 0.5, 0.25 mm.
+    std::vector<double> slab_dxs = {1e-3, 0.5e-3, 0.25e-3};
     double quick_dx = 0.5e-3;
     double sif_end_time = 30e-6;
     /// The paper's findings (cases.md §2): initiation 23 µs; crack at 68–70° (its principal
@@ -47,19 +51,19 @@ struct Kalthoff {
         return "[" + c + "]";
     }
     /// J (and so the tip) every 5 steps: ~1.5 mm of growth between samples at 0.6 c_R.
-    RunSpec impact(double dx, double m) const {
-        return pd("kw_impact", impact_scene, dx, m,
-                  {{"jintegral.contours", contour_list(dx, m)},
-                   {"jintegral.interval", "5"},
-                   {"output.history_interval", "5"}});
+    RunSpec impact(PdModel model, double dx, double m) const {
+        return pd_in(model, "kw_impact", impact_scene, dx, m,
+                     {{"jintegral.contours", contour_list(dx, m)},
+                      {"jintegral.interval", "5"},
+                      {"output.history_interval", "5"}});
     }
-    RunSpec sif(double dx) const {
-        return pd("kw_sif", sif_scene, dx, 3,
-                  {{"solver.end_time", fmt::format("{:g}", sif_end_time)},
-                   {"fracture.enabled", "false"},
-                   {"jintegral.contours", contour_list(dx, 3)},
-                   {"jintegral.interval", "5"},
-                   {"output.history_interval", "5"}});
+    RunSpec sif(PdModel model, double dx) const {
+        return pd_in(model, "kw_sif", sif_scene, dx, 3,
+                     {{"solver.end_time", fmt::format("{:g}", sif_end_time)},
+                      {"fracture.enabled", "false"},
+                      {"jintegral.contours", contour_list(dx, 3)},
+                      {"jintegral.interval", "5"},
+                      {"output.history_interval", "5"}});
     }
 };
 const Kalthoff kKw;
@@ -105,6 +109,13 @@ std::vector<Check> path_checks(const RunOutcome& r, const std::string& run) {
 
 } // namespace
 
+RunSpec kalthoff_impact_run(PdModel model, double dx, double m) {
+    return kKw.impact(model, dx, m);
+}
+RunSpec kalthoff_sif_run(PdModel model, double dx) {
+    return kKw.sif(model, dx);
+}
+
 RunSpec kalthoff_fem_run(Level level) {
     std::vector<Override> o;
     if (level != Level::Full) o = {{"fem.cell_sizes", "[1e-3, 5e-4]"}, {"fem.dt_halving", "false"}};
@@ -117,20 +128,25 @@ Case kalthoff_winkler() {
     c.description = "Kalthoff–Winkler half model: crack path (16.5 m/s) and SIFs (200 MPa step)";
     c.runs = [](Level level) {
         std::vector<RunSpec> r;
-        if (level == Level::Quick)
-            r.push_back(kKw.impact(kKw.quick_dx, 3));
-        else
+        if (level == Level::Quick) {
+            r.push_back(kKw.impact(PdModel::Slab, kKw.quick_dx, 3));
+        } else {
+            for (double dx : kKw.slab_dxs)
+                r.push_back(kKw.impact(PdModel::Slab, dx, 3));
             for (auto [dx, m] : kKw.path_runs)
-                r.push_back(kKw.impact(dx, m));
+                r.push_back(kKw.impact(PdModel::PlaneStrain, dx, m));
+        }
+        // K_II(t) of the stationary crack: 2D suffices (the model-equivalence table).
         for (double dx : kKw.dx_of(level))
-            r.push_back(kKw.sif(dx));
+            r.push_back(kKw.sif(PdModel::PlaneStrain, dx));
         r.push_back(kalthoff_fem_run(level));
         return r;
     };
     c.checks = [](const Runs& runs, Level level) {
         std::vector<Check> out;
         const double dx = kKw.dx_of(level).back(); // the finest of the level
-        const std::string imp = pd_name("kw_impact", dx, 3), sif = pd_name("kw_sif", dx, 3);
+        const std::string imp = pd_name_in(PdModel::Slab, "kw_impact", dx, 3),
+                          sif = pd_name("kw_sif", dx, 3);
         if (const RunOutcome* r = get(runs, imp))
             for (Check& ch : path_checks(*r, imp))
                 out.push_back(ch);
@@ -187,15 +203,24 @@ Case kalthoff_winkler() {
         StudyTable t{"kalthoff_convergence",
                      "Kalthoff–Winkler δ- and m-convergence: crack path and K_II(t)",
                      "PD crack path",
-                     "dx (mm), m",
+                     "model, dx (mm), m",
                      {"δ (mm)", "initiation (µs)", "angle (°)", "speed / c_R", "branched",
                       "K_II error, 2r = 15 mm (%)"},
                      {},
                      "every path check of the case passes (the paper's findings)"};
         const RunOutcome* fem = get(runs, kKalthoffFem);
-        for (auto [dx, m] : kKw.path_runs) {
-            StudyTable::Row row{fmt::format("{:g}, {:g}", dx * 1e3, m), {m * dx * 1e3}, false, ""};
-            const std::string name = pd_name("kw_impact", dx, m);
+        std::vector<std::tuple<PdModel, double, double>> rows;
+        for (double dx : kKw.slab_dxs)
+            rows.push_back({PdModel::Slab, dx, 3});
+        for (auto [dx, m] : kKw.path_runs)
+            rows.push_back({PdModel::PlaneStrain, dx, m});
+        for (auto [model, dx, m] : rows) {
+            StudyTable::Row row{fmt::format("{}, {:g}, {:g}", model == PdModel::Slab ? "3D" : "2D",
+                                            dx * 1e3, m),
+                                {m * dx * 1e3},
+                                false,
+                                ""};
+            const std::string name = pd_name_in(model, "kw_impact", dx, m);
             if (const RunOutcome* r = get(runs, name)) {
                 const CrackPath p = kalthoff_path(*r, dx);
                 row.values.insert(row.values.end(),
@@ -209,12 +234,51 @@ Case kalthoff_winkler() {
                 row.values.insert(row.values.end(), {NAN, NAN, NAN, NAN});
                 row.note = "run missing or failed";
             }
-            const RunOutcome* s = m == 3 ? get(runs, pd_name("kw_sif", dx, 3)) : nullptr;
+            const RunOutcome* s =
+                m == 3 && model == PdModel::PlaneStrain ? get(runs, pd_name("kw_sif", dx, 3)) : nullptr;
             row.values.push_back(
                 s && fem ? 100 * kalthoff_kii_error(*s, *fem, contour_sides(*s).size() - 1) : NAN);
             t.rows.push_back(row);
         }
         return std::vector<StudyTable>{t};
+    };
+    c.cost_points = [](const Runs& runs, Level level) {
+        std::vector<CostPoint> out;
+        const RunOutcome* fem = get(runs, kKalthoffFem);
+        if (!fem) return out;
+        const Reference ref{NAN, "deal.II elastodynamic, finest mesh (" + kKalthoffFem + ")"};
+        const std::string q = "Kalthoff–Winkler K_II(t), RMS 10–25 µs / peak";
+        // The reference's own error: its finest mesh against the one before it.
+        const KHistory finest = fem_kii(*fem);
+        double ref_error = NAN;
+        const auto& fr = fem->result["runs"];
+        const std::string label = fem->result["final"]["label"];
+        for (std::size_t i = 1; i < fr.size(); ++i)
+            if (fr[i]["label"] == label) {
+                KHistory prev{fr[i - 1]["t"].get<std::vector<double>>(),
+                              fr[i - 1]["K_II"][0].get<std::vector<double>>(), {}};
+                ref_error = rms_difference(prev, finest, kKalthoffWindow);
+            }
+        for (PdModel model : {PdModel::PlaneStrain, PdModel::Slab})
+            for (double dx : kKw.dx_of(level))
+                if (const RunOutcome* r = get(runs, kKw.sif(model, dx).name)) {
+                    // The contour shared by every dx: the largest (15 mm).
+                    const double e = kalthoff_kii_error(*r, *fem, contour_sides(*r).size() - 1);
+                    out.push_back({q, kKw.sif(model, dx).name,
+                                   fmt::format("PD {}, m = 3, 2r = 15 mm", model_name(model)), e, ref,
+                                   ref_error});
+                }
+        for (const auto& run : fr) {
+            if (run["label"] == label) continue;
+            KHistory h{run["t"].get<std::vector<double>>(), run["K_II"][0].get<std::vector<double>>(), {}};
+            CostPoint p{q, kKalthoffFem, "deal.II Q2, uniform", rms_difference(h, finest, kKalthoffWindow),
+                        ref, ref_error};
+            p.level = run["label"].get<std::string>();
+            p.size = run.value("n_dofs", NAN);
+            p.wall_time_s = run.value("seconds", NAN);
+            out.push_back(p);
+        }
+        return out;
     };
     return c;
 }

@@ -16,7 +16,18 @@ namespace {
 
 struct Pressurized {
     std::string scene = "pressurized_crack.toml";
+    /// The static K and the early K(t) in 2D (elastic: 2D stands for the slab there); the
+    /// fracture findings in the paper's model, the 3D slab.
     double quick_dx = 0.1, full_dx = 0.05;
+    double quick_slab_dx = 0.1;
+    /// The rate study in both models at three resolutions each; its claims are checked in the
+    /// slab's finest.
+    std::vector<double> rate_dx_2d = {0.2, 0.1, 0.05}, rate_dx_slab = {0.2, 0.15, 0.1};
+    /// The paper's t0 = 10 ms run (§4, Fig. 16): first broken bond 2.0 ms, initiation 2.3 ms,
+    /// K_Icr = 1.53 MPa√m, then a running K_Id ≈ 1.35 MPa√m at 880 m/s; ± 10 %, the relative
+    /// scatter of the methods the paper compares with on Kalthoff–Winkler (1600–1800 m/s).
+    double paper_first_bond = 2.0e-3, paper_t_init = 2.3e-3, paper_K_Icr = 1.53e6,
+           paper_K_Id = 1.35e6, paper_speed = 880, paper_scatter = 0.10;
     /// The rate study (paper Fig. 18, Table 2): t0 = 100 … 1 ms, P0/t0 = 0.1 … 10 MPa/ms.
     std::vector<double> rate_t0 = {100e-3, 50e-3, 20e-3, 10e-3, 5e-3, 4e-3, 2e-3, 1e-3};
     /// "Insensitive to rate" over t0 ≥ 10 ms (t_i ≈ 2.3 ms and more in the paper): a spread of at
@@ -34,6 +45,10 @@ struct Pressurized {
     static double rate(double t0) { return 10e6 / t0 / 1e9; } ///< P0/t0 in MPa/ms (P0 = 10 MPa)
 };
 const Pressurized kPc;
+
+PressurizedRun rate_run(PdModel model, double dx, double t0) {
+    return {model, dx, t0, "", {}};
+}
 
 /// The quasi-static run of the same scene (FIRE), fracture off, at P0.
 RunSpec static_run(double dx) {
@@ -61,12 +76,12 @@ double kicr_sampling(const RunOutcome& r, double dx) {
     return std::abs(K[*i0 - 1] - K[*i0 - 2]);
 }
 
-std::vector<Check> rate_checks(const Runs& runs, double dx) {
+std::vector<Check> rate_checks(const Runs& runs, PdModel model, double dx) {
     std::vector<Check> out;
     std::map<double, PressurizedMetrics> pm; // by t0, ascending: fastest loading first
     std::map<double, const RunOutcome*> run_of;
     for (double t0 : kPc.rate_t0)
-        if (const RunOutcome* r = get(runs, pressurized_rate_name(t0, dx)))
+        if (const RunOutcome* r = get(runs, pressurized_rate_name(rate_run(model, dx, t0))))
             pm[t0] = pressurized_metrics(*r, dx), run_of[t0] = r;
     // Every rate run must be there: a missing run makes the rate checks NaN (failing), never a
     // verdict over the runs that happened to finish.
@@ -174,10 +189,11 @@ std::vector<Check> rate_checks(const Runs& runs, double dx) {
     return out;
 }
 
-/// The paper's Table 2 for the rate runs (full campaign only).
-std::vector<StudyTable> rate_table(const Runs& runs, double dx) {
-    StudyTable t{"rate_study",
-                 fmt::format("Pressurized crack: loading rate (paper Fig. 18, Table 2; dx = {:g} m)", dx),
+/// The paper's Table 2 for the rate runs of one model and spacing (full campaign only).
+StudyTable rate_table(const Runs& runs, PdModel model, double dx) {
+    StudyTable t{fmt::format("rate_study_{}_dx{:g}mm", model == PdModel::Slab ? "3d" : "2d", dx * 1e3),
+                 fmt::format("Pressurized crack: loading rate (paper Fig. 18, Table 2), {}, dx = {:g} m",
+                             model_name(model), dx),
                  "PD J-integral and tracker",
                  "P0/t0 (MPa/ms)",
                  {"first bond (ms)", "t_i (ms)", "Δt_f (ms)", "K_Icr (MPa√m)", "mean K_Id (MPa√m)",
@@ -186,7 +202,7 @@ std::vector<StudyTable> rate_table(const Runs& runs, double dx) {
                  "initiation found and a single front over the run"};
     for (double t0 : kPc.rate_t0) {
         StudyTable::Row row{fmt::format("{:g}", kPc.rate(t0)), {}, false, ""};
-        if (const RunOutcome* r = get(runs, pressurized_rate_name(t0, dx))) {
+        if (const RunOutcome* r = get(runs, pressurized_rate_name(rate_run(model, dx, t0)))) {
             const PressurizedMetrics p = pressurized_metrics(*r, dx);
             row.values = {p.t_first_bond * 1e3, p.t_init * 1e3, p.dt_f * 1e3,    p.K_Icr / 1e6,
                           p.K_Id / 1e6,         p.speed,        p.t_branch * 1e3};
@@ -198,7 +214,33 @@ std::vector<StudyTable> rate_table(const Runs& runs, double dx) {
         }
         t.rows.push_back(row);
     }
-    return {t};
+    return t;
+}
+
+/// The paper's findings for the t0 = 10 ms run (§4, Fig. 16), in the run's model.
+std::vector<Check> paper_t0_10ms_checks(const RunOutcome& r, const std::string& run) {
+    const Scene& sc = r.scene();
+    const double dx = sc.discretization.dx;
+    const PressurizedMetrics p = pressurized_metrics(r, dx);
+    const double q = kPc.paper_scatter;
+    const std::string basis = "± 10 %: the relative scatter of the methods the paper compares with "
+                              "on Kalthoff–Winkler (its own values come at an unstated resolution)";
+    const auto paper = [&](const char* id, const char* name, double value, double ref, const char* words) {
+        Check c = band({id, name, CheckKind::Paper, run}, value, (1 - q) * ref, (1 + q) * ref,
+                       words, basis);
+        c.resolution = resolution(sc);
+        return c;
+    };
+    return {paper("t0_10ms.first_bond", "first broken bond, t0 = 10 ms (ms)", p.t_first_bond * 1e3,
+                  kPc.paper_first_bond * 1e3, "paper §4: the first bond breaks at 2.0 ms"),
+            paper("t0_10ms.initiation", "initiation, t0 = 10 ms (ms)", p.t_init * 1e3,
+                  kPc.paper_t_init * 1e3, "paper §4: initiation at 2.3 ms"),
+            paper("t0_10ms.k_icr", "K_Icr, t0 = 10 ms (MPa√m)", p.K_Icr / 1e6, kPc.paper_K_Icr / 1e6,
+                  "paper §4: K_Icr = 1.53 MPa√m"),
+            paper("t0_10ms.k_id", "mean running K_Id, t0 = 10 ms (MPa√m)", p.K_Id / 1e6,
+                  kPc.paper_K_Id / 1e6, "paper §4: K_Id stabilises at 1.35 MPa√m"),
+            paper("t0_10ms.speed", "crack speed, t0 = 10 ms (m/s)", p.speed, kPc.paper_speed,
+                  "paper §4: v_c = 880 m/s")};
 }
 
 } // namespace
@@ -209,19 +251,43 @@ Case pressurized_crack() {
     c.description = "Centre crack 3 m in a 30 m box, faces pressurised, ramp to 10 MPa (cases.md §3)";
     c.runs = [](Level level) {
         const double dx = kPc.dx(level);
-        std::vector<RunSpec> r{pressurized_dynamic_run(dx)};
-        if (level == Level::Full)
-            for (double t0 : kPc.rate_t0)
-                r.push_back(pressurized_rate_run(t0, dx));
+        std::vector<RunSpec> r{pressurized_dynamic_run(PdModel::PlaneStrain, dx)};
+        if (level == Level::Quick)
+            r.push_back(pressurized_dynamic_run(PdModel::Slab, kPc.quick_slab_dx));
+        if (level == Level::Full) {
+            for (double h : kPc.rate_dx_slab)
+                for (double t0 : kPc.rate_t0)
+                    r.push_back(pressurized_rate_run(rate_run(PdModel::Slab, h, t0)));
+            for (double h : kPc.rate_dx_2d)
+                for (double t0 : kPc.rate_t0)
+                    r.push_back(pressurized_rate_run(rate_run(PdModel::PlaneStrain, h, t0)));
+        }
         r.push_back(static_run(dx));
         return r;
     };
     c.tables = [](const Runs& runs, Level level) {
-        return level == Level::Full ? rate_table(runs, kPc.full_dx) : std::vector<StudyTable>{};
+        std::vector<StudyTable> t;
+        if (level != Level::Full) return t;
+        for (double h : kPc.rate_dx_slab)
+            t.push_back(rate_table(runs, PdModel::Slab, h));
+        for (double h : kPc.rate_dx_2d)
+            t.push_back(rate_table(runs, PdModel::PlaneStrain, h));
+        return t;
     };
     c.checks = [](const Runs& runs, Level level) {
         std::vector<Check> out;
         const double dx = kPc.dx(level);
+        // The paper's t0 = 10 ms findings, in the slab (quick: its own run to 4 ms; full: the
+        // rate study's t0 = 10 ms run at the slab's finest spacing).
+        const std::string paper_run =
+            level == Level::Quick
+                ? pd_name_in(PdModel::Slab, "pc_t0_10ms", kPc.quick_slab_dx, 3)
+                : pressurized_rate_name(rate_run(PdModel::Slab, kPc.rate_dx_slab.back(), 10e-3));
+        if (const RunOutcome* r = get(runs, paper_run))
+            for (Check& ch : paper_t0_10ms_checks(*r, paper_run))
+                out.push_back(ch);
+        else
+            out.push_back(missing({"t0_10ms", "the paper's t0 = 10 ms findings", CheckKind::Paper}, paper_run));
         const std::string dyn = pd_name("pc_t0_10ms", dx, 3);
         if (const RunOutcome* r = get(runs, dyn)) {
             const Scene& sc = r->scene();
@@ -282,7 +348,7 @@ Case pressurized_crack() {
             out.push_back(missing({"static_k_over_p", "static K_I/p", CheckKind::Computed}, st));
         }
         if (level == Level::Full)
-            for (Check& ch : rate_checks(runs, dx))
+            for (Check& ch : rate_checks(runs, PdModel::Slab, kPc.rate_dx_slab.back()))
                 out.push_back(ch);
         return out;
     };

@@ -19,7 +19,8 @@ const std::vector<Case>& cases() {
                                           tip_weakening_study(),
                                           stiff_material_study(),
                                           absorbing_box_study(),
-                                          dimension_study()};
+                                          dimension_study(),
+                                          model_equivalence_study()};
     return all;
 }
 

@@ -15,6 +15,7 @@ namespace perisif::verification {
 
 
 namespace {
+constexpr double kDx = 0.05; // the full campaign's 2D spacing of the pressurized crack
 struct Box {
     double size, layer; ///< m; layer 0: no absorbing layers
     std::string base() const {
@@ -34,7 +35,7 @@ RunSpec box_run(const Box& b) {
         o.push_back({"absorbing.enabled", "true"});
         o.push_back({"absorbing.thickness", fmt::format("{:g}", b.layer)});
     }
-    return pressurized_dynamic_run(kVariantDx, o, b.base());
+    return pressurized_dynamic_run(PdModel::PlaneStrain, kDx, o, b.base());
 }
 
 struct KDifference {
@@ -42,7 +43,7 @@ struct KDifference {
 };
 KDifference k_difference(const RunOutcome& small, const RunOutcome& big) {
     const KHistory ks = pd_k(small, "K_I", 0), kb = pd_k(big, "K_I", 0);
-    const double t_init = pressurized_metrics(big, kVariantDx).t_init;
+    const double t_init = pressurized_metrics(big, kDx).t_init;
     KDifference d;
     d.window = rms_difference(ks, kb, {});
     // Before the 30 m box's initiation (t < t_i; every sample when it does not initiate); an
@@ -60,18 +61,18 @@ Case absorbing_box_study() {
                     "against the 30 m box (K(t) over 0–4 ms and cost)";
     c.levels = {Level::Full};
     c.runs = [](Level) {
-        std::vector<RunSpec> r{pressurized_dynamic_run(kVariantDx)};
+        std::vector<RunSpec> r{pressurized_dynamic_run(PdModel::PlaneStrain, kDx)};
         for (const Box& b : kBoxes)
             r.push_back(box_run(b));
         return r;
     };
     c.checks = [](const Runs& runs, Level) {
-        const std::string big_name = pd_name("pc_t0_10ms", kVariantDx, 3);
+        const std::string big_name = pd_name("pc_t0_10ms", kDx, 3);
         const RunOutcome* big = get(runs, big_name);
         // The claim: the smallest box with layers that the study offers (12 m, 16 % of the
         // particles) reproduces K(t) within 2 %; the 20 m box is reported in the table.
         const Box& b = kBoxes[1];
-        const std::string n = pd_name(b.base(), kVariantDx, 3);
+        const std::string n = pd_name(b.base(), kDx, 3);
         const RunOutcome* r = get(runs, n);
         const What what{"k_difference_12m_layers", "K(t) difference 0–4 ms / peak, 12 m box with 2.5 m layers",
                         CheckKind::Consistency, n};
@@ -83,7 +84,7 @@ Case absorbing_box_study() {
         ch.note = fmt::format("cost {:.0f} % of the 30 m box's wall time",
                               100 * r->result.value("wall_time_s", NAN) /
                                   big->result.value("wall_time_s", NAN));
-        ch.resolution = fmt::format("2D plane strain, dx = {:g} m, m = 3", kVariantDx);
+        ch.resolution = fmt::format("2D plane strain, dx = {:g} m, m = 3", kDx);
         return std::vector<Check>{ch};
     };
     c.tables = [](const Runs& runs, Level) {
@@ -95,9 +96,9 @@ Case absorbing_box_study() {
                       "K(t) difference 0–4 ms / peak (%)", "before initiation (%)"},
                      {},
                      "K(t) within 2 % of the 30 m box over the window"};
-        const RunOutcome* big = get(runs, pd_name("pc_t0_10ms", kVariantDx, 3));
+        const RunOutcome* big = get(runs, pd_name("pc_t0_10ms", kDx, 3));
         for (const Box& b : kBoxes) {
-            const std::string n = pd_name(b.base(), kVariantDx, 3);
+            const std::string n = pd_name(b.base(), kDx, 3);
             StudyTable::Row row{fmt::format("{:g}, {:g}", b.size, b.layer), {}, false, ""};
             const RunOutcome* r = get(runs, n);
             if (r && big) {

@@ -1,10 +1,16 @@
-// The critical-stretch rule (physics.md §2): the paper's 3D bond-based s0 against the 2D
-// bond-based and 2D OSB expressions, judged by the two measures the cases use: K at initiation
-// of the quasi-static edge crack against the input K_f (the J-integral as the arbiter; dx = 2 mm,
-// 0.1 MPa steps as the quick campaign) and the Kalthoff–Winkler initiation time (dx = 0.5 mm,
-// the experiment's band 20–30 µs). Works: K_Icr within 5 % of K_f and t_i in the band.
+// A 2D critical stretch with a stated target. The paper's s0 is the 3D bond-based expression
+// (its model is the 3D slab); the 2D model takes the same s0. The question: is there a 2D rule
+// with which 2D matches the slab on both measures the cases use — K at initiation of the
+// quasi-static edge crack (dx = 2 mm, the quick campaign's 0.1 MPa steps) and the
+// Kalthoff–Winkler initiation time (dx = 0.5 mm) — within 5 %?
+//   Rules: the paper's, the 2D bond-based and 2D OSB expressions (docs/solver.md), and the
+//   paper's scaled by c = fracture.stretch_scale (a fit over c: K at initiation scales about as
+//   c, the KW initiation time rises with c). The targets are the slab's values of the same
+//   scenes (paper rule); the table gives each rule's ratio to them and the first broken bond,
+//   which separates when bonds start to fail from when the damage forms a tip.
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include <fmt/format.h>
 
@@ -14,71 +20,119 @@
 namespace perisif::verification {
 
 namespace {
-const std::vector<std::string> kRules = {"paper", "bond_based_2d", "osb_2d"};
+
+struct Rule {
+    std::string tag, label;
+    std::vector<Override> overrides;
+};
+std::vector<Rule> rules() {
+    std::vector<Rule> r = {{"paper", "paper (3D bond-based)", {{"fracture.critical_stretch", "paper"}}},
+                           {"bond_based_2d", "2D bond-based", {{"fracture.critical_stretch", "bond_based_2d"}}},
+                           {"osb_2d", "2D OSB", {{"fracture.critical_stretch", "osb_2d"}}}};
+    for (double c : {1.1, 1.2, 1.3})
+        r.push_back({fmt::format("paper_x{:g}", c), fmt::format("paper × {:g}", c),
+                     {{"fracture.critical_stretch", "paper"},
+                      {"fracture.stretch_scale", fmt::format("{:g}", c)}}});
+    return r;
+}
+constexpr double kEdgeDx = 2e-3, kKwDx = 0.5e-3;
+constexpr double kTarget = 0.05; ///< the stated target: within 5 % of the slab on both
+
+RunSpec edge_run(const Rule& r) {
+    RunSpec s = edge_crack_run(PdModel::PlaneStrain, kEdgeDx, Level::Quick);
+    s.name = pd_name("cs_rule_" + r.tag + "_edge", kEdgeDx, 3);
+    s.overrides.insert(s.overrides.end(), r.overrides.begin(), r.overrides.end());
+    return s;
+}
+RunSpec kw_run(const Rule& r) {
+    RunSpec s = kalthoff_impact_run(PdModel::PlaneStrain, kKwDx, 3);
+    s.name = pd_name("cs_rule_" + r.tag + "_kw", kKwDx, 3);
+    s.overrides.insert(s.overrides.end(), r.overrides.begin(), r.overrides.end());
+    s.overrides.push_back({"solver.end_time", "40e-6"});
+    return s;
+}
+
+/// K at the initiation step of an edge-crack run (MPa√m).
+double edge_k_init(const RunOutcome& e) {
+    const Scene& sc = e.scene();
+    const double sigma = load_value(sc, Load::Kind::Traction);
+    const auto i = initiation_row(e, sc.discretization.dx);
+    return i ? k_over_sigma(e, 1, sigma) * col(e, "load_factor")[*i] * sigma / 1e6 : NAN;
+}
+/// The first broken bond and the initiation of a KW run (µs).
+std::pair<double, double> kw_times(const RunOutcome& k) {
+    const auto t = col(k, "time"), b = col(k, "bonds_broken");
+    double first = NAN;
+    for (std::size_t i = 0; i < t.size(); ++i)
+        if (b[i] > 0) {
+            first = t[i] * 1e6;
+            break;
+        }
+    return {first, kalthoff_path(k, k.scene().discretization.dx).t_init * 1e6};
+}
+
 } // namespace
 
 Case stability_critical_stretch() {
     Case c;
     c.name = "stability_critical_stretch";
-    c.description = "The critical-stretch rules against K_f (edge crack) and the KW initiation";
+    c.description = "2D critical-stretch rules against the slab: edge-crack K at initiation and KW initiation";
     c.levels = kStabilityLevels;
     c.runs = [](Level) {
-        std::vector<RunSpec> r{edge_crack_fem_run(Level::Stability)};
-        for (const auto& rule : kRules) {
-            r.push_back(pd("cs_rule_" + rule + "_edge", "edge_crack.toml", 2e-3, 3,
-                           {{"solver.load_increment", "0.1"},
-                            {"solver.fire_tolerance", "1e-4"},
-                            {"solver.fire_max_iterations", "3000"},
-                            {"fracture.critical_stretch", rule}}));
-            r.push_back(pd("cs_rule_" + rule + "_kw", "kalthoff_winkler_impact.toml", 0.5e-3, 3,
-                           {{"fracture.critical_stretch", rule},
-                            {"solver.end_time", "40e-6"},
-                            {"jintegral.interval", "5"},
-                            {"output.history_interval", "5"}}));
+        std::vector<RunSpec> r{edge_crack_fem_run(Level::Stability),
+                               edge_crack_run(PdModel::Slab, kEdgeDx, Level::Quick),
+                               kalthoff_impact_run(PdModel::Slab, kKwDx, 3)};
+        for (const Rule& rule : rules()) {
+            r.push_back(edge_run(rule));
+            r.push_back(kw_run(rule));
         }
         return r;
     };
     c.checks = [](const Runs&, Level) { return std::vector<Check>{}; }; // a table of findings
     c.tables = [](const Runs& runs, Level) {
+        const RunOutcome* es = get(runs, edge_crack_run(PdModel::Slab, kEdgeDx, Level::Quick).name);
+        const RunOutcome* ks = get(runs, kalthoff_impact_run(PdModel::Slab, kKwDx, 3).name);
+        const double edge_target = es ? edge_k_init(*es) : NAN;
+        const auto [first_target, kw_target] = ks ? kw_times(*ks) : std::pair<double, double>{NAN, NAN};
         StudyTable t{"critical_stretch_rule",
-                     "Critical-stretch rules: edge-crack K at initiation and KW initiation time",
+                     fmt::format("2D critical-stretch rules against the 3D slab (edge crack dx = 2 mm: "
+                                 "K at initiation {:.4g} MPa√m; KW dx = 0.5 mm: first bond {:.3g} µs, "
+                                 "initiation {:.3g} µs)",
+                                 edge_target, first_target, kw_target),
                      "PD critical stretch",
                      "rule",
-                     {"edge crack K_Icr / K_f", "KW first broken bond (µs)", "KW initiation (µs)"},
+                     {"edge K at initiation (MPa√m)", "edge / slab", "edge / K_f",
+                      "KW first broken bond (µs)", "KW initiation (µs)", "KW initiation / slab"},
                      {},
-                     "K_Icr within 5 % of K_f = 1.26 MPa√m and the KW initiation in 20–30 µs"};
-        for (const auto& rule : kRules) {
-            StudyTable::Row row{rule, {NAN, NAN, NAN}, false, ""};
-            const std::string ne = pd_name("cs_rule_" + rule + "_edge", 2e-3, 3),
-                              nk = pd_name("cs_rule_" + rule + "_kw", 0.5e-3, 3);
-            if (const RunOutcome* e = get(runs, ne)) {
-                const auto lf = col(*e, "load_factor");
-                const auto i = initiation_row(*e, 2e-3);
-                if (i) {
-                    const Scene& sc = e->scene();
-                    const double sigma = load_value(sc, Load::Kind::Traction);
-                    row.values[0] = k_over_sigma(*e, 1, sigma) * lf[*i] * sigma / sc.material.K_f;
-                }
+                     "2D within 5 % of the slab on both the edge-crack K at initiation and the KW "
+                     "initiation time"};
+        for (const Rule& rule : rules()) {
+            StudyTable::Row row{rule.label, {NAN, NAN, NAN, NAN, NAN, NAN}, false, ""};
+            if (const RunOutcome* e = get(runs, edge_run(rule).name)) {
+                row.values[0] = edge_k_init(*e);
+                row.values[1] = row.values[0] / edge_target;
+                row.values[2] = row.values[0] * 1e6 / e->scene().material.K_f;
             } else {
-                row.note = failure_note(runs, ne);
+                row.note = failure_note(runs, edge_run(rule).name);
             }
-            if (const RunOutcome* k = get(runs, nk)) {
-                const auto t = col(*k, "time"), b = col(*k, "bonds_broken");
-                for (std::size_t i = 0; i < t.size(); ++i)
-                    if (b[i] > 0) {
-                        row.values[1] = t[i] * 1e6;
-                        break;
-                    }
-                row.values[2] = kalthoff_path(*k, 0.5e-3).t_init * 1e6;
+            if (const RunOutcome* k = get(runs, kw_run(rule).name)) {
+                std::tie(row.values[3], row.values[4]) = kw_times(*k);
+                row.values[5] = row.values[4] / kw_target;
             } else {
-                row.note += failure_note(runs, nk);
+                row.note += failure_note(runs, kw_run(rule).name);
             }
-            row.works =
-                std::abs(row.values[0] - 1) <= 0.05 && row.values[2] >= 20 && row.values[2] <= 30;
+            const bool edge_ok = std::abs(row.values[1] - 1) <= kTarget;
+            const bool kw_ok = std::abs(row.values[5] - 1) <= kTarget;
+            row.works = edge_ok && kw_ok;
+            row.note += edge_ok && kw_ok ? "meets both"
+                        : edge_ok        ? "meets the edge crack only"
+                        : kw_ok          ? "meets Kalthoff–Winkler only"
+                                         : "meets neither";
             t.rows.push_back(row);
         }
         return std::vector<StudyTable>{t};
     };
     return c;
 }
+
 } // namespace perisif::verification

@@ -21,21 +21,7 @@ namespace {
 constexpr double kDx = 1e-3;
 
 RunSpec slab_run(int dim) {
-    std::vector<Override> o = {{"solver.end_time", "30e-6"},
-                               {"fracture.enabled", "false"},
-                               {"jintegral.contours", "[7.5e-3, 15e-3]"},
-                               {"jintegral.interval", "5"},
-                               {"output.history_interval", "5"}};
-    if (dim == 3) {
-        // 2m + 1 = 7 layers of dx: the horizon fits through the periodic thickness once.
-        o.push_back({"discretization.dimension", "3"});
-        o.push_back({"discretization.periodic_z", "true"});
-        o.push_back({"discretization.layers_z", "7"});
-        o.push_back({"geometry.size", "[0.1, 0.1, 0.007]"});
-        o.push_back({"geometry.origin", "[0, 0, 0]"});
-        o.push_back({"set[1].max", "[1.0, 0.025, 1.0]"}); // the impacted face set, unbounded in z
-    }
-    return pd(dim == 3 ? "kw_sif_3d" : "kw_sif_2d", "kalthoff_winkler.toml", kDx, 3, o);
+    return kalthoff_sif_run(dim == 3 ? PdModel::Slab : PdModel::PlaneStrain, kDx);
 }
 
 double kii_difference(const RunOutcome& a, const RunOutcome& ref, std::size_t k) {
@@ -57,7 +43,8 @@ Case dimension_study() {
     };
     c.checks = [](const Runs& runs, Level) {
         std::vector<Check> out;
-        const std::string n2 = pd_name("kw_sif_2d", kDx, 3), n3 = pd_name("kw_sif_3d", kDx, 3);
+        const std::string n2 = pd_name("kw_sif", kDx, 3),
+                          n3 = pd_name_in(PdModel::Slab, "kw_sif", kDx, 3);
         const RunOutcome *r2 = get(runs, n2), *r3 = get(runs, n3);
         if (!r2 || !r3)
             return std::vector<Check>{missing({"kii_3d_vs_2d", "2D vs 3D", CheckKind::Consistency}, !r2 ? n2 : n3)};
@@ -68,7 +55,7 @@ Case dimension_study() {
                 {"kii_3d_vs_2d.2r" + side + "mm",
                  "|K_II| 3D slab vs 2D, RMS 10–25 µs / peak, 2r = " + side + " mm",
                  CheckKind::Consistency, n3},
-                kii_difference(*r3, *r2, k), 0.02, "the 2D plane-strain run (kw_sif_2d)",
+                kii_difference(*r3, *r2, k), 0.02, "the 2D plane-strain run (kw_sif)",
                 "2D stands for the slab when they differ by under a third of the 7.4 % K_II "
                 "error tolerated against deal.II at dx = 1 mm; measured 0.48 / 0.82 %");
             // Peak RSS is per process (a campaign runs many scenes in one): bonds and wall time
@@ -92,9 +79,10 @@ Case dimension_study() {
                      {},
                      "|K_II| within 10 % of deal.II; 3D within 2 % of 2D"};
         const RunOutcome* fem = get(runs, kKalthoffFem);
-        const RunOutcome* r2 = get(runs, pd_name("kw_sif_2d", kDx, 3));
+        const RunOutcome* r2 = get(runs, pd_name("kw_sif", kDx, 3));
         for (int dim : {2, 3}) {
-            const std::string n = pd_name(dim == 3 ? "kw_sif_3d" : "kw_sif_2d", kDx, 3);
+            const std::string n =
+                pd_name_in(dim == 3 ? PdModel::Slab : PdModel::PlaneStrain, "kw_sif", kDx, 3);
             StudyTable::Row row{dim == 3 ? "3D slab (7 layers)" : "2D plane strain", {}, false, ""};
             if (const RunOutcome* r = get(runs, n)) {
                 const double ef = fem ? kalthoff_kii_error(*r, *fem, 0) : NAN;

@@ -1,5 +1,6 @@
 // The stiff material (the paper's Fig. 19b): E = 302 GPa (printed 30.2×10¹⁰; cases.md) against
-// the base 30.2 GPa at t0 = 10 and 1 ms, dx = 0.05 m.
+// the base 30.2 GPa at t0 = 10 and 1 ms, in the paper's model (the 3D slab, dx = 0.1 m: the
+// checks) and in 2D (dx = 0.05 m, beside it).
 //   "at low loading rates ... the critical SIF is higher for the softer material";
 //   "the characteristic time to fracture decreases as the material stiffness increases": the
 //   rise of K_Icr from t0 = 10 to 1 ms is smaller for the stiff material.
@@ -15,10 +16,14 @@ namespace {
 
 /// The relative resolution of a sampled K_Icr: the K_I step between the two samples before
 /// initiation, over K_Icr.
-double kicr_resolution(const RunOutcome& r, const PressurizedMetrics& p) {
+double kicr_resolution(const RunOutcome& r, const PressurizedMetrics& p, double dx) {
     const auto K = col(r, "J/contour0/K_I");
-    const auto i0 = initiation_row(r, kVariantDx);
+    const auto i0 = initiation_row(r, dx);
     return i0 && *i0 >= 2 ? std::abs(K[*i0 - 1] - K[*i0 - 2]) / p.K_Icr : NAN;
+}
+
+PressurizedRun material_run(const VariantModel& vm, bool stiff, double t0) {
+    return stiff ? variant(vm, "stiff", t0, {{"material.E", "302e9"}}) : variant(vm, "", t0);
 }
 
 } // namespace
@@ -30,23 +35,24 @@ Case stiff_material_study() {
     c.levels = {Level::Full};
     c.runs = [](Level) {
         std::vector<RunSpec> r;
-        for (double t0 : kVariantT0) {
-            r.push_back(variant_run("", t0, {}));
-            r.push_back(variant_run("stiff", t0, {{"material.E", "302e9"}}));
-        }
+        for (const VariantModel& vm : kVariantModels)
+            for (double t0 : kVariantT0)
+                for (bool stiff : {false, true})
+                    r.push_back(pressurized_rate_run(material_run(vm, stiff, t0)));
         return r;
     };
     c.checks = [](const Runs& runs, Level) {
         std::vector<Check> out;
+        const VariantModel& vm = kVariantModels.front(); // the paper's model
         PressurizedMetrics m[2][2]; // [stiff][t0 index]
         double res[2][2];
         for (int s = 0; s < 2; ++s)
             for (int k = 0; k < 2; ++k) {
-                const std::string n = variant_name(s ? "stiff" : "", kVariantT0[k]);
+                const std::string n = pressurized_rate_name(material_run(vm, s, kVariantT0[k]));
                 const RunOutcome* r = get(runs, n);
                 if (!r) return std::vector<Check>{missing({"stiff", "stiff material", CheckKind::Paper}, n)};
-                m[s][k] = pressurized_metrics(*r, kVariantDx);
-                res[s][k] = kicr_resolution(*r, m[s][k]);
+                m[s][k] = pressurized_metrics(*r, vm.dx);
+                res[s][k] = kicr_resolution(*r, m[s][k], vm.dx);
             }
         // A ratio of two sampled K_Icr is resolved to the sum of their relative resolutions; a
         // finding must exceed twice that.
@@ -70,24 +76,30 @@ Case stiff_material_study() {
                            "1 minus twice the sampling resolution of the double ratio");
         ch.note = fmt::format("rise {:.3f} (30.2 GPa), {:.3f} (302 GPa)", rise_soft, rise_stiff);
         out.push_back(ch);
-        for (Check& x : out) x.resolution = fmt::format("2D plane strain, dx = {:g} m, m = 3", kVariantDx);
+        for (Check& x : out)
+            x.resolution = fmt::format("{}, dx = {:g} m, m = 3", model_name(vm.model), vm.dx);
         return out;
     };
     c.tables = [](const Runs& runs, Level) {
-        StudyTable t{"stiff_material",
-                     fmt::format("Base (30.2 GPa) and stiff (302 GPa) material (dx = {:g} m)", kVariantDx),
-                     "PD J-integral and tracker",
-                     "E, t0",
-                     kMetricColumns,
-                     {},
-                     "initiation found"};
-        for (double t0 : kVariantT0) {
-            t.rows.push_back(metrics_row(runs, variant_name("", t0),
-                                         fmt::format("30.2 GPa, {:g} ms", t0 * 1e3)));
-            t.rows.push_back(metrics_row(runs, variant_name("stiff", t0),
-                                         fmt::format("302 GPa, {:g} ms", t0 * 1e3)));
+        std::vector<StudyTable> out;
+        for (const VariantModel& vm : kVariantModels) {
+            StudyTable t{fmt::format("stiff_material_{}", vm.model == PdModel::Slab ? "3d" : "2d"),
+                         fmt::format("Base (30.2 GPa) and stiff (302 GPa) material ({}, dx = {:g} m)",
+                                     model_name(vm.model), vm.dx),
+                         "PD J-integral and tracker",
+                         "E, t0",
+                         kMetricColumns,
+                         {},
+                         "initiation found"};
+            for (double t0 : kVariantT0)
+                for (bool stiff : {false, true})
+                    t.rows.push_back(metrics_row(runs, pressurized_rate_name(material_run(vm, stiff, t0)),
+                                                 vm.dx,
+                                                 fmt::format("{} GPa, {:g} ms", stiff ? "302" : "30.2",
+                                                             t0 * 1e3)));
+            out.push_back(t);
         }
-        return std::vector<StudyTable>{t};
+        return out;
     };
     return c;
 }

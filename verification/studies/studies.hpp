@@ -41,5 +41,7 @@ Case absorbing_box_study();
 /// The 3D periodic slab (the paper's setting) against the 2D plane-strain model: K_II(t) of
 /// Kalthoff–Winkler, and what the 2D saves.
 Case dimension_study();
+/// Every checked quantity from the 2D model and the 3D slab at the same dx: where 2D suffices.
+Case model_equivalence_study();
 
 } // namespace perisif::verification

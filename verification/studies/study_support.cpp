@@ -41,24 +41,20 @@ RunSpec edge_elastic(const std::string& base, double dx, double m, std::vector<d
                {"jintegral.min_side_over_delta", fmt::format("{:g}", min_side_over_delta)}});
 }
 
-RunSpec variant_run(const std::string& base, double t0, std::vector<Override> extra) {
-    return base.empty() ? pressurized_rate_run(t0, kVariantDx)
-                        : pressurized_rate_run(t0, kVariantDx, extra, base);
-}
-
-std::string variant_name(const std::string& base, double t0) {
-    return base.empty() ? pressurized_rate_name(t0, kVariantDx)
-                        : pressurized_rate_name(t0, kVariantDx, base);
+PressurizedRun variant(const VariantModel& vm, const std::string& name, double t0,
+                       std::vector<Override> extra) {
+    return {vm.model, vm.dx, t0, name, std::move(extra)};
 }
 
 const std::vector<std::string> kMetricColumns = {"first bond (ms)",   "t_i (ms)",
                                                  "Δt_f (ms)",         "K_Icr (MPa√m)",
                                                  "mean K_Id (MPa√m)", "speed (m/s)"};
 
-StudyTable::Row metrics_row(const Runs& runs, const std::string& name, std::string parameter) {
+StudyTable::Row metrics_row(const Runs& runs, const std::string& name, double dx,
+                            std::string parameter) {
     StudyTable::Row row{std::move(parameter), {}, false, ""};
     if (const RunOutcome* r = get(runs, name)) {
-        const PressurizedMetrics p = pressurized_metrics(*r, kVariantDx);
+        const PressurizedMetrics p = pressurized_metrics(*r, dx);
         row.values = {p.t_first_bond * 1e3, p.t_init * 1e3, p.dt_f * 1e3,
                       p.K_Icr / 1e6,        p.K_Id / 1e6,   p.speed};
         row.works = std::isfinite(p.t_init);

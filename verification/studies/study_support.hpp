@@ -26,14 +26,21 @@ double json_number(const nlohmann::json& j, const char* key);
 RunSpec edge_elastic(const std::string& base, double dx, double m, std::vector<double> sides,
                      double min_side_over_delta = 2);
 
-// The pressurized-crack variants of the paper's Fig. 19 (full campaign, dx = 0.05 m).
-inline constexpr double kVariantDx = 0.05;
+// The pressurized-crack variants of the paper's Fig. 19 (full campaign): in the paper's model,
+// the 3D slab at dx = 0.1 m, and in 2D at dx = 0.05 m beside it.
+struct VariantModel {
+    PdModel model;
+    double dx;
+};
+inline const std::vector<VariantModel> kVariantModels = {{PdModel::Slab, 0.1},
+                                                         {PdModel::PlaneStrain, 0.05}};
 inline const std::vector<double> kVariantT0 = {10e-3, 1e-3};
-/// A rate run of the base scene (base "") or of a variant named `base` with `extra` overrides.
-RunSpec variant_run(const std::string& base, double t0, std::vector<Override> extra);
-std::string variant_name(const std::string& base, double t0);
+/// A rate run of the base scene (variant "") or of a variant with `extra` overrides.
+PressurizedRun variant(const VariantModel& vm, const std::string& name, double t0,
+                       std::vector<Override> extra = {});
 /// A Table-2 row (first bond, t_i, Δt_f, K_Icr, mean K_Id, speed) for one run.
-StudyTable::Row metrics_row(const Runs& runs, const std::string& name, std::string parameter);
+StudyTable::Row metrics_row(const Runs& runs, const std::string& name, double dx,
+                            std::string parameter);
 extern const std::vector<std::string> kMetricColumns;
 
 } // namespace perisif::verification

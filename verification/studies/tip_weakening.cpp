@@ -1,5 +1,7 @@
 // S0*/S0 (the paper's Fig. 19a: "as the ratio of the critical stretch at the tip to the bulk
-// material is decreased, both K_Icr and t_i decrease"), at t0 = 10 and 1 ms, dx = 0.05 m.
+// material is decreased, both K_Icr and t_i decrease"), at t0 = 10 and 1 ms, in the paper's model
+// (the 3D slab, dx = 0.1 m: the checks) and in 2D (dx = 0.05 m, beside it). J every 2 steps
+// (history interval 2), so that t_i is resolved to 2 steps instead of the rate study's 5.
 #include <algorithm>
 #include <cmath>
 
@@ -12,8 +14,14 @@ namespace perisif::verification {
 namespace {
 
 const std::vector<double> kRatios = {0.3, 0.5, 0.7, 1.0};
-std::string ratio_run_base(double ratio) {
-    return ratio == 0.5 ? std::string{} : fmt::format("tw_{:g}", ratio); // 0.5: the scene's own
+/// The run of ratio q: the scene's own 0.5 keeps the rate study's name and sampling (the same
+/// run); the others sample J and the history every 2 steps.
+PressurizedRun ratio_run(const VariantModel& vm, double q, double t0) {
+    if (q == 0.5) return variant(vm, "", t0);
+    return variant(vm, fmt::format("tw_{:g}", q), t0,
+                   {{"fracture.tip_weakening", fmt::format("{:g}", q)},
+                    {"jintegral.interval", "2"},
+                    {"output.history_interval", "2"}});
 }
 
 } // namespace
@@ -25,21 +33,22 @@ Case tip_weakening_study() {
     c.levels = {Level::Full};
     c.runs = [](Level) {
         std::vector<RunSpec> r;
-        for (double t0 : kVariantT0)
-            for (double q : kRatios)
-                r.push_back(variant_run(ratio_run_base(q), t0,
-                                        {{"fracture.tip_weakening", fmt::format("{:g}", q)}}));
+        for (const VariantModel& vm : kVariantModels)
+            for (double t0 : kVariantT0)
+                for (double q : kRatios)
+                    r.push_back(pressurized_rate_run(ratio_run(vm, q, t0)));
         return r;
     };
     c.checks = [](const Runs& runs, Level) {
         std::vector<Check> out;
         std::vector<PressurizedMetrics> pm;
         std::vector<const RunOutcome*> rs;
+        const VariantModel& vm = kVariantModels.front(); // the paper's model
         for (double q : kRatios) {
-            const std::string n = variant_name(ratio_run_base(q), 10e-3);
+            const std::string n = pressurized_rate_name(ratio_run(vm, q, 10e-3));
             const RunOutcome* r = get(runs, n);
             if (!r) return std::vector<Check>{missing({"sweep", "S0*/S0 sweep", CheckKind::Paper}, n)};
-            pm.push_back(pressurized_metrics(*r, kVariantDx)), rs.push_back(r);
+            pm.push_back(pressurized_metrics(*r, vm.dx)), rs.push_back(r);
         }
         std::string values;
         for (std::size_t i = 0; i < pm.size(); ++i)
@@ -50,7 +59,7 @@ Case tip_weakening_study() {
         double dK = 0, dt = 0;
         for (const RunOutcome* r : rs) {
             const auto t = col(*r, "time"), K = col(*r, "J/contour0/K_I");
-            const auto i0 = initiation_row(*r, kVariantDx);
+            const auto i0 = initiation_row(*r, vm.dx);
             if (i0 && *i0 >= 2) dK = std::max(dK, std::abs(K[*i0 - 1] - K[*i0 - 2]));
             if (t.size() > 1) dt = std::max(dt, t[1] - t[0]);
         }
@@ -64,26 +73,29 @@ Case tip_weakening_study() {
                            "two history samples");
         for (Check* ch : {&k, &t}) {
             ch->note = values;
-            ch->resolution = fmt::format("2D plane strain, dx = {:g} m, m = 3", kVariantDx);
+            ch->resolution = fmt::format("{}, dx = {:g} m, m = 3", model_name(vm.model), vm.dx);
             out.push_back(*ch);
         }
         return out;
     };
     c.tables = [](const Runs& runs, Level) {
         std::vector<StudyTable> out;
-        for (double t0 : kVariantT0) {
-            StudyTable t{fmt::format("tip_weakening_t0_{:g}ms", t0 * 1e3),
-                         fmt::format("S0*/S0 at t0 = {:g} ms (dx = {:g} m)", t0 * 1e3, kVariantDx),
-                         "PD J-integral and tracker",
-                         "S0*/S0",
-                         kMetricColumns,
-                         {},
-                         "initiation found"};
-            for (double q : kRatios)
-                t.rows.push_back(
-                    metrics_row(runs, variant_name(ratio_run_base(q), t0), fmt::format("{:g}", q)));
-            out.push_back(t);
-        }
+        for (const VariantModel& vm : kVariantModels)
+            for (double t0 : kVariantT0) {
+                StudyTable t{fmt::format("tip_weakening_{}_t0_{:g}ms",
+                                         vm.model == PdModel::Slab ? "3d" : "2d", t0 * 1e3),
+                             fmt::format("S0*/S0 at t0 = {:g} ms ({}, dx = {:g} m)", t0 * 1e3,
+                                         model_name(vm.model), vm.dx),
+                             "PD J-integral and tracker",
+                             "S0*/S0",
+                             kMetricColumns,
+                             {},
+                             "initiation found"};
+                for (double q : kRatios)
+                    t.rows.push_back(metrics_row(runs, pressurized_rate_name(ratio_run(vm, q, t0)),
+                                                 vm.dx, fmt::format("{:g}", q)));
+                out.push_back(t);
+            }
         return out;
     };
     return c;
