@@ -212,6 +212,9 @@ private:
     const Scene& scene_;
     std::vector<Evaluation> history_;
     std::array<double, 2> notch_tip_{};
+    /// In-plane positions of the particles that carry a crack-face load (pressure or traction
+    /// on a notch_face set): the contour integral has no term for the work of loads inside it.
+    std::vector<std::array<double, 2>> loaded_faces_;
     std::array<double, 2> notch_direction_{};
     ContourOptions contour_opt_;
     FieldOptions field_opt_;

@@ -21,6 +21,7 @@
 #include "analytical/analytical.hpp"
 #include "fracture/fracture.hpp"
 #include "jintegral/jintegral.hpp"
+#include "loads/loads.hpp"
 
 namespace perisif::jint {
 
@@ -213,6 +214,15 @@ Evaluator::Evaluator(const Model& m, const Scene& scene) : scene_(scene) {
     field_opt_.skin_correction = scene.jintegral.skin_correction;
     contour_opt_.align_with_crack = scene.jintegral.align_with_crack;
     path_.push_back(notch_tip_);
+    for (const Load& l : scene.loads) {
+        const ParticleSet* s = scene.find_set(l.set);
+        if ((l.kind == Load::Kind::Pressure || l.kind == Load::Kind::Traction) && s &&
+            s->kind == ParticleSet::Kind::NotchFace)
+            for (std::size_t p : select_set(m, scene, *s)) {
+                const auto x = m.lat.position(p);
+                loaded_faces_.push_back({x[0], x[1]});
+            }
+    }
     // The middle layer stands for the body only when nothing varies along z.
     if (m.dim() == 3 && !m.lat.periodic_z)
         throw SceneError(scene.file, 0, "jintegral.enabled",
@@ -382,6 +392,13 @@ Evaluation Evaluator::evaluate(const Model& m, double time) {
                             "damage not connected to the tracked crack inside the contour";
                         break;
                     }
+                }
+            // Loaded crack faces inside: J = ∮(W n1 − t·u,1) ds misses their work ∫ b·u,1 dA.
+            for (const auto& x : loaded_faces_)
+                if (r.valid && x[0] >= lo[0] && x[0] <= hi[0] && x[1] >= lo[1] && x[1] <= hi[1]) {
+                    r.valid = false;
+                    r.invalid_reason = "loaded crack faces inside the contour (the contour "
+                                       "integral has no term for their work)";
                 }
             for (const auto& n : scene_.geometry.notches)
                 if (r.valid && n.name != scene_.jintegral.notch &&

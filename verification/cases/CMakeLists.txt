@@ -20,6 +20,9 @@ target_link_libraries(perisif_verification PUBLIC perisif_core perisif_analytica
 if(TARGET perisif_fem_edge_crack)
   target_compile_definitions(perisif_verification PRIVATE
     PERISIF_FEM_EDGE_CRACK="$<TARGET_FILE:perisif_fem_edge_crack>"
-    PERISIF_FEM_KALTHOFF="$<TARGET_FILE:perisif_fem_kalthoff>")
-  add_dependencies(perisif_verification perisif_fem_edge_crack perisif_fem_kalthoff)
+    PERISIF_FEM_KALTHOFF="$<TARGET_FILE:perisif_fem_kalthoff>"
+    PERISIF_FEM_PRESSURIZED="$<TARGET_FILE:perisif_fem_pressurized>"
+    PERISIF_FEM_PRESSURIZED_RAMPS="$<TARGET_FILE:perisif_fem_pressurized_ramps>")
+  add_dependencies(perisif_verification perisif_fem_edge_crack perisif_fem_kalthoff
+                   perisif_fem_pressurized perisif_fem_pressurized_ramps)
 endif()

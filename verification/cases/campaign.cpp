@@ -98,6 +98,10 @@ const char* fem_program(RunSpec::Method m) {
 #ifdef PERISIF_FEM_KALTHOFF
     if (m == RunSpec::Method::FemKalthoff) return PERISIF_FEM_KALTHOFF;
 #endif
+#ifdef PERISIF_FEM_PRESSURIZED
+    if (m == RunSpec::Method::FemPressurized) return PERISIF_FEM_PRESSURIZED;
+    if (m == RunSpec::Method::FemPressurizedRamps) return PERISIF_FEM_PRESSURIZED_RAMPS;
+#endif
     return nullptr;
 }
 

@@ -29,7 +29,7 @@ const char* level_name(Level level);
 /// One run of a case.
 struct RunSpec {
     /// Computed: an in-process evaluation (no time stepping) that returns its result.json.
-    enum class Method { PD, FemEdgeCrack, FemKalthoff, Computed };
+    enum class Method { PD, FemEdgeCrack, FemKalthoff, FemPressurized, FemPressurizedRamps, Computed };
     RunSpec() = default;
     RunSpec(std::string name_, Method method_, std::string scene_, std::vector<Override> o,
             double dx_, double m_)

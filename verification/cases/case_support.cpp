@@ -193,14 +193,39 @@ KHistory pd_k(const RunOutcome& r, const std::string& component, std::size_t k) 
 }
 
 KHistory fem_kii(const RunOutcome& fem) {
+    return fem_k(fem, "K_II", 0);
+}
+
+KHistory fem_k(const RunOutcome& fem, const std::string& component, std::size_t ring) {
     KHistory h;
     const std::string label = fem.result["final"]["label"];
     for (const auto& run : fem.result["runs"])
-        if (run["label"] == label) {
+        if (run["label"] == label && ring < run[component].size()) {
             h.t = run["t"].get<std::vector<double>>();
-            h.K = run["K_II"][0].get<std::vector<double>>();
+            h.K = run[component][ring].get<std::vector<double>>();
         }
     return h;
+}
+
+KHistory fem_ramp_k(const RunOutcome& fem, double t0, std::size_t ring) {
+    KHistory h;
+    const std::string label = fem.result["final"]["label"];
+    for (const auto& run : fem.result["runs"])
+        if (run["label"] == label)
+            for (const auto& ramp : run["ramps"])
+                if (std::abs(ramp["t0"].get<double>() - t0) <= 1e-9 * t0 && ring < ramp["K_I"].size()) {
+                    h.t = ramp["t"].get<std::vector<double>>();
+                    h.K = ramp["K_I"][ring].get<std::vector<double>>();
+                }
+    return h;
+}
+
+std::size_t fem_ring_near(const RunOutcome& fem, double side) {
+    const auto sides = fem.result["fem"]["ring_sides"].get<std::vector<double>>();
+    std::size_t best = 0;
+    for (std::size_t k = 1; k < sides.size(); ++k)
+        if (std::abs(sides[k] - side) < std::abs(sides[best] - side)) best = k;
+    return best;
 }
 
 double rms_difference(const KHistory& a, const KHistory& ref, const RmsWindow& w) {

@@ -85,6 +85,14 @@ struct KHistory {
 KHistory pd_k(const RunOutcome& r, const std::string& component, std::size_t k);
 /// A deal.II Kalthoff–Winkler run's K_II on the first ring of its finest mesh.
 KHistory fem_kii(const RunOutcome& fem);
+/// A deal.II elastodynamic run's K component ("K_I", "K_II") on ring `ring` of its finest mesh
+/// (perisif_fem_kalthoff, either load).
+KHistory fem_k(const RunOutcome& fem, const std::string& component, std::size_t ring);
+/// The deal.II pressurised-crack K_I(t) under the ramp t0 (perisif_fem_pressurized_ramps), ring
+/// `ring` of the finest mesh, up to that ramp's comparison window; empty when t0 is not in it.
+KHistory fem_ramp_k(const RunOutcome& fem, double t0, std::size_t ring);
+/// The ring of a deal.II result ("fem.ring_sides") nearest in size to a PD contour side 2r.
+std::size_t fem_ring_near(const RunOutcome& fem, double side);
 
 /// Which samples an RMS difference uses and what it is divided by.
 struct RmsWindow {

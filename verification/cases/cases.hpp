@@ -27,6 +27,19 @@ RunSpec edge_crack_fem_run(Level level);
 /// reference/fem/README.md), the scene's 2, 1, 0.5 mm and the Δt/2 run in the full one.
 inline const std::string kKalthoffFem = "kw_fem";
 RunSpec kalthoff_fem_run(Level level);
+/// The deal.II reference of the impact scene itself (16.5 m/s, stationary crack): K_I(t),
+/// K_II(t) and the LEFM initiation (maximum hoop stress, K_f = sqrt(E' G_c)); 1 and 0.5 mm
+/// cells in the quick campaign, the scene's 1, 0.5, 0.25 mm and Δt/2 in the full one.
+inline const std::string kKalthoffImpactFem = "kw_impact_fem";
+RunSpec kalthoff_impact_fem_run(Level level);
+
+/// The deal.II pressurised-crack references (quarter model): the static K_I/p, and K_I(t) under
+/// the rate study's ramps with the time t_f at which it reaches K_f. Quick: two levels, the
+/// t0 = 10 ms ramp to 4 ms; full: the scene's levels, every ramp, Δt/2.
+inline const std::string kPressurizedFemStatic = "pc_fem_static";
+inline const std::string kPressurizedFemRamps = "pc_fem_ramps";
+RunSpec pressurized_fem_static_run(Level level);
+RunSpec pressurized_fem_ramps_run(Level level);
 
 /// The Kalthoff–Winkler PD runs, one definition each: the impact (16.5 m/s, fracture on, to 90 µs)
 /// and the SIF run (200 MPa step, fracture off, to 30 µs), in either model.

@@ -107,7 +107,77 @@ std::vector<Check> path_checks(const RunOutcome& r, const std::string& run) {
     return out;
 }
 
+/// The impact run against LEFM: deal.II's stationary crack under the same 16.5 m/s impact
+/// (kw_impact_fem). Before initiation the PD K_II(t) of each contour against deal.II's (RMS over
+/// 10 µs to the earlier of the two initiation times, magnitudes, over deal.II's peak there); the
+/// PD initiation's delay after the LEFM time; the PD path angle against the maximum-hoop-stress
+/// kink angle.
+std::vector<Check> lefm_impact_checks(const RunOutcome& r, const std::string& run,
+                                      const RunOutcome& fem) {
+    const Scene& sc = r.scene();
+    const double dx = sc.discretization.dx;
+    const std::string res =
+        fmt::format("{}, dx = {:g} mm, m = {:g}",
+                    sc.discretization.dimension == 3 ? "3D periodic slab" : "2D plane strain",
+                    dx * 1e3, sc.discretization.m);
+    const CrackPath p = kalthoff_path(r, dx);
+    const auto& init = fem.result["initiation"];
+    const bool reached = init.value("reached", false);
+    const double t_lefm = reached ? init["t_init"].get<double>() : NAN;
+    double theta = reached ? std::abs(init["theta_deg"].get<double>()) : NAN;
+    if (theta > 90) theta = 180 - theta; // from the notch line, as the PD angle
+    const std::string src = "deal.II elastodynamic, stationary crack, 16.5 m/s impact, finest mesh (" +
+                            kKalthoffImpactFem + ")";
+    std::vector<Check> out;
+    const double t_end = std::min(p.t_init, t_lefm);
+    const auto sides = contour_sides(r);
+    const double tol = kKw.kii_tolerance.count(dx) ? kKw.kii_tolerance.at(dx) : NAN;
+    for (std::size_t k = 0; k < sides.size(); ++k) {
+        const std::string side = fmt::format("{:g}", sides[k] * 1e3);
+        const RmsWindow w{10e-6, t_end, t_end, true};
+        Check ck = at_most(
+            {"lefm.kii_before_initiation.2r" + side + "mm",
+             "impact: RMS |K_II| error 10 µs – initiation / peak, 2r = " + side + " mm",
+             CheckKind::Computed, run},
+            rms_difference(pd_k(r, "K_II", k), fem_k(fem, "K_II", fem_ring_near(fem, sides[k])), w),
+            tol, src,
+            fmt::format("{:.1f} %: the K_II(t) tolerance of the 200 MPa scene at this dx (the same "
+                        "J on the same lattice)",
+                        100 * tol));
+        ck.resolution = res;
+        ck.figure = "k_vs_time";
+        ck.note = fmt::format("window 10 – {:.2f} µs", t_end * 1e6);
+        out.push_back(ck);
+    }
+    Check cd = report_only({"lefm.initiation_delay", "PD initiation − LEFM initiation (µs)",
+                            CheckKind::Info, run},
+                           (p.t_init - t_lefm) * 1e6, src,
+                           "the PD delay after the LEFM time (the paper's Δt_f): reported");
+    cd.note = fmt::format("LEFM initiation {:.2f} µs (maximum hoop stress, K_f = sqrt(E' G_c)); "
+                          "PD {:.2f} µs",
+                          t_lefm * 1e6, p.t_init * 1e6);
+    cd.resolution = res;
+    out.push_back(cd);
+    const double resolution = std::atan(3 * dx / 0.020) * 180 / kPi;
+    Check ca = band({"lefm.kink_angle", "crack angle against the LEFM kink angle (deg)",
+                     CheckKind::Computed, run},
+                    p.angle_deg, theta - resolution, theta + resolution,
+                    src + ": the maximum-hoop-stress angle at the LEFM initiation",
+                    fmt::format("± {:.1f}°: the angle a 20 mm path resolves on the lattice, "
+                                "atan(3 dx / 20 mm)",
+                                resolution));
+    ca.resolution = res;
+    out.push_back(ca);
+    return out;
+}
+
 } // namespace
+
+RunSpec kalthoff_impact_fem_run(Level level) {
+    std::vector<Override> o;
+    if (level != Level::Full) o = {{"fem.cell_sizes", "[1e-3, 5e-4]"}, {"fem.dt_halving", "false"}};
+    return {kKalthoffImpactFem, RunSpec::Method::FemKalthoff, kKw.impact_scene, o, 0, 0};
+}
 
 RunSpec kalthoff_impact_run(PdModel model, double dx, double m) {
     return kKw.impact(model, dx, m);
@@ -140,6 +210,7 @@ Case kalthoff_winkler() {
         for (double dx : kKw.dx_of(level))
             r.push_back(kKw.sif(PdModel::PlaneStrain, dx));
         r.push_back(kalthoff_fem_run(level));
+        r.push_back(kalthoff_impact_fem_run(level));
         return r;
     };
     c.checks = [](const Runs& runs, Level level) {
@@ -147,11 +218,19 @@ Case kalthoff_winkler() {
         const double dx = kKw.dx_of(level).back(); // the finest of the level
         const std::string imp = pd_name_in(PdModel::Slab, "kw_impact", dx, 3),
                           sif = pd_name("kw_sif", dx, 3);
-        if (const RunOutcome* r = get(runs, imp))
+        const RunOutcome* ifem = get(runs, kKalthoffImpactFem);
+        if (const RunOutcome* r = get(runs, imp)) {
             for (Check& ch : path_checks(*r, imp))
                 out.push_back(ch);
-        else
+            if (ifem)
+                for (Check& ch : lefm_impact_checks(*r, imp, *ifem))
+                    out.push_back(ch);
+            else
+                out.push_back(missing({"lefm", "impact against LEFM", CheckKind::Computed},
+                                      kKalthoffImpactFem));
+        } else {
             out.push_back(missing({"crack_path", "crack path", CheckKind::Paper}, imp));
+        }
         const RunOutcome* fem = get(runs, kKalthoffFem);
         const RunOutcome* ps = get(runs, sif);
         if (!fem || !ps) {

@@ -40,6 +40,8 @@ struct Pressurized {
     /// running K is oscillatory (the paper: high-frequency waves from each broken bond).
     double kid_insensitive = 0.10;
     double branching_rate = 2.5; ///< MPa/ms: "branching for all loading rates above 2.5 MPa/ms"
+    /// PD K_I(t) against deal.II's before the first broken bond: the static check's 3 %.
+    double dynamic_k_tolerance = 0.03;
 
     double dx(Level l) const { return l == Level::Quick ? quick_dx : full_dx; }
     static double rate(double t0) { return 10e6 / t0 / 1e9; } ///< P0/t0 in MPa/ms (P0 = 10 MPa)
@@ -243,7 +245,81 @@ std::vector<Check> paper_t0_10ms_checks(const RunOutcome& r, const std::string& 
                   "paper §4: v_c = 880 m/s")};
 }
 
+/// A PD run of the scene against deal.II's K_I(t) of its ramp (pc_fem_ramps): the RMS of
+/// K_I(PD, contour 0) − K_I(deal.II, the ring nearest the contour) over [0, the earlier of the
+/// first broken bond and the end of deal.II's window], over deal.II's peak there, i.e. the
+/// dynamic J under the transient load before any bond breaks; then, as reported numbers, PD's
+/// initiation delay after the LEFM time t_f and K_Icr / K_f.
+std::vector<Check> lefm_ramp_checks(const RunOutcome& r, const std::string& run,
+                                    const RunOutcome& fem, const std::string& id_suffix) {
+    const Scene& sc = r.scene();
+    const double dx = sc.discretization.dx;
+    double t0 = NAN;
+    for (const Load& l : sc.loads)
+        if (l.kind == Load::Kind::Pressure) t0 = l.profile.t0;
+    const PressurizedMetrics p = pressurized_metrics(r, dx);
+    std::vector<Check> out;
+    const std::string src = fmt::format("deal.II elastodynamic quarter model, stationary crack, "
+                                        "t0 = {:g} ms ramp, finest mesh ({})",
+                                        t0 * 1e3, kPressurizedFemRamps);
+    double t_f = NAN, window_end = NAN;
+    for (const auto& ramp : fem.result["ramps"])
+        if (std::abs(ramp["t0"].get<double>() - t0) <= 1e-9 * t0) {
+            t_f = ramp["t_f"].is_number() ? ramp["t_f"].get<double>() : NAN;
+            window_end = ramp["window_end"].get<double>();
+        }
+    const double side = contour_sides(r).front();
+    const KHistory ref = fem_ramp_k(fem, t0, fem_ring_near(fem, side));
+    double t_end = window_end;
+    if (std::isfinite(p.t_first_bond)) t_end = std::min(t_end, p.t_first_bond);
+    const RmsWindow w{0, t_end, t_end, false};
+    Check ck = at_most({"lefm.k_before_first_bond" + id_suffix,
+                        fmt::format("RMS K_I error 0 – first broken bond / peak, 2r = {:g} m", side),
+                        CheckKind::Computed, run},
+                       ref.t.empty() ? NAN : rms_difference(pd_k(r, "K_I", 0), ref, w),
+                       kPc.dynamic_k_tolerance, src,
+                       "3 %: the static K_I/p tolerance of the same contour (the dynamic J adds "
+                       "only its inertia term)");
+    ck.note = fmt::format("window 0 – {:.3g} ms", t_end * 1e3);
+    ck.resolution = resolution(sc);
+    ck.figure = "k_vs_time";
+    out.push_back(ck);
+    const double K_f = fem.result["K_f"].get<double>();
+    Check cd = report_only({"lefm.initiation_delay" + id_suffix,
+                            "PD initiation − LEFM t_f (ms)", CheckKind::Info, run},
+                           (p.t_init - t_f) * 1e3, src,
+                           "PD's delay after K_I(LEFM) reaches K_f (the paper's Δt_f): reported");
+    cd.note = fmt::format("LEFM t_f = {:.3g} ms, PD initiation {:.3g} ms", t_f * 1e3, p.t_init * 1e3);
+    cd.resolution = resolution(sc);
+    out.push_back(cd);
+    Check ckf = report_only({"lefm.kicr_over_kf" + id_suffix, "PD K_Icr / K_f", CheckKind::Info, run},
+                            p.K_Icr / K_f,
+                            fmt::format("LEFM: a stationary crack initiates at K_I = K_f = {:.3g} "
+                                        "MPa√m (sqrt(E' G_c))",
+                                        K_f / 1e6),
+                            "LEFM's value is 1: reported");
+    ckf.resolution = resolution(sc);
+    out.push_back(ckf);
+    return out;
+}
+
 } // namespace
+
+RunSpec pressurized_fem_static_run(Level level) {
+    std::vector<Override> o;
+    if (level != Level::Full) o = {{"fem.static.levels", "[0, 1]"}};
+    return {kPressurizedFemStatic, RunSpec::Method::FemPressurized, kPc.scene, o, 0, 0};
+}
+
+RunSpec pressurized_fem_ramps_run(Level level) {
+    std::vector<Override> o;
+    if (level != Level::Full)
+        o = {{"fem.dynamic.levels", "[0, 1]"},
+             {"fem.dynamic.dt_halving", "false"},
+             {"fem.dynamic.ramp_times", "[10e-3]"},
+             {"fem.dynamic.end_time", "4e-3"}};
+    return {kPressurizedFemRamps, RunSpec::Method::FemPressurizedRamps, kPc.scene, o, 0, 0};
+}
 
 Case pressurized_crack() {
     Case c;
@@ -263,6 +339,8 @@ Case pressurized_crack() {
                     r.push_back(pressurized_rate_run(rate_run(PdModel::PlaneStrain, h, t0)));
         }
         r.push_back(static_run(dx));
+        r.push_back(pressurized_fem_static_run(level));
+        r.push_back(pressurized_fem_ramps_run(level));
         return r;
     };
     c.tables = [](const Runs& runs, Level level) {
@@ -333,19 +411,45 @@ Case pressurized_crack() {
             const auto& range = sc.find_set("faces")->range;
             const double a = 0.5 * notch_length(sc), b = 0.5 * ((*range)[1] - (*range)[0]);
             const double K_inf = analytical::partially_pressurised_K({a, b, 1.0});
+            // The reference is deal.II's K_I/p of the same finite box; the infinite plate's
+            // (the box's 2a/W = 0.1 is not in it) is shown beside it.
+            const RunOutcome* fs = get(runs, kPressurizedFemStatic);
+            const double K_fem = fs ? fs->result["final"]["K_I_over_p"].get<double>() : NAN;
             Check cs = relative({"static_k_over_p", "static K_I / p (m^½)", CheckKind::Computed, st},
                                 K.back() / p,
-                                {K_inf, fmt::format("2p sqrt(a/π) arcsin(b/a), a = {:g} m, b = {:g} m: "
-                                                    "the infinite plate",
-                                                    a, b)},
-                                0.03,
-                                "the J-integral's 3 % for a centre crack; the finite box (2a/W = "
-                                "0.1) is not in the reference");
+                                {K_fem, "deal.II quarter model of the same box, finest level (" +
+                                            kPressurizedFemStatic + ")"},
+                                0.03, "the J-integral's 3 % for a centre crack");
             cs.resolution = resolution(sc);
             cs.primary = true;
+            cs.alternatives.push_back({"K_I / p of the infinite plate, 2p sqrt(a/π) arcsin(b/a) "
+                                       "(the reference first used)",
+                                       K_inf});
             out.push_back(cs);
         } else {
             out.push_back(missing({"static_k_over_p", "static K_I/p", CheckKind::Computed}, st));
+        }
+        // PD against LEFM: the dynamic runs of both models against deal.II's K_I(t).
+        if (const RunOutcome* fem = get(runs, kPressurizedFemRamps)) {
+            std::vector<std::pair<std::string, std::string>> lefm_runs = {{dyn, ""}};
+            if (level == Level::Quick)
+                lefm_runs.push_back({pd_name_in(PdModel::Slab, "pc_t0_10ms", kPc.quick_slab_dx, 3), "_3d"});
+            else
+                for (double t0 : kPc.rate_t0)
+                    lefm_runs.push_back(
+                        {pressurized_rate_name(rate_run(PdModel::Slab, kPc.rate_dx_slab.back(), t0)),
+                         fmt::format(".t0_{:g}ms_3d", t0 * 1e3)});
+            for (const auto& [name, suffix] : lefm_runs)
+                if (const RunOutcome* r = get(runs, name))
+                    for (Check& ch : lefm_ramp_checks(*r, name, *fem, suffix))
+                        out.push_back(ch);
+                else
+                    out.push_back(missing({"lefm.k_before_first_bond" + suffix, "K_I(t) against deal.II",
+                                           CheckKind::Computed},
+                                          name));
+        } else {
+            out.push_back(missing({"lefm", "K_I(t) against deal.II", CheckKind::Computed},
+                                  kPressurizedFemRamps));
         }
         if (level == Level::Full)
             for (Check& ch : rate_checks(runs, PdModel::Slab, kPc.rate_dx_slab.back()))

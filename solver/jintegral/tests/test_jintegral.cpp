@@ -712,6 +712,37 @@ TEST(Tracker, DisconnectedDamageIsIgnoredButInvalidatesAContourItLiesIn) {
     EXPECT_NE(e.contours[1].invalid_reason.find("not connected"), std::string::npos);
 }
 
+TEST(Tracker, AContourAroundLoadedCrackFacesIsInvalid) {
+    // Pressure on both faces of the notch up to 12 mm before its tip (x = 30 mm): the 15 mm
+    // square (x ≥ 22.5 mm) holds none of the loaded particles, the 30 mm square (x ≥ 15 mm)
+    // holds those with 15 ≤ x ≤ 18 mm, whose work the contour integral does not contain.
+    PlateSpec spec = tracker_plate();
+    spec.extra += R"([[set]]
+name = "faces"
+kind = "notch_face"
+notch = "crack"
+side = "both"
+range = [0.0, 0.018]
+[[load]]
+set = "faces"
+kind = "pressure"
+value = 1e6
+)";
+    const Scene sc = plate_scene(spec);
+    Model m = build_model(sc);
+    lps::evaluate(m);
+    Evaluator ev(m, sc);
+    const Evaluation e = ev.evaluate(m, 0.0);
+    ASSERT_EQ(e.contours.size(), 2u);
+    EXPECT_TRUE(e.contours[0].valid) << e.contours[0].invalid_reason;
+    EXPECT_FALSE(e.contours[1].valid);
+    EXPECT_NE(e.contours[1].invalid_reason.find("loaded crack faces"), std::string::npos)
+        << e.contours[1].invalid_reason;
+    // Without the load the same contour is valid.
+    const Evaluation free = Evaluator(m, plate_scene(tracker_plate())).evaluate(m, 0.0);
+    EXPECT_TRUE(free.contours[1].valid) << free.contours[1].invalid_reason;
+}
+
 TEST(Tracker, TwoFrontsAreFlaggedAsBranched) {
     // Two cuts from the notch tip at ±30°, 10δ long: their ends are 10δ apart, beyond the
     // 2δ of the definition; one cut of the same length is not branched.
