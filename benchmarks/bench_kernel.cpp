@@ -309,11 +309,11 @@ void register_default_benchmarks() {
     // model well beyond the 2 MiB L2 per core), 3D m = 3 on the periodic slab 101 × 101 × 7.
     for (double mh : {3.0, 4.0, 6.0})
         common(benchmark::RegisterBenchmark(fmt::format("BM_Evaluate2D/m:{}", mh).c_str(),
-                                            BM_Kernel, 2, mh, Pass::Both))
+                                            BM_Kernel, 2, mh, Pass::Both, false))
             ->ArgNames({"side", "threads"})
             ->Args({256, 1})
             ->Args({256, 2});
-    common(benchmark::RegisterBenchmark("BM_Evaluate3D/m:3", BM_Kernel, 3, 3.0, Pass::Both))
+    common(benchmark::RegisterBenchmark("BM_Evaluate3D/m:3", BM_Kernel, 3, 3.0, Pass::Both, false))
         ->ArgNames({"side", "threads"})
         ->Args({101, 1})
         ->Args({101, 2});
@@ -334,19 +334,19 @@ void register_default_benchmarks() {
         ->Arg(1)
         ->Arg(2);
     // The two passes alone.
-    common(benchmark::RegisterBenchmark("BM_Dilatation2D/m:3", BM_Kernel, 2, 3.0, Pass::Dilatation))
+    common(benchmark::RegisterBenchmark("BM_Dilatation2D/m:3", BM_Kernel, 2, 3.0, Pass::Dilatation, false))
         ->ArgNames({"side", "threads"})
         ->Args({256, 1})
         ->Args({256, 2});
-    common(benchmark::RegisterBenchmark("BM_Dilatation3D/m:3", BM_Kernel, 3, 3.0, Pass::Dilatation))
+    common(benchmark::RegisterBenchmark("BM_Dilatation3D/m:3", BM_Kernel, 3, 3.0, Pass::Dilatation, false))
         ->ArgNames({"side", "threads"})
         ->Args({101, 1})
         ->Args({101, 2});
-    common(benchmark::RegisterBenchmark("BM_Force2D/m:3", BM_Kernel, 2, 3.0, Pass::Force))
+    common(benchmark::RegisterBenchmark("BM_Force2D/m:3", BM_Kernel, 2, 3.0, Pass::Force, false))
         ->ArgNames({"side", "threads"})
         ->Args({256, 1})
         ->Args({256, 2});
-    common(benchmark::RegisterBenchmark("BM_Force3D/m:3", BM_Kernel, 3, 3.0, Pass::Force))
+    common(benchmark::RegisterBenchmark("BM_Force3D/m:3", BM_Kernel, 3, 3.0, Pass::Force, false))
         ->ArgNames({"side", "threads"})
         ->Args({101, 1})
         ->Args({101, 2});
@@ -376,13 +376,13 @@ void register_scaling_benchmarks() {
     // Cost per particle-step against size: 2D m = 3 from 1e4 to 4e6 particles, 3D m = 3 slab
     // (7 periodic layers) from 1e4 to 2e6, each at 1 and 2 threads.
     auto* b2 =
-        common(benchmark::RegisterBenchmark("BM_Scaling2D/m:3", BM_Kernel, 2, 3.0, Pass::Both))
+        common(benchmark::RegisterBenchmark("BM_Scaling2D/m:3", BM_Kernel, 2, 3.0, Pass::Both, false))
             ->ArgNames({"side", "threads"});
     for (int side : {100, 200, 400, 800, 1400, 2000})
         for (int t : {1, 2})
             b2->Args({side, t});
     auto* b3 =
-        common(benchmark::RegisterBenchmark("BM_Scaling3D/m:3", BM_Kernel, 3, 3.0, Pass::Both))
+        common(benchmark::RegisterBenchmark("BM_Scaling3D/m:3", BM_Kernel, 3, 3.0, Pass::Both, false))
             ->ArgNames({"side", "threads"});
     for (int side : {38, 76, 151, 302, 535})
         for (int t : {1, 2})

@@ -10,6 +10,7 @@
 
 #include "app/run_output.hpp"
 #include "fracture/fracture.hpp"
+#include "io/this_build.hpp"
 #include "io/atomic_file.hpp"
 #include "io/json_result.hpp"
 #include "io/particle_frames.hpp"
@@ -267,8 +268,7 @@ RunSummary post_process(const PostOptions& opt) {
     r["scene"] = scene.info.name;
     r["status"] = "completed";
     r["kind"] = "post";
-    r["provenance"] = io::Provenance::collect(threads, build_info::git_commit,
-                                              build_info::build_type, build_info::compiler);
+    r["provenance"] = io::Provenance::collect(threads, io::this_build());
     nlohmann::json src = {{"format", from_lammps ? "lammps_dump" : "exchange_vtu"},
                           {"code", !opt.code.empty() ? opt.code
                                    : from_lammps     ? std::string("LAMMPS")

@@ -93,7 +93,7 @@ TEST(Scene, ElasticConstantsAndRayleighSpeed) {
     EXPECT_NEAR(c.c_d, 5654.3, 0.1);
     EXPECT_NEAR(c.c_s, 3022.4, 0.1);
     EXPECT_NEAR(c.c_R, 2803.0, 0.1);
-    EXPECT_NEAR(c.c_R / c.c_s, 0.927413, 1e-6); // physics/issue: Rayleigh root at ν = 0.3
+    EXPECT_NEAR(c.c_R / c.c_s, 0.927413, 1e-6); // physics.md: Rayleigh root at ν = 0.3
 }
 
 /// One malformed input: a text edit of the valid scene (or an override) and the expected error.

@@ -310,9 +310,12 @@ std::string pressurized_contours(double dx) {
 
 RunSpec pressurized_dynamic_run(PdModel model, double dx, std::vector<Override> extra,
                                 const std::string& base) {
+    // J every 2 steps in 2D (the dip before the Rayleigh arrival needs samples), every 5 in the
+    // slab (its fracture findings; in 3D a J evaluation costs about as much as a step).
+    const std::string every = model == PdModel::Slab ? "5" : "2";
     std::vector<Override> o = {{"solver.end_time", "4e-3"},
-                               {"jintegral.interval", "2"},
-                               {"output.history_interval", "2"},
+                               {"jintegral.interval", every},
+                               {"output.history_interval", every},
                                {"jintegral.contours", pressurized_contours(dx)}};
     o.insert(o.end(), extra.begin(), extra.end());
     return pd_in(model, base, "pressurized_crack.toml", dx, 3, o);

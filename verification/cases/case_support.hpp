@@ -144,8 +144,8 @@ namespace perisif::verification {
 /// The J contour: the scene's 0.75 m, or 2δ where that is wider (dx > 0.125 m); either stays
 /// clear of the loaded part of the faces, which ends 0.75 m before the tip.
 std::string pressurized_contours(double dx);
-/// The dynamic run at t0 = 10 ms to 4 ms with J every 2 steps (the dip before the Rayleigh
-/// arrival at 0.37 ms needs samples).
+/// The dynamic run at t0 = 10 ms to 4 ms with J every 2 steps in 2D (the dip before the Rayleigh
+/// arrival at 0.37 ms needs samples), every 5 in the slab.
 RunSpec pressurized_dynamic_run(PdModel model, double dx, std::vector<Override> extra = {},
                                 const std::string& base = "pc_t0_10ms");
 /// A rate run: a ramp over t0 to P0, run to 0.3 t0 + 3 ms (past initiation: K_I ≈ 0.72 P(t)

@@ -29,6 +29,10 @@ struct Kalthoff {
     /// initiates 7 µs early and branches; the model-equivalence table), at dx = 1, 0.5, 0.25 mm.
     std::vector<double> slab_dxs = {1e-3, 0.5e-3, 0.25e-3};
     double quick_dx = 0.5e-3;
+    /// The quick campaign's slab impact: 0.5 mm (280 000 particles, about 5 minutes on 2 cores).
+    /// At 1 mm the slab initiates at 26.0 µs, branches and runs at 53° (measured): too coarse
+    /// for the findings it checks.
+    double quick_slab_dx = 0.5e-3;
     double sif_end_time = 30e-6;
     /// The paper's findings (cases.md §2): initiation 23 µs; crack at 68–70° (its principal
     /// stress direction 68°, the experiment ≈ 70°); 1725 m/s, against 1600 (DEM) and 1800 m/s
@@ -199,7 +203,7 @@ Case kalthoff_winkler() {
     c.runs = [](Level level) {
         std::vector<RunSpec> r;
         if (level == Level::Quick) {
-            r.push_back(kKw.impact(PdModel::Slab, kKw.quick_dx, 3));
+            r.push_back(kKw.impact(PdModel::Slab, kKw.quick_slab_dx, 3));
         } else {
             for (double dx : kKw.slab_dxs)
                 r.push_back(kKw.impact(PdModel::Slab, dx, 3));
@@ -216,7 +220,8 @@ Case kalthoff_winkler() {
     c.checks = [](const Runs& runs, Level level) {
         std::vector<Check> out;
         const double dx = kKw.dx_of(level).back(); // the finest of the level
-        const std::string imp = pd_name_in(PdModel::Slab, "kw_impact", dx, 3),
+        const double slab_dx = level == Level::Quick ? kKw.quick_slab_dx : kKw.slab_dxs.back();
+        const std::string imp = pd_name_in(PdModel::Slab, "kw_impact", slab_dx, 3),
                           sif = pd_name("kw_sif", dx, 3);
         const RunOutcome* ifem = get(runs, kKalthoffImpactFem);
         if (const RunOutcome* r = get(runs, imp)) {

@@ -40,6 +40,9 @@ struct Pressurized {
     /// running K is oscillatory (the paper: high-frequency waves from each broken bond).
     double kid_insensitive = 0.10;
     double branching_rate = 2.5; ///< MPa/ms: "branching for all loading rates above 2.5 MPa/ms"
+    /// The full campaign's static runs beside dx = 0.05 m: the PD error against deal.II in dx.
+    std::vector<double> static_dx_coarser = {0.2, 0.1};
+    double min_static_order = 0.5; ///< the error falls at least as dx^0.5
     /// PD K_I(t) against deal.II's before the first broken bond: the static check's 3 %.
     double dynamic_k_tolerance = 0.03;
 
@@ -339,6 +342,9 @@ Case pressurized_crack() {
                     r.push_back(pressurized_rate_run(rate_run(PdModel::PlaneStrain, h, t0)));
         }
         r.push_back(static_run(dx));
+        if (level == Level::Full)
+            for (double h : kPc.static_dx_coarser)
+                r.push_back(static_run(h));
         r.push_back(pressurized_fem_static_run(level));
         r.push_back(pressurized_fem_ramps_run(level));
         return r;
@@ -428,6 +434,34 @@ Case pressurized_crack() {
             out.push_back(cs);
         } else {
             out.push_back(missing({"static_k_over_p", "static K_I/p", CheckKind::Computed}, st));
+        }
+        // The static error against deal.II in dx (full): its observed order.
+        if (level == Level::Full) {
+            const RunOutcome* fs = get(runs, kPressurizedFemStatic);
+            std::vector<double> ldx, lerr;
+            std::string values;
+            std::vector<double> hs = kPc.static_dx_coarser;
+            hs.push_back(kPc.full_dx);
+            for (double h : hs)
+                if (const RunOutcome* r = get(runs, pd_name("pc_static", h, 3)); r && fs) {
+                    const auto lf = col(*r, "load_factor"), K = col(*r, "J/contour0/K_I");
+                    const double p = load_value(r->scene(), Load::Kind::Pressure) * lf.back();
+                    const double rel =
+                        K.back() / p / fs->result["final"]["K_I_over_p"].get<double>() - 1,
+                                 e = std::abs(rel);
+                    values += fmt::format("{}dx {:g} m: {:+.2f} %", values.empty() ? "" : "; ", h,
+                                          100 * rel);
+                    if (std::isfinite(e) && e > 0) ldx.push_back(std::log(h)), lerr.push_back(std::log(e));
+                }
+            Check co = at_least({"static_k_error_order", "observed order of the static K_I/p error in dx",
+                                 CheckKind::Consistency},
+                                ldx.size() == hs.size() ? slope(ldx, lerr, false) : NAN,
+                                kPc.min_static_order,
+                                "deal.II, same box (" + kPressurizedFemStatic + "); pc_static at dx = 0.2, 0.1, 0.05 m",
+                                "the error falls at least as dx^0.5, as the Kalthoff–Winkler K_II error's order "
+                                "is required to: an error that grows as dx falls fails");
+            co.note = values;
+            out.push_back(co);
         }
         // PD against LEFM: the dynamic runs of both models against deal.II's K_I(t).
         if (const RunOutcome* fem = get(runs, kPressurizedFemRamps)) {
