@@ -9,20 +9,21 @@ from typing import Optional
 
 from . import plotting as P
 from .references import canonical_case, for_case, lines_from_summary
-from .registry import builders_for_case, builders_for_run, figure_name
+from .registry import builders_for_case, builders_for_quantity, builders_for_run, figure_name
 
 
 @dataclass
 class FigureRecord:
-    key: str  # "<run key>/<name>" or "<case>/<name>"
+    key: str  # "<run key>/<name>", "<case>/<name>" or "<quantity slug>/<name>"
     name: str
     title: str
     caption: str  # what it shows
     provenance: str  # scene, resolution, commit
     files: dict  # {"png": rel path, "svg": rel path}
-    scope: str  # "run" | "campaign"
+    scope: str  # "run" | "campaign" | "quantity"
     case: Optional[str]
     run: object = None
+    quantity: Optional[str] = None  # scope "quantity": the accuracy_cost quantity
     references: list = field(default_factory=list)
     notes: list = field(default_factory=list)
 
@@ -69,7 +70,7 @@ class Context:
         P.close(plot.fig)
         return files
 
-    def _run_builder(self, b, key, args, provenance, scope, case, run=None):
+    def _run_builder(self, b, key, args, provenance, scope, case, run=None, quantity=None):
         try:
             plot = b.fn(self, *args)
         except Exception as e:  # one broken builder must not lose the rest of the report
@@ -87,7 +88,8 @@ class Context:
             return
         self.figures.append(FigureRecord(key=key, name=b.key, title=plot.title, caption=plot.caption,
                                          provenance=provenance, files=files, scope=scope, case=case, run=run,
-                                         references=list(plot.references), notes=list(plot.notes)))
+                                         references=list(plot.references), notes=list(plot.notes),
+                                         quantity=quantity))
 
     def build_all(self):
         import warnings
@@ -109,6 +111,14 @@ class Context:
             prov = f"Case {case}; {len(entries)} runs; campaign commit {', '.join(commits)}."
             for b in builders_for_case(case, entries):
                 self._run_builder(b, f"{case}/{b.key}", (case, entries), prov, "campaign", case)
+        # Accuracy against cost, once per quantity of summary.json "accuracy_cost".
+        from .accuracy import by_quantity, points_of
+
+        for q in by_quantity(points_of(self.inputs)):
+            commits = sorted({str(c.summary.get("git_commit", "?")) for c in self.inputs.campaigns})
+            prov = f"Quantity {q.name}; {len(q.points)} points; campaign commit {', '.join(commits)}."
+            for b in builders_for_quantity(q.name, q.points):
+                self._run_builder(b, f"{q.slug}/{b.key}", (q.name, q.points), prov, "quantity", None, quantity=q.name)
         for run in self.inputs.runs:
             if not run.result:
                 continue

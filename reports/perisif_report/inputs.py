@@ -149,6 +149,7 @@ class Campaign:
     checks: list
     entries: list  # CampaignRun
     example_fixture: bool = False
+    accuracy_cost: list = field(default_factory=list)  # accuracy.CostPoint
 
 
 # ---------------------------------------------------------------------------------------------
@@ -334,8 +335,11 @@ def load_campaign(path: str) -> Campaign:
             wall_time_s=_num(r.get("wall_time_s")), threads=r.get("threads"), error=rel,
             level=r.get("level", r.get("label")), raw=r, failure=failure,
             ok=r.get("ok") if isinstance(r.get("ok"), bool) else None))
+    from .accuracy import parse_points
+
     return Campaign(path=cdir, summary=s, checks=list(s.get("checks", [])), entries=entries,
-                    example_fixture=bool(s.get("example_fixture", False)))
+                    example_fixture=bool(s.get("example_fixture", False)),
+                    accuracy_cost=parse_points(s.get("accuracy_cost"), summary_file))
 
 
 @dataclass

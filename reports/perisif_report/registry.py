@@ -6,12 +6,13 @@ the data). Two scopes:
     @run_figure("k_vs_load", when=lambda run: run.quasi_static)        # any case (generic)
     @run_figure("k_vs_load", case="edge_crack")                        # replaces the generic one
     @campaign_figure("accuracy_cost")                                  # once per case of a campaign
+    @quantity_figure("accuracy_vs_wall_time")                          # once per summary accuracy_cost quantity
 
 For a run, the builders are: every generic builder whose `when` accepts it, with a case-specific
 builder of the same key replacing the generic one, plus the case's extra keys. A new campaign
 adds figures by dropping a module into perisif_report/figures/ (they are all imported), without
 changing the core. The core saves PNG + SVG, names the file after the figure key
-("<run key>/<figure>" or "<case>/<figure>") and writes the caption's provenance line itself
+("<run key>/<figure>", "<case>/<figure>" or "<quantity slug>/<figure>") and writes the caption's provenance line itself
 (scene, resolution, commit), so that no figure can be shown without it.
 """
 from __future__ import annotations
@@ -39,7 +40,7 @@ class Builder:
     fn: Callable
     case: Optional[str]  # None: generic
     when: Optional[Callable]
-    scope: str  # "run" or "campaign"
+    scope: str  # "run", "campaign" or "quantity"
     order: int
 
 
@@ -54,6 +55,7 @@ def figure_name(name: str) -> str:
 
 _RUN: list[Builder] = []
 _CAMPAIGN: list[Builder] = []
+_QUANTITY: list[Builder] = []
 _loaded = False
 
 
@@ -71,6 +73,18 @@ def campaign_figure(key: str, case: Optional[str] = None, when: Optional[Callabl
 
     def deco(fn):
         _CAMPAIGN.append(Builder(key, fn, canonical_case(case), when, "campaign", order))
+        return fn
+
+    return deco
+
+
+def quantity_figure(key: str, when: Optional[Callable] = None, order: int = 50):
+    """fn(ctx, quantity, points) for each quantity of summary.json "accuracy_cost" (points: its
+    accuracy.CostPoint entries across the campaigns given). The figure key is
+    "<slug of the quantity>/<key>" (accuracy.slug)."""
+
+    def deco(fn):
+        _QUANTITY.append(Builder(key, fn, None, when, "quantity", order))
         return fn
 
     return deco
@@ -135,7 +149,13 @@ def builders_for_case(case: str, entries: list) -> list[Builder]:
     return _select(_CAMPAIGN, case, lambda b: _accepts(b, case, entries))
 
 
+def builders_for_quantity(quantity: str, points: list) -> list[Builder]:
+    load_builtin_figures()
+    return _select(_QUANTITY, None, lambda b: _accepts(b, quantity, points))
+
+
 def registered() -> dict:
     """{scope: [(key, case or '*')]}: what the report can draw (for --list-figures)."""
     load_builtin_figures()
-    return {"run": [(b.key, b.case or "*") for b in _RUN], "campaign": [(b.key, b.case or "*") for b in _CAMPAIGN]}
+    return {"run": [(b.key, b.case or "*") for b in _RUN], "campaign": [(b.key, b.case or "*") for b in _CAMPAIGN],
+            "quantity": [(b.key, "*") for b in _QUANTITY]}

@@ -146,12 +146,16 @@ class Model:
     missing: list = field(default_factory=list)  # referenced things that are absent (for --check)
     studies: list = field(default_factory=list)  # summary.json "studies" tables
     study_maps: list = field(default_factory=list)  # their FigureRecords, one per method
+    accuracy: list = field(default_factory=list)  # accuracy.QuantitySummary, one per accuracy_cost quantity
 
 
 def build_model(inputs, ctx, out_dir) -> Model:
     names = [c.summary.get("campaign", "?") for c in inputs.campaigns]
     title = "PeriSIF verification report" + (f" — campaign {', '.join(map(str, names))}" if names else "")
     m = Model(title=title, out_dir=out_dir, inputs=inputs, ctx=ctx)
+    from .accuracy import points_of, summarise
+
+    m.accuracy = summarise(points_of(inputs))
     for c in inputs.campaigns:
         for ch in c.checks:
             rd = os.path.normpath(os.path.join(c.path, str(ch["run_dir"]))) if ch.get("run_dir") else None
@@ -351,9 +355,25 @@ def _figure_html(f) -> str:
               f'<a href="{_e(f.files["svg"])}">SVG</a></span></figcaption></figure>')
 
 
+def quantity_figures(m: Model) -> dict:
+    """{quantity: its first FigureRecord} of the accuracy-against-cost figures."""
+    out = {}
+    for f in m.ctx.figures:
+        if f.scope == "quantity":
+            out.setdefault(f.quantity, f)
+    return out
+
+
 def figure_groups(m: Model):
-    """[(heading, [FigureRecord])]: campaign figures per case, then each run's figures."""
+    """[(heading, [FigureRecord])]: accuracy against cost per quantity, campaign figures per case,
+    then each run's figures."""
     groups = []
+    per_q: dict = {}
+    for f in m.ctx.figures:
+        if f.scope == "quantity":
+            per_q.setdefault(f.quantity, []).append(f)
+    for q, fs in per_q.items():
+        groups.append((f"Accuracy against cost: {q}", fs))
     for f in m.ctx.figures:
         if f.scope == "campaign":
             groups.append((f"Case {f.case}: campaign", [f]))
@@ -397,6 +417,10 @@ def write_html(m: Model) -> str:
         if m.study_maps:
             parts.append("<p>Maps: " + ", ".join(f'<a href="#{_e(f.anchor)}">{_e(f.title)}</a>'
                                                  for f in m.study_maps) + "</p>")
+    if m.accuracy:
+        from .accuracy import table_html
+
+        parts.append(table_html(m.accuracy, quantity_figures(m)))
     from .lammps import section_html
 
     parts.append(section_html(m.inputs))
@@ -470,6 +494,10 @@ def write_markdown(m: Model) -> str:
         from .studies import tables_markdown
 
         L += [""] + tables_markdown(m.studies)
+    if m.accuracy:
+        from .accuracy import table_markdown
+
+        L += [""] + table_markdown(m.accuracy, quantity_figures(m))
     from .lammps import section_markdown
 
     L += section_markdown(m.inputs)
