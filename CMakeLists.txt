@@ -63,6 +63,8 @@ add_subdirectory(benchmarks)
 # The report generator's own test (Debian's Python sees matplotlib and h5py; see README).
 add_test(NAME report.generator COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/reports/tests/test_report.py)
 set_tests_properties(report.generator PROPERTIES LABELS unit TIMEOUT 300)
+add_test(NAME report.accuracy_cost COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/reports/tests/test_accuracy_cost.py)
+set_tests_properties(report.accuracy_cost PROPERTIES LABELS unit TIMEOUT 300)
 
 # The quick verification campaign: every case at coarse resolution with its checks (README's
 # main job runs the same command). The full studies: label `campaign`.
