@@ -63,7 +63,8 @@ RunSpec static_run(double dx) {
                {"solver.load_steps", "1"},
                {"fracture.enabled", "false"},
                {"solver.fire_tolerance", "1e-5"},
-               {"solver.fire_max_iterations", "200000"}});
+               {"solver.fire_max_iterations", "200000"},
+               {"jintegral.contours", pressurized_contours(dx)}});
 }
 
 std::string resolution(const Scene& sc) {
