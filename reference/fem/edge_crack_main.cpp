@@ -109,13 +109,12 @@ int main(int argc, char** argv) {
         "deal.II reference of the static edge crack: K_I, F = K_I/(σ√(πa)) and J over mesh levels",
         [](const perisif::Scene& scene) -> PreparedRun {
             const StaticSetup setup = static_setup(scene);
-            return [setup](const RunOutput& out) {
-                RunOutput o = out;
-                o.write_fields = o.write_fields && setup.write_fields;
-                const StaticResult r = solve_static_crack(setup.problem, setup.options, o);
-                if (!o.dir.empty()) write_history(o.dir / "history.h5", r);
-                return edge_crack_json(setup, r);
-            };
+            return solved_run(
+                setup.write_fields,
+                [setup](const RunOutput& o) {
+                    return solve_static_crack(setup.problem, setup.options, o);
+                },
+                [setup](const StaticResult& r) { return edge_crack_json(setup, r); });
         }};
     return program_main(argc, argv, program);
 }

@@ -229,13 +229,12 @@ int main(int argc, char** argv) {
         "interaction integral over mesh levels and a Δt/2 run",
         [](const perisif::Scene& scene) -> PreparedRun {
             const DynamicSetup setup = dynamic_setup(scene);
-            return [setup](const RunOutput& out) {
-                RunOutput o = out;
-                o.write_fields = o.write_fields && setup.write_fields;
-                const DynamicResult r = solve_elastodynamic_crack(setup.problem, setup.options, o);
-                if (!o.dir.empty()) write_history(o.dir / "history.h5", r);
-                return kalthoff_json(setup, r);
-            };
+            return solved_run(
+                setup.write_fields,
+                [setup](const RunOutput& o) {
+                    return solve_elastodynamic_crack(setup.problem, setup.options, o);
+                },
+                [setup](const DynamicResult& r) { return kalthoff_json(setup, r); });
         }};
     return program_main(argc, argv, program);
 }

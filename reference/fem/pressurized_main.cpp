@@ -120,13 +120,12 @@ int main(int argc, char** argv) {
         "mesh levels (quarter model)",
         [](const perisif::Scene& scene) -> PreparedRun {
             const PressurizedStaticSetup ps = pressurized_static_setup(scene);
-            return [ps](const RunOutput& out) {
-                RunOutput o = out;
-                o.write_fields = o.write_fields && ps.setup.write_fields;
-                const StaticResult r = solve_static_crack(ps.setup.problem, ps.setup.options, o);
-                if (!o.dir.empty()) write_history(o.dir / "history.h5", r);
-                return pressurized_static_json(ps, r);
-            };
+            return solved_run(
+                ps.setup.write_fields,
+                [ps](const RunOutput& o) {
+                    return solve_static_crack(ps.setup.problem, ps.setup.options, o);
+                },
+                [ps](const StaticResult& r) { return pressurized_static_json(ps, r); });
         }};
     return program_main(argc, argv, program);
 }

@@ -228,14 +228,13 @@ int main(int argc, char** argv) {
         "ramp-hold load and the LEFM time t_f at which it reaches K_f",
         [](const perisif::Scene& scene) -> PreparedRun {
             const PressurizedDynamicSetup ps = pressurized_dynamic_setup(scene);
-            return [ps](const RunOutput& out) {
-                RunOutput o = out;
-                o.write_fields = o.write_fields && ps.setup.write_fields;
-                const DynamicProblem unit = unit_rate_ramp(ps.setup.problem);
-                const DynamicResult r = solve_elastodynamic_crack(unit, ps.setup.options, o);
-                if (!o.dir.empty()) write_history(o.dir / "history.h5", r);
-                return ramps_json(ps, r);
-            };
+            return solved_run(
+                ps.setup.write_fields,
+                [ps](const RunOutput& o) {
+                    return solve_elastodynamic_crack(unit_rate_ramp(ps.setup.problem),
+                                                     ps.setup.options, o);
+                },
+                [ps](const DynamicResult& r) { return ramps_json(ps, r); });
         }};
     return program_main(argc, argv, program);
 }

@@ -28,6 +28,20 @@ inline constexpr int results_format = 3;
 /// write fields and history.h5 into RunOutput::dir.
 using PreparedRun = std::function<nlohmann::json(const RunOutput&)>;
 
+/// The prepared run of every program: fields only where both the command line and the scene
+/// allow them, `solve(RunOutput)` → a StaticResult or DynamicResult, its history.h5 beside
+/// result.json, and `to_json(result)` as the result.json body.
+template <class Solve, class ToJson>
+PreparedRun solved_run(bool scene_fields, Solve solve, ToJson to_json) {
+    return [=](const RunOutput& out) {
+        RunOutput o = out;
+        o.write_fields = o.write_fields && scene_fields;
+        const auto r = solve(o);
+        if (!o.dir.empty()) write_history(o.dir / "history.h5", r);
+        return to_json(r);
+    };
+}
+
 struct Program {
     std::string name;    ///< e.g. "perisif_fem_edge_crack"
     std::string summary; ///< one line for --help
