@@ -193,6 +193,11 @@ json ramps_json(const PressurizedDynamicSetup& ps, const DynamicResult& result) 
                              : 0.0},
                         {"t", r.t},
                         {"R_I", r.K_I},
+                        // Energies under the unit-rate ramp (quarter model, J/m per (Pa/s)^2):
+                        // for t <= t0 a ramp-hold run's are (P0/t0)^2 times these.
+                        {"work", r.work},
+                        {"kinetic", r.kinetic},
+                        {"strain", r.strain},
                         {"ramps", per_ramp}});
     }
     j["runs"] = runs;

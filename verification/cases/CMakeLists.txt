@@ -12,6 +12,7 @@ add_library(perisif_verification STATIC
   ${CMAKE_SOURCE_DIR}/verification/studies/surface_treatment.cpp
   ${CMAKE_SOURCE_DIR}/verification/studies/tip_weakening.cpp
   ${CMAKE_SOURCE_DIR}/verification/studies/stiff_material.cpp
+  ${CMAKE_SOURCE_DIR}/verification/studies/pressurized_k_convergence.cpp
   ${CMAKE_SOURCE_DIR}/verification/studies/absorbing_box.cpp
   ${CMAKE_SOURCE_DIR}/verification/studies/dimension_study.cpp
   ${CMAKE_SOURCE_DIR}/verification/studies/model_equivalence.cpp)

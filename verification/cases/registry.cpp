@@ -18,6 +18,7 @@ const std::vector<Case>& cases() {
                                           stability_surface(),
                                           tip_weakening_study(),
                                           stiff_material_study(),
+                                          pressurized_k_convergence_study(),
                                           absorbing_box_study(),
                                           dimension_study(),
                                           model_equivalence_study()};

@@ -36,6 +36,9 @@ namespace perisif::verification {
 Case tip_weakening_study();
 /// The stiff material E = 302 GPa at t0 = 10 and 1 ms against the base material (Fig. 19b).
 Case stiff_material_study();
+/// The stationary crack under the t0 = 1 ms ramp, fracture off: PD K_I(t) against deal.II at
+/// dx = 0.1, 0.05, 0.025 m, and with the notch's end moved back by one dx.
+Case pressurized_k_convergence_study();
 /// A smaller box with absorbing layers against the 30 m box over the same window.
 Case absorbing_box_study();
 /// The 3D periodic slab (the paper's setting) against the 2D plane-strain model: K_II(t) of
