@@ -116,6 +116,9 @@ def main(argv=None) -> int:
 
     study_tables = studies.collect(inputs)
     study_maps = studies.draw_maps(ctx, study_tables)
+    from . import rate_study
+
+    rate_study.draw(ctx, study_tables)  # the paper's Figs. 18-19 where the full campaign's tables are there
     model = build_model(inputs, ctx, out)
     model.studies, model.study_maps = study_tables, study_maps
     write_html(model)

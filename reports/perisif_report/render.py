@@ -414,6 +414,9 @@ def write_html(m: Model) -> str:
         from .studies import tables_html
 
         parts.append(tables_html(m.studies))
+        from .rate_study import comparison_html
+
+        parts.append(comparison_html(m.studies))
         if m.study_maps:
             parts.append("<p>Maps: " + ", ".join(f'<a href="#{_e(f.anchor)}">{_e(f.title)}</a>'
                                                  for f in m.study_maps) + "</p>")
@@ -494,6 +497,9 @@ def write_markdown(m: Model) -> str:
         from .studies import tables_markdown
 
         L += [""] + tables_markdown(m.studies)
+        from .rate_study import comparison_markdown
+
+        L += comparison_markdown(m.studies)
     if m.accuracy:
         from .accuracy import table_markdown
 
