@@ -55,6 +55,7 @@ add_custom_target(perisif_build_info
 enable_testing()
 include(cmake/PerisifTesting.cmake)
 
+add_subdirectory(mechanics)
 add_subdirectory(reference)
 add_subdirectory(solver)
 add_subdirectory(verification)

@@ -4,12 +4,11 @@ add_library(perisif_scene STATIC scene/scene.cpp)
 # Every program links perisif_scene: build_info.hpp is written before any of them compiles.
 add_dependencies(perisif_scene perisif_build_info)
 target_include_directories(perisif_scene PUBLIC ${CMAKE_SOURCE_DIR}/solver ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(perisif_scene PUBLIC PkgConfig::TOMLPP fmt::fmt)
+target_link_libraries(perisif_scene PUBLIC perisif_mechanics PkgConfig::TOMLPP fmt::fmt)
 
 add_library(perisif_core STATIC)
-target_include_directories(perisif_core PUBLIC ${CMAKE_SOURCE_DIR}/solver ${CMAKE_SOURCE_DIR}/reference
-                                               ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(perisif_core PUBLIC perisif_scene perisif_analytical OpenMP::OpenMP_CXX
+target_include_directories(perisif_core PUBLIC ${CMAKE_SOURCE_DIR}/solver ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(perisif_core PUBLIC perisif_scene perisif_mechanics OpenMP::OpenMP_CXX
                       Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt
                       hdf5::hdf5 ${VTK_LIBRARIES})
 

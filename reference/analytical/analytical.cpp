@@ -15,11 +15,6 @@ void require(bool ok, const std::string& what) {
     if (!ok) throw std::domain_error("perisif::analytical: " + what);
 }
 
-void check_elastic(const ElasticPlane& m) {
-    require(m.E > 0.0, "E must be positive");
-    require(m.nu > -1.0 && m.nu < 0.5, "nu must lie in (-1, 1/2)");
-}
-
 // Rotation between the global axes and the local tip frame (x1 along tip.angle).
 struct Frame {
     double c, s;
@@ -109,96 +104,12 @@ TipField assemble(const ElasticPlane& m, const Frame& frame, const LocalField& f
     return out;
 }
 
-// The speed-dependent terms in a form free of cancellation as v -> 0 (see analytical.hpp):
-// b = v^2/c_s^2, k2 = c_s^2/c_d^2, D = b * D_hat.
-struct SpeedTerms {
-    double b, k2, beta1, beta2, den, N, D_hat;
-};
-SpeedTerms speed_terms(const Material& m, double v) {
-    const WaveSpeeds w = wave_speeds(m);
-    require(v >= 0.0 && v < w.c_R, "crack speed must lie in [0, c_R)");
-    SpeedTerms t;
-    t.k2 = (w.c_s / w.c_d) * (w.c_s / w.c_d);
-    t.b = (v / w.c_s) * (v / w.c_s);
-    t.beta1 = std::sqrt(1.0 - t.k2 * t.b);
-    t.beta2 = std::sqrt(1.0 - t.b);
-    // 16 beta1^2 beta2^2 - (2 - b)^4 = b N(b): the rationalised numerator of D.
-    t.den = 4.0 * t.beta1 * t.beta2 + (2.0 - t.b) * (2.0 - t.b);
-    t.N = 16.0 * (1.0 - t.k2) + t.b * ((16.0 * t.k2 - 24.0) + t.b * (8.0 - t.b));
-    require(t.N > 0.0, "crack speed indistinguishable from c_R");
-    t.D_hat = t.N / t.den;
-    return t;
-}
+using mechanics::speed_terms;
+using mechanics::SpeedTerms;
 
 } // namespace
 
-// ----------------------------------------------------------------------------- elastic constants
-Lame in_plane_lame(const ElasticPlane& m) {
-    check_elastic(m);
-    const double mu = m.E / (2.0 * (1.0 + m.nu));
-    const double lambda = m.plane_strain ? m.E * m.nu / ((1.0 + m.nu) * (1.0 - 2.0 * m.nu))
-                                         : m.E * m.nu / (1.0 - m.nu * m.nu);
-    return {lambda, mu};
-}
-
-double kolosov(const ElasticPlane& m) {
-    check_elastic(m);
-    return m.plane_strain ? 3.0 - 4.0 * m.nu : (3.0 - m.nu) / (1.0 + m.nu);
-}
-
-double effective_modulus(const ElasticPlane& m) {
-    check_elastic(m);
-    return m.plane_strain ? m.E / (1.0 - m.nu * m.nu) : m.E;
-}
-
-// ----------------------------------------------------------------------------------- wave speeds
-double rayleigh_ratio(double cs_over_cd) {
-    const double k2 = cs_over_cd * cs_over_cd;
-    // k^2 = mu/(lambda + 2 mu) < 3/4 for any stable isotropic solid.
-    require(cs_over_cd > 0.0 && k2 < 0.75, "c_s/c_d must lie in (0, sqrt(3)/2)");
-    // f(xi) = 4 sqrt(1 - k^2 xi) sqrt(1 - xi) - (2 - xi)^2 = D(v) with xi = v^2/c_s^2:
-    // f ~ 2 (1 - k^2) xi > 0 just above 0 and f(1) = -1, with a single root in between.
-    const auto f = [k2](double xi) {
-        return 4.0 * std::sqrt(1.0 - k2 * xi) * std::sqrt(1.0 - xi) - (2.0 - xi) * (2.0 - xi);
-    };
-    double lo = 0.0, hi = 1.0;
-    for (int it = 0; it < 200 && hi - lo > 1e-17; ++it) {
-        const double mid = 0.5 * (lo + hi);
-        if (mid <= lo || mid >= hi) break;
-        (f(mid) > 0.0 ? lo : hi) = mid;
-    }
-    return std::sqrt(0.5 * (lo + hi));
-}
-
-WaveSpeeds wave_speeds(const Material& m) {
-    require(m.rho > 0.0, "rho must be positive");
-    const Lame l = in_plane_lame(m.elastic);
-    WaveSpeeds w;
-    w.c_d = std::sqrt((l.lambda + 2.0 * l.mu) / m.rho);
-    w.c_s = std::sqrt(l.mu / m.rho);
-    w.c_R = rayleigh_ratio(w.c_s / w.c_d) * w.c_s;
-    return w;
-}
-
 // ------------------------------------------------------------------------------ geometry factors
-double tangent_factor(double a_over_W) {
-    require(a_over_W >= 0.0 && a_over_W < 1.0, "a/W must lie in [0, 1)");
-    const double x = 0.5 * pi * a_over_W;
-    return x == 0.0 ? 1.0 : std::sqrt(std::tan(x) / x);
-}
-
-double tada_edge_factor(double a_over_W) {
-    const double x = 0.5 * pi * a_over_W;
-    const double bracket = 0.752 + 2.02 * a_over_W + 0.37 * std::pow(1.0 - std::sin(x), 3);
-    return tangent_factor(a_over_W) * bracket / std::cos(x);
-}
-
-double brown_srawley_edge_factor(double a_over_W) {
-    require(a_over_W >= 0.0 && a_over_W < 1.0, "a/W must lie in [0, 1)");
-    const double al = a_over_W;
-    return 1.12 + al * (-0.231 + al * (10.55 + al * (-21.72 + al * 30.39)));
-}
-
 double paper_edge_K_half_plane(double sigma, double a) {
     require(a >= 0.0, "a must be non-negative");
     return 1.12 * sigma * std::sqrt(pi * a);
@@ -207,26 +118,6 @@ double paper_edge_K_half_plane(double sigma, double a) {
 double paper_edge_K_tangent(double sigma, double a, double W) {
     require(W > 0.0, "W must be positive");
     return stress_intensity(sigma, a, tangent_factor(a / W));
-}
-
-double feddersen_centre_factor(double two_a_over_W) {
-    require(two_a_over_W >= 0.0 && two_a_over_W < 1.0, "2a/W must lie in [0, 1)");
-    return 1.0 / std::sqrt(std::cos(0.5 * pi * two_a_over_W));
-}
-
-double tada_centre_factor(double two_a_over_W) {
-    const double a2 = two_a_over_W * two_a_over_W;
-    return (1.0 - 0.025 * a2 + 0.06 * a2 * a2) * feddersen_centre_factor(two_a_over_W);
-}
-
-double stress_intensity(double sigma, double a, double F) {
-    require(a >= 0.0, "a must be non-negative");
-    return F * sigma * std::sqrt(pi * a);
-}
-
-double partially_pressurised_K(const PressurisedCentreCrack& c) {
-    require(c.a > 0.0 && c.b >= 0.0 && c.b <= c.a, "need 0 <= b <= a, a > 0");
-    return 2.0 * c.p * std::sqrt(c.a / pi) * std::asin(c.b / c.a);
 }
 
 // -------------------------------------------------------------------------------------- Williams
@@ -254,18 +145,6 @@ double static_energy_release_rate(const ElasticPlane& m, const Williams& K) {
 }
 
 // ------------------------------------------------------------------------- moving-crack functions
-MovingCrackFunctions moving_crack_functions(const Material& m, double v) {
-    const SpeedTerms t = speed_terms(m, v);
-    MovingCrackFunctions f;
-    f.beta1 = t.beta1;
-    f.beta2 = t.beta2;
-    f.D = t.b * t.D_hat;
-    // A = beta (1 - beta2^2)/D = beta b/(b D_hat).
-    f.A_I = t.beta1 / t.D_hat;
-    f.A_II = t.beta2 / t.D_hat;
-    return f;
-}
-
 double dynamic_energy_release_rate(const Material& m, double v, const Williams& K) {
     const MovingCrackFunctions f = moving_crack_functions(m, v);
     const double mu = in_plane_lame(m.elastic).mu;

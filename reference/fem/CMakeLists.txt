@@ -21,7 +21,7 @@ add_library(perisif_fem STATIC fem_common.cpp static_crack.cpp elastodynamics.cp
 target_include_directories(perisif_fem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(perisif_fem SYSTEM PRIVATE ${DEAL_II_INCLUDE_DIRS})
 target_compile_definitions(perisif_fem PRIVATE NDEBUG)
-target_link_libraries(perisif_fem PUBLIC perisif_scene perisif_io_json nlohmann_json::nlohmann_json fmt::fmt
+target_link_libraries(perisif_fem PUBLIC perisif_mechanics perisif_scene perisif_io_json nlohmann_json::nlohmann_json fmt::fmt
                                          PkgConfig::TOMLPP CLI11::CLI11
                                   PRIVATE ${DEAL_II_TARGET_RELEASE})
 

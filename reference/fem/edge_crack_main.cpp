@@ -9,6 +9,8 @@
 #include "run_support.hpp"
 #include "scene_adapter.hpp"
 
+#include "mechanics/geometry_factors.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -83,19 +85,17 @@ json edge_crack_json(const StaticSetup& setup, const StaticResult& result) {
     j["final"] = final_;
     // Approximations for other geometries, reported beside the FE result as the paper plotted
     // them (cases.md §1): the reference for this scene is the FE solution itself.
-    const double x = std::numbers::pi * alpha / 2;
     j["analytical"] = {
-        {"tada_long_strip_F", tada_edge_crack_F(alpha)},
-        {"brown_srawley_F", 1.12 - 0.231 * alpha + 10.55 * alpha * alpha -
-                                21.72 * std::pow(alpha, 3) + 30.39 * std::pow(alpha, 4)},
+        {"tada_long_strip_F", mechanics::tada_edge_factor(alpha)},
+        {"brown_srawley_F", mechanics::brown_srawley_edge_factor(alpha)},
         {"half_plane_F", 1.12},
-        {"paper_eq16_F", std::sqrt(std::tan(x) / x)},
+        {"paper_eq16_F", mechanics::tangent_factor(alpha)},
         {"note", "F = K_I/(sigma sqrt(pi a)); long-strip and half-plane formulas, not this plate"}};
     j["wall_time_solve_s"] = result.seconds;
     std::printf("F = %.6f, K_I = %.6e Pa m^0.5 at sigma = %.6e Pa (level %u, %u dofs, ring spread "
                 "%.2e); Tada long strip F(%.3g) = %.4f\n",
                 fin.F, fin.K_I, p.sigma_nominal, fin.level, fin.n_dofs, fin.ring_spread, alpha,
-                tada_edge_crack_F(alpha));
+                mechanics::tada_edge_factor(alpha));
     return j;
 }
 

@@ -714,15 +714,6 @@ unsigned n_threads() {
     return MultithreadInfo::n_threads();
 }
 
-double tada_edge_crack_F(double alpha) {
-    // Tada, Paris & Irwin, The Stress Analysis of Cracks Handbook (2000), single edge crack in a
-    // strip of width b under remote tension, bending not constrained; "better than 0.5 % for any
-    // a/b". At a/b = 0.2 it gives 1.3667 (cases.md §1).
-    const double x = std::numbers::pi * alpha / 2;
-    return std::sqrt(std::tan(x) / x) *
-           (0.752 + 2.02 * alpha + 0.37 * std::pow(1 - std::sin(x), 3)) / std::cos(x);
-}
-
 std::vector<RingResult> check_exact_williams_field(const ExactFieldCheck& c) {
     // A square patch centred on the tip with the crack along the negative x axis.
     SlitRectangle g{-c.half_width,    -c.half_width, 2 * c.half_width,

@@ -25,7 +25,7 @@ json material_json(const ElasticMaterial& m) {
             {"plane", m.plane_stress ? "stress" : "strain"},
             {"E_prime", m.E_prime()},
             {"c_d", m.c_d()},
-            {"c_s", std::sqrt(m.mu() / m.rho)}};
+            {"c_s", m.wave_speeds().c_s}};
 }
 
 std::vector<double> ring_mean(const std::vector<std::vector<double>>& K) {

@@ -19,6 +19,8 @@
 #include <string>
 #include <vector>
 
+#include "mechanics/elastic.hpp"
+
 namespace perisif::fem {
 
 using Point2 = std::array<double, 2>;
@@ -28,16 +30,17 @@ struct ElasticMaterial {
     double E = 0, nu = 0, rho = 0;
     bool plane_stress = false;
 
-    double mu() const { return E / (2 * (1 + nu)); }
-    /// The Lamé λ of the 2D constitutive law: λ (plane strain) or 2λμ/(λ + 2μ) (plane stress).
-    double lambda_2d() const {
-        const double lambda = E * nu / ((1 + nu) * (1 - 2 * nu));
-        return plane_stress ? 2 * lambda * mu() / (lambda + 2 * mu()) : lambda;
-    }
-    double kappa() const { return plane_stress ? (3 - nu) / (1 + nu) : 3 - 4 * nu; }
-    double E_prime() const { return plane_stress ? E : E / (1 - nu * nu); }
-    /// Dilatational wave speed of the 2D problem, sqrt((λ_2d + 2μ)/ρ).
-    double c_d() const { return std::sqrt((lambda_2d() + 2 * mu()) / rho); }
+    /// The constants of the 2D assumption, from mechanics/elastic.hpp.
+    mechanics::ElasticPlane plane() const { return {E, nu, !plane_stress}; }
+    double mu() const { return mechanics::in_plane_lame(plane()).mu; }
+    /// The Lamé λ of the 2D constitutive law: λ (plane strain) or 2λμ/(λ + 2μ) = Eν/(1 − ν²)
+    /// (plane stress).
+    double lambda_2d() const { return mechanics::in_plane_lame(plane()).lambda; }
+    double kappa() const { return mechanics::kolosov(plane()); }
+    double E_prime() const { return mechanics::effective_modulus(plane()); }
+    /// Wave speeds of the 2D problem: c_d = sqrt((λ_2d + 2μ)/ρ), c_s = sqrt(μ/ρ), c_R.
+    mechanics::WaveSpeeds wave_speeds() const { return mechanics::wave_speeds({plane(), rho}); }
+    double c_d() const { return wave_speeds().c_d; }
 };
 
 struct SlitRectangle {
@@ -260,8 +263,5 @@ void write_history(const std::filesystem::path& file, const DynamicResult& resul
 /// deal.II's worker threads (TBB): limit them (0: deal.II's default, all cores) and read back.
 void set_thread_limit(unsigned n);
 unsigned n_threads();
-
-/// Tada's edge-crack factor for a long strip (Tada, Paris & Irwin 2000), a/W = alpha.
-double tada_edge_crack_F(double alpha);
 
 } // namespace perisif::fem

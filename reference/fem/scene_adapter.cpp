@@ -1,6 +1,8 @@
 // Scene → finite-element problem, and validation of the [fem] table (see scene_adapter.hpp).
 #include "scene_adapter.hpp"
 
+#include "mechanics/geometry_factors.hpp"
+
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
@@ -498,7 +500,7 @@ Rings pressurized_rings(const Scene& s, const Quarter& q) {
 } // namespace
 
 double PressurizedCrack::infinite_plate_K_over_p() const {
-    return 2 * std::sqrt(a / std::numbers::pi) * std::asin(b / a);
+    return mechanics::partially_pressurised_K({a, b, 1.0});
 }
 
 PressurizedStaticSetup pressurized_static_setup(const Scene& s) {

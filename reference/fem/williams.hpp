@@ -9,6 +9,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "mechanics/elastic.hpp"
+
 namespace perisif::fem::williams {
 
 using Vec = std::array<double, 2>;
@@ -78,12 +80,13 @@ inline Field field(Mode mode, const Vec& x, double mu, double kappa) {
     return out;
 }
 
-/// Kolosov constant and the effective modulus E' of the 2D assumption.
+/// Kolosov constant and the effective modulus E' of the 2D assumption (mechanics/elastic.hpp;
+/// the Kolosov constant does not depend on E).
 inline double kappa(double nu, bool plane_stress) {
-    return plane_stress ? (3 - nu) / (1 + nu) : 3 - 4 * nu;
+    return mechanics::kolosov({1.0, nu, !plane_stress});
 }
 inline double E_prime(double E, double nu, bool plane_stress) {
-    return plane_stress ? E : E / (1 - nu * nu);
+    return mechanics::effective_modulus({E, nu, !plane_stress});
 }
 
 } // namespace perisif::fem::williams

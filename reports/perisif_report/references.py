@@ -58,7 +58,8 @@ class CaseReferences:
 def tada_edge_crack_F(alpha: float) -> float:
     """Tada, Paris & Irwin, The Stress Analysis of Cracks Handbook (2000), single edge crack in a
     strip under remote tension, bending not constrained; 'better than 0.5 % for any a/b'.
-    1.3667 at a/b = 0.2 (cases.md section 1). Same formula as reference/fem/fem_common.cpp."""
+    1.3667 at a/b = 0.2 (cases.md section 1). The C++ programs use mechanics::tada_edge_factor
+    (mechanics/src/geometry_factors.cpp), the same expression."""
     x = math.pi * alpha / 2
     return math.sqrt(math.tan(x) / x) * (0.752 + 2.02 * alpha + 0.37 * (1 - math.sin(x)) ** 3) / math.cos(x)
 

@@ -27,7 +27,8 @@
 #include <cmath>
 #include <limits>
 
-#include "analytical/analytical.hpp"
+#include "mechanics/elastic.hpp"
+#include "mechanics/moving_crack.hpp"
 #include "jintegral/jintegral.hpp"
 
 namespace perisif::jint {
@@ -190,10 +191,9 @@ bool within(double X, double Y, double R) {
     return std::hypot(X, Y) < R;
 }
 
-analytical::Material analytical_material(const Model& m) {
-    const double K = m.elastic.K, mu = m.elastic.mu;
-    const double E = 9 * K * mu / (3 * K + mu), nu = (3 * K - 2 * mu) / (2 * (3 * K + mu));
-    return {{E, nu, m.plane_strain}, m.rho};
+mechanics::Material elastic_material(const Model& m) {
+    const mechanics::YoungPoisson e = mechanics::young_poisson(m.elastic.K, m.elastic.mu);
+    return {{e.E, e.nu, m.plane_strain}, m.rho};
 }
 
 int sgn(double x) {
@@ -205,8 +205,8 @@ int sgn(double x) {
 ModeSplit split_modes(const Model& m, double J1c, double J2c, std::array<double, 2> opening,
                       double speed, const ContourOptions& opt) {
     ModeSplit out;
-    const analytical::Material mat = analytical_material(m);
-    const analytical::WaveSpeeds ws = analytical::wave_speeds(mat);
+    const mechanics::Material mat = elastic_material(m);
+    const mechanics::WaveSpeeds ws = mechanics::wave_speeds(mat);
     out.moving = std::abs(speed) > opt.moving_fraction * ws.c_s;
     if (!out.moving && opt.separation == ModeSeparation::J2) {
         // (K_I + K_II)² = E'(J_1' − J_2'), (K_I − K_II)² = E'(J_1' + J_2'); the jump is
@@ -228,7 +228,7 @@ ModeSplit split_modes(const Model& m, double J1c, double J2c, std::array<double,
     if (out.moving) {
         // A tip speed at or above c_R is a tracking artefact: the relations are taken at 0.99 c_R.
         const double v = std::min(std::abs(speed), 0.99 * ws.c_R);
-        const auto fn = analytical::moving_crack_functions(mat, v);
+        const auto fn = mechanics::moving_crack_functions(mat, v);
         AI = fn.A_I;
         AII = fn.A_II;
         two_mu = 2 * m.elastic.mu;

@@ -18,7 +18,6 @@
 #include <numeric>
 #include <queue>
 
-#include "analytical/analytical.hpp"
 #include "fracture/fracture.hpp"
 #include "jintegral/jintegral.hpp"
 #include "loads/loads.hpp"

@@ -15,6 +15,8 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include "mechanics/elastic.hpp"
+
 namespace perisif {
 
 SceneError::SceneError(std::string file, int line, std::string key, std::string message)
@@ -58,30 +60,22 @@ const Notch* Scene::find_notch(const std::string& name) const {
 Elastic elastic_constants(const Material& mat, const Discretization& disc) {
     Elastic c{};
     const double E = mat.E, nu = mat.nu;
-    c.K = E / (3 * (1 - 2 * nu));
-    c.mu = E / (2 * (1 + nu));
-    c.lambda = E * nu / ((1 + nu) * (1 - 2 * nu));
     const bool stress = disc.dimension == 2 && disc.plane == Discretization::Plane::Stress;
+    // The 3D constants (also those of plane strain), then the in-plane ones of the scene's plane.
+    const mechanics::Lame lame = mechanics::in_plane_lame({E, nu, true});
+    const mechanics::Material in_plane{{E, nu, !stress}, mat.rho};
+    c.K = mechanics::bulk_modulus(E, nu);
+    c.mu = lame.mu;
+    c.lambda = lame.lambda;
     // physics.md §1: plane strain κ' = K + μ/3 = λ + μ; plane stress κ' = E / (2(1 − ν)).
     c.kappa2d = stress ? E / (2 * (1 - nu)) : c.K + c.mu / 3;
-    c.E_prime = stress ? E : E / (1 - nu * nu);
-    // In-plane P-wave modulus: λ + 2μ (plane strain, 3D) or κ' + μ (plane stress).
-    const double M = stress ? c.kappa2d + c.mu : c.lambda + 2 * c.mu;
-    c.c_d = std::sqrt(M / mat.rho);
-    c.c_s = std::sqrt(c.mu / mat.rho);
-    // Rayleigh speed: root of (2 − ξ)² = 4 sqrt(1 − ξ k) sqrt(1 − ξ), ξ = c²/c_s², k = c_s²/c_d²,
-    // bracketed in (0, 1) and found by bisection (the analytical module tests the same root).
-    const double k = (c.c_s * c.c_s) / (c.c_d * c.c_d);
-    auto f = [k](double xi) {
-        return (2 - xi) * (2 - xi) - 4 * std::sqrt(1 - xi * k) * std::sqrt(1 - xi);
-    };
-    // f(ξ) = −2(1 − k)ξ + O(ξ²) < 0 for small ξ and f(1) = 1 > 0: one root in between.
-    double lo = 1e-6, hi = 1.0;
-    for (int it = 0; it < 200; ++it) {
-        const double mid = 0.5 * (lo + hi);
-        (f(mid) < 0 ? lo : hi) = mid;
-    }
-    c.c_R = c.c_s * std::sqrt(0.5 * (lo + hi));
+    c.E_prime = mechanics::effective_modulus(in_plane.elastic);
+    // Dilatational speed from the in-plane P-wave modulus λ + 2μ (plane strain, 3D) or
+    // E/(1 − ν²) (plane stress: the plate speed); Rayleigh speed from its root (mechanics).
+    const mechanics::WaveSpeeds w = mechanics::wave_speeds(in_plane);
+    c.c_d = w.c_d;
+    c.c_s = w.c_s;
+    c.c_R = w.c_R;
     return c;
 }
 
@@ -604,7 +598,8 @@ Scene read(const toml::table& root, const std::string& file,
         if (mat.nu >= 0.5) s.fail("nu", "expected ν < 0.5 (ν = 0.5 is incompressible)");
         mat.rho = s.number("rho", std::nullopt, 0, inf, true, "kg/m^3");
         if (s.has("K_f") && s.has("G_c")) s.fail("G_c", "give either K_f or G_c, not both");
-        const double Ep = mat.E / (1 - mat.nu * mat.nu); // plane-strain relation (physics.md §2)
+        // plane-strain relation (physics.md §2)
+        const double Ep = mechanics::effective_modulus({mat.E, mat.nu, true});
         if (s.has("G_c")) {
             mat.G_c = s.number("G_c", std::nullopt, 0, inf, true, "J/m^2");
             mat.K_f = std::sqrt(mat.G_c * Ep);

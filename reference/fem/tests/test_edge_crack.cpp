@@ -4,6 +4,8 @@
 #include "fem_test_support.hpp"
 #include "scene_adapter.hpp"
 
+#include "mechanics/geometry_factors.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -23,7 +25,7 @@ TEST(FemEdgeCrack, LongStripReproducesTadaOnACoarseMesh) {
     // criterion of cases.md is checked on the converged mesh in the campaign.
     const StaticResult r = solve("edge_crack_long_strip.toml", {{"fem.levels", "[0]"}});
     const StaticLevelResult& l = r.levels.back();
-    EXPECT_NEAR(l.F / tada_edge_crack_F(0.2), 1.0, 5e-3);
+    EXPECT_NEAR(l.F / mechanics::tada_edge_factor(0.2), 1.0, 5e-3);
     // Path independence: the three rings (2r = 20, 40, 60 mm) agree. Measured spread 1.1e-5 at
     // this level; 1e-4 leaves a margin while still catching a wrong q gradient or a missing term.
     EXPECT_LT(l.ring_spread, 1e-4);
@@ -51,7 +53,7 @@ TEST(FemEdgeCrack, SquarePlateCoarseLevelsAgreeWithTheConvergedValue) {
     EXPECT_NEAR(r.levels[1].F / r.levels[0].F, 1.0, 1e-3); // change between the two < 0.1 %
     EXPECT_LT(r.levels[1].ring_spread, 1e-4);
     // A finite plate (H/W = 1, free ends) is more flexible than the long strip: F above 1.3667.
-    EXPECT_GT(r.levels[1].F, tada_edge_crack_F(0.2));
+    EXPECT_GT(r.levels[1].F, mechanics::tada_edge_factor(0.2));
 }
 
 TEST(FemEdgeCrack, KScalesWithTheLoadAndNotWithTheMaterial) {

@@ -3,6 +3,8 @@
 #include "fem_problem.hpp"
 #include "williams.hpp"
 
+#include "mechanics/geometry_factors.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -145,7 +147,7 @@ TEST(FemInteractionIntegral, ReturnsKOfASolvedPatchWithWilliamsBoundaryValues) {
 
 TEST(FemTada, EdgeCrackFactorAtOneFifth) {
     // cases.md §1 quotes Tada's long-strip factor F(0.2) = 1.3667.
-    EXPECT_NEAR(tada_edge_crack_F(0.2), 1.3667, 5e-5);
+    EXPECT_NEAR(mechanics::tada_edge_factor(0.2), 1.3667, 5e-5);
 }
 
 } // namespace
