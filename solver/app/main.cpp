@@ -6,8 +6,8 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
-#include "app/post.hpp"
-#include "app/run.hpp"
+#include "simulation/post.hpp"
+#include "simulation/run.hpp"
 #include "io/particle_frames.hpp"
 #include "io/run_dir.hpp"
 #include "perisif/build_info.hpp"

@@ -16,8 +16,8 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
-#include "app/post.hpp"
-#include "app/run.hpp"
+#include "simulation/post.hpp"
+#include "simulation/run.hpp"
 #include "io/history.hpp"
 #include "io/json_result.hpp"
 #include "io/particle_frames.hpp"

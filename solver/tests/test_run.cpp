@@ -9,7 +9,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
-#include "app/run.hpp"
+#include "simulation/run.hpp"
 #include "io/h5_file.hpp"
 #include "io/history.hpp"
 #include "io/json_result.hpp"

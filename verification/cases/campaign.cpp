@@ -13,7 +13,7 @@
 #include <fmt/format.h>
 #include <omp.h>
 
-#include "app/run.hpp"
+#include "simulation/run.hpp"
 #include "io/json_result.hpp"
 #include "io/this_build.hpp"
 #include "perisif/build_info.hpp"

@@ -13,7 +13,7 @@
 #include <fmt/format.h>
 #include <omp.h>
 
-#include "app/post.hpp"
+#include "simulation/post.hpp"
 #include "integrate/integrate.hpp"
 #include "io/json_result.hpp"
 #include "io/particle_frames.hpp"

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "app/run.hpp"
+#include "simulation/run.hpp"
 #include "io/particle_frames.hpp"
 #include "lps/model.hpp"
 #include "scene/scene.hpp"

@@ -1,4 +1,4 @@
-#include "app/post.hpp"
+#include "simulation/post.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include <fmt/format.h>
 #include <omp.h>
 
-#include "app/run_output.hpp"
+#include "simulation/run_output.hpp"
 #include "fracture/fracture.hpp"
 #include "io/this_build.hpp"
 #include "io/atomic_file.hpp"

@@ -1,5 +1,5 @@
-#include "app/run.hpp"
-#include "app/run_output.hpp"
+#include "simulation/run.hpp"
+#include "simulation/run_output.hpp"
 
 #include <atomic>
 #include <chrono>

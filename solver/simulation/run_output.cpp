@@ -1,4 +1,4 @@
-#include "app/run_output.hpp"
+#include "simulation/run_output.hpp"
 
 #include <algorithm>
 #include <cmath>
