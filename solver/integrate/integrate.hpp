@@ -82,8 +82,10 @@ private:
 /// Δt_max = 10 Δt, Δt_min = 0.02 Δt, half step back, initial delay.
 struct FireSettings {
     double dt = 0;           ///< the stable dynamic step
-    double tolerance = 1e-5; ///< converged when max|f + b| <= tolerance × max|b|
-    long max_iterations = 20000;
+    /// Converged when max|f + b| <= tolerance × max|b|; the defaults are the scene's
+    /// (solver.fire_tolerance, solver.fire_max_iterations), which every run passes in.
+    double tolerance = Solver{}.fire_tolerance;
+    long max_iterations = Solver{}.fire_max_iterations;
     int delay = 20;
     double dt_grow = 1.1, dt_shrink = 0.5, alpha0 = 0.25, alpha_shrink = 0.99;
     double dt_max_factor = 10, dt_min_factor = 0.02;

@@ -170,7 +170,9 @@ struct CrackCluster {
 };
 
 struct TrackerSettings {
-    double threshold = 0.35; ///< damage of a crack-face particle (the paper, Ha & Bobaru 2010)
+    /// Damage of a crack-face particle: the scene's jintegral.damage_threshold (0.35, the paper;
+    /// Ha & Bobaru 2010).
+    double threshold = JIntegral{}.damage_threshold;
     Vec2 reference{};        ///< the loading region: the tip is the damaged particle furthest
     Vec2 notch_tip{};
     Vec2 notch_direction{1, 0};

@@ -565,7 +565,7 @@ Scene read(const toml::table& root, const std::string& file,
         if (d.m < 1)
             sd.fail("delta", fmt::format("delta/dx = {} < 1: the horizon holds no neighbour", d.m));
     } else {
-        d.m = sd.number("m", 3.0, 1.0, 50.0);
+        d.m = sd.number("m", d.m, 1.0, 50.0);
         d.delta = d.m * d.dx;
     }
     if (d.delta >= 0.5 * min_size)
@@ -576,7 +576,7 @@ Scene read(const toml::table& root, const std::string& file,
         "plane", "strain",
         {{"strain", Discretization::Plane::Strain}, {"stress", Discretization::Plane::Stress}});
     if (d.dimension == 3) {
-        d.periodic_z = sd.boolean("periodic_z", true);
+        d.periodic_z = sd.boolean("periodic_z", d.periodic_z);
         const long derived = std::lround(g.size[2] / d.dx);
         d.layers_z = static_cast<int>(sd.integer("layers_z", std::max(derived, 1L), 1, 100000));
         // Offsets reach floor(δ/dx) layers each way; with fewer than 2·floor(δ/dx)+1 layers a
@@ -793,7 +793,7 @@ Scene read(const toml::table& root, const std::string& file,
     {
         Section s = top.table("fracture");
         Fracture& f = sc.fracture;
-        f.enabled = s.boolean("enabled", false);
+        f.enabled = s.boolean("enabled", f.enabled);
         f.rule = s.choice<StretchRule>("critical_stretch", "paper",
                                        {{"paper", StretchRule::Paper},
                                         {"bond_based_2d", StretchRule::BondBased2D},
@@ -804,8 +804,8 @@ Scene read(const toml::table& root, const std::string& file,
             f.s0 = s.number("s0", std::nullopt, 0, 1, true);
         else if (f.enabled && !(mat.G_c > 0))
             s.fail("critical_stretch", "a toughness rule needs material.K_f or material.G_c");
-        f.tip_weakening = s.number("tip_weakening", 1.0, 0, 1, true);
-        f.stretch_scale = s.number("stretch_scale", 1.0, 0, 100, true);
+        f.tip_weakening = s.number("tip_weakening", f.tip_weakening, 0, 1, true);
+        f.stretch_scale = s.number("stretch_scale", f.stretch_scale, 0, 100, true);
         f.no_fail_sets = s.strings("no_fail", {});
         for (const auto& n : f.no_fail_sets)
             check_set(s, "no_fail", n);
@@ -818,7 +818,7 @@ Scene read(const toml::table& root, const std::string& file,
         so.mode = s.choice<Solver::Mode>(
             "mode", "dynamic",
             {{"dynamic", Solver::Mode::Dynamic}, {"quasi_static", Solver::Mode::QuasiStatic}});
-        so.safety = s.number("safety", 0.7, 0, 2, true);
+        so.safety = s.number("safety", so.safety, 0, 2, true);
         so.dt = s.optional_number("dt", 0, inf, true, "s");
         // One scene can serve both modes (--set solver.mode=...): the other mode's keys are
         // accepted and ignored.
@@ -843,20 +843,21 @@ Scene read(const toml::table& root, const std::string& file,
             if (s.has("load_steps"))
                 so.load_steps = s.integer("load_steps", std::nullopt, 1, 1000000L);
         }
-        so.stop_at_initiation = s.boolean("stop_at_initiation", true);
-        so.fire_tolerance = s.number("fire_tolerance", 1e-6, 0, 1, true);
-        so.fire_max_iterations = s.integer("fire_max_iterations", 20000, 1, 100000000L);
+        so.stop_at_initiation = s.boolean("stop_at_initiation", so.stop_at_initiation);
+        so.fire_tolerance = s.number("fire_tolerance", so.fire_tolerance, 0, 1, true);
+        so.fire_max_iterations =
+            s.integer("fire_max_iterations", so.fire_max_iterations, 1, 100000000L);
         s.finish();
     }
 
     {
         Section s = top.table("jintegral");
         JIntegral& j = sc.jintegral;
-        j.enabled = s.boolean("enabled", false);
+        j.enabled = s.boolean("enabled", j.enabled);
         if (j.enabled) {
             // Below 2δ the contour's own particles have horizons that reach the tip, so J loses
             // path independence; the contour-size study (verification/studies/contour_size.cpp) lowers the bound.
-            j.min_side_over_delta = s.number("min_side_over_delta", 2.0, 1.0, 1e3);
+            j.min_side_over_delta = s.number("min_side_over_delta", j.min_side_over_delta, 1.0, 1e3);
             j.contours = s.numbers("contours", std::vector<double>{5 * d.delta}, 1, 32);
             for (double c : j.contours) {
                 if (c < j.min_side_over_delta * d.delta * (1 - 1e-12))
@@ -870,13 +871,13 @@ Scene read(const toml::table& root, const std::string& file,
                                     "side {} m)",
                                     c, std::min(g.size[0], g.size[1])));
             }
-            j.interval = s.integer("interval", 100, 1, 1000000000L);
-            j.damage_threshold = s.number("damage_threshold", 0.35, 0, 1, true);
+            j.interval = s.integer("interval", j.interval, 1, 1000000000L);
+            j.damage_threshold = s.number("damage_threshold", j.damage_threshold, 0, 1, true);
             const auto rp =
                 s.numbers("reference_point", std::vector<double>{g.origin[0], g.origin[1]}, 2, 2);
             j.reference_point = {rp[0], rp[1]};
-            j.skin_correction = s.boolean("skin_correction", true);
-            j.align_with_crack = s.boolean("align_with_crack", false);
+            j.skin_correction = s.boolean("skin_correction", j.skin_correction);
+            j.align_with_crack = s.boolean("align_with_crack", j.align_with_crack);
             std::string def = g.notches.empty() ? std::string{} : g.notches.front().name;
             j.notch = s.string("notch", def);
             if (!sc.find_notch(j.notch))
@@ -888,7 +889,7 @@ Scene read(const toml::table& root, const std::string& file,
     {
         Section s = top.table("absorbing");
         Absorbing& a = sc.absorbing;
-        a.enabled = s.boolean("enabled", false);
+        a.enabled = s.boolean("enabled", a.enabled);
         if (a.enabled) {
             if (so.mode != Solver::Mode::Dynamic)
                 s.fail("enabled", "absorbing layers damp velocities: dynamic runs only");
@@ -907,7 +908,7 @@ Scene read(const toml::table& root, const std::string& file,
                 s.fail("thickness", fmt::format("expected at least 2δ = {} m (a thinner band "
                                                 "reflects like a step), got {} m",
                                                 2 * d.delta, a.thickness));
-            a.reflection = s.number("reflection", 1e-3, 0, 1, true);
+            a.reflection = s.number("reflection", a.reflection, 0, 1, true);
             if (a.reflection >= 1) s.fail("reflection", "expected a value below 1");
         }
         s.finish();
@@ -916,9 +917,10 @@ Scene read(const toml::table& root, const std::string& file,
     {
         Section s = top.table("output");
         Output& o = sc.output;
-        o.field_interval = s.integer("field_interval", 0, 0, 1000000000L);
-        o.history_interval = s.integer("history_interval", 10, 1, 1000000000L);
-        o.checkpoint_interval = s.integer("checkpoint_interval", 0, 0, 1000000000L);
+        o.field_interval = s.integer("field_interval", o.field_interval, 0, 1000000000L);
+        o.history_interval = s.integer("history_interval", o.history_interval, 1, 1000000000L);
+        o.checkpoint_interval =
+            s.integer("checkpoint_interval", o.checkpoint_interval, 0, 1000000000L);
         const std::vector<std::string> known = {"displacement", "velocity",  "damage",
                                                 "stress",       "von_mises", "pressure",
                                                 "hoop_stress",  "bond_ratio"};

@@ -146,7 +146,7 @@ struct JIntegral {
     std::vector<double> contours;   ///< square side lengths 2r, m
     double min_side_over_delta = 2; ///< smallest accepted side, in δ (studies may use 1)
     long interval = 100;            ///< steps between evaluations (dynamic)
-    double damage_threshold = 0.35;
+    double damage_threshold = 0.35; ///< damage of a crack-face particle (the paper, §2.2)
     Vec2 reference_point{0, 0}; ///< loading region: the tip is the damaged particle furthest
     bool skin_correction = true;
     bool align_with_crack = false;
