@@ -61,6 +61,10 @@ add_subdirectory(solver)
 add_subdirectory(verification)
 add_subdirectory(benchmarks)
 
+# Include layers: no folder includes a higher one (ci/include_layers.py prints the graph).
+add_test(NAME build.include_layers COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/ci/include_layers.py ${CMAKE_SOURCE_DIR})
+set_tests_properties(build.include_layers PROPERTIES LABELS unit TIMEOUT 60)
+
 # The report generator's own test (Debian's Python sees matplotlib and h5py; see README).
 add_test(NAME report.generator COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/reports/tests/test_report.py)
 set_tests_properties(report.generator PROPERTIES LABELS unit TIMEOUT 300)
