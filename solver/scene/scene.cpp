@@ -15,6 +15,8 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include "mechanics/elastic.hpp"
+
 namespace perisif {
 
 SceneError::SceneError(std::string file, int line, std::string key, std::string message)
@@ -58,30 +60,22 @@ const Notch* Scene::find_notch(const std::string& name) const {
 Elastic elastic_constants(const Material& mat, const Discretization& disc) {
     Elastic c{};
     const double E = mat.E, nu = mat.nu;
-    c.K = E / (3 * (1 - 2 * nu));
-    c.mu = E / (2 * (1 + nu));
-    c.lambda = E * nu / ((1 + nu) * (1 - 2 * nu));
     const bool stress = disc.dimension == 2 && disc.plane == Discretization::Plane::Stress;
+    // The 3D constants (also those of plane strain), then the in-plane ones of the scene's plane.
+    const mechanics::Lame lame = mechanics::in_plane_lame({E, nu, true});
+    const mechanics::Material in_plane{{E, nu, !stress}, mat.rho};
+    c.K = mechanics::bulk_modulus(E, nu);
+    c.mu = lame.mu;
+    c.lambda = lame.lambda;
     // physics.md §1: plane strain κ' = K + μ/3 = λ + μ; plane stress κ' = E / (2(1 − ν)).
     c.kappa2d = stress ? E / (2 * (1 - nu)) : c.K + c.mu / 3;
-    c.E_prime = stress ? E : E / (1 - nu * nu);
-    // In-plane P-wave modulus: λ + 2μ (plane strain, 3D) or κ' + μ (plane stress).
-    const double M = stress ? c.kappa2d + c.mu : c.lambda + 2 * c.mu;
-    c.c_d = std::sqrt(M / mat.rho);
-    c.c_s = std::sqrt(c.mu / mat.rho);
-    // Rayleigh speed: root of (2 − ξ)² = 4 sqrt(1 − ξ k) sqrt(1 − ξ), ξ = c²/c_s², k = c_s²/c_d²,
-    // bracketed in (0, 1) and found by bisection (the analytical module tests the same root).
-    const double k = (c.c_s * c.c_s) / (c.c_d * c.c_d);
-    auto f = [k](double xi) {
-        return (2 - xi) * (2 - xi) - 4 * std::sqrt(1 - xi * k) * std::sqrt(1 - xi);
-    };
-    // f(ξ) = −2(1 − k)ξ + O(ξ²) < 0 for small ξ and f(1) = 1 > 0: one root in between.
-    double lo = 1e-6, hi = 1.0;
-    for (int it = 0; it < 200; ++it) {
-        const double mid = 0.5 * (lo + hi);
-        (f(mid) < 0 ? lo : hi) = mid;
-    }
-    c.c_R = c.c_s * std::sqrt(0.5 * (lo + hi));
+    c.E_prime = mechanics::effective_modulus(in_plane.elastic);
+    // Dilatational speed from the in-plane P-wave modulus λ + 2μ (plane strain, 3D) or
+    // E/(1 − ν²) (plane stress: the plate speed); Rayleigh speed from its root (mechanics).
+    const mechanics::WaveSpeeds w = mechanics::wave_speeds(in_plane);
+    c.c_d = w.c_d;
+    c.c_s = w.c_s;
+    c.c_R = w.c_R;
     return c;
 }
 
@@ -571,7 +565,7 @@ Scene read(const toml::table& root, const std::string& file,
         if (d.m < 1)
             sd.fail("delta", fmt::format("delta/dx = {} < 1: the horizon holds no neighbour", d.m));
     } else {
-        d.m = sd.number("m", 3.0, 1.0, 50.0);
+        d.m = sd.number("m", d.m, 1.0, 50.0);
         d.delta = d.m * d.dx;
     }
     if (d.delta >= 0.5 * min_size)
@@ -582,7 +576,7 @@ Scene read(const toml::table& root, const std::string& file,
         "plane", "strain",
         {{"strain", Discretization::Plane::Strain}, {"stress", Discretization::Plane::Stress}});
     if (d.dimension == 3) {
-        d.periodic_z = sd.boolean("periodic_z", true);
+        d.periodic_z = sd.boolean("periodic_z", d.periodic_z);
         const long derived = std::lround(g.size[2] / d.dx);
         d.layers_z = static_cast<int>(sd.integer("layers_z", std::max(derived, 1L), 1, 100000));
         // Offsets reach floor(δ/dx) layers each way; with fewer than 2·floor(δ/dx)+1 layers a
@@ -604,7 +598,8 @@ Scene read(const toml::table& root, const std::string& file,
         if (mat.nu >= 0.5) s.fail("nu", "expected ν < 0.5 (ν = 0.5 is incompressible)");
         mat.rho = s.number("rho", std::nullopt, 0, inf, true, "kg/m^3");
         if (s.has("K_f") && s.has("G_c")) s.fail("G_c", "give either K_f or G_c, not both");
-        const double Ep = mat.E / (1 - mat.nu * mat.nu); // plane-strain relation (physics.md §2)
+        // plane-strain relation (physics.md §2)
+        const double Ep = mechanics::effective_modulus({mat.E, mat.nu, true});
         if (s.has("G_c")) {
             mat.G_c = s.number("G_c", std::nullopt, 0, inf, true, "J/m^2");
             mat.K_f = std::sqrt(mat.G_c * Ep);
@@ -798,7 +793,7 @@ Scene read(const toml::table& root, const std::string& file,
     {
         Section s = top.table("fracture");
         Fracture& f = sc.fracture;
-        f.enabled = s.boolean("enabled", false);
+        f.enabled = s.boolean("enabled", f.enabled);
         f.rule = s.choice<StretchRule>("critical_stretch", "paper",
                                        {{"paper", StretchRule::Paper},
                                         {"bond_based_2d", StretchRule::BondBased2D},
@@ -809,8 +804,8 @@ Scene read(const toml::table& root, const std::string& file,
             f.s0 = s.number("s0", std::nullopt, 0, 1, true);
         else if (f.enabled && !(mat.G_c > 0))
             s.fail("critical_stretch", "a toughness rule needs material.K_f or material.G_c");
-        f.tip_weakening = s.number("tip_weakening", 1.0, 0, 1, true);
-        f.stretch_scale = s.number("stretch_scale", 1.0, 0, 100, true);
+        f.tip_weakening = s.number("tip_weakening", f.tip_weakening, 0, 1, true);
+        f.stretch_scale = s.number("stretch_scale", f.stretch_scale, 0, 100, true);
         f.no_fail_sets = s.strings("no_fail", {});
         for (const auto& n : f.no_fail_sets)
             check_set(s, "no_fail", n);
@@ -823,7 +818,7 @@ Scene read(const toml::table& root, const std::string& file,
         so.mode = s.choice<Solver::Mode>(
             "mode", "dynamic",
             {{"dynamic", Solver::Mode::Dynamic}, {"quasi_static", Solver::Mode::QuasiStatic}});
-        so.safety = s.number("safety", 0.7, 0, 2, true);
+        so.safety = s.number("safety", so.safety, 0, 2, true);
         so.dt = s.optional_number("dt", 0, inf, true, "s");
         // One scene can serve both modes (--set solver.mode=...): the other mode's keys are
         // accepted and ignored.
@@ -848,20 +843,21 @@ Scene read(const toml::table& root, const std::string& file,
             if (s.has("load_steps"))
                 so.load_steps = s.integer("load_steps", std::nullopt, 1, 1000000L);
         }
-        so.stop_at_initiation = s.boolean("stop_at_initiation", true);
-        so.fire_tolerance = s.number("fire_tolerance", 1e-6, 0, 1, true);
-        so.fire_max_iterations = s.integer("fire_max_iterations", 20000, 1, 100000000L);
+        so.stop_at_initiation = s.boolean("stop_at_initiation", so.stop_at_initiation);
+        so.fire_tolerance = s.number("fire_tolerance", so.fire_tolerance, 0, 1, true);
+        so.fire_max_iterations =
+            s.integer("fire_max_iterations", so.fire_max_iterations, 1, 100000000L);
         s.finish();
     }
 
     {
         Section s = top.table("jintegral");
         JIntegral& j = sc.jintegral;
-        j.enabled = s.boolean("enabled", false);
+        j.enabled = s.boolean("enabled", j.enabled);
         if (j.enabled) {
             // Below 2δ the contour's own particles have horizons that reach the tip, so J loses
             // path independence; the contour-size study (verification/studies/contour_size.cpp) lowers the bound.
-            j.min_side_over_delta = s.number("min_side_over_delta", 2.0, 1.0, 1e3);
+            j.min_side_over_delta = s.number("min_side_over_delta", j.min_side_over_delta, 1.0, 1e3);
             j.contours = s.numbers("contours", std::vector<double>{5 * d.delta}, 1, 32);
             for (double c : j.contours) {
                 if (c < j.min_side_over_delta * d.delta * (1 - 1e-12))
@@ -875,13 +871,13 @@ Scene read(const toml::table& root, const std::string& file,
                                     "side {} m)",
                                     c, std::min(g.size[0], g.size[1])));
             }
-            j.interval = s.integer("interval", 100, 1, 1000000000L);
-            j.damage_threshold = s.number("damage_threshold", 0.35, 0, 1, true);
+            j.interval = s.integer("interval", j.interval, 1, 1000000000L);
+            j.damage_threshold = s.number("damage_threshold", j.damage_threshold, 0, 1, true);
             const auto rp =
                 s.numbers("reference_point", std::vector<double>{g.origin[0], g.origin[1]}, 2, 2);
             j.reference_point = {rp[0], rp[1]};
-            j.skin_correction = s.boolean("skin_correction", true);
-            j.align_with_crack = s.boolean("align_with_crack", false);
+            j.skin_correction = s.boolean("skin_correction", j.skin_correction);
+            j.align_with_crack = s.boolean("align_with_crack", j.align_with_crack);
             std::string def = g.notches.empty() ? std::string{} : g.notches.front().name;
             j.notch = s.string("notch", def);
             if (!sc.find_notch(j.notch))
@@ -893,7 +889,7 @@ Scene read(const toml::table& root, const std::string& file,
     {
         Section s = top.table("absorbing");
         Absorbing& a = sc.absorbing;
-        a.enabled = s.boolean("enabled", false);
+        a.enabled = s.boolean("enabled", a.enabled);
         if (a.enabled) {
             if (so.mode != Solver::Mode::Dynamic)
                 s.fail("enabled", "absorbing layers damp velocities: dynamic runs only");
@@ -912,7 +908,7 @@ Scene read(const toml::table& root, const std::string& file,
                 s.fail("thickness", fmt::format("expected at least 2δ = {} m (a thinner band "
                                                 "reflects like a step), got {} m",
                                                 2 * d.delta, a.thickness));
-            a.reflection = s.number("reflection", 1e-3, 0, 1, true);
+            a.reflection = s.number("reflection", a.reflection, 0, 1, true);
             if (a.reflection >= 1) s.fail("reflection", "expected a value below 1");
         }
         s.finish();
@@ -921,9 +917,10 @@ Scene read(const toml::table& root, const std::string& file,
     {
         Section s = top.table("output");
         Output& o = sc.output;
-        o.field_interval = s.integer("field_interval", 0, 0, 1000000000L);
-        o.history_interval = s.integer("history_interval", 10, 1, 1000000000L);
-        o.checkpoint_interval = s.integer("checkpoint_interval", 0, 0, 1000000000L);
+        o.field_interval = s.integer("field_interval", o.field_interval, 0, 1000000000L);
+        o.history_interval = s.integer("history_interval", o.history_interval, 1, 1000000000L);
+        o.checkpoint_interval =
+            s.integer("checkpoint_interval", o.checkpoint_interval, 0, 1000000000L);
         const std::vector<std::string> known = {"displacement", "velocity",  "damage",
                                                 "stress",       "von_mises", "pressure",
                                                 "hoop_stress",  "bond_ratio"};
