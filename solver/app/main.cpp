@@ -1,6 +1,7 @@
 // perisif: the command-line program. Exit status 0 on success, 1 when a run fails numerically
 // or a campaign check fails, 2 on bad input (scene, --set, output directory).
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
@@ -76,7 +77,23 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"quick", "full", "stability"}));
     campaign->add_option("--out", campaign_out,
                          "Campaign directory (default runs/campaign-<level>)");
-    campaign->add_option("--threads", co.threads, "OpenMP threads")->check(CLI::Range(1, 1024));
+    campaign
+        ->add_option("--threads", co.threads,
+                     "Threads of each run, PD and deal.II (default: OMP_NUM_THREADS or all "
+                     "cores); --jobs N runs N such runs at once")
+        ->check(CLI::Range(1, 1024));
+    campaign
+        ->add_option("--jobs", co.jobs,
+                     "Runs at once (default 1), each with --threads threads: give --threads = "
+                     "cores / N")
+        ->check(CLI::Range(1, 1024));
+    campaign
+        ->add_option("--launcher", co.launcher,
+                     "Hand every PD and deal.II run's command to this template, run by /bin/sh, "
+                     "e.g. 'srun -n {ranks} -c {threads} --job-name {name} {command}' "
+                     "(placeholders: {command} the run's command, shell-quoted; {ranks}; "
+                     "{threads}; {name} the run's name; {dir} its directory)")
+        ->check([](const std::string& t) { return perisif::verification::launcher_problem(t); });
     campaign->add_option("--case", co.only, "Only these cases (repeatable)");
     bool no_report = false;
     campaign->add_flag("--no-report", no_report, "Skip the HTML report");
@@ -155,6 +172,13 @@ int main(int argc, char** argv) {
                        : level == "full" ? Level::Full
                                          : Level::Stability;
             co.out = campaign_out;
+            // The PD runs are children running this very program, so that their results carry
+            // the fingerprint the campaign compares on resume (and the campaign library never
+            // links the program: it only knows its path). An absolute path: a launcher may start
+            // the run on another node of a shared filesystem.
+            std::error_code ec;
+            co.program = std::filesystem::canonical("/proc/self/exe", ec);
+            if (ec) co.program = std::filesystem::absolute(argv[0]);
             co.report = !no_report;
             return perisif::verification::run_campaign(co);
         }

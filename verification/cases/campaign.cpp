@@ -1,19 +1,30 @@
 #include "verification/cases/campaign.hpp"
 
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cctype>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
+#include <thread>
+
+#include <fcntl.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <omp.h>
 
-#include "app/run.hpp"
 #include "io/json_result.hpp"
 #include "io/this_build.hpp"
 #include "perisif/build_info.hpp"
@@ -108,72 +119,296 @@ const char* fem_program(RunSpec::Method m) {
 struct Executed {
     RunOutcome outcome;
     bool skipped = false;
-    bool interrupted = false; ///< SIGINT/SIGTERM: the run's result.json, or the FEM child's death
+    bool interrupted = false; ///< SIGINT/SIGTERM: the run's result.json, or its child's death
     double seconds = 0;
     std::string error;
 };
 
-Executed execute(const RunSpec& spec, const fs::path& dir, const CampaignOptions& opt) {
+/// A run's child process: the run's own program, or /bin/sh running the launcher's command line.
+/// It leads its own process group, so that only the campaign decides which signal reaches it
+/// (a Ctrl-C at the terminal reaches the campaign, which forwards it once to every group).
+struct Child {
+    std::size_t index = 0; ///< into the campaign's run list
+    pid_t group = -1;      ///< the direct child's pid, which is also its process group
+    int status = 0;        ///< the direct child's wait status, once reaped
+    std::chrono::steady_clock::time_point t0;
+};
+
+/// Starts argv[0] (an absolute path) with stdout and stderr in `log` and stdin from /dev/null.
+pid_t spawn(const std::vector<std::string>& argv, const fs::path& log) {
+    // Everything the child needs is prepared before fork(): after it, only async-signal-safe
+    // calls until exec.
+    std::vector<char*> args;
+    for (const auto& a : argv)
+        args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    const std::string log_file = log.string();
+    const pid_t pid = fork();
+    if (pid < 0) throw std::runtime_error(fmt::format("fork: {}", std::strerror(errno)));
+    if (pid == 0) {
+        setpgid(0, 0);
+        const int out = open(log_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+        const int in = open("/dev/null", O_RDONLY | O_CLOEXEC);
+        if (out >= 0) {
+            dup2(out, STDOUT_FILENO);
+            dup2(out, STDERR_FILENO);
+        }
+        if (in >= 0) dup2(in, STDIN_FILENO);
+        execv(args[0], args.data());
+        const char msg[] = "perisif campaign: cannot execute the run's command\n";
+        [[maybe_unused]] const auto n = write(STDERR_FILENO, msg, sizeof msg - 1);
+        _exit(127);
+    }
+    setpgid(pid, pid); // also here, so that the group exists before a signal is forwarded to it
+    return pid;
+}
+
+/// True once every process of the child's group is gone (the direct child and, the campaign
+/// being their subreaper, whatever a launcher's shell left running when it exited): an
+/// interrupted run has then written its result.json.
+bool child_finished(Child& c) {
+    for (;;) {
+        int st = 0;
+        const pid_t w = waitpid(-c.group, &st, WNOHANG);
+        if (w > 0) {
+            if (w == c.group) c.status = st;
+            continue;
+        }
+        if (w == 0) return false;
+        if (errno == EINTR) continue;
+        return true; // ECHILD: none left
+    }
+}
+
+/// SIGINT/SIGTERM received while the campaign runs: counted here, forwarded to every running
+/// child's process group by the scheduling loop.
+std::atomic<int> g_signals{0};
+std::atomic<int> g_last_signal{0};
+extern "C" void on_campaign_signal(int sig) {
+    g_last_signal = sig;
+    ++g_signals;
+}
+
+/// The campaign's signal handlers and child subreaping, for the duration of run_campaign().
+struct CampaignProcess {
+    CampaignProcess() {
+        g_signals = 0;
+        struct sigaction sa {};
+        sa.sa_handler = on_campaign_signal;
+        sigemptyset(&sa.sa_mask);
+        sigaction(SIGINT, &sa, &old_int);
+        sigaction(SIGTERM, &sa, &old_term);
+        prctl(PR_SET_CHILD_SUBREAPER, 1);
+    }
+    ~CampaignProcess() {
+        prctl(PR_SET_CHILD_SUBREAPER, 0);
+        sigaction(SIGINT, &old_int, nullptr);
+        sigaction(SIGTERM, &old_term, nullptr);
+    }
+    CampaignProcess(const CampaignProcess&) = delete;
+    CampaignProcess& operator=(const CampaignProcess&) = delete;
+    struct sigaction old_int {}, old_term {};
+};
+
+/// The argv of a PD or deal.II run (each with `threads` threads).
+std::vector<std::string> run_command(const RunSpec& spec, const fs::path& dir,
+                                     const CampaignOptions& opt, int threads) {
+    const std::string scene_file = (scenes_dir() / spec.scene).string();
+    std::vector<std::string> argv;
+    if (spec.method == RunSpec::Method::PD) {
+        if (opt.program.empty())
+            throw std::runtime_error("no perisif program to run the PD runs with");
+        argv = {opt.program.string(), "run", scene_file};
+        for (const auto& o : spec.overrides)
+            argv.insert(argv.end(), {"--set", o.key + "=" + o.value});
+        argv.insert(argv.end(), {"--out", dir.string(), "--threads", std::to_string(threads),
+                                 "--quiet", "--force"});
+        return argv;
+    }
+    const char* exe = fem_program(spec.method);
+    if (!exe)
+        throw std::runtime_error(
+            "this build has no deal.II reference programs (PERISIF_WITH_DEALII=OFF)");
+    argv = {exe, "--scene", scene_file, "--out", dir.string()};
+    for (const auto& o : spec.overrides)
+        argv.insert(argv.end(), {"--set", o.key + "=" + o.value});
+    argv.insert(argv.end(), {"--threads", std::to_string(threads)});
+    return argv;
+}
+
+/// Reads a finished run's result.json into the outcome (every method).
+void read_outcome(Executed& ex) {
+    const fs::path& dir = ex.outcome.dir;
+    if (!fs::exists(dir / "result.json")) return;
+    ex.outcome.result = io::read_json(dir / "result.json");
+    const std::string st = ex.outcome.result.value("status", "");
+    if (st == "interrupted") ex.interrupted = true;
+    ex.outcome.ok = ex.error.empty() && (st == "completed" || st == "ok");
+}
+
+/// A run's child has ended with wait status `status`. `signalled`: the campaign forwarded a
+/// SIGINT/SIGTERM to it, so a run that did not complete counts as interrupted (however its
+/// launcher reports the signal: a shell's 128 + n, a death by the signal, an interrupted
+/// result.json).
+Executed finish_run(const RunSpec& spec, const fs::path& dir, const std::string& program,
+                    int status, bool signalled) {
     Executed ex;
     ex.outcome.dir = dir;
-    const auto t0 = std::chrono::steady_clock::now();
-    const fs::path scene_file = scenes_dir() / spec.scene;
+    const std::string log = dir.string() + ".log";
+    if (WIFSIGNALED(status)) {
+        if (WTERMSIG(status) == SIGINT || WTERMSIG(status) == SIGTERM) ex.interrupted = true;
+        ex.error = fmt::format("{} killed by signal {} (log: {})", program, WTERMSIG(status), log);
+    } else if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+        ex.error = fmt::format("{} exited with status {} (log: {})", program,
+                               WEXITSTATUS(status), log);
+    }
     try {
-        if (spec.method == RunSpec::Method::PD) {
-            const Scene scene = load_scene(scene_file, spec.overrides);
-            if (pd_done(dir, scene)) {
-                ex.skipped = true;
-            } else {
-                RunOptions ro;
-                ro.scene_file = scene_file;
-                ro.overrides = spec.overrides;
-                ro.out_dir = dir;
-                ro.threads = opt.threads;
-                ro.quiet = true;
-                ro.force = true;
-                const RunSummary s = run_scene(ro);
-                if (!s.ok) ex.error = s.failure;
-            }
-        } else if (spec.method == RunSpec::Method::Computed) {
-            // Cheap and deterministic: always recomputed, written atomically.
+        if (fs::exists(dir / "result.json")) {
+            const auto r = io::read_json(dir / "result.json");
+            // A PD run that failed numerically says why in its result.json.
+            if (spec.method == RunSpec::Method::PD && !ex.error.empty() &&
+                r.value("status", "") == "failed" && r.contains("failure"))
+                ex.error = r["failure"].get<std::string>();
+        }
+        read_outcome(ex);
+    } catch (const std::exception& e) {
+        ex.error = e.what();
+    }
+    if (signalled && !ex.outcome.ok) ex.interrupted = true;
+    return ex;
+}
+
+/// What the campaign does with a run before any child: a PD run already done is skipped, a
+/// Computed run is evaluated here (cheap and deterministic: always recomputed, written
+/// atomically); otherwise `argv` is the command to start.
+struct Prepared {
+    std::optional<Executed> done;
+    std::vector<std::string> argv;
+};
+
+Prepared prepare_run(const RunSpec& spec, const fs::path& dir, const CampaignOptions& opt,
+                     int threads) {
+    Prepared p;
+    const auto t0 = std::chrono::steady_clock::now();
+    Executed ex;
+    ex.outcome.dir = dir;
+    try {
+        if (spec.method == RunSpec::Method::Computed) {
             fs::create_directories(dir);
             nlohmann::json r = spec.compute();
             r["status"] = "completed";
             r["wall_time_s"] =
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             io::write_json_atomic(dir / "result.json", r);
+            read_outcome(ex);
+        } else if (spec.method == RunSpec::Method::PD &&
+                   pd_done(dir, load_scene(scenes_dir() / spec.scene, spec.overrides))) {
+            ex.skipped = true;
+            read_outcome(ex);
         } else {
-            const char* exe = fem_program(spec.method);
-            if (!exe)
-                throw std::runtime_error(
-                    "this build has no deal.II reference programs (PERISIF_WITH_DEALII=OFF)");
-            std::string cmd = shell_quote(exe) + " --scene " + shell_quote(scene_file.string()) +
-                              " --out " + shell_quote(dir.string());
-            for (const auto& o : spec.overrides)
-                cmd += " --set " + shell_quote(o.key + "=" + o.value);
-            cmd += " > " + shell_quote((dir.string() + ".log")) + " 2>&1";
+            const std::vector<std::string> argv = run_command(spec, dir, opt, threads);
             fs::create_directories(dir.parent_path());
-            const int rc = std::system(cmd.c_str());
-            // std::system ignores SIGINT in the caller: a Ctrl-C reaches the child only.
-            if (WIFSIGNALED(rc) && (WTERMSIG(rc) == SIGINT || WTERMSIG(rc) == SIGTERM))
-                ex.interrupted = true;
-            if (WIFSIGNALED(rc))
-                ex.error = fmt::format("{} killed by signal {} (log: {}.log)", exe, WTERMSIG(rc),
-                                       dir.string());
-            else if (!WIFEXITED(rc) || WEXITSTATUS(rc) != 0)
-                ex.error = fmt::format("{} exited with status {} (log: {}.log)", exe,
-                                       WEXITSTATUS(rc), dir.string());
-        }
-        if (fs::exists(dir / "result.json")) {
-            ex.outcome.result = io::read_json(dir / "result.json");
-            const std::string st = ex.outcome.result.value("status", "");
-            ex.outcome.ok = ex.error.empty() && (st == "completed" || st == "ok");
+            if (opt.launcher.empty()) {
+                p.argv = argv;
+            } else {
+                const LaunchedRun run{argv, 1, threads, spec.name, dir};
+                p.argv = {"/bin/sh", "-c", expand_launcher(opt.launcher, run)};
+            }
+            return p;
         }
     } catch (const std::exception& e) {
         ex.error = e.what();
     }
     ex.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return ex;
+    p.done = std::move(ex);
+    return p;
+}
+
+/// One campaign run in the order the cases define it.
+struct PlannedRun {
+    std::size_t case_index = 0; ///< into cases()
+    RunSpec spec;
+    fs::path dir;
+};
+
+/// Runs every planned run, up to opt.jobs at once, and returns their outcomes in plan order.
+/// A signal to the campaign is forwarded to every running run and starts no further run; so
+/// does a run that ends interrupted. `stopped` tells whether either happened.
+std::vector<Executed> execute_all(const std::vector<PlannedRun>& plan, const CampaignOptions& opt,
+                                  int threads, bool& stopped) {
+    const std::string level = level_name(opt.level);
+    const std::size_t jobs = std::size_t(std::max(1, opt.jobs));
+    std::vector<Executed> results(plan.size());
+    std::vector<Child> running;
+    std::size_t next = 0, finished = 0;
+    int forwarded = 0;
+    stopped = false;
+    const auto finish = [&](std::size_t i, Executed ex) {
+        ++finished;
+        if (!opt.quiet)
+            fmt::print(stderr, "campaign {} [{}/{}]: {} / {} ... {} ({:.1f} s){}\n", level,
+                       finished, plan.size(), cases()[plan[i].case_index].name, plan[i].spec.name,
+                       ex.skipped ? "up to date"
+                       : ex.interrupted ? "interrupted"
+                       : ex.outcome.ok  ? "done"
+                                        : "FAILED",
+                       ex.seconds, ex.error.empty() ? "" : ": " + ex.error);
+        if (ex.interrupted) stopped = true;
+        results[i] = std::move(ex);
+    };
+    for (;;) {
+        if (const int received = g_signals.load(); received > forwarded) {
+            for (const Child& c : running)
+                kill(-c.group, g_last_signal.load());
+            forwarded = received;
+            stopped = true;
+        }
+        while (!stopped && next < plan.size() && running.size() < jobs) {
+            const std::size_t i = next++;
+            const PlannedRun& pr = plan[i];
+            Prepared p = prepare_run(pr.spec, pr.dir, opt, threads);
+            if (p.done) {
+                finish(i, std::move(*p.done));
+                continue;
+            }
+            Child c;
+            c.index = i;
+            c.t0 = std::chrono::steady_clock::now();
+            try {
+                c.group = spawn(p.argv, pr.dir.string() + ".log");
+            } catch (const std::exception& e) {
+                Executed ex;
+                ex.outcome.dir = pr.dir;
+                ex.error = e.what();
+                finish(i, std::move(ex));
+                continue;
+            }
+            running.push_back(c);
+        }
+        if (running.empty() && (stopped || next == plan.size())) break;
+        bool any = false;
+        for (auto it = running.begin(); it != running.end();) {
+            if (!child_finished(*it)) {
+                ++it;
+                continue;
+            }
+            const PlannedRun& pr = plan[it->index];
+            const std::string program =
+                (pr.spec.method == RunSpec::Method::PD
+                     ? std::string("perisif run")
+                     : fs::path(fem_program(pr.spec.method)).filename().string()) +
+                (opt.launcher.empty() ? "" : " (under the launcher)");
+            Executed ex = finish_run(pr.spec, pr.dir, program, it->status, forwarded > 0);
+            ex.seconds =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - it->t0).count();
+            finish(it->index, std::move(ex));
+            it = running.erase(it);
+            any = true;
+        }
+        if (!any) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    if (g_signals.load() > 0) stopped = true;
+    return results;
 }
 
 nlohmann::json to_json(const StudyTable& t) {
@@ -239,6 +474,69 @@ nlohmann::json cost_point_json(const CostPoint& p, const std::map<std::string, R
 
 } // namespace
 
+namespace {
+
+/// The {word} placeholders of a launcher template: `word` of lower-case letters or '_', the
+/// brace not preceded by '$' (a shell's ${VAR} is the shell's). Calls f(position, length, word).
+template <class F>
+void for_each_placeholder(const std::string& t, F f) {
+    for (std::size_t i = 0; i < t.size(); ++i) {
+        if (t[i] != '{' || (i > 0 && t[i - 1] == '$')) continue;
+        std::size_t j = i + 1;
+        while (j < t.size() && (std::islower(static_cast<unsigned char>(t[j])) || t[j] == '_'))
+            ++j;
+        if (j == i + 1 || j >= t.size() || t[j] != '}') continue;
+        f(i, j + 1 - i, t.substr(i + 1, j - i - 1));
+        i = j;
+    }
+}
+
+constexpr std::array<std::string_view, 5> kPlaceholders = {"command", "ranks", "threads", "name",
+                                                           "dir"};
+
+} // namespace
+
+std::string launcher_problem(const std::string& launcher) {
+    std::string unknown;
+    bool has_command = false;
+    for_each_placeholder(launcher, [&](std::size_t, std::size_t, const std::string& w) {
+        if (w == "command") has_command = true;
+        if (std::find(kPlaceholders.begin(), kPlaceholders.end(), w) == kPlaceholders.end() &&
+            unknown.empty())
+            unknown = w;
+    });
+    if (!unknown.empty())
+        return fmt::format("unknown placeholder {{{}}} in '{}' (expected {{command}}, {{ranks}}, "
+                           "{{threads}}, {{name}}, {{dir}})",
+                           unknown, launcher);
+    if (!has_command)
+        return fmt::format("the template '{}' has no {{command}}: expected a command line with "
+                           "{{command}} where each run's command goes, e.g. 'srun -n {{ranks}} -c "
+                           "{{threads}} --job-name {{name}} {{command}}'",
+                           launcher);
+    return "";
+}
+
+std::string expand_launcher(const std::string& launcher, const LaunchedRun& run) {
+    if (const std::string problem = launcher_problem(launcher); !problem.empty())
+        throw std::invalid_argument("--launcher: " + problem);
+    std::string command;
+    for (const auto& word : run.command)
+        command += (command.empty() ? "" : " ") + shell_quote(word);
+    std::string out;
+    std::size_t from = 0;
+    for_each_placeholder(launcher, [&](std::size_t at, std::size_t length, const std::string& w) {
+        out += launcher.substr(from, at - from);
+        from = at + length;
+        if (w == "command") out += command;
+        else if (w == "ranks") out += std::to_string(run.ranks);
+        else if (w == "threads") out += std::to_string(run.threads);
+        else if (w == "name") out += shell_quote(run.name);
+        else if (w == "dir") out += shell_quote(run.dir.string());
+    });
+    return out + launcher.substr(from);
+}
+
 int make_report(const fs::path& out, const std::vector<fs::path>& inputs) {
     const fs::path script = fs::path(build_info::source_dir) / "reports" / "perisif_report.py";
     if (!fs::exists(script)) {
@@ -254,19 +552,30 @@ int make_report(const fs::path& out, const std::vector<fs::path>& inputs) {
 }
 
 int run_campaign(const CampaignOptions& opt) {
+    if (const std::string problem = launcher_problem(opt.launcher);
+        !opt.launcher.empty() && !problem.empty())
+        throw std::invalid_argument("--launcher: " + problem);
     const auto t0 = std::chrono::steady_clock::now();
     const std::string level = level_name(opt.level);
     const fs::path out = opt.out.empty() ? fs::path("runs") / ("campaign-" + level) : opt.out;
     fs::create_directories(out / "runs");
     if (opt.threads > 0) omp_set_num_threads(opt.threads);
+    // Every run gets this many threads, whatever opt.jobs is: a run's result never depends on
+    // how many others run beside it.
+    const int threads = omp_get_max_threads();
     // No verdict of an earlier campaign may survive this one: the summary and the report are
     // written anew or not at all.
     fs::remove(out / "summary.json");
     fs::remove_all(out / "report");
 
-    Runs runs;
-    // One registry of runs: a name shared by several cases (the deal.II references, the base
-    // rate runs) must mean one spec; a second, different spec under the same name is a bug.
+    const auto selected = [&](const Case& c) {
+        return (opt.only.empty() ||
+                std::find(opt.only.begin(), opt.only.end(), c.name) != opt.only.end()) &&
+               std::find(c.levels.begin(), c.levels.end(), opt.level) != c.levels.end();
+    };
+    // The plan: every selected case's runs, in case order. One registry of runs: a name shared
+    // by several cases (the deal.II references, the base rate runs) must mean one spec and runs
+    // once; a second, different spec under the same name is a bug.
     std::map<std::string, std::string> spec_of;
     const auto signature = [](const RunSpec& r) {
         std::string s = fmt::format("{}|{}", int(r.method), r.scene);
@@ -274,18 +583,12 @@ int run_campaign(const CampaignOptions& opt) {
             s += "|" + o.key + "=" + o.value;
         return s;
     };
-    nlohmann::json run_list = nlohmann::json::array();
-    std::vector<Check> checks;
-    nlohmann::json studies = nlohmann::json::array();
-    std::vector<CostPoint> points;
+    std::vector<PlannedRun> plan;
     std::map<std::string, RunSpec> spec_by_name;
-    for (const Case& c : cases()) {
-        if (!opt.only.empty() &&
-            std::find(opt.only.begin(), opt.only.end(), c.name) == opt.only.end())
-            continue;
-        if (std::find(c.levels.begin(), c.levels.end(), opt.level) == c.levels.end()) continue;
+    for (std::size_t ci = 0; ci < cases().size(); ++ci) {
+        const Case& c = cases()[ci];
+        if (!selected(c)) continue;
         for (const RunSpec& spec : c.runs(opt.level)) {
-            // A run shared by several cases (the deal.II references) runs once per campaign.
             if (const auto it = spec_of.find(spec.name); it != spec_of.end()) {
                 if (it->second != signature(spec))
                     throw std::logic_error(fmt::format(
@@ -296,24 +599,46 @@ int run_campaign(const CampaignOptions& opt) {
             }
             spec_of[spec.name] = signature(spec);
             spec_by_name[spec.name] = spec;
-            if (!opt.quiet)
-                fmt::print(stderr, "campaign {}: {} / {} ...", level, c.name, spec.name);
-            const Executed ex = execute(spec, out / "runs" / spec.name, opt);
-            if (!opt.quiet)
-                fmt::print(stderr, " {} ({:.1f} s){}\n",
-                           ex.skipped ? "up to date" : (ex.outcome.ok ? "done" : "FAILED"),
-                           ex.seconds, ex.error.empty() ? "" : ": " + ex.error);
-            // An interrupted run (SIGINT/SIGTERM) stops the campaign: the same command resumes
-            // it, skipping the completed runs.
-            if (ex.interrupted || (ex.outcome.result.is_object() &&
-                                   ex.outcome.result.value("status", "") == "interrupted")) {
-                fmt::print(stderr,
-                           "campaign {}: interrupted during {}; run the same command again to "
-                           "resume (completed runs are kept and skipped)\n",
-                           level, spec.name);
-                return 130;
-            }
-            runs[spec.name] = ex.outcome;
+            plan.push_back({ci, spec, fs::absolute(out / "runs" / spec.name)});
+        }
+    }
+
+    std::vector<Executed> executed;
+    {
+        const CampaignProcess process;
+        bool stopped = false;
+        executed = execute_all(plan, opt, threads, stopped);
+        // An interrupted run (SIGINT/SIGTERM) stops the campaign: the same command resumes it,
+        // skipping the completed runs.
+        if (stopped) {
+            std::vector<std::string> names;
+            for (std::size_t i = 0; i < plan.size(); ++i)
+                if (executed[i].interrupted) names.push_back(plan[i].spec.name);
+            fmt::print(stderr,
+                       "campaign {}: interrupted{}; run the same command again to resume "
+                       "(completed runs are kept and skipped)\n",
+                       level, names.empty() ? "" : " during " + fmt::format("{}", fmt::join(names, ", ")));
+            return 130;
+        }
+    }
+
+    // The checks case by case, as the runs were defined: a case's checks see its own runs and
+    // those of the cases before it.
+    Runs runs;
+    nlohmann::json run_list = nlohmann::json::array();
+    std::vector<Check> checks;
+    nlohmann::json studies = nlohmann::json::array();
+    std::vector<CostPoint> points;
+    std::size_t p = 0;
+    for (std::size_t ci = 0; ci < cases().size(); ++ci) {
+        const Case& c = cases()[ci];
+        if (!selected(c)) continue;
+        for (; p < plan.size() && plan[p].case_index == ci; ++p) {
+            const RunSpec& spec = plan[p].spec;
+            const Executed& ex = executed[p];
+            RunOutcome outcome = ex.outcome;
+            outcome.dir = out / "runs" / spec.name;
+            runs[spec.name] = outcome;
             const nlohmann::json r =
                 ex.outcome.result.is_object() ? ex.outcome.result : nlohmann::json::object();
             const bool pd = spec.method == RunSpec::Method::PD;
@@ -333,7 +658,7 @@ int run_campaign(const CampaignOptions& opt) {
                                 {"m", spec.m},
                                 {"size", size},
                                 {"wall_time_s", r.value("wall_time_s", ex.seconds)},
-                                {"threads", r.value("threads", omp_get_max_threads())},
+                                {"threads", r.value("threads", threads)},
                                 {"ok", ex.outcome.ok},
                                 {"failure", ex.error}});
         }
@@ -363,9 +688,7 @@ int run_campaign(const CampaignOptions& opt) {
     // The cost points once every run is done: a case may chart runs that a later case defines
     // (the 3D slab runs of the model-equivalence study).
     for (const Case& c : cases())
-        if (c.cost_points &&
-            (opt.only.empty() || std::find(opt.only.begin(), opt.only.end(), c.name) != opt.only.end()) &&
-            std::find(c.levels.begin(), c.levels.end(), opt.level) != c.levels.end())
+        if (c.cost_points && selected(c))
             for (CostPoint& p : c.cost_points(runs, opt.level))
                 points.push_back(std::move(p));
     nlohmann::json cost_json = nlohmann::json::array();

@@ -109,11 +109,39 @@ const std::vector<Case>& cases();
 struct CampaignOptions {
     Level level = Level::Quick;
     std::filesystem::path out; ///< default runs/campaign-<level>
+    /// Threads of each run, PD and deal.II (0: OpenMP's default of the campaign process, i.e.
+    /// OMP_NUM_THREADS or all cores); with jobs > 1, jobs × threads run at once.
     int threads = 0;
+    int jobs = 1; ///< runs at once
+    /// Each PD and deal.II run's command is handed to this template (empty: run directly); see
+    /// expand_launcher().
+    std::string launcher;
+    /// The perisif program that runs the PD runs as `perisif run ...` (an absolute path: the
+    /// running program itself, so that its results fingerprint is the one resume compares).
+    std::filesystem::path program;
     bool quiet = false;
     bool report = true;
     std::vector<std::string> only; ///< case names (empty: all)
 };
+
+/// What a launcher template receives for one run.
+struct LaunchedRun {
+    std::vector<std::string> command; ///< the run's argv
+    int ranks = 1;                    ///< processes the run asks for (every run is serial today)
+    int threads = 1;
+    std::string name; ///< the run's name
+    std::filesystem::path dir;
+};
+
+/// Why a launcher template is unusable ("" when it is fine): it must contain {command}, and
+/// every {word} in it must be one of {command}, {ranks}, {threads}, {name}, {dir} (a shell's
+/// ${VAR} is left alone).
+std::string launcher_problem(const std::string& launcher);
+
+/// The shell command line of a run under a launcher template: {command} becomes the run's argv,
+/// each word shell-quoted; {name} and {dir} are shell-quoted; {ranks} and {threads} are numbers.
+/// /bin/sh runs the result. Throws std::invalid_argument when launcher_problem() is not empty.
+std::string expand_launcher(const std::string& launcher, const LaunchedRun& run);
 
 /// Runs the campaign; returns 0 when every check passes, 1 otherwise.
 int run_campaign(const CampaignOptions& options);
