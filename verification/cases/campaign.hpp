@@ -5,7 +5,9 @@
 // those runs' directories. `perisif campaign quick|full|stability` runs every case, skipping
 // runs whose directory already holds a completed result of the same resolved scene written by a
 // build of the same results fingerprint (so an interrupted campaign resumes), writes
-// summary.json and the report.
+// summary.json and the report. Each PD and deal.II run is a child process (`perisif run ...`, a
+// deal.II program), up to CampaignOptions::jobs at once, optionally through a launcher template
+// (srun, ...); docs/verification.md, "Running a campaign".
 #include <filesystem>
 #include <functional>
 #include <map>
