@@ -259,8 +259,13 @@ Executed finish_run(const RunSpec& spec, const fs::path& dir, const std::string&
         if (WTERMSIG(status) == SIGINT || WTERMSIG(status) == SIGTERM) ex.interrupted = true;
         ex.error = fmt::format("{} killed by signal {} (log: {})", program, WTERMSIG(status), log);
     } else if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-        ex.error = fmt::format("{} exited with status {} (log: {})", program,
-                               WEXITSTATUS(status), log);
+        // The log's last line is the program's own message (a scene error, a refused --out).
+        std::string last;
+        std::ifstream in(log);
+        for (std::string line; std::getline(in, line);)
+            if (!line.empty()) last = line;
+        ex.error = fmt::format("{} exited with status {}{} (log: {})", program,
+                               WEXITSTATUS(status), last.empty() ? "" : ": " + last, log);
     }
     try {
         if (fs::exists(dir / "result.json")) {
@@ -274,6 +279,12 @@ Executed finish_run(const RunSpec& spec, const fs::path& dir, const std::string&
     } catch (const std::exception& e) {
         ex.error = e.what();
     }
+    // Exit status 0 or 1 (completed; failed or interrupted with its result.json written): the
+    // result.json is this run's. Otherwise (bad input, a launcher's failure) it is an earlier
+    // campaign's, whose "interrupted" must not stop this one.
+    if (!(WIFEXITED(status) && WEXITSTATUS(status) <= 1))
+        ex.interrupted = WIFSIGNALED(status) &&
+                         (WTERMSIG(status) == SIGINT || WTERMSIG(status) == SIGTERM);
     if (signalled && !ex.outcome.ok) ex.interrupted = true;
     return ex;
 }
@@ -311,7 +322,7 @@ Prepared prepare_run(const RunSpec& spec, const fs::path& dir, const CampaignOpt
             if (opt.launcher.empty()) {
                 p.argv = argv;
             } else {
-                const LaunchedRun run{argv, 1, threads, spec.name, dir};
+                const LaunchedRun run{argv, spec.ranks, threads, spec.name, dir};
                 p.argv = {"/bin/sh", "-c", expand_launcher(opt.launcher, run)};
             }
             return p;

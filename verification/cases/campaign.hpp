@@ -43,6 +43,8 @@ struct RunSpec {
     std::vector<Override> overrides;
     double dx = 0, m = 0;                    ///< for the accuracy-against-cost chart
     std::function<nlohmann::json()> compute; ///< Method::Computed only
+    /// Processes the run asks a launcher for ({ranks}); every run is a single process today.
+    int ranks = 1;
 };
 
 /// A finished run as the checks see it. Checks take every scene constant they use (material,
@@ -129,7 +131,7 @@ struct CampaignOptions {
 /// What a launcher template receives for one run.
 struct LaunchedRun {
     std::vector<std::string> command; ///< the run's argv
-    int ranks = 1;                    ///< processes the run asks for (every run is serial today)
+    int ranks = 1;                    ///< RunSpec::ranks
     int threads = 1;
     std::string name; ///< the run's name
     std::filesystem::path dir;
