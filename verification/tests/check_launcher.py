@@ -107,9 +107,11 @@ def check_launches(label, summary, record, campaign_dir):
             problems.append(f"{label}: {e['name']} launched as {cmd}")
 
 
-# A template the campaign must refuse before any run.
+# A template the campaign must refuse before any run (no case selected: a campaign that took the
+# template would end at once, with exit 1).
 for bad, why in (("srun -n {ranks}", "{command}"), ("srun -c {thread} {command}", "{thread}")):
-    r = subprocess.run([perisif, "campaign", "quick", "--out", str(out / "bad"), "--launcher", bad],
+    r = subprocess.run([perisif, "campaign", "quick", "--out", str(out / "bad"), "--no-report",
+                        "--case", "no_such_case", "--launcher", bad],
                        capture_output=True, text=True)
     if r.returncode != 2 or "--launcher" not in r.stderr or why not in r.stderr:
         problems.append(f"--launcher {bad!r}: exit {r.returncode}, stderr {r.stderr.strip()!r}; "

@@ -3,7 +3,7 @@
 JSON line, then becomes the run's command (exec), as srun would start it.
 
 Usage: record_launch.py [--wait-for K] RECORD NAME RANKS THREADS DIR COMMAND...
---wait-for K: before starting the command, wait until RECORD holds K launches (at most 300 s,
+--wait-for K: before starting the command, wait until RECORD holds K launches (at most 60 s,
 then start anyway and say so in the record): with `--jobs K` the campaign has K launches out at
 once and every launch goes on; with fewer at once the first one would wait out its limit.
 """
@@ -29,7 +29,7 @@ with open(record, "a") as f:
     f.write(json.dumps(entry) + "\n")
 if wait_for:
     t0 = time.monotonic()
-    while launches() < wait_for and time.monotonic() - t0 < 300:
+    while launches() < wait_for and time.monotonic() - t0 < 60:
         time.sleep(0.05)
     if launches() < wait_for:
         with open(record, "a") as f:
