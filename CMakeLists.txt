@@ -78,11 +78,13 @@ add_test(NAME verification.campaign_resume
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/verification/tests/check_resume.py $<TARGET_FILE:perisif>
                  ${CMAKE_BINARY_DIR}/campaign-resume)
 set_tests_properties(verification.campaign_resume PROPERTIES LABELS verification TIMEOUT 1200)
-# Campaign runs handed to a launcher template (a local stand-in for srun) and run two at once:
+# Campaign runs handed to a launcher template (a local stand-in for srun) and run two at once
+# (three cheap quick cases: PD and deal.II runs, quasi-static and dynamic, failing runs):
 # every run goes through the template, and neither the launcher nor --jobs changes a check value.
 add_test(NAME verification.campaign_launcher
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/verification/tests/check_launcher.py $<TARGET_FILE:perisif>
-                 ${CMAKE_BINARY_DIR}/campaign-launcher centre_crack stability_time_step)
+                 ${CMAKE_BINARY_DIR}/campaign-launcher edge_crack centre_crack
+                 stability_time_step)
 set_tests_properties(verification.campaign_launcher PROPERTIES LABELS verification TIMEOUT 900)
 add_test(NAME campaign.full COMMAND perisif campaign full --out ${CMAKE_BINARY_DIR}/campaign-full)
 set_tests_properties(campaign.full PROPERTIES LABELS campaign TIMEOUT 36000)
