@@ -5,7 +5,9 @@
 // those runs' directories. `perisif campaign quick|full|stability` runs every case, skipping
 // runs whose directory already holds a completed result of the same resolved scene written by a
 // build of the same results fingerprint (so an interrupted campaign resumes), writes
-// summary.json and the report.
+// summary.json and the report. Each PD and deal.II run is a child process (`perisif run ...`, a
+// deal.II program), up to CampaignOptions::jobs at once, optionally through a launcher template
+// (srun, ...); docs/verification.md, "Running a campaign".
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -41,6 +43,8 @@ struct RunSpec {
     std::vector<Override> overrides;
     double dx = 0, m = 0;                    ///< for the accuracy-against-cost chart
     std::function<nlohmann::json()> compute; ///< Method::Computed only
+    /// Processes the run asks a launcher for ({ranks}); every run is a single process today.
+    int ranks = 1;
 };
 
 /// A finished run as the checks see it. Checks take every scene constant they use (material,
@@ -109,11 +113,39 @@ const std::vector<Case>& cases();
 struct CampaignOptions {
     Level level = Level::Quick;
     std::filesystem::path out; ///< default runs/campaign-<level>
+    /// Threads of each run, PD and deal.II (0: OpenMP's default of the campaign process, i.e.
+    /// OMP_NUM_THREADS or all cores); with jobs > 1, jobs × threads run at once.
     int threads = 0;
+    int jobs = 1; ///< runs at once
+    /// Each PD and deal.II run's command is handed to this template (empty: run directly); see
+    /// expand_launcher().
+    std::string launcher;
+    /// The perisif program that runs the PD runs as `perisif run ...` (an absolute path: the
+    /// running program itself, so that its results fingerprint is the one resume compares).
+    std::filesystem::path program;
     bool quiet = false;
     bool report = true;
     std::vector<std::string> only; ///< case names (empty: all)
 };
+
+/// What a launcher template receives for one run.
+struct LaunchedRun {
+    std::vector<std::string> command; ///< the run's argv
+    int ranks = 1;                    ///< RunSpec::ranks
+    int threads = 1;
+    std::string name; ///< the run's name
+    std::filesystem::path dir;
+};
+
+/// Why a launcher template is unusable ("" when it is fine): it must contain {command}, and
+/// every {word} in it must be one of {command}, {ranks}, {threads}, {name}, {dir} (a shell's
+/// ${VAR} is left alone).
+std::string launcher_problem(const std::string& launcher);
+
+/// The shell command line of a run under a launcher template: {command} becomes the run's argv,
+/// each word shell-quoted; {name} and {dir} are shell-quoted; {ranks} and {threads} are numbers.
+/// /bin/sh runs the result. Throws std::invalid_argument when launcher_problem() is not empty.
+std::string expand_launcher(const std::string& launcher, const LaunchedRun& run);
 
 /// Runs the campaign; returns 0 when every check passes, 1 otherwise.
 int run_campaign(const CampaignOptions& options);
