@@ -90,10 +90,12 @@ const char* model_name(PdModel model) {
     return model == PdModel::Slab ? "3D periodic slab" : "2D plane strain";
 }
 
-std::vector<Override> slab_overrides(const std::string& scene, double dx, double m) {
-    const Scene s = load_scene(fs::path(build_info::source_dir) / "verification" / "scenes" / scene,
-                               {{"discretization.dx", fmt::format("{:.17g}", dx)},
-                                {"discretization.m", fmt::format("{:g}", m)}});
+std::vector<Override> slab_overrides(const std::string& scene, double dx, double m,
+                                     const std::vector<Override>& extra) {
+    std::vector<Override> at = {{"discretization.dx", fmt::format("{:.17g}", dx)},
+                                {"discretization.m", fmt::format("{:g}", m)}};
+    at.insert(at.end(), extra.begin(), extra.end());
+    const Scene s = load_scene(fs::path(build_info::source_dir) / "verification" / "scenes" / scene, at);
     const int layers = 2 * int(std::floor(m * (1 + 1e-10))) + 1;
     const auto& g = s.geometry;
     std::vector<Override> o = {
@@ -127,7 +129,7 @@ std::string pd_name_in(PdModel model, const std::string& base, double dx, double
 RunSpec pd_in(PdModel model, const std::string& base, const std::string& scene, double dx, double m,
               std::vector<Override> extra) {
     if (model == PdModel::PlaneStrain) return pd(base, scene, dx, m, std::move(extra));
-    std::vector<Override> o = slab_overrides(scene, dx, m);
+    std::vector<Override> o = slab_overrides(scene, dx, m, extra);
     o.insert(o.end(), extra.begin(), extra.end());
     return pd(base + "_3d", scene, dx, m, o);
 }

@@ -42,7 +42,10 @@ const char* model_name(PdModel model);
 /// The overrides that turn a 2D scene into its slab at (dx, m): dimension 3, periodic in z,
 /// 2 floor(m) + 1 layers, the thickness they fill, and every box and half-plane set extended
 /// through the thickness.
-std::vector<Override> slab_overrides(const std::string& scene, double dx, double m);
+/// The scene is read at (dx, m) with the run's own 2D overrides `extra` (its contours, geometry),
+/// so a setting the scene's default makes invalid at this dx (a contour below 2δ) is the run's.
+std::vector<Override> slab_overrides(const std::string& scene, double dx, double m,
+                                     const std::vector<Override>& extra = {});
 /// A peridynamic run of `scene` at spacing dx and horizon ratio m, named pd_name(base, dx, m).
 RunSpec pd(const std::string& base, const std::string& scene, double dx, double m,
            std::vector<Override> extra = {});
