@@ -4,3 +4,6 @@ perisif_add_test(NAME test_plate_tension LABELS unit SOURCES test_plate_tension.
 # The campaign's launcher templates (unit).
 perisif_add_test(NAME test_launcher LABELS unit SOURCES test_launcher.cpp
                  LIBS perisif_verification)
+# Every run of every campaign level passes the scene reader (unit).
+perisif_add_test(NAME test_campaign_plan LABELS unit SOURCES test_campaign_plan.cpp
+                 LIBS perisif_verification)

@@ -1,0 +1,51 @@
+// Every run of every campaign level can be set up: each case's run list builds, and each
+// peridynamic run's scene file with its overrides passes the scene reader's validation (a run
+// that would stop with a scene error fails here, not hours into a campaign).
+#include <filesystem>
+#include <set>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "perisif/build_info.hpp"
+#include "verification/cases/campaign.hpp"
+
+namespace perisif::verification {
+namespace {
+
+void expect_level_plans(Level level) {
+    const std::filesystem::path scenes =
+        std::filesystem::path(build_info::source_dir) / "verification" / "scenes";
+    int pd_runs = 0;
+    for (const Case& c : cases()) {
+        bool in_level = false;
+        for (Level l : c.levels)
+            in_level = in_level || l == level;
+        if (!in_level) continue;
+        std::vector<RunSpec> runs;
+        try {
+            runs = c.runs(level);
+        } catch (const std::exception& e) {
+            ADD_FAILURE() << level_name(level) << " / " << c.name << ": the run list: " << e.what();
+            continue;
+        }
+        for (const RunSpec& r : runs) {
+            if (r.method != RunSpec::Method::PD) continue;
+            ++pd_runs;
+            try {
+                (void)load_scene(scenes / r.scene, r.overrides);
+            } catch (const std::exception& e) {
+                ADD_FAILURE() << level_name(level) << " / " << c.name << " / " << r.name << ": "
+                              << e.what();
+            }
+        }
+    }
+    EXPECT_GT(pd_runs, 0) << level_name(level);
+}
+
+TEST(CampaignPlan, EveryQuickRunLoads) { expect_level_plans(Level::Quick); }
+TEST(CampaignPlan, EveryFullRunLoads) { expect_level_plans(Level::Full); }
+TEST(CampaignPlan, EveryStabilityRunLoads) { expect_level_plans(Level::Stability); }
+
+} // namespace
+} // namespace perisif::verification
