@@ -1,6 +1,7 @@
-// Every run of every campaign level can be set up: each case's run list builds, and each
-// peridynamic run's scene file with its overrides passes the scene reader's validation (a run
-// that would stop with a scene error fails here, not hours into a campaign).
+// Every run of every campaign level can be set up: each case's run list, checks and tables build
+// (with no run finished), and each peridynamic run's scene file with its overrides passes the
+// scene reader's validation (a run that would stop with a scene error fails here, not hours into
+// a campaign).
 #include <filesystem>
 #include <set>
 #include <string>
@@ -28,6 +29,16 @@ void expect_level_plans(Level level) {
         } catch (const std::exception& e) {
             ADD_FAILURE() << level_name(level) << " / " << c.name << ": the run list: " << e.what();
             continue;
+        }
+        // With no run finished, the checks, tables and cost points still build (each missing
+        // run a failing check), so a spec they rebuild is validated too.
+        try {
+            const Runs none;
+            (void)c.checks(none, level);
+            if (c.tables) (void)c.tables(none, level);
+            if (c.cost_points) (void)c.cost_points(none, level);
+        } catch (const std::exception& e) {
+            ADD_FAILURE() << level_name(level) << " / " << c.name << ": the checks: " << e.what();
         }
         for (const RunSpec& r : runs) {
             if (r.method != RunSpec::Method::PD) continue;
