@@ -15,6 +15,14 @@
 namespace perisif::verification {
 namespace {
 
+/// The edge crack at dx = 2 mm with the quick campaign's load steps, in either model: its own
+/// name, since the full campaign's edge_crack_dx2mm_m3 takes the paper's finer steps.
+RunSpec edge_run(PdModel model) {
+    RunSpec s = edge_crack_run(model, 2e-3, Level::Quick);
+    s.name = pd_name_in(model, "edge_crack_quick_steps", 2e-3, 3);
+    return s;
+}
+
 /// One quantity at one dx: how to read it from a run (or a pair of runs), and its tolerance.
 struct Quantity {
     Quantity(std::string id_, std::string label_, std::string run_2d_, std::string run_3d_)
@@ -101,8 +109,7 @@ std::vector<Quantity> quantities() {
     }
     // Edge crack (dx = 2 mm, the quick campaign's stepping).
     {
-        const std::string n2 = edge_crack_run(PdModel::PlaneStrain, 2e-3, Level::Quick).name,
-                          n3 = edge_crack_run(PdModel::Slab, 2e-3, Level::Quick).name;
+        const std::string n2 = edge_run(PdModel::PlaneStrain).name, n3 = edge_run(PdModel::Slab).name;
         Quantity k{"edge_k_over_sigma", "edge crack K_I/σ, 2r = 40 mm, dx = 2 mm (m^½)", n2, n3};
         k.value = [](const Runs&, const RunOutcome& r) {
             return k_over_sigma(r, 1, load_value(r.scene(), Load::Kind::Traction));
@@ -188,7 +195,7 @@ Case model_equivalence_study() {
                 r.push_back(kalthoff_impact_run(m, dx, 3));
         for (PdModel m : {PdModel::PlaneStrain, PdModel::Slab}) {
             r.push_back(kalthoff_sif_run(m, 1e-3));
-            r.push_back(edge_crack_run(m, 2e-3, Level::Quick));
+            r.push_back(edge_run(m));
             for (double t0 : {10e-3, 1e-3})
                 r.push_back(pressurized_rate_run({m, 0.1, t0, "", {}}));
         }
