@@ -81,29 +81,24 @@ struct Row {
     double rms = NAN, tau = NAN, rms_shifted = NAN, work_ratio = NAN, k_ratio = NAN;
 };
 
-/// The finest deal.II mesh's unit-ramp external work at t, for the whole body under the t0 ramp.
-double fem_work(const RunOutcome& fem, double t) {
-    const std::string label = fem.result["final"]["label"];
-    const double P0 = fem.result["P0"].get<double>();
-    for (const auto& run : fem.result["runs"])
-        if (run["label"] == label && run.contains("work")) {
-            const auto tt = run["t"].get<std::vector<double>>();
-            const auto w = run["work"].get<std::vector<double>>();
-            for (std::size_t i = 1; i < tt.size(); ++i)
-                if (tt[i] >= t) {
-                    const double f = (t - tt[i - 1]) / (tt[i] - tt[i - 1]);
-                    return 4 * (P0 / kT0) * (P0 / kT0) * (w[i - 1] + f * (w[i] - w[i - 1]));
-                }
-        }
-    return NAN;
-}
-
+/// y(t) linearly interpolated at `when` (NaN past the last sample).
 double at(const std::vector<double>& t, const std::vector<double>& y, double when) {
     for (std::size_t i = 1; i < t.size(); ++i)
         if (t[i] >= when) {
             const double f = (when - t[i - 1]) / (t[i] - t[i - 1]);
             return y[i - 1] + f * (y[i] - y[i - 1]);
         }
+    return NAN;
+}
+
+/// The finest deal.II mesh's unit-ramp external work at t, for the whole body under the t0 ramp.
+double fem_work(const RunOutcome& fem, double t) {
+    const std::string label = fem.result["final"]["label"];
+    const double P0 = fem.result["P0"].get<double>();
+    for (const auto& run : fem.result["runs"])
+        if (run["label"] == label && run.contains("work"))
+            return 4 * (P0 / kT0) * (P0 / kT0) *
+                   at(run["t"].get<std::vector<double>>(), run["work"].get<std::vector<double>>(), t);
     return NAN;
 }
 
