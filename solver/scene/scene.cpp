@@ -491,65 +491,59 @@ bool segments_cross(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) 
     return ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0)) && d1 * d2 < 0 && d3 * d4 < 0;
 }
 
-Scene read(const toml::table& root, const std::string& file,
-           const std::vector<Override>& overrides) {
-    Context ctx{file, {}, {}};
-    for (const auto& o : overrides)
-        ctx.overrides[o.key] = "--set " + o.key + "=" + o.value;
-    toml::table resolved;
-    Section top(ctx, &root, resolved, "");
-    Scene sc;
-    sc.file = file;
+// One reader per section, called by read() in the order the sections depend on each other:
+// the dimension fixes the length of every coordinate array, the geometry bounds the spacing and
+// the horizon, the sets name what the loads and the fracture table refer to.
 
-    {
-        Section s = top.table("scene");
-        sc.info.name = s.string("name", std::nullopt);
-        sc.info.description = s.string("description", std::string{});
-        s.finish();
-    }
+void read_info(Section& top, Scene& sc) {
+    Section s = top.table("scene");
+    sc.info.name = s.string("name", std::nullopt);
+    sc.info.description = s.string("description", std::string{});
+    s.finish();
+}
 
-    // Discretisation first: the dimension decides the length of every coordinate array.
-    Discretization& d = sc.discretization;
-    Section sd = top.table("discretization");
-    d.dimension = static_cast<int>(sd.integer("dimension", 2, 2, 3));
-    const std::size_t dim = static_cast<std::size_t>(d.dimension);
-
+/// [geometry]: the body's box and its notches.
+void read_geometry(Section& top, Scene& sc) {
+    const std::size_t dim = static_cast<std::size_t>(sc.discretization.dimension);
     Geometry& g = sc.geometry;
-    {
-        Section s = top.table("geometry");
-        g.size = vec(s.numbers("size", std::nullopt, dim, dim));
-        for (std::size_t a = 0; a < dim; ++a)
-            if (!(g.size[a] > 0)) s.fail("size", "expected positive lengths (m)");
-        g.origin = vec(s.numbers("origin", std::vector<double>(dim, 0.0), dim, dim));
-        s.each("notch", [&](Section& n, std::size_t i) {
-            Notch notch;
-            notch.name = n.string("name", fmt::format("notch{}", i));
-            const auto a = n.numbers("start", std::nullopt, 2, 2);
-            const auto b = n.numbers("end", std::nullopt, 2, 2);
-            notch.start = {a[0], a[1]};
-            notch.end = {b[0], b[1]};
-            check_box_inside(n, "start", notch.start, g);
-            check_box_inside(n, "end", notch.end, g);
-            if (std::hypot(b[0] - a[0], b[1] - a[1]) <= 0)
-                n.fail("end", "the notch has zero length");
-            const std::string tips = n.choice<std::string>(
-                "tips", "end", {{"start", "start"}, {"end", "end"}, {"both", "both"}});
-            notch.tip_at_start = tips != "end";
-            notch.tip_at_end = tips != "start";
-            notch.mode = n.choice<Notch::Mode>("mode", "delete_and_cut",
-                                               {{"delete_and_cut", Notch::Mode::DeleteAndCut},
-                                                {"cut_only", Notch::Mode::CutOnly}});
-            for (const auto& other : g.notches) {
-                if (other.name == notch.name) n.fail("name", "a notch of this name exists already");
-                if (segments_cross(other.start, other.end, notch.start, notch.end))
-                    n.fail("end",
-                           fmt::format("notch '{}' crosses notch '{}'", notch.name, other.name));
-            }
-            g.notches.push_back(notch);
-        });
-        s.finish();
-    }
+    Section s = top.table("geometry");
+    g.size = vec(s.numbers("size", std::nullopt, dim, dim));
+    for (std::size_t a = 0; a < dim; ++a)
+        if (!(g.size[a] > 0)) s.fail("size", "expected positive lengths (m)");
+    g.origin = vec(s.numbers("origin", std::vector<double>(dim, 0.0), dim, dim));
+    s.each("notch", [&](Section& n, std::size_t i) {
+        Notch notch;
+        notch.name = n.string("name", fmt::format("notch{}", i));
+        const auto a = n.numbers("start", std::nullopt, 2, 2);
+        const auto b = n.numbers("end", std::nullopt, 2, 2);
+        notch.start = {a[0], a[1]};
+        notch.end = {b[0], b[1]};
+        check_box_inside(n, "start", notch.start, g);
+        check_box_inside(n, "end", notch.end, g);
+        if (std::hypot(b[0] - a[0], b[1] - a[1]) <= 0)
+            n.fail("end", "the notch has zero length");
+        const std::string tips = n.choice<std::string>(
+            "tips", "end", {{"start", "start"}, {"end", "end"}, {"both", "both"}});
+        notch.tip_at_start = tips != "end";
+        notch.tip_at_end = tips != "start";
+        notch.mode = n.choice<Notch::Mode>("mode", "delete_and_cut",
+                                           {{"delete_and_cut", Notch::Mode::DeleteAndCut},
+                                            {"cut_only", Notch::Mode::CutOnly}});
+        for (const auto& other : g.notches) {
+            if (other.name == notch.name) n.fail("name", "a notch of this name exists already");
+            if (segments_cross(other.start, other.end, notch.start, notch.end))
+                n.fail("end",
+                       fmt::format("notch '{}' crosses notch '{}'", notch.name, other.name));
+        }
+        g.notches.push_back(notch);
+    });
+    s.finish();
+}
 
+/// [discretization] after its dimension and the geometry: spacing, horizon, plane, slab layers.
+void read_lattice(Section& sd, Scene& sc) {
+    Discretization& d = sc.discretization;
+    const Geometry& g = sc.geometry;
     const double min_size = d.dimension == 2 ? std::min(g.size[0], g.size[1])
                                              : std::min({g.size[0], g.size[1], g.size[2]});
     d.dx = sd.number("dx", std::nullopt, 0, inf, true, "m");
@@ -588,78 +582,98 @@ Scene read(const toml::table& root, const std::string& file,
                                 "that no particle bonds to itself, got {}",
                                 2 * reach + 1, d.layers_z));
     }
-    sd.finish();
+}
 
+/// [material]; `sd` is the [discretization] section, whose layers_z the partial-volume rule
+/// constrains.
+void read_material(Section& top, const Section& sd, Scene& sc) {
+    const Discretization& d = sc.discretization;
     Material& mat = sc.material;
-    {
-        Section s = top.table("material");
-        mat.E = s.number("E", std::nullopt, 0, inf, true, "Pa");
-        mat.nu = s.number("nu", std::nullopt, 0, 0.5, false);
-        if (mat.nu >= 0.5) s.fail("nu", "expected ν < 0.5 (ν = 0.5 is incompressible)");
-        mat.rho = s.number("rho", std::nullopt, 0, inf, true, "kg/m^3");
-        if (s.has("K_f") && s.has("G_c")) s.fail("G_c", "give either K_f or G_c, not both");
-        // plane-strain relation (physics.md §2)
-        const double Ep = mechanics::effective_modulus({mat.E, mat.nu, true});
-        if (s.has("G_c")) {
-            mat.G_c = s.number("G_c", std::nullopt, 0, inf, true, "J/m^2");
-            mat.K_f = std::sqrt(mat.G_c * Ep);
-        } else if (s.has("K_f")) {
-            mat.K_f = s.number("K_f", std::nullopt, 0, inf, true, "Pa m^0.5");
-            mat.G_c = mat.K_f * mat.K_f / Ep;
-        }
-        mat.influence = s.choice<Influence>(
-            "influence", "inverse_length",
-            {{"inverse_length", Influence::InverseLength}, {"constant", Influence::Constant}});
-        // Default by measurement (docs/solver.md, "Partial volumes"): the deviatoric response to
-        // a uniaxial strain along a lattice axis, against the classical one at m = 3, is
-        // −0.5 % (linear rule), +2.4 % (exact) and 0 (isotropic) on the square lattice, and
-        // −8.8 %, +1.0 % (250 bonds) and 0 (122 bonds) on the simple cubic one. 3D takes the
-        // isotropic rule; 2D keeps LAMMPS' rule, the paper's, whose 0.5 % is below the scenes'
-        // other errors (the quick campaign with the isotropic rule: docs/solver.md).
-        mat.partial_volume =
-            s.choice<PartialVolume>("partial_volume", d.dimension == 3 ? "isotropic" : "lammps",
-                                    {{"lammps", PartialVolume::Lammps},
-                                     {"exact", PartialVolume::Exact},
-                                     {"isotropic", PartialVolume::Isotropic},
-                                     {"none", PartialVolume::None}});
-        // Exact partial volumes bond to every layer whose cell the ball cuts: |k| < m + ½.
-        if (mat.partial_volume == PartialVolume::Exact && d.dimension == 3 && d.periodic_z) {
-            const int reach = static_cast<int>(std::ceil(d.m + 0.5 - 1e-10)) - 1;
-            if (d.layers_z < 2 * reach + 1)
-                sd.fail("layers_z",
-                        fmt::format("a periodic slab with exact partial volumes needs at least "
-                                    "2·(ceil(δ/dx + ½) − 1) + 1 = {} layers, got {}",
-                                    2 * reach + 1, d.layers_z));
-        }
-        mat.position_aware =
-            s.choice<bool>("dilatation", "lps", {{"lps", false}, {"position_aware", true}});
-        mat.position_aware_deviatoric =
-            s.choice<bool>("deviatoric", "lps", {{"lps", false}, {"position_aware", true}});
-        if (mat.position_aware_deviatoric && !mat.position_aware)
-            s.fail("deviatoric", "deviatoric = \"position_aware\" needs dilatation = "
-                                 "\"position_aware\" (its e_d = e − θ|ξ|/d needs θ = tr ε)");
-        if (mat.position_aware_deviatoric && d.dimension == 3)
-            s.fail("deviatoric", "deviatoric = \"position_aware\" is 2D only: in 3D the six "
-                                 "components of H_i cannot match the fifteen of the deviatoric "
-                                 "fourth moment");
-        mat.linear_kinematics =
-            s.choice<bool>("kinematics", "nonlinear", {{"nonlinear", false}, {"linear", true}});
-        if (mat.linear_kinematics && mat.position_aware)
-            s.fail("kinematics", "kinematics = \"linear\" is implemented for the LPS dilatation "
-                                 "only (dilatation = \"lps\")");
-        mat.surface_correction =
-            s.choice<SurfaceCorrection>("surface_correction", "none",
-                                        {{"none", SurfaceCorrection::None},
-                                         {"bond_count", SurfaceCorrection::BondCount},
-                                         {"volume", SurfaceCorrection::Volume}});
-        s.finish();
+    Section s = top.table("material");
+    mat.E = s.number("E", std::nullopt, 0, inf, true, "Pa");
+    mat.nu = s.number("nu", std::nullopt, 0, 0.5, false);
+    if (mat.nu >= 0.5) s.fail("nu", "expected ν < 0.5 (ν = 0.5 is incompressible)");
+    mat.rho = s.number("rho", std::nullopt, 0, inf, true, "kg/m^3");
+    if (s.has("K_f") && s.has("G_c")) s.fail("G_c", "give either K_f or G_c, not both");
+    // plane-strain relation (physics.md §2)
+    const double Ep = mechanics::effective_modulus({mat.E, mat.nu, true});
+    if (s.has("G_c")) {
+        mat.G_c = s.number("G_c", std::nullopt, 0, inf, true, "J/m^2");
+        mat.K_f = std::sqrt(mat.G_c * Ep);
+    } else if (s.has("K_f")) {
+        mat.K_f = s.number("K_f", std::nullopt, 0, inf, true, "Pa m^0.5");
+        mat.G_c = mat.K_f * mat.K_f / Ep;
     }
+    mat.influence = s.choice<Influence>(
+        "influence", "inverse_length",
+        {{"inverse_length", Influence::InverseLength}, {"constant", Influence::Constant}});
+    // Default by measurement (docs/solver.md, "Partial volumes"): the deviatoric response to
+    // a uniaxial strain along a lattice axis, against the classical one at m = 3, is
+    // −0.5 % (linear rule), +2.4 % (exact) and 0 (isotropic) on the square lattice, and
+    // −8.8 %, +1.0 % (250 bonds) and 0 (122 bonds) on the simple cubic one. 3D takes the
+    // isotropic rule; 2D keeps LAMMPS' rule, the paper's, whose 0.5 % is below the scenes'
+    // other errors (the quick campaign with the isotropic rule: docs/solver.md).
+    mat.partial_volume =
+        s.choice<PartialVolume>("partial_volume", d.dimension == 3 ? "isotropic" : "lammps",
+                                {{"lammps", PartialVolume::Lammps},
+                                 {"exact", PartialVolume::Exact},
+                                 {"isotropic", PartialVolume::Isotropic},
+                                 {"none", PartialVolume::None}});
+    // Exact partial volumes bond to every layer whose cell the ball cuts: |k| < m + ½.
+    if (mat.partial_volume == PartialVolume::Exact && d.dimension == 3 && d.periodic_z) {
+        const int reach = static_cast<int>(std::ceil(d.m + 0.5 - 1e-10)) - 1;
+        if (d.layers_z < 2 * reach + 1)
+            sd.fail("layers_z",
+                    fmt::format("a periodic slab with exact partial volumes needs at least "
+                                "2·(ceil(δ/dx + ½) − 1) + 1 = {} layers, got {}",
+                                2 * reach + 1, d.layers_z));
+    }
+    mat.position_aware =
+        s.choice<bool>("dilatation", "lps", {{"lps", false}, {"position_aware", true}});
+    mat.position_aware_deviatoric =
+        s.choice<bool>("deviatoric", "lps", {{"lps", false}, {"position_aware", true}});
+    if (mat.position_aware_deviatoric && !mat.position_aware)
+        s.fail("deviatoric", "deviatoric = \"position_aware\" needs dilatation = "
+                             "\"position_aware\" (its e_d = e − θ|ξ|/d needs θ = tr ε)");
+    if (mat.position_aware_deviatoric && d.dimension == 3)
+        s.fail("deviatoric", "deviatoric = \"position_aware\" is 2D only: in 3D the six "
+                             "components of H_i cannot match the fifteen of the deviatoric "
+                             "fourth moment");
+    mat.linear_kinematics =
+        s.choice<bool>("kinematics", "nonlinear", {{"nonlinear", false}, {"linear", true}});
+    if (mat.linear_kinematics && mat.position_aware)
+        s.fail("kinematics", "kinematics = \"linear\" is implemented for the LPS dilatation "
+                             "only (dilatation = \"lps\")");
+    mat.surface_correction =
+        s.choice<SurfaceCorrection>("surface_correction", "none",
+                                    {{"none", SurfaceCorrection::None},
+                                     {"bond_count", SurfaceCorrection::BondCount},
+                                     {"volume", SurfaceCorrection::Volume}});
+    s.finish();
+}
 
-    std::vector<std::string> set_names;
+std::vector<std::string> set_names(const Scene& sc) {
+    std::vector<std::string> names;
+    for (const auto& s : sc.sets)
+        names.push_back(s.name);
+    return names;
+}
+
+/// Key `k` of section `s` names a set of the scene.
+void require_set(const Section& s, const std::string& k, const std::string& name, const Scene& sc) {
+    if (!sc.find_set(name))
+        s.fail(k, fmt::format("no set named '{}'{}", name, suggestion(name, set_names(sc))));
+}
+
+/// [[set]]: the named particle sets the loads, constraints and fracture exclusions act on.
+void read_sets(Section& top, Scene& sc) {
+    const Discretization& d = sc.discretization;
+    const std::size_t dim = static_cast<std::size_t>(d.dimension);
+    const Geometry& g = sc.geometry;
     top.each("set", [&](Section& s, std::size_t) {
         ParticleSet ps;
         ps.name = s.string("name", std::nullopt);
-        for (const auto& n : set_names)
+        for (const auto& n : set_names(sc))
             if (n == ps.name) s.fail("name", fmt::format("a set named '{}' exists already", n));
         ps.kind = s.choice<ParticleSet::Kind>("kind", std::nullopt,
                                               {{"box", ParticleSet::Kind::Box},
@@ -727,19 +741,17 @@ Scene read(const toml::table& root, const std::string& file,
             break;
         }
         }
-        set_names.push_back(ps.name);
         sc.sets.push_back(ps);
     });
+}
 
-    auto check_set = [&](Section& s, const std::string& k, const std::string& name) {
-        if (!sc.find_set(name))
-            s.fail(k, fmt::format("no set named '{}'{}", name, suggestion(name, set_names)));
-    };
-
+/// [[load]]: velocities, tractions, crack-face pressures and constraints on named sets.
+void read_loads(Section& top, Scene& sc) {
+    const Discretization& d = sc.discretization;
     top.each("load", [&](Section& s, std::size_t) {
         Load l;
         l.set = s.string("set", std::nullopt);
-        check_set(s, "set", l.set);
+        require_set(s, "set", l.set, sc);
         l.kind = s.choice<Load::Kind>("kind", std::nullopt,
                                       {{"velocity", Load::Kind::Velocity},
                                        {"traction", Load::Kind::Traction},
@@ -789,150 +801,158 @@ Scene read(const toml::table& root, const std::string& file,
         }
         sc.loads.push_back(l);
     });
+}
 
-    {
-        Section s = top.table("fracture");
-        Fracture& f = sc.fracture;
-        f.enabled = s.boolean("enabled", f.enabled);
-        f.rule = s.choice<StretchRule>("critical_stretch", "paper",
-                                       {{"paper", StretchRule::Paper},
-                                        {"bond_based_2d", StretchRule::BondBased2D},
-                                        {"osb_2d", StretchRule::OSB2D},
-                                        {"osb_3d", StretchRule::OSB3D},
-                                        {"given", StretchRule::Given}});
-        if (f.rule == StretchRule::Given)
-            f.s0 = s.number("s0", std::nullopt, 0, 1, true);
-        else if (f.enabled && !(mat.G_c > 0))
-            s.fail("critical_stretch", "a toughness rule needs material.K_f or material.G_c");
-        f.tip_weakening = s.number("tip_weakening", f.tip_weakening, 0, 1, true);
-        f.stretch_scale = s.number("stretch_scale", f.stretch_scale, 0, 100, true);
-        f.no_fail_sets = s.strings("no_fail", {});
-        for (const auto& n : f.no_fail_sets)
-            check_set(s, "no_fail", n);
-        s.finish();
-    }
+void read_fracture(Section& top, Scene& sc) {
+    const Material& mat = sc.material;
+    Section s = top.table("fracture");
+    Fracture& f = sc.fracture;
+    f.enabled = s.boolean("enabled", f.enabled);
+    f.rule = s.choice<StretchRule>("critical_stretch", "paper",
+                                   {{"paper", StretchRule::Paper},
+                                    {"bond_based_2d", StretchRule::BondBased2D},
+                                    {"osb_2d", StretchRule::OSB2D},
+                                    {"osb_3d", StretchRule::OSB3D},
+                                    {"given", StretchRule::Given}});
+    if (f.rule == StretchRule::Given)
+        f.s0 = s.number("s0", std::nullopt, 0, 1, true);
+    else if (f.enabled && !(mat.G_c > 0))
+        s.fail("critical_stretch", "a toughness rule needs material.K_f or material.G_c");
+    f.tip_weakening = s.number("tip_weakening", f.tip_weakening, 0, 1, true);
+    f.stretch_scale = s.number("stretch_scale", f.stretch_scale, 0, 100, true);
+    f.no_fail_sets = s.strings("no_fail", {});
+    for (const auto& n : f.no_fail_sets)
+        require_set(s, "no_fail", n, sc);
+    s.finish();
+}
 
+void read_solver(Section& top, Scene& sc) {
     Solver& so = sc.solver;
-    {
-        Section s = top.table("solver");
-        so.mode = s.choice<Solver::Mode>(
-            "mode", "dynamic",
-            {{"dynamic", Solver::Mode::Dynamic}, {"quasi_static", Solver::Mode::QuasiStatic}});
-        so.safety = s.number("safety", so.safety, 0, 2, true);
-        so.dt = s.optional_number("dt", 0, inf, true, "s");
-        // One scene can serve both modes (--set solver.mode=...): the other mode's keys are
-        // accepted and ignored.
-        const bool dynamic = so.mode == Solver::Mode::Dynamic;
-        if (dynamic && s.has("end_time") == s.has("steps"))
-            s.fail(s.has("steps") ? "steps" : "end_time",
-                   "a dynamic run needs exactly one of end_time (s) or steps");
-        if (s.has("end_time") || dynamic) {
-            if (s.has("end_time"))
-                so.end_time = s.number("end_time", std::nullopt, 0, inf, true, "s");
-            else
-                so.steps = s.integer("steps", std::nullopt, 1, 1000000000L);
-        } else if (s.has("steps")) {
+    Section s = top.table("solver");
+    so.mode = s.choice<Solver::Mode>(
+        "mode", "dynamic",
+        {{"dynamic", Solver::Mode::Dynamic}, {"quasi_static", Solver::Mode::QuasiStatic}});
+    so.safety = s.number("safety", so.safety, 0, 2, true);
+    so.dt = s.optional_number("dt", 0, inf, true, "s");
+    // One scene can serve both modes (--set solver.mode=...): the other mode's keys are
+    // accepted and ignored.
+    const bool dynamic = so.mode == Solver::Mode::Dynamic;
+    if (dynamic && s.has("end_time") == s.has("steps"))
+        s.fail(s.has("steps") ? "steps" : "end_time",
+               "a dynamic run needs exactly one of end_time (s) or steps");
+    if (s.has("end_time") || dynamic) {
+        if (s.has("end_time"))
+            so.end_time = s.number("end_time", std::nullopt, 0, inf, true, "s");
+        else
             so.steps = s.integer("steps", std::nullopt, 1, 1000000000L);
-        }
-        if (!dynamic) {
+    } else if (s.has("steps")) {
+        so.steps = s.integer("steps", std::nullopt, 1, 1000000000L);
+    }
+    if (!dynamic) {
+        so.load_increment = s.number("load_increment", std::nullopt, 0, inf, true);
+        so.load_steps = s.integer("load_steps", std::nullopt, 1, 1000000L);
+    } else {
+        if (s.has("load_increment"))
             so.load_increment = s.number("load_increment", std::nullopt, 0, inf, true);
+        if (s.has("load_steps"))
             so.load_steps = s.integer("load_steps", std::nullopt, 1, 1000000L);
-        } else {
-            if (s.has("load_increment"))
-                so.load_increment = s.number("load_increment", std::nullopt, 0, inf, true);
-            if (s.has("load_steps"))
-                so.load_steps = s.integer("load_steps", std::nullopt, 1, 1000000L);
-        }
-        so.stop_at_initiation = s.boolean("stop_at_initiation", so.stop_at_initiation);
-        so.fire_tolerance = s.number("fire_tolerance", so.fire_tolerance, 0, 1, true);
-        so.fire_max_iterations =
-            s.integer("fire_max_iterations", so.fire_max_iterations, 1, 100000000L);
-        s.finish();
     }
+    so.stop_at_initiation = s.boolean("stop_at_initiation", so.stop_at_initiation);
+    so.fire_tolerance = s.number("fire_tolerance", so.fire_tolerance, 0, 1, true);
+    so.fire_max_iterations =
+        s.integer("fire_max_iterations", so.fire_max_iterations, 1, 100000000L);
+    s.finish();
+}
 
-    {
-        Section s = top.table("jintegral");
-        JIntegral& j = sc.jintegral;
-        j.enabled = s.boolean("enabled", j.enabled);
-        if (j.enabled) {
-            // Below 2δ the contour's own particles have horizons that reach the tip, so J loses
-            // path independence; the contour-size study (verification/studies/contour_size.cpp) lowers the bound.
-            j.min_side_over_delta = s.number("min_side_over_delta", j.min_side_over_delta, 1.0, 1e3);
-            j.contours = s.numbers("contours", std::vector<double>{5 * d.delta}, 1, 32);
-            for (double c : j.contours) {
-                if (c < j.min_side_over_delta * d.delta * (1 - 1e-12))
-                    s.fail("contours",
-                           fmt::format("contour side {} m is smaller than {}δ = {} m", c,
-                                       j.min_side_over_delta, j.min_side_over_delta * d.delta));
-                if (c >= std::min(g.size[0], g.size[1])) // in plane: a 3D slab may be thin in z
-                    s.fail(
-                        "contours",
-                        fmt::format("contour side {} m does not fit in the body (smallest in-plane "
-                                    "side {} m)",
-                                    c, std::min(g.size[0], g.size[1])));
-            }
-            j.interval = s.integer("interval", j.interval, 1, 1000000000L);
-            j.damage_threshold = s.number("damage_threshold", j.damage_threshold, 0, 1, true);
-            const auto rp =
-                s.numbers("reference_point", std::vector<double>{g.origin[0], g.origin[1]}, 2, 2);
-            j.reference_point = {rp[0], rp[1]};
-            j.skin_correction = s.boolean("skin_correction", j.skin_correction);
-            j.align_with_crack = s.boolean("align_with_crack", j.align_with_crack);
-            std::string def = g.notches.empty() ? std::string{} : g.notches.front().name;
-            j.notch = s.string("notch", def);
-            if (!sc.find_notch(j.notch))
-                s.fail("notch", fmt::format("no notch named '{}'", j.notch));
+void read_jintegral(Section& top, Scene& sc) {
+    const Discretization& d = sc.discretization;
+    const Geometry& g = sc.geometry;
+    Section s = top.table("jintegral");
+    JIntegral& j = sc.jintegral;
+    j.enabled = s.boolean("enabled", j.enabled);
+    if (j.enabled) {
+        // Below 2δ the contour's own particles have horizons that reach the tip, so J loses
+        // path independence; the contour-size study (verification/studies/contour_size.cpp) lowers the bound.
+        j.min_side_over_delta = s.number("min_side_over_delta", j.min_side_over_delta, 1.0, 1e3);
+        j.contours = s.numbers("contours", std::vector<double>{5 * d.delta}, 1, 32);
+        for (double c : j.contours) {
+            if (c < j.min_side_over_delta * d.delta * (1 - 1e-12))
+                s.fail("contours",
+                       fmt::format("contour side {} m is smaller than {}δ = {} m", c,
+                                   j.min_side_over_delta, j.min_side_over_delta * d.delta));
+            if (c >= std::min(g.size[0], g.size[1])) // in plane: a 3D slab may be thin in z
+                s.fail(
+                    "contours",
+                    fmt::format("contour side {} m does not fit in the body (smallest in-plane "
+                                "side {} m)",
+                                c, std::min(g.size[0], g.size[1])));
         }
-        s.finish();
+        j.interval = s.integer("interval", j.interval, 1, 1000000000L);
+        j.damage_threshold = s.number("damage_threshold", j.damage_threshold, 0, 1, true);
+        const auto rp =
+            s.numbers("reference_point", std::vector<double>{g.origin[0], g.origin[1]}, 2, 2);
+        j.reference_point = {rp[0], rp[1]};
+        j.skin_correction = s.boolean("skin_correction", j.skin_correction);
+        j.align_with_crack = s.boolean("align_with_crack", j.align_with_crack);
+        std::string def = g.notches.empty() ? std::string{} : g.notches.front().name;
+        j.notch = s.string("notch", def);
+        if (!sc.find_notch(j.notch))
+            s.fail("notch", fmt::format("no notch named '{}'", j.notch));
     }
+    s.finish();
+}
 
-    {
-        Section s = top.table("absorbing");
-        Absorbing& a = sc.absorbing;
-        a.enabled = s.boolean("enabled", a.enabled);
-        if (a.enabled) {
-            if (so.mode != Solver::Mode::Dynamic)
-                s.fail("enabled", "absorbing layers damp velocities: dynamic runs only");
-            a.faces = s.strings("faces", a.faces);
-            const std::vector<std::string> known = {"-x", "+x", "-y", "+y"};
-            if (a.faces.empty()) s.fail("faces", "expected at least one face");
-            double smallest = inf; // the band may fill at most half the body across its face
-            for (const auto& f : a.faces) {
-                if (std::find(known.begin(), known.end(), f) == known.end())
-                    s.fail("faces", fmt::format("unknown face '{}'{}; known: {}", f,
-                                                suggestion(f, known), join(known)));
-                smallest = std::min(smallest, g.size[f[1] == 'x' ? 0 : 1]);
-            }
-            a.thickness = s.number("thickness", std::nullopt, 0, 0.5 * smallest, true, "m");
-            if (a.thickness < 2 * d.delta)
-                s.fail("thickness", fmt::format("expected at least 2δ = {} m (a thinner band "
-                                                "reflects like a step), got {} m",
-                                                2 * d.delta, a.thickness));
-            a.reflection = s.number("reflection", a.reflection, 0, 1, true);
-            if (a.reflection >= 1) s.fail("reflection", "expected a value below 1");
-        }
-        s.finish();
-    }
-
-    {
-        Section s = top.table("output");
-        Output& o = sc.output;
-        o.field_interval = s.integer("field_interval", o.field_interval, 0, 1000000000L);
-        o.history_interval = s.integer("history_interval", o.history_interval, 1, 1000000000L);
-        o.checkpoint_interval =
-            s.integer("checkpoint_interval", o.checkpoint_interval, 0, 1000000000L);
-        const std::vector<std::string> known = {"displacement", "velocity",  "damage",
-                                                "stress",       "von_mises", "pressure",
-                                                "hoop_stress",  "bond_ratio"};
-        o.fields = s.strings("fields", known);
-        for (const auto& f : o.fields)
+void read_absorbing(Section& top, Scene& sc) {
+    const Discretization& d = sc.discretization;
+    const Geometry& g = sc.geometry;
+    const Solver& so = sc.solver;
+    Section s = top.table("absorbing");
+    Absorbing& a = sc.absorbing;
+    a.enabled = s.boolean("enabled", a.enabled);
+    if (a.enabled) {
+        if (so.mode != Solver::Mode::Dynamic)
+            s.fail("enabled", "absorbing layers damp velocities: dynamic runs only");
+        a.faces = s.strings("faces", a.faces);
+        const std::vector<std::string> known = {"-x", "+x", "-y", "+y"};
+        if (a.faces.empty()) s.fail("faces", "expected at least one face");
+        double smallest = inf; // the band may fill at most half the body across its face
+        for (const auto& f : a.faces) {
             if (std::find(known.begin(), known.end(), f) == known.end())
-                s.fail("fields", fmt::format("unknown field '{}'{}; known: {}", f,
-                                             suggestion(f, known), join(known)));
-        s.finish();
+                s.fail("faces", fmt::format("unknown face '{}'{}; known: {}", f,
+                                            suggestion(f, known), join(known)));
+            smallest = std::min(smallest, g.size[f[1] == 'x' ? 0 : 1]);
+        }
+        a.thickness = s.number("thickness", std::nullopt, 0, 0.5 * smallest, true, "m");
+        if (a.thickness < 2 * d.delta)
+            s.fail("thickness", fmt::format("expected at least 2δ = {} m (a thinner band "
+                                            "reflects like a step), got {} m",
+                                            2 * d.delta, a.thickness));
+        a.reflection = s.number("reflection", a.reflection, 0, 1, true);
+        if (a.reflection >= 1) s.fail("reflection", "expected a value below 1");
     }
+    s.finish();
+}
 
-    // Pass-through tables owned by other programs (the deal.II references, the campaign).
+void read_output(Section& top, Scene& sc) {
+    Section s = top.table("output");
+    Output& o = sc.output;
+    o.field_interval = s.integer("field_interval", o.field_interval, 0, 1000000000L);
+    o.history_interval = s.integer("history_interval", o.history_interval, 1, 1000000000L);
+    o.checkpoint_interval =
+        s.integer("checkpoint_interval", o.checkpoint_interval, 0, 1000000000L);
+    const std::vector<std::string> known = {"displacement", "velocity",  "damage",
+                                            "stress",       "von_mises", "pressure",
+                                            "hoop_stress",  "bond_ratio"};
+    o.fields = s.strings("fields", known);
+    for (const auto& f : o.fields)
+        if (std::find(known.begin(), known.end(), f) == known.end())
+            s.fail("fields", fmt::format("unknown field '{}'{}; known: {}", f,
+                                         suggestion(f, known), join(known)));
+    s.finish();
+}
+
+/// Tables owned by other programs (the deal.II references, the campaign), kept verbatim.
+void read_pass_through(Section& top, const toml::table& root, toml::table& resolved, Scene& sc) {
     for (const char* owned : {"fem", "verification"}) {
         if (const toml::node* n = root.get(owned)) {
             top.table(owned); // marks the key as known
@@ -942,9 +962,11 @@ Scene read(const toml::table& root, const std::string& file,
             resolved.insert_or_assign(owned, *n);
         }
     }
-    top.finish();
+}
 
-    // An override must name a key that the reader knows (read or defaulted) or a pass-through.
+/// Every --set override must name a key the readers know (read or defaulted) or a pass-through.
+void check_overrides(const Context& ctx, const std::vector<Override>& overrides) {
+    const std::string& file = ctx.file;
     for (const auto& o : overrides) {
         const std::string first = o.key.substr(0, o.key.find_first_of(".["));
         if (first == "fem" || first == "verification") continue;
@@ -956,6 +978,35 @@ Scene read(const toml::table& root, const std::string& file,
                                          suggestion(o.key, known)));
         }
     }
+}
+
+Scene read(const toml::table& root, const std::string& file,
+           const std::vector<Override>& overrides) {
+    Context ctx{file, {}, {}};
+    for (const auto& o : overrides)
+        ctx.overrides[o.key] = "--set " + o.key + "=" + o.value;
+    toml::table resolved;
+    Section top(ctx, &root, resolved, "");
+    Scene sc;
+    sc.file = file;
+
+    read_info(top, sc);
+    Section sd = top.table("discretization");
+    sc.discretization.dimension = static_cast<int>(sd.integer("dimension", 2, 2, 3));
+    read_geometry(top, sc);
+    read_lattice(sd, sc);
+    sd.finish();
+    read_material(top, sd, sc);
+    read_sets(top, sc);
+    read_loads(top, sc);
+    read_fracture(top, sc);
+    read_solver(top, sc);
+    read_jintegral(top, sc);
+    read_absorbing(top, sc);
+    read_output(top, sc);
+    read_pass_through(top, root, resolved, sc);
+    top.finish();
+    check_overrides(ctx, overrides);
 
     std::ostringstream os;
     os << resolved;
