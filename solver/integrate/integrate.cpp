@@ -406,4 +406,27 @@ PredictorResult linear_predictor(Model& m, const LoadSet& loads, double toleranc
     return out;
 }
 
+FireSettings fire_settings(const Solver& solver, double dt) {
+    FireSettings fs;
+    fs.dt = dt;
+    fs.tolerance = solver.fire_tolerance;
+    fs.max_iterations = solver.fire_max_iterations;
+    return fs;
+}
+
+LoadStepResult solve_load_step(Model& m, const LoadSet& loads, const LoadStep& step,
+                               const FireSettings& fs) {
+    LoadStepResult r;
+    if (step.previous > 0) {
+        for (auto& c : m.u)
+            for (double& x : c)
+                x *= step.factor / step.previous;
+    }
+    loads.body_force(m, 0.0, step.factor);
+    if (step.previous == 0 && step.linear_start)
+        r.predictor_iterations = linear_predictor(m, loads, 1e-6).iterations;
+    r.fire = fire_minimize(m, loads, fs);
+    return r;
+}
+
 } // namespace perisif

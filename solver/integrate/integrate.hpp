@@ -111,4 +111,22 @@ struct PredictorResult {
 PredictorResult linear_predictor(Model& m, const LoadSet& loads, double tolerance = 1e-6,
                                  int max_iterations = 5000);
 
+/// FIRE's settings of a scene: its tolerance and iteration limit, at the step `dt`.
+FireSettings fire_settings(const Solver& solver, double dt);
+
+/// One quasi-static load step, from the equilibrium at load factor `previous` to `factor`.
+struct LoadStep {
+    double previous = 0, factor = 0;
+    bool linear_start = true; ///< from rest (previous = 0): start FIRE from the linear predictor
+};
+struct LoadStepResult {
+    FireResult fire;
+    int predictor_iterations = 0;
+};
+/// The predictor scales the last equilibrium to the new load (exact while the response is
+/// linear) or, from rest, solves the linear problem; FIRE then corrects the nonlinear part
+/// (large rotations, bond breaking). The one quasi-static step of every run and case.
+LoadStepResult solve_load_step(Model& m, const LoadSet& loads, const LoadStep& step,
+                               const FireSettings& fs);
+
 } // namespace perisif

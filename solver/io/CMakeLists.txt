@@ -12,6 +12,7 @@ target_include_directories(perisif_io_json PUBLIC ${CMAKE_SOURCE_DIR}/solver)
 target_link_libraries(perisif_io_json PUBLIC nlohmann_json::nlohmann_json fmt::fmt)
 
 add_library(perisif_io STATIC
+  checkpoint.cpp
   h5_file.cpp
   history.cpp
   particle_frames.cpp

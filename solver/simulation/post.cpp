@@ -297,19 +297,7 @@ RunSummary post_process(const PostOptions& opt) {
         }
     }
     r["source"] = src;
-    const double bonds = double(model.bond_count());
-    r["model"] = {{"dimension", model.dim()},
-                  {"nx", model.lat.nx},
-                  {"ny", model.lat.ny},
-                  {"nz", model.lat.nz},
-                  {"dx", model.lat.dx},
-                  {"delta", scene.discretization.delta},
-                  {"m", scene.discretization.m},
-                  {"particles", model.size()},
-                  {"offsets", model.stencil.offsets.size()},
-                  {"bonds_initial", bonds + double(model.bonds_broken)},
-                  {"bonds", bonds},
-                  {"body_size", {model.lat.nx * model.lat.dx, model.lat.ny * model.lat.dx}}};
+    r["model"] = model_json(model, scene);
     r["steps"] = last_step;
     r["time"] = model.time;
     r["wall_time_s"] = wall;

@@ -14,6 +14,7 @@
 #include "fracture/fracture.hpp"
 #include "integrate/integrate.hpp"
 #include "io/atomic_file.hpp"
+#include "io/checkpoint.hpp"
 #include "io/h5_file.hpp"
 #include "io/history.hpp"
 #include "io/json_result.hpp"
@@ -57,446 +58,393 @@ private:
     Clock::time_point start_ = Clock::now(), last_ = Clock::time_point{};
 };
 
-/// Everything a run needs to continue bit for bit (the model's derived fields — forces,
-/// dilatation — are recomputed from u and the bond states, deterministically).
-struct Checkpoint {
-    long steps_done = 0, step = 0, bonds_broken = 0;
-    double time = 0, work = 0, absorbed = 0, initial_energy = 0, dt = 0, dt_limit = 0;
-    VecField u, v;
-    std::vector<uint8_t> bond;
-    std::vector<double> jstate;
-    std::vector<io::PvdEntry> frames;
-    std::string load_steps_json = "[]";
-};
-
-void write_checkpoint(const std::filesystem::path& path, const Checkpoint& c,
-                      const io::History& h) {
-    io::H5Writer w(path);
-    for (int d = 0; d < 3; ++d) {
-        w.write_dataset(fmt::format("state/u{}", d), c.u[d]);
-        w.write_dataset(fmt::format("state/v{}", d), c.v[d]);
-    }
-    w.write_dataset("state/bond", c.bond);
-    w.write_dataset("state/jintegral", c.jstate);
-    std::vector<double> ft;
-    std::vector<std::string> fn;
-    for (const auto& e : c.frames)
-        ft.push_back(e.time), fn.push_back(e.file);
-    w.write_dataset("frames/time", ft);
-    w.write_attribute("frames/time", "files", fn);
-    std::vector<std::string> names;
-    for (std::size_t k = 0; k < h.columns().size(); ++k) {
-        w.write_dataset(fmt::format("history/c{}", k), h.columns()[k].values);
-        names.push_back(h.columns()[k].name);
-    }
-    w.write_attribute("history", "columns", names);
-    w.write_attribute("/", "steps_done", std::int64_t{c.steps_done});
-    w.write_attribute("/", "step", std::int64_t{c.step});
-    w.write_attribute("/", "bonds_broken", std::int64_t{c.bonds_broken});
-    w.write_attribute("/", "time", c.time);
-    w.write_attribute("/", "external_work", c.work);
-    w.write_attribute("/", "absorbed_energy", c.absorbed);
-    w.write_attribute("/", "initial_energy", c.initial_energy);
-    w.write_attribute("/", "dt", c.dt);
-    w.write_attribute("/", "dt_limit", c.dt_limit);
-    w.write_attribute("/", "load_steps", c.load_steps_json);
-    w.commit();
-}
-
-Checkpoint read_checkpoint(const std::filesystem::path& path, io::History& h) {
-    io::H5Reader r(path);
-    Checkpoint c;
-    for (int d = 0; d < 3; ++d) {
-        c.u[d] = r.read_dataset<double>(fmt::format("state/u{}", d));
-        c.v[d] = r.read_dataset<double>(fmt::format("state/v{}", d));
-    }
-    c.bond = r.read_dataset<uint8_t>("state/bond");
-    c.jstate = r.read_dataset<double>("state/jintegral");
-    const auto ft = r.read_dataset<double>("frames/time");
-    const auto fn = r.read_strings_attribute("frames/time", "files");
-    for (std::size_t i = 0; i < ft.size(); ++i)
-        c.frames.push_back({ft[i], fn[i]});
-    const auto names = r.read_strings_attribute("history", "columns");
-    std::vector<std::vector<double>> cols;
-    for (std::size_t k = 0; k < names.size(); ++k)
-        cols.push_back(r.read_dataset<double>(fmt::format("history/c{}", k)));
-    for (std::size_t row = 0; !cols.empty() && row < cols[0].size(); ++row) {
-        for (std::size_t k = 0; k < names.size(); ++k)
-            h.set(names[k], cols[k][row]);
-        h.end_row();
-    }
-    c.steps_done = r.read_int_attribute("/", "steps_done");
-    c.step = r.read_int_attribute("/", "step");
-    c.bonds_broken = r.read_int_attribute("/", "bonds_broken");
-    c.time = r.read_double_attribute("/", "time");
-    c.work = r.read_double_attribute("/", "external_work");
-    // Checkpoints written before absorbing layers existed carry no absorbed energy.
-    c.absorbed = r.has_attribute("/", "absorbed_energy")
-                     ? r.read_double_attribute("/", "absorbed_energy")
-                     : 0.0;
-    c.initial_energy = r.read_double_attribute("/", "initial_energy");
-    c.dt = r.read_double_attribute("/", "dt");
-    c.dt_limit = r.read_double_attribute("/", "dt_limit");
-    c.load_steps_json = r.read_string_attribute("/", "load_steps");
-    return c;
-}
-
 std::atomic<int> g_signal{0};
 extern "C" void on_signal(int sig) {
     g_signal = sig;
 }
 
-} // namespace
 
-RunSummary run_scene(const RunOptions& opt) {
-    const auto t_start = Clock::now();
-    const bool restarting = !opt.restart.empty();
-    if (restarting) {
-        if (!std::filesystem::exists(opt.restart / "checkpoint.h5"))
-            throw SceneError(
-                (opt.restart / "checkpoint.h5").string(), 0, "--restart",
-                "no checkpoint in this run directory (set output.checkpoint_interval, or interrupt "
-                "the run with SIGINT/SIGTERM, to write one)");
-        if (io::inspect_run_dir(opt.restart) == io::RunDirState::succeeded)
-            throw SceneError(opt.restart.string(), 0, "--restart",
-                             "this run completed; there is nothing to continue");
-    }
-    Scene scene = restarting ? load_scene(opt.restart / "scene.resolved.toml")
-                             : load_scene(opt.scene_file, opt.overrides);
-    const std::filesystem::path out = restarting ? opt.restart
-                                      : opt.out_dir.empty()
-                                          ? std::filesystem::path("runs") / scene.info.name
-                                          : opt.out_dir;
-    // Refuses an unwritable or completed DIR before any work (a restart replaces its own
-    // interrupted directory, only once the continued run is complete).
-    io::RunDirectory dir(out, opt.force || restarting);
-    if (opt.threads > 0) omp_set_num_threads(opt.threads);
-    const int threads = omp_get_max_threads();
-    Progress progress(opt.quiet);
-
-    Model model = build_model(scene);
-    LoadSet loads = bind_loads(model, scene);
-    const bool quasi_static = scene.solver.mode == Solver::Mode::QuasiStatic;
-    if (quasi_static && loads.has_velocity)
-        throw SceneError(scene.file, 0, "load",
-                         "a prescribed velocity has no meaning in a quasi-static run; "
-                         "use traction, pressure, fixed or symmetry loads");
-
-    StableStep limit = stable_time_step(model, loads);
-    double dt = scene.solver.safety * limit.dt_limit;
-    if (scene.solver.dt) {
-        dt = *scene.solver.dt;
-        if (dt > limit.dt_limit * scene.solver.safety)
-            throw SceneError(
-                scene.file, 0, "solver.dt",
-                fmt::format("Δt = {:.4g} s exceeds safety × the stable limit = {} × {:.4g} s "
-                            "(largest eigenvalue {:.4g} 1/s², {} Lanczos iterations); the run "
-                            "would blow up",
-                            dt, scene.solver.safety, limit.dt_limit, limit.lambda_max,
-                            limit.iterations));
-    }
-    progress.line(
-        fmt::format("perisif: {} — {}D, {}×{}×{} lattice, {} particles, {} offsets, {} bonds; "
-                    "stable Δt limit {:.4g} s ({} Lanczos iterations), Δt = {:.4g} s; {} threads",
-                    scene.info.name, model.dim(), model.lat.nx, model.lat.ny, model.lat.nz,
-                    model.size(), model.stencil.offsets.size(), model.bond_count(), limit.dt_limit,
-                    limit.iterations, dt, threads));
-    if (model.pa_deviatoric && model.pa_deviatoric_fallbacks > 0)
-        progress.line(fmt::format("perisif: position-aware deviatoric part: {} families keep h = 1 "
-                                  "(a singular fit, or fitted bond weights not all positive)",
-                                  model.pa_deviatoric_fallbacks));
-
-    io::write_file_atomic(dir.file("scene.resolved.toml"), scene.resolved_toml);
-    HistoryRecorder rec(scene);
-    FieldWriter fields{dir, {}};
-    std::optional<jint::Evaluator> jeval;
-    if (scene.jintegral.enabled) jeval.emplace(model, scene);
-    std::array<double, 2> tip{scene.geometry.origin[0], scene.geometry.origin[1]};
-    if (const Notch* n = scene.find_notch(scene.jintegral.notch)) tip = n->end;
-
-    // A restart takes the state, Δt, history, tip history and field frames of the checkpoint.
-    std::optional<Checkpoint> resumed;
-    if (restarting) {
-        resumed = read_checkpoint(opt.restart / "checkpoint.h5", rec.h);
-        model.u = resumed->u;
-        model.v = resumed->v;
-        model.bond = resumed->bond;
-        model.time = resumed->time;
-        model.step = resumed->step;
-        model.bonds_broken = resumed->bonds_broken;
-        dt = resumed->dt;
-        limit.dt_limit = resumed->dt_limit;
-        if (jeval) jeval->restore_state(resumed->jstate);
-        std::filesystem::create_directories(dir.file("fields"));
-        for (const auto& e : resumed->frames)
-            std::filesystem::copy_file(opt.restart / e.file, dir.file(e.file),
-                                       std::filesystem::copy_options::overwrite_existing);
-        fields.entries = resumed->frames;
-        progress.line(fmt::format("perisif: restarting {} from step {} (t = {:.6g} s)",
-                                  scene.info.name, resumed->steps_done, resumed->time));
+/// One run of a scene in deal.II's run() skeleton: setup (scene, run directory, model, loads,
+/// Δt, the state of a restart), solve (the dynamic time loop or the quasi-static load loop),
+/// record (one history row: energies, the energy bound, J), write (final state, history,
+/// result.json, the run directory committed or failed).
+class Simulation {
+public:
+    explicit Simulation(const RunOptions& opt) : opt_(opt) {}
+    RunSummary run() {
+        setup();
+        auto prev_int = std::signal(SIGINT, on_signal);
+        auto prev_term = std::signal(SIGTERM, on_signal);
+        g_signal = 0;
+        if (quasi_static_)
+            solve_quasi_static();
+        else
+            solve_dynamic();
+        std::signal(SIGINT, prev_int);
+        std::signal(SIGTERM, prev_term);
+        return write();
     }
 
-    auto prev_int = std::signal(SIGINT, on_signal);
-    auto prev_term = std::signal(SIGTERM, on_signal);
-    g_signal = 0;
-
-    std::string failure;
-    long steps_done = resumed ? resumed->steps_done : 0;
-    const long first_step = steps_done + 1;
-    double load_factor = 0;
-    const Damping damping = absorbing_layers(model, scene.absorbing);
-    const std::size_t damped_particles = damping.particles.size();
-    const double damping_max =
-        damping.rate.empty() ? 0.0 : *std::max_element(damping.rate.begin(), damping.rate.end());
-    Verlet verlet(model, loads, dt, damping);
-    if (resumed) verlet.set_external_work(resumed->work), verlet.set_absorbed(resumed->absorbed);
-    long total_steps = 0;
-    const auto t_loop = Clock::now();
-    auto evaluate_j = [&]() {
-        if (!jeval) return;
-        const jint::Evaluation e = jeval->evaluate(model, model.time);
-        rec.record_j(e);
-        if (e.tip.found) tip = e.tip.position;
-    };
+private:
     // The energy bound of a dynamic run: from step 20 on, kinetic + strain energy may exceed the
     // external work (plus the initial energy) by at most 25 %. Verlet's energy error for a step
     // load is a few per cent (measured 2 % on elastic_block), larger only in the first steps of a
     // ramp (15 % at step 2 of pressurized_crack); a blow-up grows by orders of magnitude within a
     // few steps, so the margin costs nothing in detection.
-    constexpr double kEnergyBound = 0.25;
-    constexpr long kEnergyCheckFrom = 20;
-    double initial_energy = resumed ? resumed->initial_energy : 0;
+    static constexpr double kEnergyBound = 0.25;
+    static constexpr long kEnergyCheckFrom = 20;
+
+    void setup();
+    void solve_dynamic();
+    void solve_quasi_static();
+    void record(double factor, const FireResult* fr);
+    void evaluate_j();
+    void checkpoint();
+    bool interrupted(long s) const {
+        return g_signal != 0 || (opt_.stop_after_step > 0 && s >= opt_.stop_after_step);
+    }
+    /// Field frames at the field interval and at the last step.
+    bool field_frame_due(long s) const {
+        return (scene_.output.field_interval > 0 && s % scene_.output.field_interval == 0) ||
+               s == total_steps_;
+    }
+    bool checkpoint_due(long s) const {
+        return scene_.output.checkpoint_interval > 0 &&
+               s % scene_.output.checkpoint_interval == 0 && s < total_steps_;
+    }
+    RunSummary write();
+
+    const RunOptions& opt_;
+    const Clock::time_point t_start_ = Clock::now();
+    Clock::time_point t_loop_;
+    bool restarting_ = false, quasi_static_ = false;
+    Scene scene_;
+    std::filesystem::path out_;
+    std::optional<io::RunDirectory> dir_;
+    int threads_ = 0;
+    Progress progress_{opt_.quiet};
+
+    Model model_;
+    std::optional<LoadSet> loads_;
+    StableStep limit_;
+    double dt_ = 0;
+    std::optional<HistoryRecorder> rec_;
+    std::optional<FieldWriter> fields_;
+    std::optional<jint::Evaluator> jeval_;
+    std::array<double, 2> tip_{};
+    std::optional<io::Checkpoint> resumed_;
+    std::size_t damped_particles_ = 0;
+    double damping_max_ = 0;
+    std::optional<Verlet> verlet_;
+
+    // The loop's state.
+    std::string failure_, energy_failure_;
+    long steps_done_ = 0, first_step_ = 1, total_steps_ = 0;
+    double load_factor_ = 0, initial_energy_ = 0;
     struct Snapshot {
         VecField u, v;
         double time = 0;
         long step = 0;
-    } good;
-    std::string energy_failure;
-    auto record = [&](double factor, const FireResult* fr) {
-        const Energies en{lps::total_kinetic_energy(model), lps::total_strain_energy(model),
-                          verlet.external_work(), verlet.absorbed()};
-        if (!quasi_static) {
-            if (model.step == 0) initial_energy = en.kinetic + en.strain;
-            const double allowed =
-                (1 + kEnergyBound) * std::max(en.external_work, 0.0) + initial_energy;
-            if (model.step >= kEnergyCheckFrom &&
-                en.kinetic + en.strain > allowed * (1 + 1e-12) + 1e-300) {
-                energy_failure =
-                    fmt::format("energy bound exceeded at step {} (t = {:.6g} s): kinetic + strain "
-                                "= {:.6g} J > (1 + {}) × "
-                                "external work {:.6g} J + initial {:.6g} J — the solution is "
-                                "diverging (Δt = {:.4g} s, computed "
-                                "limit {:.4g} s)",
-                                model.step, model.time, en.kinetic + en.strain, kEnergyBound,
-                                en.external_work, initial_energy, dt, limit.dt_limit);
-                return;
-            }
-            good = {model.u, model.v, model.time, model.step};
-        }
-        rec.record_state(model, factor, en);
-        if (fr) {
-            rec.h.set("fire/iterations", double(fr->iterations));
-            rec.h.set("fire/residual", fr->residual);
-            rec.h.set("fire/converged", fr->converged);
-        }
-        evaluate_j();
-        rec.h.end_row();
-    };
-    nlohmann::json qs =
-        resumed ? nlohmann::json::parse(resumed->load_steps_json) : nlohmann::json::array();
-    auto checkpoint = [&]() {
-        Checkpoint c;
-        c.steps_done = steps_done;
-        c.step = model.step;
-        c.bonds_broken = model.bonds_broken;
-        c.time = model.time;
-        c.work = verlet.external_work();
-        c.absorbed = verlet.absorbed();
-        c.initial_energy = initial_energy;
-        c.dt = dt;
-        c.dt_limit = limit.dt_limit;
-        c.u = model.u;
-        c.v = model.v;
-        c.bond = model.bond;
-        if (jeval) c.jstate = jeval->save_state();
-        c.frames = fields.entries;
-        c.load_steps_json = qs.dump();
-        write_checkpoint(dir.file("checkpoint.h5"), c, rec.h);
-    };
-    auto interrupted = [&](long s) {
-        return g_signal != 0 || (opt.stop_after_step > 0 && s >= opt.stop_after_step);
-    };
+    } good_; ///< the last state that passed the energy bound
+    nlohmann::json qs_ = nlohmann::json::array(); ///< the quasi-static load steps
+};
 
-    if (!quasi_static) {
-        total_steps = scene.solver.steps > 0 ? scene.solver.steps
-                                             : long(std::ceil(scene.solver.end_time / dt - 1e-9));
-        verlet.initialize();
-        if (!resumed) {
-            record(1.0, nullptr);
-            fields.write(model, scene, tip);
+void Simulation::setup() {
+    restarting_ = !opt_.restart.empty();
+    if (restarting_) {
+        if (!std::filesystem::exists(opt_.restart / "checkpoint.h5"))
+            throw SceneError(
+                (opt_.restart / "checkpoint.h5").string(), 0, "--restart",
+                "no checkpoint in this run directory (set output.checkpoint_interval, or interrupt "
+                "the run with SIGINT/SIGTERM, to write one)");
+        if (io::inspect_run_dir(opt_.restart) == io::RunDirState::succeeded)
+            throw SceneError(opt_.restart.string(), 0, "--restart",
+                             "this run completed; there is nothing to continue");
+    }
+    scene_ = restarting_ ? load_scene(opt_.restart / "scene.resolved.toml")
+                         : load_scene(opt_.scene_file, opt_.overrides);
+    out_ = restarting_           ? opt_.restart
+           : opt_.out_dir.empty() ? std::filesystem::path("runs") / scene_.info.name
+                                  : opt_.out_dir;
+    // Refuses an unwritable or completed DIR before any work (a restart replaces its own
+    // interrupted directory, only once the continued run is complete).
+    dir_.emplace(out_, opt_.force || restarting_);
+    if (opt_.threads > 0) omp_set_num_threads(opt_.threads);
+    threads_ = omp_get_max_threads();
+
+    model_ = build_model(scene_);
+    loads_.emplace(bind_loads(model_, scene_));
+    quasi_static_ = scene_.solver.mode == Solver::Mode::QuasiStatic;
+    if (quasi_static_ && loads_->has_velocity)
+        throw SceneError(scene_.file, 0, "load",
+                         "a prescribed velocity has no meaning in a quasi-static run; "
+                         "use traction, pressure, fixed or symmetry loads");
+
+    limit_ = stable_time_step(model_, *loads_);
+    dt_ = scene_.solver.safety * limit_.dt_limit;
+    if (scene_.solver.dt) {
+        dt_ = *scene_.solver.dt;
+        if (dt_ > limit_.dt_limit * scene_.solver.safety)
+            throw SceneError(
+                scene_.file, 0, "solver.dt",
+                fmt::format("Δt = {:.4g} s exceeds safety × the stable limit = {} × {:.4g} s "
+                            "(largest eigenvalue {:.4g} 1/s², {} Lanczos iterations); the run "
+                            "would blow up",
+                            dt_, scene_.solver.safety, limit_.dt_limit, limit_.lambda_max,
+                            limit_.iterations));
+    }
+    progress_.line(
+        fmt::format("perisif: {} — {}D, {}×{}×{} lattice, {} particles, {} offsets, {} bonds; "
+                    "stable Δt limit {:.4g} s ({} Lanczos iterations), Δt = {:.4g} s; {} threads",
+                    scene_.info.name, model_.dim(), model_.lat.nx, model_.lat.ny, model_.lat.nz,
+                    model_.size(), model_.stencil.offsets.size(), model_.bond_count(),
+                    limit_.dt_limit, limit_.iterations, dt_, threads_));
+    if (model_.pa_deviatoric && model_.pa_deviatoric_fallbacks > 0)
+        progress_.line(fmt::format("perisif: position-aware deviatoric part: {} families keep h = "
+                                   "1 (a singular fit, or fitted bond weights not all positive)",
+                                   model_.pa_deviatoric_fallbacks));
+
+    io::write_file_atomic(dir_->file("scene.resolved.toml"), scene_.resolved_toml);
+    rec_.emplace(scene_);
+    fields_.emplace(FieldWriter{*dir_, {}});
+    if (scene_.jintegral.enabled) jeval_.emplace(model_, scene_);
+    tip_ = {scene_.geometry.origin[0], scene_.geometry.origin[1]};
+    if (const Notch* n = scene_.find_notch(scene_.jintegral.notch)) tip_ = n->end;
+
+    // A restart takes the state, Δt, history, tip history and field frames of the checkpoint.
+    if (restarting_) {
+        resumed_ = io::read_checkpoint(opt_.restart / "checkpoint.h5", rec_->h);
+        model_.u = resumed_->u;
+        model_.v = resumed_->v;
+        model_.bond = resumed_->bond;
+        model_.time = resumed_->time;
+        model_.step = resumed_->step;
+        model_.bonds_broken = resumed_->bonds_broken;
+        dt_ = resumed_->dt;
+        limit_.dt_limit = resumed_->dt_limit;
+        if (jeval_) jeval_->restore_state(resumed_->jstate);
+        std::filesystem::create_directories(dir_->file("fields"));
+        for (const auto& e : resumed_->frames)
+            std::filesystem::copy_file(opt_.restart / e.file, dir_->file(e.file),
+                                       std::filesystem::copy_options::overwrite_existing);
+        fields_->entries = resumed_->frames;
+        progress_.line(fmt::format("perisif: restarting {} from step {} (t = {:.6g} s)",
+                                   scene_.info.name, resumed_->steps_done, resumed_->time));
+        steps_done_ = resumed_->steps_done;
+        initial_energy_ = resumed_->initial_energy;
+        qs_ = nlohmann::json::parse(resumed_->load_steps_json);
+    }
+    first_step_ = steps_done_ + 1;
+
+    const Damping damping = absorbing_layers(model_, scene_.absorbing);
+    damped_particles_ = damping.particles.size();
+    damping_max_ =
+        damping.rate.empty() ? 0.0 : *std::max_element(damping.rate.begin(), damping.rate.end());
+    verlet_.emplace(model_, *loads_, dt_, damping);
+    if (resumed_) verlet_->set_external_work(resumed_->work), verlet_->set_absorbed(resumed_->absorbed);
+    t_loop_ = Clock::now();
+}
+
+void Simulation::evaluate_j() {
+    if (!jeval_) return;
+    const jint::Evaluation e = jeval_->evaluate(model_, model_.time);
+    rec_->record_j(e);
+    if (e.tip.found) tip_ = e.tip.position;
+}
+
+void Simulation::record(double factor, const FireResult* fr) {
+    const Energies en{lps::total_kinetic_energy(model_), lps::total_strain_energy(model_),
+                      verlet_->external_work(), verlet_->absorbed()};
+    if (!quasi_static_) {
+        if (model_.step == 0) initial_energy_ = en.kinetic + en.strain;
+        const double allowed =
+            (1 + kEnergyBound) * std::max(en.external_work, 0.0) + initial_energy_;
+        if (model_.step >= kEnergyCheckFrom &&
+            en.kinetic + en.strain > allowed * (1 + 1e-12) + 1e-300) {
+            energy_failure_ =
+                fmt::format("energy bound exceeded at step {} (t = {:.6g} s): kinetic + strain "
+                            "= {:.6g} J > (1 + {}) × "
+                            "external work {:.6g} J + initial {:.6g} J — the solution is "
+                            "diverging (Δt = {:.4g} s, computed "
+                            "limit {:.4g} s)",
+                            model_.step, model_.time, en.kinetic + en.strain, kEnergyBound,
+                            en.external_work, initial_energy_, dt_, limit_.dt_limit);
+            return;
         }
-        for (long s = first_step; s <= total_steps; ++s) {
-            if (!verlet.step()) {
-                std::size_t bad = 0;
-                for (std::size_t i = 0; i < model.size(); ++i)
-                    if (!std::isfinite(model.v[0][i]) || !std::isfinite(model.v[1][i]) ||
-                        !std::isfinite(model.v[2][i])) {
-                        bad = i;
-                        break;
-                    }
-                const auto x = model.lat.position(bad);
-                failure = fmt::format(
-                    "NaN or Inf in the velocity at step {} (t = {:.6g} s), first at particle {} "
-                    "({:.4g}, {:.4g}, {:.4g}) m; Δt = {:.4g} s against a computed limit of {:.4g} "
-                    "s "
-                    "— likely an unstable time step or a load too large for the lattice",
-                    model.step, model.time, bad, x[0], x[1], x[2], dt, limit.dt_limit);
-                break;
-            }
-            steps_done = s;
-            if (s % scene.output.history_interval == 0 ||
-                (jeval && s % scene.jintegral.interval == 0) || s == total_steps)
-                record(1.0, nullptr);
-            if (!energy_failure.empty()) {
-                failure = energy_failure;
-                break;
-            }
-            if ((scene.output.field_interval > 0 && s % scene.output.field_interval == 0) ||
-                s == total_steps)
-                fields.write(model, scene, tip);
-            const double rate = double(s - first_step + 1) * model.size() /
-                                std::chrono::duration<double>(Clock::now() - t_loop).count();
-            progress.update(s, total_steps, model.time, rate);
-            if (scene.output.checkpoint_interval > 0 && s % scene.output.checkpoint_interval == 0 &&
-                s < total_steps)
-                checkpoint();
-            if (interrupted(s)) {
-                failure = g_signal ? fmt::format("interrupted by signal {} at step {}",
-                                                 int(g_signal), model.step)
-                                   : fmt::format("stopped after step {} (test hook)", model.step);
-                checkpoint();
-                break;
-            }
-        }
-    } else {
-        FireSettings fs;
-        fs.dt = dt;
-        fs.tolerance = scene.solver.fire_tolerance;
-        fs.max_iterations = scene.solver.fire_max_iterations;
-        total_steps = scene.solver.load_steps;
-        if (!resumed) record(0.0, nullptr);
-        for (long s = first_step; s <= total_steps; ++s) {
-            const double previous_factor =
-                load_factor > 0 ? load_factor : (s - 1) * scene.solver.load_increment;
-            load_factor = s * scene.solver.load_increment;
-            // Predictor: scale the last equilibrium to the new load (exact while the response is
-            // linear), or solve the linear problem on the first step; FIRE corrects from there.
-            if (previous_factor > 0) {
-                for (auto& c : model.u)
-                    for (double& x : c)
-                        x *= load_factor / previous_factor;
-            }
-            loads.body_force(model, 0.0, load_factor);
-            if (previous_factor == 0) linear_predictor(model, loads, 1e-6);
-            const long broken_before = model.bonds_broken;
-            const FireResult fr = fire_minimize(model, loads, fs);
-            model.step = s;
-            steps_done = s;
-            record(load_factor, &fr);
-            qs.push_back({{"load_factor", load_factor},
-                          {"fire_iterations", fr.iterations},
-                          {"residual", fr.residual},
-                          {"converged", fr.converged},
-                          {"bonds_broken", model.bonds_broken - broken_before}});
-            if ((scene.output.field_interval > 0 && s % scene.output.field_interval == 0) ||
-                s == total_steps)
-                fields.write(model, scene, tip);
-            progress.line(fmt::format(
-                "load step {}/{}: factor {:.4g}, FIRE {} iterations, residual {:.3g}{}, "
-                "{} bonds broken",
-                s, total_steps, load_factor, fr.iterations, fr.residual,
-                fr.converged ? "" : " (NOT converged)", model.bonds_broken - broken_before));
-            if (!fr.finite) {
-                failure = fmt::format("NaN or Inf during FIRE at load step {}", s);
-                break;
-            }
-            if (scene.solver.stop_at_initiation && jeval && !jeval->history().empty()) {
-                const auto& e = jeval->history().back();
-                if (e.tip.found && e.tip.length >= model.lat.dx) {
-                    progress.line(
-                        fmt::format("crack initiated at load step {} (tip advanced {:.3g} m)", s,
-                                    e.tip.length));
-                    if (s < total_steps) fields.write(model, scene, tip);
+        good_ = {model_.u, model_.v, model_.time, model_.step};
+    }
+    rec_->record_state(model_, factor, en);
+    if (fr) {
+        rec_->h.set("fire/iterations", double(fr->iterations));
+        rec_->h.set("fire/residual", fr->residual);
+        rec_->h.set("fire/converged", fr->converged);
+    }
+    evaluate_j();
+    rec_->h.end_row();
+}
+
+void Simulation::checkpoint() {
+    io::Checkpoint c;
+    c.steps_done = steps_done_;
+    c.step = model_.step;
+    c.bonds_broken = model_.bonds_broken;
+    c.time = model_.time;
+    c.work = verlet_->external_work();
+    c.absorbed = verlet_->absorbed();
+    c.initial_energy = initial_energy_;
+    c.dt = dt_;
+    c.dt_limit = limit_.dt_limit;
+    c.u = model_.u;
+    c.v = model_.v;
+    c.bond = model_.bond;
+    if (jeval_) c.jstate = jeval_->save_state();
+    c.frames = fields_->entries;
+    c.load_steps_json = qs_.dump();
+    io::write_checkpoint(dir_->file("checkpoint.h5"), c, rec_->h);
+}
+
+void Simulation::solve_dynamic() {
+    total_steps_ = scene_.solver.steps > 0
+                       ? scene_.solver.steps
+                       : long(std::ceil(scene_.solver.end_time / dt_ - 1e-9));
+    verlet_->initialize();
+    if (!resumed_) {
+        record(1.0, nullptr);
+        fields_->write(model_, scene_, tip_);
+    }
+    for (long s = first_step_; s <= total_steps_; ++s) {
+        if (!verlet_->step()) {
+            std::size_t bad = 0;
+            for (std::size_t i = 0; i < model_.size(); ++i)
+                if (!std::isfinite(model_.v[0][i]) || !std::isfinite(model_.v[1][i]) ||
+                    !std::isfinite(model_.v[2][i])) {
+                    bad = i;
                     break;
                 }
-            }
-            if (scene.output.checkpoint_interval > 0 && s % scene.output.checkpoint_interval == 0 &&
-                s < total_steps)
-                checkpoint();
-            if (interrupted(s)) {
-                failure = g_signal ? fmt::format("interrupted by signal {} at load step {}",
-                                                 int(g_signal), s)
-                                   : fmt::format("stopped after load step {} (test hook)", s);
-                checkpoint();
+            const auto x = model_.lat.position(bad);
+            failure_ = fmt::format(
+                "NaN or Inf in the velocity at step {} (t = {:.6g} s), first at particle {} "
+                "({:.4g}, {:.4g}, {:.4g}) m; Δt = {:.4g} s against a computed limit of {:.4g} "
+                "s "
+                "— likely an unstable time step or a load too large for the lattice",
+                model_.step, model_.time, bad, x[0], x[1], x[2], dt_, limit_.dt_limit);
+            break;
+        }
+        steps_done_ = s;
+        if (s % scene_.output.history_interval == 0 ||
+            (jeval_ && s % scene_.jintegral.interval == 0) || s == total_steps_)
+            record(1.0, nullptr);
+        if (!energy_failure_.empty()) {
+            failure_ = energy_failure_;
+            break;
+        }
+        if (field_frame_due(s)) fields_->write(model_, scene_, tip_);
+        const double rate = double(s - first_step_ + 1) * model_.size() /
+                            std::chrono::duration<double>(Clock::now() - t_loop_).count();
+        progress_.update(s, total_steps_, model_.time, rate);
+        if (checkpoint_due(s)) checkpoint();
+        if (interrupted(s)) {
+            failure_ = g_signal ? fmt::format("interrupted by signal {} at step {}",
+                                              int(g_signal), model_.step)
+                                : fmt::format("stopped after step {} (test hook)", model_.step);
+            checkpoint();
+            break;
+        }
+    }
+}
+
+void Simulation::solve_quasi_static() {
+    const FireSettings fs = fire_settings(scene_.solver, dt_);
+    total_steps_ = scene_.solver.load_steps;
+    if (!resumed_) record(0.0, nullptr);
+    for (long s = first_step_; s <= total_steps_; ++s) {
+        const double previous_factor =
+            load_factor_ > 0 ? load_factor_ : (s - 1) * scene_.solver.load_increment;
+        load_factor_ = s * scene_.solver.load_increment;
+        const long broken_before = model_.bonds_broken;
+        const FireResult fr =
+            solve_load_step(model_, *loads_, {previous_factor, load_factor_}, fs).fire;
+        model_.step = s;
+        steps_done_ = s;
+        record(load_factor_, &fr);
+        qs_.push_back({{"load_factor", load_factor_},
+                       {"fire_iterations", fr.iterations},
+                       {"residual", fr.residual},
+                       {"converged", fr.converged},
+                       {"bonds_broken", model_.bonds_broken - broken_before}});
+        if (field_frame_due(s)) fields_->write(model_, scene_, tip_);
+        progress_.line(fmt::format(
+            "load step {}/{}: factor {:.4g}, FIRE {} iterations, residual {:.3g}{}, "
+            "{} bonds broken",
+            s, total_steps_, load_factor_, fr.iterations, fr.residual,
+            fr.converged ? "" : " (NOT converged)", model_.bonds_broken - broken_before));
+        if (!fr.finite) {
+            failure_ = fmt::format("NaN or Inf during FIRE at load step {}", s);
+            break;
+        }
+        if (scene_.solver.stop_at_initiation && jeval_ && !jeval_->history().empty()) {
+            const auto& e = jeval_->history().back();
+            if (e.tip.found && e.tip.length >= model_.lat.dx) {
+                progress_.line(fmt::format("crack initiated at load step {} (tip advanced {:.3g} m)",
+                                           s, e.tip.length));
+                if (s < total_steps_) fields_->write(model_, scene_, tip_);
                 break;
             }
         }
+        if (checkpoint_due(s)) checkpoint();
+        if (interrupted(s)) {
+            failure_ = g_signal ? fmt::format("interrupted by signal {} at load step {}",
+                                              int(g_signal), s)
+                                : fmt::format("stopped after load step {} (test hook)", s);
+            checkpoint();
+            break;
+        }
     }
-    std::signal(SIGINT, prev_int);
-    std::signal(SIGTERM, prev_term);
+}
+
+RunSummary Simulation::write() {
     const bool diverged =
-        !failure.empty() && !interrupted(steps_done) && !quasi_static && !good.u[0].empty();
+        !failure_.empty() && !interrupted(steps_done_) && !quasi_static_ && !good_.u[0].empty();
     if (diverged) {
         // Keep the last good state (the last history record that passed the checks).
-        model.u = good.u;
-        model.v = good.v;
-        model.time = good.time;
-        model.step = good.step;
-        fields.write(model, scene, tip);
+        model_.u = good_.u;
+        model_.v = good_.v;
+        model_.time = good_.time;
+        model_.step = good_.step;
+        fields_->write(model_, scene_, tip_);
     }
 
-    const double wall = std::chrono::duration<double>(Clock::now() - t_start).count();
-    const double loop = std::chrono::duration<double>(Clock::now() - t_loop).count();
-    const double bonds = double(model.bond_count());
-    const long force_evals = quasi_static ? -1 : steps_done;
-    write_final_state(model, dir.file("final_state.h5"));
-    rec.h.set_attribute("scene", scene.info.name);
-    rec.h.set_attribute("git_commit", build_info::git_commit);
-    rec.h.write_h5(dir.file("history.h5"));
+    const double wall = std::chrono::duration<double>(Clock::now() - t_start_).count();
+    const double loop = std::chrono::duration<double>(Clock::now() - t_loop_).count();
+    const double bonds = double(model_.bond_count());
+    const long force_evals = quasi_static_ ? -1 : steps_done_;
+    write_final_state(model_, dir_->file("final_state.h5"));
+    rec_->h.set_attribute("scene", scene_.info.name);
+    rec_->h.set_attribute("git_commit", build_info::git_commit);
+    rec_->h.write_h5(dir_->file("history.h5"));
 
-    const Energies en = verlet.energies();
+    const Energies en = verlet_->energies();
     nlohmann::json r;
-    r["scene"] = scene.info.name;
-    const bool was_interrupted = !failure.empty() && interrupted(steps_done);
-    r["status"] = failure.empty() ? "completed" : (was_interrupted ? "interrupted" : "failed");
-    if (was_interrupted) r["restart"] = fmt::format("perisif run --restart {}", out.string());
-    if (restarting) r["restarted_from_step"] = first_step - 1;
-    if (!failure.empty()) r["failure"] = failure;
-    r["provenance"] = io::Provenance::collect(threads, io::this_build());
-    r["model"] = {{"dimension", model.dim()},
-                  {"nx", model.lat.nx},
-                  {"ny", model.lat.ny},
-                  {"nz", model.lat.nz},
-                  {"dx", model.lat.dx},
-                  {"delta", scene.discretization.delta},
-                  {"m", scene.discretization.m},
-                  {"particles", model.size()},
-                  {"offsets", model.stencil.offsets.size()},
-                  {"bonds_initial", bonds + double(model.bonds_broken)},
-                  {"bonds", bonds},
-                  {"body_size", {model.lat.nx * model.lat.dx, model.lat.ny * model.lat.dx}}};
-    r["time_step"] = {{"dt", dt},
-                      {"dt_limit", limit.dt_limit},
-                      {"safety", scene.solver.safety},
-                      {"lambda_max", limit.lambda_max},
-                      {"lanczos_iterations", limit.iterations}};
-    r["steps"] = steps_done;
-    r["time"] = model.time;
+    r["scene"] = scene_.info.name;
+    const bool was_interrupted = !failure_.empty() && interrupted(steps_done_);
+    r["status"] = failure_.empty() ? "completed" : (was_interrupted ? "interrupted" : "failed");
+    if (was_interrupted) r["restart"] = fmt::format("perisif run --restart {}", out_.string());
+    if (restarting_) r["restarted_from_step"] = first_step_ - 1;
+    if (!failure_.empty()) r["failure"] = failure_;
+    r["provenance"] = io::Provenance::collect(threads_, io::this_build());
+    r["model"] = model_json(model_, scene_);
+    r["time_step"] = {{"dt", dt_},
+                      {"dt_limit", limit_.dt_limit},
+                      {"safety", scene_.solver.safety},
+                      {"lambda_max", limit_.lambda_max},
+                      {"lanczos_iterations", limit_.iterations}};
+    r["steps"] = steps_done_;
+    r["time"] = model_.time;
     r["wall_time_s"] = wall;
     r["loop_time_s"] = loop;
-    r["threads"] = threads;
+    r["threads"] = threads_;
     if (force_evals > 0 && loop > 0) {
-        r["particle_steps_per_s"] = double(model.size()) * force_evals / loop;
+        r["particle_steps_per_s"] = double(model_.size()) * force_evals / loop;
         r["bond_updates_per_s"] = bonds * force_evals / loop;
     }
     r["peak_rss_bytes"] = io::peak_rss_bytes();
@@ -505,41 +453,47 @@ RunSummary run_scene(const RunOptions& opt) {
                    {"external_work", en.external_work},
                    {"absorbed", en.absorbed},
                    {"dissipated", en.dissipated()}};
-    r["bonds_broken"] = model.bonds_broken;
-    if (scene.absorbing.enabled)
-        r["absorbing"] = {{"thickness", scene.absorbing.thickness},
-                          {"faces", scene.absorbing.faces},
-                          {"reflection", scene.absorbing.reflection},
-                          {"damped_particles", damped_particles},
-                          {"max_rate_per_s", damping_max}};
-    if (!quasi_static)
+    r["bonds_broken"] = model_.bonds_broken;
+    if (scene_.absorbing.enabled)
+        r["absorbing"] = {{"thickness", scene_.absorbing.thickness},
+                          {"faces", scene_.absorbing.faces},
+                          {"reflection", scene_.absorbing.reflection},
+                          {"damped_particles", damped_particles_},
+                          {"max_rate_per_s", damping_max_}};
+    if (!quasi_static_)
         r["energy_bound"] = fmt::format(
             "kinetic + strain <= (1 + {}) x external work + initial energy, from step {}",
             kEnergyBound, kEnergyCheckFrom);
-    if (diverged) r["last_good_state"] = {{"step", good.step}, {"time", good.time}};
-    if (quasi_static) {
+    if (diverged) r["last_good_state"] = {{"step", good_.step}, {"time", good_.time}};
+    if (quasi_static_) {
         long unconverged = 0;
-        for (const auto& q : qs)
+        for (const auto& q : qs_)
             unconverged += q["converged"].get<bool>() ? 0 : 1;
         r["unconverged_load_steps"] = unconverged;
+        r["load_steps"] = qs_;
     }
-    if (quasi_static) r["load_steps"] = qs;
-    if (jeval) r["jintegral"] = j_summary(jeval->history(), scene);
-    io::write_json_atomic(dir.file("result.json"), r);
+    if (jeval_) r["jintegral"] = j_summary(jeval_->history(), scene_);
+    io::write_json_atomic(dir_->file("result.json"), r);
 
     RunSummary sum;
-    sum.ok = failure.empty();
-    sum.failure = failure;
+    sum.ok = failure_.empty();
+    sum.failure = failure_;
     sum.result = r;
     if (sum.ok) {
-        dir.commit();
-        sum.dir = dir.target();
+        dir_->commit();
+        sum.dir = dir_->target();
     } else {
-        sum.dir = dir.commit_failed();
+        sum.dir = dir_->commit_failed();
     }
-    progress.line(fmt::format("perisif: {} {} in {:.2f} s → {}", scene.info.name,
-                              r["status"].get<std::string>(), wall, sum.dir.string()));
+    progress_.line(fmt::format("perisif: {} {} in {:.2f} s → {}", scene_.info.name,
+                               r["status"].get<std::string>(), wall, sum.dir.string()));
     return sum;
+}
+
+} // namespace
+
+RunSummary run_scene(const RunOptions& opt) {
+    return Simulation(opt).run();
 }
 
 } // namespace perisif

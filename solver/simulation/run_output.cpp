@@ -161,6 +161,22 @@ void HistoryRecorder::record_j(const jint::Evaluation& e) {
     }
 }
 
+nlohmann::json model_json(const Model& m, const Scene& scene) {
+    const double bonds = double(m.bond_count());
+    return {{"dimension", m.dim()},
+            {"nx", m.lat.nx},
+            {"ny", m.lat.ny},
+            {"nz", m.lat.nz},
+            {"dx", m.lat.dx},
+            {"delta", scene.discretization.delta},
+            {"m", scene.discretization.m},
+            {"particles", m.size()},
+            {"offsets", m.stencil.offsets.size()},
+            {"bonds_initial", bonds + double(m.bonds_broken)},
+            {"bonds", bonds},
+            {"body_size", {m.lat.nx * m.lat.dx, m.lat.ny * m.lat.dx}}};
+}
+
 nlohmann::json j_summary(const std::vector<jint::Evaluation>& hist, const Scene& scene) {
     nlohmann::json out = nlohmann::json::object();
     if (hist.empty()) return out;

@@ -39,6 +39,9 @@ struct HistoryRecorder {
     void record_j(const jint::Evaluation& e);
 };
 
+/// result.json's "model" block: lattice, horizon, particles, offsets and bonds (initial and now).
+nlohmann::json model_json(const Model& m, const Scene& scene);
+
 /// result.json's "jintegral" block: the last evaluation's tip and contours.
 nlohmann::json j_summary(const std::vector<jint::Evaluation>& hist, const Scene& scene);
 

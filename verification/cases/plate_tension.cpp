@@ -41,14 +41,13 @@ PlateTension solve_plate_tension(const Scene& scene, bool predictor) {
         }
     if (sigma == 0) throw std::invalid_argument("plate_tension: no x traction on the +x face");
     const StableStep lim = stable_time_step(m, loads);
-    loads.body_force(m, 0.0, scene.solver.load_increment);
     sigma *= scene.solver.load_increment;
-    if (predictor) out.predictor_iterations = linear_predictor(m, loads, 1e-6).iterations;
-    FireSettings fs;
-    fs.dt = scene.solver.safety * lim.dt_limit;
-    fs.tolerance = scene.solver.fire_tolerance;
-    fs.max_iterations = scene.solver.fire_max_iterations;
-    const FireResult r = fire_minimize(m, loads, fs);
+    // One load step from rest, as every quasi-static run takes it.
+    const LoadStepResult step =
+        solve_load_step(m, loads, {0.0, scene.solver.load_increment, predictor},
+                        fire_settings(scene.solver, scene.solver.safety * lim.dt_limit));
+    out.predictor_iterations = step.predictor_iterations;
+    const FireResult& r = step.fire;
     out.converged = r.converged;
     out.fire_iterations = r.iterations;
     out.fire_residual = r.residual;
