@@ -91,5 +91,11 @@ add_test(NAME verification.campaign_launcher
                  ${CMAKE_BINARY_DIR}/campaign-launcher edge_crack centre_crack
                  stability_time_step)
 set_tests_properties(verification.campaign_launcher PROPERTIES LABELS verification TIMEOUT 900)
+# A campaign on another model variant (--set on every PD run): the override reaches the runs, a
+# bad key is refused before anything is written.
+add_test(NAME verification.campaign_set
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/verification/tests/check_campaign_set.py $<TARGET_FILE:perisif>
+                 ${CMAKE_BINARY_DIR}/campaign-set stability_time_step material.kinematics linear)
+set_tests_properties(verification.campaign_set PROPERTIES LABELS verification TIMEOUT 600)
 add_test(NAME campaign.full COMMAND perisif campaign full --out ${CMAKE_BINARY_DIR}/campaign-full)
 set_tests_properties(campaign.full PROPERTIES LABELS campaign TIMEOUT 36000)

@@ -95,6 +95,10 @@ int main(int argc, char** argv) {
                      "{threads}; {name} the run's name; {dir} its directory)")
         ->check([](const std::string& t) { return perisif::verification::launcher_problem(t); });
     campaign->add_option("--case", co.only, "Only these cases (repeatable)");
+    std::vector<std::string> campaign_sets;
+    campaign->add_option("--set", campaign_sets,
+                         "Override a scene key of every PD run, e.g. --set "
+                         "material.kinematics=linear (repeatable; deal.II runs keep their scenes)");
     bool no_report = false;
     campaign->add_flag("--no-report", no_report, "Skip the HTML report");
     campaign->add_flag("--quiet", co.quiet, "Only the summary");
@@ -180,6 +184,7 @@ int main(int argc, char** argv) {
             co.program = std::filesystem::canonical("/proc/self/exe", ec);
             if (ec) co.program = std::filesystem::absolute(argv[0]);
             co.report = !no_report;
+            co.pd_overrides = parse_overrides(campaign_sets);
             return perisif::verification::run_campaign(co);
         }
         if (*report) {

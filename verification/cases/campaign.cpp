@@ -562,6 +562,15 @@ int make_report(const fs::path& out, const std::vector<fs::path>& inputs) {
     return WIFEXITED(rc) ? WEXITSTATUS(rc) : 1;
 }
 
+namespace {
+nlohmann::json pd_overrides_json(const std::vector<Override>& overrides) {
+    nlohmann::json j = nlohmann::json::array();
+    for (const auto& o : overrides)
+        j.push_back(o.key + "=" + o.value);
+    return j;
+}
+} // namespace
+
 int run_campaign(const CampaignOptions& opt) {
     if (const std::string problem = launcher_problem(opt.launcher);
         !opt.launcher.empty() && !problem.empty())
@@ -569,16 +578,10 @@ int run_campaign(const CampaignOptions& opt) {
     const auto t0 = std::chrono::steady_clock::now();
     const std::string level = level_name(opt.level);
     const fs::path out = opt.out.empty() ? fs::path("runs") / ("campaign-" + level) : opt.out;
-    fs::create_directories(out / "runs");
     if (opt.threads > 0) omp_set_num_threads(opt.threads);
     // Every run gets this many threads, whatever opt.jobs is: a run's result never depends on
     // how many others run beside it.
     const int threads = omp_get_max_threads();
-    // No verdict of an earlier campaign may survive this one: the summary and the report are
-    // written anew or not at all.
-    fs::remove(out / "summary.json");
-    fs::remove_all(out / "report");
-
     const auto selected = [&](const Case& c) {
         return (opt.only.empty() ||
                 std::find(opt.only.begin(), opt.only.end(), c.name) != opt.only.end()) &&
@@ -609,10 +612,27 @@ int run_campaign(const CampaignOptions& opt) {
                 continue;
             }
             spec_of[spec.name] = signature(spec);
-            spec_by_name[spec.name] = spec;
-            plan.push_back({ci, spec, fs::absolute(out / "runs" / spec.name)});
+            RunSpec s = spec;
+            if (s.method == RunSpec::Method::PD)
+                s.overrides.insert(s.overrides.end(), opt.pd_overrides.begin(),
+                                   opt.pd_overrides.end());
+            spec_by_name[s.name] = s;
+            plan.push_back({ci, s, fs::absolute(out / "runs" / s.name)});
         }
     }
+    // --set overrides name scene keys: a bad one is a scene error (exit 2) before anything is
+    // written, not a failure of every PD run.
+    if (!opt.pd_overrides.empty())
+        for (const PlannedRun& pr : plan)
+            if (pr.spec.method == RunSpec::Method::PD) {
+                (void)load_scene(scenes_dir() / pr.spec.scene, pr.spec.overrides);
+                break;
+            }
+    // No verdict of an earlier campaign may survive this one: the summary and the report are
+    // written anew or not at all.
+    fs::remove(out / "summary.json");
+    fs::remove_all(out / "report");
+    fs::create_directories(out / "runs");
 
     std::vector<Executed> executed;
     {
@@ -726,6 +746,7 @@ int run_campaign(const CampaignOptions& opt) {
         {"threads", prov.threads},   {"wall_time_s", wall},
         {"checks", checks_json},     {"runs", run_list},
         {"studies", studies},        {"accuracy_cost", cost_json},
+        {"pd_overrides", pd_overrides_json(opt.pd_overrides)},
         {"passed", passed},
         {"total", counted},          {"reported", checks.size() - counted}};
     io::write_json_atomic(out / "summary.json", summary);

@@ -126,6 +126,10 @@ struct CampaignOptions {
     bool quiet = false;
     bool report = true;
     std::vector<std::string> only; ///< case names (empty: all)
+    /// Scene overrides appended to every PD run's own (--set): the same campaign on another
+    /// model variant (e.g. material.kinematics=linear), its checks side by side with the
+    /// default's. deal.II runs and in-process computations do not take them.
+    std::vector<Override> pd_overrides;
 };
 
 /// What a launcher template receives for one run.
