@@ -1,5 +1,5 @@
 // perisif_reference_check: perisif's kinetic energy after N velocity-Verlet steps against a
-// plain scalar LPS written from the formulas alone (physics.md §1, §3, §4), with none of the
+// plain scalar LPS written from the formulas alone (docs/theory.md §1, §3, §4), with none of the
 // solver's lattice machinery: particles are points read off the scene, the bond family is an
 // explicit neighbour list found by a distance search (minimum image through a periodic z), and
 // the force is LAMMPS pair_peri_lps's form
@@ -103,7 +103,7 @@ struct Reference {
                 v[p][d.component] = d.value;
     }
 
-    /// Velocity Verlet: kick, prescribe, drift, forces, kick, prescribe (physics.md §4).
+    /// Velocity Verlet: kick, prescribe, drift, forces, kick, prescribe (docs/theory.md §4).
     void step(double dt) {
         const double h = 0.5 * dt;
         for (std::size_t i = 0; i < size(); ++i)

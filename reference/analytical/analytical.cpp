@@ -60,8 +60,8 @@ struct LocalField {
     Tensor2 stress;
 };
 
-// Williams fields, physics.md §8. u_i = (1/2mu) sqrt(r/2pi) g_i(theta); the gradient follows from
-// du/dr = u/(2r) and the theta-derivatives g_i' written out below.
+// Williams fields, docs/theory.md §8. u_i = (1/2mu) sqrt(r/2pi) g_i(theta); the gradient follows
+// from du/dr = u/(2r) and the theta-derivatives g_i' written out below.
 LocalField williams_local(const Williams& K, double kappa, double mu, Vec2 p) {
     const double r = std::hypot(p.x, p.y);
     require(r > 0.0, "field evaluated at the crack tip");

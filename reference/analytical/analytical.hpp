@@ -2,7 +2,7 @@
 // the suite: wave speeds, geometry factors, Williams near-tip fields (stationary crack), the
 // Nishioka–Atluri / Freund moving-crack functions and Freund's steady-state near-tip fields.
 // Plain doubles, SI units, 2D (x, y in plane; z out of plane). Each formula cites its source;
-// shared/docs/physics.md §6 and §8 list the same formulas with their provenance tags.
+// docs/theory.md §6 and §8 give the same formulas with their provenance.
 //
 // The formulas that the solver and the finite-element references share with these solutions
 // (elastic constants, wave speeds, geometry factors, the moving-crack functions) live in
@@ -31,7 +31,7 @@ struct Matrix2 {
 };
 
 // ---------------------------------------------------------------------------------------------
-// 1. Elastic constants and wave speeds (mechanics/elastic.hpp; physics.md §6)
+// 1. Elastic constants and wave speeds (mechanics/elastic.hpp; docs/theory.md §6)
 // ---------------------------------------------------------------------------------------------
 using mechanics::effective_modulus;
 using mechanics::ElasticPlane;
@@ -66,7 +66,7 @@ using mechanics::partially_pressurised_K;
 using mechanics::PressurisedCentreCrack;
 
 // ---------------------------------------------------------------------------------------------
-// 4. Williams near-tip fields of a stationary crack, modes I + II (physics.md §8)
+// 4. Williams near-tip fields of a stationary crack, modes I + II (docs/theory.md §8)
 // ---------------------------------------------------------------------------------------------
 struct Williams {
     double K_I = 0.0, K_II = 0.0; // [Pa sqrt(m)]
@@ -91,7 +91,7 @@ struct TipField {
     double stress_zz = 0.0;     // nu (s_xx + s_yy) in plane strain, 0 in plane stress
     double strain_energy = 0.0; // W = (1/2) sigma : eps (exact in both plane states)
 };
-// Williams (1957) leading terms, in the form of physics.md §8 with kappa = kolosov(elastic).
+// Williams (1957) leading terms, in the form of docs/theory.md §8 with kappa = kolosov(elastic).
 // Throws std::domain_error at the tip itself.
 TipField williams_field(const StaticCrack& crack, Vec2 x);
 
@@ -105,7 +105,7 @@ Williams williams_from_opening(const ElasticPlane& m, Vec2 opening, double r);
 double static_energy_release_rate(const ElasticPlane& m, const Williams& K);
 
 // ---------------------------------------------------------------------------------------------
-// 5. Moving-crack functions (Freund 1990 §4.3; Nishioka & Atluri 1983; physics.md §6)
+// 5. Moving-crack functions (Freund 1990 §4.3; Nishioka & Atluri 1983; docs/theory.md §6)
 // ---------------------------------------------------------------------------------------------
 // beta1, beta2, D, A_I, A_II of a crack running at v < c_R: mechanics/moving_crack.hpp.
 using mechanics::moving_crack_functions;

@@ -1,8 +1,8 @@
-# The deal.II finite-element references (physics.md §7): perisif_fem_edge_crack (static edge
-# crack, cases.md §1), perisif_fem_kalthoff (elastodynamic Kalthoff–Winkler, both loads, with the
-# LEFM initiation of physics.md §9, cases.md §2), perisif_fem_pressurized and
+# The deal.II finite-element references (docs/theory.md §7): perisif_fem_edge_crack (static edge
+# crack, docs/scenes.md §1), perisif_fem_kalthoff (elastodynamic Kalthoff–Winkler, both loads, with
+# the LEFM initiation of docs/theory.md §9, docs/scenes.md §2), perisif_fem_pressurized and
 # perisif_fem_pressurized_ramps (the pressurised centre crack, static and under the ramp-hold
-# loads, cases.md §3).
+# loads, docs/scenes.md §3).
 #
 # deal.II is kept in few translation units (fem_common, static_crack, elastodynamics), because
 # its headers compile slowly; everything else (mains, scene adapter, tests) sees only the plain

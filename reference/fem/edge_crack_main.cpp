@@ -1,4 +1,4 @@
-// perisif_fem_edge_crack: the deal.II reference of the quasi-static edge crack (cases.md §1).
+// perisif_fem_edge_crack: the deal.II reference of the quasi-static edge crack (docs/scenes.md §1).
 //
 //   perisif_fem_edge_crack --scene verification/scenes/edge_crack.toml --out runs/fem_edge_crack
 //
@@ -84,7 +84,7 @@ json edge_crack_json(const StaticSetup& setup, const StaticResult& result) {
     final_["K_from_J_over_K_I"] = kj / fin.K_I;
     j["final"] = final_;
     // Approximations for other geometries, reported beside the FE result as the paper plotted
-    // them (cases.md §1): the reference for this scene is the FE solution itself.
+    // them (docs/scenes.md §1): the reference for this scene is the FE solution itself.
     j["analytical"] = {
         {"tada_long_strip_F", mechanics::tada_edge_factor(alpha)},
         {"brown_srawley_F", mechanics::brown_srawley_edge_factor(alpha)},

@@ -1,5 +1,6 @@
 // Explicit elastodynamics of a slit rectangle with a stationary crack, and K_I(t), K_II(t) by the
-// dynamic interaction integral (the Kalthoff–Winkler reference, cases.md §2, physics.md §7).
+// dynamic interaction integral (the Kalthoff–Winkler reference, docs/scenes.md §2;
+// docs/theory.md §7).
 //
 // Skeleton as in deal.II's step-48/step-62: run() builds the mesh, setup_system(),
 // assemble_system() (stiffness, lumped mass, one load vector per traction), picks the time step,

@@ -133,9 +133,9 @@ struct IntegralOptions {
 IntegralOptions integral_options(const SlitRectangle& g, const std::vector<TractionLoad>& tractions,
                                  bool with_inertia);
 
-/// Interaction integral with Williams auxiliary fields (physics.md §7) and the domain J integral
-/// over the rings of one crack tip. The q function of each ring is the Q1 interpolant of the
-/// square plateau (1 inside (1 − w) r, 0 outside r, linear between, in the crack frame), made
+/// Interaction integral with Williams auxiliary fields (docs/theory.md §7) and the domain J
+/// integral over the rings of one crack tip. The q function of each ring is the Q1 interpolant of
+/// the square plateau (1 inside (1 − w) r, 0 outside r, linear between, in the crack frame), made
 /// conforming across hanging nodes; on every cell it is smooth, so Gauss quadrature integrates
 /// the (regular) integrand on the annulus accurately.
 ///

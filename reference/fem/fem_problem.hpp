@@ -7,11 +7,11 @@
 // Every reference solves the same kind of body: the rectangle [x0, x0 + Lx] × [y0, y0 + Ly] with
 // one straight crack from the left edge (x = x0) along y = crack_y to the tip at
 // x = x0 + crack_length. Either the crack is a zero-width slit inside the body (the edge-crack
-// plate, cases.md §1; the Kalthoff–Winkler half model, cases.md §2), or the crack plane is the
-// bottom edge (crack_y = y0) of a model that is mirror-symmetric about it: the upper half, with
-// the crack face on the bottom edge up to the tip and u_y = 0 on the ligament beyond (the
-// quarter model of the pressurised centre crack, cases.md §3). scene_adapter.cpp maps the scenes
-// onto these bodies and rejects any other notch.
+// plate, docs/scenes.md §1; the Kalthoff–Winkler half model, docs/scenes.md §2), or the crack plane
+// is the bottom edge (crack_y = y0) of a model that is mirror-symmetric about it: the upper half,
+// with the crack face on the bottom edge up to the tip and u_y = 0 on the ligament beyond (the
+// quarter model of the pressurised centre crack, docs/scenes.md §3). scene_adapter.cpp maps the
+// scenes onto these bodies and rejects any other notch.
 #include <array>
 #include <cmath>
 #include <filesystem>

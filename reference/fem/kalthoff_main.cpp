@@ -1,8 +1,8 @@
 // perisif_fem_kalthoff: the deal.II elastodynamic reference of the Kalthoff–Winkler scenes
-// (cases.md §2): stationary crack, K_I(t) and K_II(t) by the dynamic interaction integral, under
-// the scene's load (the 200 MPa traction of the SIF study, or the 16.5 m/s impact velocity of the
-// crack-path scene); with a toughness in the scene's material, the LEFM initiation time and kink
-// angle by the maximum-hoop-stress criterion (physics.md §9, lefm.hpp).
+// (docs/scenes.md §2): stationary crack, K_I(t) and K_II(t) by the dynamic interaction integral,
+// under the scene's load (the 200 MPa traction of the SIF study, or the 16.5 m/s impact velocity of
+// the crack-path scene); with a toughness in the scene's material, the LEFM initiation time and
+// kink angle by the maximum-hoop-stress criterion (docs/theory.md §9, lefm.hpp).
 //
 //   perisif_fem_kalthoff --scene verification/scenes/kalthoff_winkler.toml --out runs/fem_kw
 //   perisif_fem_kalthoff --scene verification/scenes/kalthoff_winkler_impact.toml --out DIR
@@ -94,7 +94,7 @@ json kalthoff_json(const DynamicSetup& setup, const DynamicResult& result) {
                      {"a", g.crack_length}};
     const double c_d = m.c_d();
     j["material"] = material_json(m);
-    // The incident P front reaches the tip after travelling the notch length (cases.md §2).
+    // The incident P front reaches the tip after travelling the notch length (docs/scenes.md §2).
     j["p_wave_arrival_at_tip"] = g.crack_length / c_d;
     const DynamicOptions& o = setup.options;
     j["fem"] = {

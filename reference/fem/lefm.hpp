@@ -1,7 +1,7 @@
 #pragma once
 // LEFM post-processing of the deal.II K(t) histories, plain C++ (no deal.II) so that the unit
 // tests check it on its own:
-//  - the maximum-hoop-stress criterion (Erdogan & Sih 1963; physics.md §9) for the initiation
+//  - the maximum-hoop-stress criterion (Erdogan & Sih 1963; docs/theory.md §9) for the initiation
 //    time and the kink angle of a mixed-mode stationary crack;
 //  - the ramp-hold response of a linear problem by superposition of the unit-rate ramp response;
 //  - first crossings, interpolation and the RMS change between two K(t) histories.

@@ -1,5 +1,5 @@
 // perisif_fem_pressurized: the static deal.II reference of the pressurised centre crack
-// (cases.md §3): K_I/p of the scene's own finite box with its partly loaded faces.
+// (docs/scenes.md §3): K_I/p of the scene's own finite box with its partly loaded faces.
 //
 //   perisif_fem_pressurized --scene verification/scenes/pressurized_crack.toml --out runs/fem_pc
 //

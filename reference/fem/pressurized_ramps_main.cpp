@@ -1,5 +1,5 @@
 // perisif_fem_pressurized_ramps: the elastodynamic deal.II reference of the pressurised centre
-// crack under the ramp-hold loads of the loading-rate study (cases.md §3): K_I(t) of the
+// crack under the ramp-hold loads of the loading-rate study (docs/scenes.md §3): K_I(t) of the
 // stationary crack for each ramp time t0, and the LEFM time t_f at which K_I first reaches K_f.
 //
 //   perisif_fem_pressurized_ramps --scene verification/scenes/pressurized_crack.toml --out DIR

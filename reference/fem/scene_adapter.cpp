@@ -567,8 +567,8 @@ StaticSetup static_setup(const Scene& s) {
     p.tractions = std::move(loads.tractions);
     p.dirichlet = std::move(loads.dirichlet);
     if (p.tractions.empty()) scene_fail(s, "load", "the static reference needs a traction load");
-    // σ of the geometry factor: the tensile normal traction on the +y edge (cases.md §1), else the
-    // largest traction magnitude.
+    // σ of the geometry factor: the tensile normal traction on the +y edge (docs/scenes.md §1),
+    // else the largest traction magnitude.
     for (const auto& t : p.tractions)
         if (t.face_axis == 1 && t.face_sign > 0 && t.component == 1) p.sigma_nominal = t.value;
     if (p.sigma_nominal == 0)

@@ -26,7 +26,7 @@
 //   ring_width [0.5]       fraction of r over which q falls from 1 to 0
 //   write_fields [true]    .vtu output
 //
-// The pressurised centre crack (cases.md §3; perisif_fem_pressurized and
+// The pressurised centre crack (docs/scenes.md §3; perisif_fem_pressurized and
 // perisif_fem_pressurized_ramps) reads [fem] contours and ring_width as above, and one subtable
 // per program; both programs validate both subtables, so a misspelt key fails either.
 // Quarter model: the scene's body must be symmetric about the crack's mid-perpendicular and about

@@ -1,5 +1,5 @@
 // Static plane elasticity of a slit rectangle and the stress intensity factors of its tip
-// (the edge-crack reference, cases.md §1).
+// (the edge-crack reference, docs/scenes.md §1).
 //
 // The program follows the deal.II tutorial skeleton (step-8): for every mesh level of the study
 // run() builds the mesh, then setup_system(), assemble_system(), solve(), postprocess() and

@@ -1,5 +1,5 @@
 #pragma once
-// Williams near-tip fields of a straight crack (physics.md §8), the auxiliary fields of the
+// Williams near-tip fields of a straight crack (docs/theory.md §8), the auxiliary fields of the
 // interaction integral. Plain C++ (no deal.II) so that the unit tests can check them on their own.
 //
 // Crack-tip frame: x1 along the crack's extension (the crack lies behind the tip, on θ = ±π),

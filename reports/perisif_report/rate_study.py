@@ -11,7 +11,7 @@ companion panels, Fig. 19a, Fig. 19b — and a side-by-side Table 2 (the slab's 
 2D's finest, the paper). A quick campaign has none of these tables: then nothing is drawn.
 
 The paper's numbers are the ones its text gives (§4; the figures themselves are missing from our
-copy, docs cases.md §3); each is listed with its source. The paper's peridynamic results are a
+copy, docs/scenes.md §3); each is listed with its source. The paper's peridynamic results are a
 comparison, not a tolerance.
 """
 from __future__ import annotations
@@ -37,9 +37,9 @@ STIFF_NAME = re.compile(r"^stiff_material_(3d|2d)$")
 STIFF_ROW = re.compile(r"^\s*([0-9.]+)\s*GPa,\s*([0-9.]+)\s*ms\s*$")
 
 MODEL_NAME = {"3d": "3D slab", "2d": "2D plane strain"}
-# P0 = 10 MPa (docs cases.md §3; pressurized_crack.cpp Pressurized::rate): P0/t0 in MPa/ms.
+# P0 = 10 MPa (docs/scenes.md §3; pressurized_crack.cpp Pressurized::rate): P0/t0 in MPa/ms.
 P0_MPA = 10.0
-BASE_E_GPA = 30.2  # the assumed Case 1 material (cases.md); the stiff one is 302 GPa
+BASE_E_GPA = 30.2  # the assumed Case 1 material (docs/scenes.md §4); the stiff one is 302 GPa
 
 
 # --- the paper's numbers ------------------------------------------------------------------
@@ -70,7 +70,7 @@ PAPER_BRANCHING_RATE = 2.5  # MPa/ms, "branching for all loading rates above 2.5
 PAPER_INSENSITIVE_RATE = 5.0  # MPa/ms, K_Icr insensitive while t_i is ≈ 1 ms or more
 PAPER_ENERGY_ARRIVAL_MS = 0.7  # "t0 is approximately constant at 0.7 ms"
 PAPER_SPEED_FRACTION = 0.55  # of c_R at 2.5 MPa/ms
-PAPER_KF = 1.26  # MPa√m, the input toughness (paper §3.1; assumed for §4's material, cases.md)
+PAPER_KF = 1.26  # MPa√m, the input toughness (paper §3.1; assumed for §4's material, docs/scenes.md §4)
 PAPER_TIP_RATIO = 0.5  # S0*/S0 of the paper's t0 = 10 ms run
 
 
@@ -79,7 +79,7 @@ def paper_values(column: str) -> list[PaperValue]:
 
 
 def rayleigh_speed() -> float:
-    """c_R of the assumed Case 1 material (E = 30.2 GPa, ν = 0.25, ρ = 2500 kg/m³; cases.md)."""
+    """c_R of the assumed Case 1 material (E = 30.2 GPa, ν = 0.25, ρ = 2500 kg/m³; docs/scenes.md §4)."""
     from .references import elastic_speeds
 
     return elastic_speeds(BASE_E_GPA * 1e9, 0.25, 2500.0)["c_R"]
@@ -360,10 +360,10 @@ def fig18(series: list[Series]) -> Plot:
                    "(t_i ≈ 1 ms), rising markedly above",
                    f"paper §4: energy arrival at the tip ≈ {PAPER_ENERGY_ARRIVAL_MS:g} ms",
                    f"paper §4, Table 2 text: ≈ {PAPER_SPEED_FRACTION:g} c_R at 2.5 MPa/ms"
-                   f" — c_R = {c_r:.0f} m/s of the assumed Case 1 material (cases.md)",
+                   f" — c_R = {c_r:.0f} m/s of the assumed Case 1 material (docs/scenes.md §4)",
                    f"K_f = {PAPER_KF} MPa√m: the paper's input toughness (§3.1), assumed for §4's material "
-                   "(cases.md)"],
-                notes=["The paper's Table 2 and Figs. 18–19 are missing from our copy (docs cases.md §3): only "
+                   "(docs/scenes.md §4)"],
+                notes=["The paper's Table 2 and Figs. 18–19 are missing from our copy (docs/scenes.md §3): only "
                        "the numbers of its text are shown; the paper's values are its 3D-slab peridynamic "
                        "results, a comparison, not a tolerance.",
                        "A point is left out where the table has no finite value (no initiation, a missing run)."])
@@ -401,7 +401,7 @@ def fig19a(series: list[Series]) -> Plot:
                          "only number here is the S0*/S0 = 0.5, t0 = 10 ms run of Fig. 16."),
                 references=[FIG16 + ": K_Icr = 1.53 MPa√m, t_i = 2.3 ms at S0*/S0 = 0.5",
                             "paper §4, Fig. 19a text: a lower S0*/S0 lowers K_Icr and t_i (no numbers given)"],
-                notes=["Fig. 19a itself is missing from our copy of the paper (cases.md §3)."])
+                notes=["Fig. 19a itself is missing from our copy of the paper (docs/scenes.md §3)."])
 
 
 def fig19b(series: list[Series]) -> Plot:
@@ -437,8 +437,8 @@ def fig19b(series: list[Series]) -> Plot:
                 references=[FIG16 + ": K_Icr = 1.53 MPa√m, t_i = 2.3 ms (base material)",
                             "paper §4, Fig. 19b text: softer material, higher K_Icr at low rates; stiffer, "
                             "shorter characteristic time (no numbers given)"],
-                notes=["The stiff modulus is 302 GPa; the paper prints 30.2×10¹⁰ (cases.md §3).",
-                       "Fig. 19b itself is missing from our copy of the paper (cases.md §3)."])
+                notes=["The stiff modulus is 302 GPa; the paper prints 30.2×10¹⁰ (docs/scenes.md §3).",
+                       "Fig. 19b itself is missing from our copy of the paper (docs/scenes.md §3)."])
 
 
 def draw(ctx, tables) -> list[FigureRecord]:
@@ -550,7 +550,7 @@ def _heads(c: Comparison):
 
 COMPARISON_NOTE = ("Paper: the numbers its §4 text gives (Fig. 16 for 1 MPa/ms; the text on Fig. 18 and "
                    "Table 2 for Δt_f at 0.1, 1, 10 MPa/ms and the speed at 0.1 MPa/ms; branching above "
-                   "2.5 MPa/ms); — where it gives none. Its Table 2 itself is missing from our copy (cases.md §3). "
+                   "2.5 MPa/ms); — where it gives none. Its Table 2 itself is missing from our copy (docs/scenes.md §3). "
                    "The paper's values are its 3D-slab peridynamic results: a comparison, not a tolerance.")
 
 

@@ -1,5 +1,5 @@
 """Reference values the report draws beside the results: analytical formulas and the paper's
-numbers, each with its source (shared/docs/cases.md).
+numbers, each with its source (docs/scenes.md).
 
 A *reference* decides nothing here: pass/fail comes from the campaign's summary.json checks. These
 lines are plotted so that a reader sees the result against the FE solution, the handbook formulas
@@ -58,7 +58,7 @@ class CaseReferences:
 def tada_edge_crack_F(alpha: float) -> float:
     """Tada, Paris & Irwin, The Stress Analysis of Cracks Handbook (2000), single edge crack in a
     strip under remote tension, bending not constrained; 'better than 0.5 % for any a/b'.
-    1.3667 at a/b = 0.2 (cases.md section 1). The C++ programs use mechanics::tada_edge_factor
+    1.3667 at a/b = 0.2 (docs/scenes.md section 1). The C++ programs use mechanics::tada_edge_factor
     (mechanics/src/geometry_factors.cpp), the same expression."""
     x = math.pi * alpha / 2
     return math.sqrt(math.tan(x) / x) * (0.752 + 2.02 * alpha + 0.37 * (1 - math.sin(x)) ** 3) / math.cos(x)
@@ -66,7 +66,7 @@ def tada_edge_crack_F(alpha: float) -> float:
 
 def brown_srawley_F(alpha: float) -> float:
     """Brown & Srawley (ASTM STP 410, 1966) polynomial for the single edge notched strip in
-    tension, valid for a/W <= 0.6; 1.3707 at a/W = 0.2 (cases.md section 1)."""
+    tension, valid for a/W <= 0.6; 1.3707 at a/W = 0.2 (docs/scenes.md section 1)."""
     return 1.12 - 0.231 * alpha + 10.55 * alpha**2 - 21.72 * alpha**3 + 30.39 * alpha**4
 
 
@@ -79,7 +79,7 @@ def paper_tangent_F(alpha: float) -> float:
 
 def centre_crack_partial_pressure_factor(a: float, b: float) -> float:
     """K_I / p for a centre crack of half-length a with pressure p on |x| < b of both faces:
-    K_I = 2 p sqrt(a/pi) arcsin(b/a) (Tada handbook, crack-face loading; cases.md section 3:
+    K_I = 2 p sqrt(a/pi) arcsin(b/a) (Tada handbook, crack-face loading; docs/scenes.md section 3:
     0.7236 m^0.5 for a = 1.5 m, b = 0.75 m)."""
     return 2 * math.sqrt(a / math.pi) * math.asin(min(b / a, 1.0))
 
@@ -128,11 +128,11 @@ def _crack_length_and_width(scene: dict):
 
 
 def refs_edge_crack(run) -> CaseReferences:
-    """Quasi-static edge crack (cases.md section 1; paper section 3.1, Fig. 5)."""
+    """Quasi-static edge crack (docs/scenes.md section 1; paper section 3.1, Fig. 5)."""
     c = CaseReferences("edge_crack")
     a, W = _crack_length_and_width(run.scene) if run is not None else (None, None)
     if a is None:
-        a, W = 0.04, 0.2  # cases.md section 1
+        a, W = 0.04, 0.2  # docs/scenes.md section 1
     alpha = a / W
     root = math.sqrt(math.pi * a)
     tag = f"a = {a * 1e3:g} mm, W = {W * 1e3:g} mm"
@@ -168,16 +168,16 @@ def refs_edge_crack(run) -> CaseReferences:
 
 
 def refs_edge_crack_long_strip(run) -> CaseReferences:
-    """Long strip (H/W >= 6) check of the deal.II program against Tada (cases.md section 1)."""
+    """Long strip (H/W >= 6) check of the deal.II program against Tada (docs/scenes.md section 1)."""
     c = refs_edge_crack(run)
     c.case = "edge_crack_long_strip"
     c.lines = [l for l in c.lines if not l.is_paper and l.quantity in ("F", "K_I_vs_sigma")]
-    c.notes = ["A long strip must reproduce Tada's F within 0.3 % (cases.md section 1)."]
+    c.notes = ["A long strip must reproduce Tada's F within 0.3 % (docs/scenes.md section 1)."]
     return c
 
 
 def refs_kalthoff_winkler(run) -> CaseReferences:
-    """Kalthoff–Winkler (cases.md section 2; paper section 3.2, Figs. 6–13)."""
+    """Kalthoff–Winkler (docs/scenes.md section 2; paper section 3.2, Figs. 6–13)."""
     c = CaseReferences("kalthoff_winkler")
     mat = (run.scene.get("material") if run is not None else None) or {}
     E, nu, rho = float(mat.get("E", 190e9)), float(mat.get("nu", 0.3)), float(mat.get("rho", 8000.0))
@@ -187,9 +187,9 @@ def refs_kalthoff_winkler(run) -> CaseReferences:
     a = a if a is not None else 0.05
     c.lines += [
         Line(f"P front at tip a/c_d = {a / s['c_d'] / US:.2f} µs",
-             f"c_d = {s['c_d']:.1f} m/s from E, ν, ρ (plane {plane}); cases.md section 2",
+             f"c_d = {s['c_d']:.1f} m/s from E, ν, ρ (plane {plane}); docs/scenes.md section 2",
              "vline", a / s["c_d"], "time", style=":"),
-        Line("Rayleigh wave along the notch face ≈ 17.8 µs", "cases.md section 2 (timeline at the tip)",
+        Line("Rayleigh wave along the notch face ≈ 17.8 µs", "docs/scenes.md section 2 (timeline at the tip)",
              "vline", 17.8 * US, "time", style=":"),
         Line("paper: wave at tip ≈ 7.5 µs", "paper section 3.2", "vline", 7.5 * US, "time",
              style="--", is_paper=True),
@@ -207,7 +207,7 @@ def refs_kalthoff_winkler(run) -> CaseReferences:
     ]
     c.notes += [
         "The reference up to initiation is the converged deal.II elastodynamic run of the same "
-        "half-geometry (stationary crack). Do not expect a K_II peak at 17.8 µs (cases.md section 2).",
+        "half-geometry (stationary crack). Do not expect a K_II peak at 17.8 µs (docs/scenes.md section 2).",
         "The 200 MPa Heaviside traction is the SIF-study load; 16.5 m/s is the crack-path load. "
         "The sign of K_II depends on the crack axes.",
         f"Maraging steel 18Ni300: E = {E / 1e9:g} GPa, ν = {nu:g}, ρ = {rho:g} kg/m³; G_c is a scene parameter.",
@@ -216,11 +216,11 @@ def refs_kalthoff_winkler(run) -> CaseReferences:
 
 
 def refs_pressurized_crack(run) -> CaseReferences:
-    """Crack-face pressure and loading rate (cases.md section 3; paper section 4)."""
+    """Crack-face pressure and loading rate (docs/scenes.md section 3; paper section 4)."""
     c = CaseReferences("pressurized_crack")
     factor = centre_crack_partial_pressure_factor(1.5, 0.75)
     c.lines += [
-        Line(f"static K_I = {factor:.4f} p m^½", "2p√(a/π) arcsin(b/a), a = 1.5 m, b = 0.75 m (cases.md §3)",
+        Line(f"static K_I = {factor:.4f} p m^½", "2p√(a/π) arcsin(b/a), a = 1.5 m, b = 0.75 m (docs/scenes.md §3)",
              "slope", factor, "K_I_vs_sigma", style="-."),
         Line("paper (t0 = 10 ms): K_Icr = 1.53 MPa√m", "paper section 4", "hline", 1.53 * MPA, "K_I",
              style="--", is_paper=True),
@@ -232,11 +232,11 @@ def refs_pressurized_crack(run) -> CaseReferences:
              style="--", is_paper=True),
         Line("paper: v = 880 m/s", "paper section 4 (t0 = 10 ms)", "hline", 880.0, "tip_speed",
              style="--", is_paper=True),
-        Line(f"static K_I = {factor:.4f} p(t) m^½", "2p√(a/π) arcsin(b/a), a = 1.5 m, b = 0.75 m (cases.md §3)",
+        Line(f"static K_I = {factor:.4f} p(t) m^½", "2p√(a/π) arcsin(b/a), a = 1.5 m, b = 0.75 m (docs/scenes.md §3)",
              "static_pressure", factor, "K_I", style="-."),
     ]
     c.notes += ["Centre crack along x through the centre and the 0.5 tip weakening are assumptions "
-                "(the paper's figure is missing; cases.md section 3)."]
+                "(the paper's figure is missing; docs/scenes.md section 3)."]
     return c
 
 

@@ -286,19 +286,19 @@ def run_report(args):
 
 
 class ReferenceValues(unittest.TestCase):
-    """The numbers cases.md quotes, recomputed by the script's formulas."""
+    """The numbers docs/scenes.md quotes, recomputed by the script's formulas."""
 
     def test_edge_crack_factors(self):
-        self.assertAlmostEqual(R.tada_edge_crack_F(0.2), 1.3667, places=4)  # cases.md §1 (Tada)
-        self.assertAlmostEqual(R.brown_srawley_F(0.2), 1.3707, places=4)  # cases.md §1
-        # cases.md §1: 1.122 × the tangent factor is 17 % below Tada's F.
+        self.assertAlmostEqual(R.tada_edge_crack_F(0.2), 1.3667, places=4)  # docs/scenes.md §1 (Tada)
+        self.assertAlmostEqual(R.brown_srawley_F(0.2), 1.3707, places=4)  # docs/scenes.md §1
+        # docs/scenes.md §1: 1.122 × the tangent factor is 17 % below Tada's F.
         self.assertAlmostEqual(1 - 1.122 * R.paper_tangent_F(0.2) / R.tada_edge_crack_F(0.2), 0.165, delta=0.01)
 
     def test_wave_speeds_and_pressure_factor(self):
         s = R.elastic_speeds(190e9, 0.3, 8000)
-        self.assertAlmostEqual(s["c_d"], 5654.3, delta=0.1)  # cases.md §2
-        self.assertAlmostEqual(s["c_R"], 2803, delta=1)  # cases.md §2
-        self.assertAlmostEqual(R.centre_crack_partial_pressure_factor(1.5, 0.75), 0.7236, places=4)  # cases.md §3
+        self.assertAlmostEqual(s["c_d"], 5654.3, delta=0.1)  # docs/scenes.md §2
+        self.assertAlmostEqual(s["c_R"], 2803, delta=1)  # docs/scenes.md §2
+        self.assertAlmostEqual(R.centre_crack_partial_pressure_factor(1.5, 0.75), 0.7236, places=4)  # docs/scenes.md §3
 
 
 class Generator(unittest.TestCase):

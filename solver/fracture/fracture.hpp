@@ -1,11 +1,11 @@
 #pragma once
-// Fracture set-up: the critical-stretch rules (physics.md §2), pre-notches, tip weakening and
+// Fracture set-up: the critical-stretch rules (docs/theory.md §2), pre-notches, tip weakening and
 // no-fail sets, and the damage field.
 #include "lps/model.hpp"
 
 namespace perisif::fracture {
 
-/// The critical stretch s0 of the scene's rule for a horizon δ (physics.md §2):
+/// The critical stretch s0 of the scene's rule for a horizon δ (docs/theory.md §2):
 ///  paper          s0 = sqrt(5 G_c / (9 K δ))  (3D bond-based, Silling & Askari 2005; the paper's
 ///  Eq. 3) bond_based_2d  s0 = sqrt(π G_c / (3 κ' δ))               [derived] osb_2d         s0 =
 ///  sqrt(G_c / ([(6/π) μ + (16/(9π²)) (κ' − 2μ)] δ))   [verify] osb_3d         s0 = sqrt(G_c / ([3μ

@@ -206,7 +206,7 @@ bool Verlet::step() {
             old_[q].b[c] = m.b[c][i];
     }
 
-    // The update order of a step (physics.md §4):
+    // The update order of a step (docs/theory.md §4):
     // 1. half kick with a(t), then the absorbing layers' decay over Δt/2; 2. prescribed
     // velocities at t + Δt/2; 3. drift u += Δt v; 4. loads and forces at t + Δt, the layers'
     // second Δt/2 decay; 5. half kick with a(t + Δt); 6. prescribed velocities at t + Δt.

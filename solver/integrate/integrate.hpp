@@ -10,7 +10,7 @@ namespace perisif {
 
 /// Largest eigenvalue of the linearised acceleration operator A = −(1/ρ) ∂f/∂u (free degrees of
 /// freedom only) by Lanczos iteration (A is symmetric: it derives from the strain energy); the
-/// largest Ritz value approaches λ_max from below. Δt_limit = 2 / sqrt(λ_max) (physics.md §4).
+/// largest Ritz value approaches λ_max from below. Δt_limit = 2 / sqrt(λ_max) (docs/theory.md §4).
 /// The model's state is restored.
 struct StableStep {
     double dt_limit = 0;
@@ -41,7 +41,7 @@ struct Damping {
 };
 Damping absorbing_layers(const Model& m, const Absorbing& a);
 
-/// Velocity Verlet (physics.md §4) with prescribed velocities, body forces and the external
+/// Velocity Verlet (docs/theory.md §4) with prescribed velocities, body forces and the external
 /// work they do. One call of step() advances one Δt.
 class Verlet {
 public:
@@ -77,7 +77,7 @@ private:
     std::vector<Old> old_;             ///< their state at the start of the step
 };
 
-/// FIRE 2.0 (Guénolé et al. 2020) with LAMMPS' min_style fire defaults (physics.md §4):
+/// FIRE 2.0 (Guénolé et al. 2020) with LAMMPS' min_style fire defaults (docs/theory.md §4):
 /// semi-implicit Euler, delaystep 20, dtgrow 1.1, dtshrink 0.5, α0 0.25, αshrink 0.99,
 /// Δt_max = 10 Δt, Δt_min = 0.02 Δt, half step back, initial delay.
 struct FireSettings {

@@ -1,4 +1,4 @@
-// The J-integral over a square contour (the paper's Eqs. 6, 10–14; physics.md §6):
+// The J-integral over a square contour (the paper's Eqs. 6, 10–14; docs/theory.md §6):
 //   J_k = ∫_Γ [(W + κ) n_k − σ_ij n_j u_i,k] dΓ + ∫_Γc± (W + κ) n_k dΓ
 //         + ∫_{Ω−Ω_ε} [ρ ü_i u_i,k − ρ u̇_i u̇_i,k] dΩ
 // with P_kj = (W + κ) δ_kj − σ_ij u_i,k and div P_k = ρ u̇_i u̇_i,k − ρ ü_i u_i,k (from

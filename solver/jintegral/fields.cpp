@@ -1,4 +1,4 @@
-// Particle fields for the J-integral (physics.md §5), evaluated on a window of sites only.
+// Particle fields for the J-integral (docs/theory.md §5), evaluated on a window of sites only.
 // The intact bonds of each site form, with the kernel's own per-bond maths
 // (lps/kernel.cpp: t_ij = ω (D_ij x + B_ij e^d), D_ij = lps::dilatational_coefficient (c_dil θ_i /
 // m_i for LPS), B_ij = lps::deviatoric_coefficient (g_i c_dev / m_i, times h_ij with the

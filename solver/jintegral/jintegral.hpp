@@ -1,5 +1,5 @@
 #pragma once
-// The peridynamic dynamic J-integral (physics.md §5–6, the paper's Eq. 6): particle fields from
+// The peridynamic dynamic J-integral (docs/theory.md §5–6, the paper's Eq. 6): particle fields from
 // bond data, crack-tip tracking, J_1 and J_2 over square contours around the current tip with
 // the crack-face and area terms, and mixed-mode K_I, K_II for stationary and running cracks.
 // Called by the run driver every jintegral.interval steps (or every load step).
@@ -109,7 +109,7 @@ struct CrackFrame {
     double speed = 0; ///< m/s
 };
 
-/// How K_I and K_II are separated (physics.md §6).
+/// How K_I and K_II are separated (docs/theory.md §6).
 enum class ModeSeparation {
     /// J_1' = (A_I K_I² + A_II K_II²)/(2μ) (stationary: A_I = A_II, J_1' = (K_I² + K_II²)/E')
     /// with K_II/K_I = (Δu_1'/Δu_2')(A_I/A_II) from the face jump: free of J_2', whose
@@ -124,7 +124,8 @@ enum class ModeSeparation {
 struct ContourOptions {
     /// κ in the contour integrand and the area (inertia) term; off gives the static J.
     bool inertia = true;
-    /// Sign of ρ u̇_i u̇_i,k in the area integrand: derived (physics.md §6) −, or the paper's +.
+    /// Sign of ρ u̇_i u̇_i,k in the area integrand: − as derived (docs/theory.md §6), or the
+    /// paper's +.
     bool paper_area_sign = false;
     /// Square aligned with the crack axes (sampled by the nearest particle) instead of the lattice.
     bool align_with_crack = false;

@@ -51,7 +51,7 @@ double cell_fraction_inside(int dim, const double* xi, double dx, double delta) 
 /// makes the stencil's fourth moment isotropic, Σ ω β ξ_x⁴/|ξ|² = 3 Σ ω β ξ_x² ξ_y²/|ξ|². With
 /// the square or cubic lattice's symmetry that one condition makes Σ ω β ξ⊗ξ⊗ξ⊗ξ/|ξ|² a multiple
 /// of the isotropic tensor, so the bulk LPS energy of every homogeneous strain is the classical
-/// one (physics.md §1; the linear rule leaves −0.5 % in 2D and −8.8 % in 3D for a uniaxial
+/// one (docs/theory.md §1; the linear rule leaves −0.5 % in 2D and −8.8 % in 3D for a uniaxial
 /// strain along an axis). The idea of fixing quadrature weights by the moments they must
 /// reproduce is Trask, You, Yu & Parks (2019, CMAME 343), here with one constraint and no new
 /// bonds. The change is Δβ_k = λ c_k on the free offsets, c_k = ω (ā − 3 b̄)/|ξ|², with ā and b̄
@@ -130,7 +130,7 @@ Stencil make_stencil(const Lattice& lat, double delta, Influence influence, Part
     const int r = int(std::ceil(reach / dx + 1e-9));
     const int rz = lat.dim == 3 ? r : 0;
     // A relative tolerance so that δ = 3dx includes the offsets at exactly 3dx (28 in 2D, 122 in
-    // 3D; physics.md §1).
+    // 3D; docs/theory.md §1).
     const double cutoff = delta * (1 + 1e-10);
     for (int k = -rz; k <= rz; ++k)
         for (int j = -r; j <= r; ++j)

@@ -60,7 +60,7 @@ struct Stencil {
 
 Lattice make_lattice(const Scene& scene);
 /// All offsets with 0 < |ξ| ≤ δ, with ω and the partial-volume factor β (LAMMPS' linear rule,
-/// physics.md §3: β = 1 for |ξ| ≤ δ − dx/2, (δ + dx/2 − |ξ|)/dx above); with Exact, every
+/// docs/theory.md §3: β = 1 for |ξ| ≤ δ − dx/2, (δ + dx/2 − |ξ|)/dx above); with Exact, every
 /// offset whose cell the ball cuts, β the fraction of the cell inside it.
 Stencil make_stencil(const Lattice& lat, double delta, Influence influence, PartialVolume pv);
 

@@ -821,7 +821,7 @@ void partial_stress(const Model& m, std::array<Field, 6>& sigma) {
         sigma[4][i] += s * yv[1] * o.xi[2];
         sigma[5][i] += s * yv[0] * o.xi[2];
     });
-    if (m.dim() == 2 && m.plane_strain) // σ_zz = λ θ (physics.md §1); plane stress leaves 0
+    if (m.dim() == 2 && m.plane_strain) // σ_zz = λ θ (docs/theory.md §1); plane stress leaves 0
         for (std::size_t i = 0; i < N; ++i)
             sigma[2][i] = m.elastic.lambda * m.theta[i];
 }

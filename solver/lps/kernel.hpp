@@ -45,7 +45,7 @@ inline BondState bond_state(const Model& m, const Offset& o, std::size_t i, std:
     return b;
 }
 
-/// m_i = Σ_j ω x² β V over the intact bonds (physics.md §1); done once, after the notches.
+/// m_i = Σ_j ω x² β V over the intact bonds (docs/theory.md §1); done once, after the notches.
 void weighted_volume(Model& m);
 
 /// Breaks the bonds whose stretch exceeds the critical stretch (if m.fracture; compared as
@@ -63,7 +63,7 @@ inline long evaluate(Model& m) {
     return broken;
 }
 
-/// Strain energy density W_i = (bulk/2) θ² + (g c_dev / 2m) Σ ω (e^d)² β V (physics.md §1).
+/// Strain energy density W_i = (bulk/2) θ² + (g c_dev / 2m) Σ ω (e^d)² β V (docs/theory.md §1).
 /// The dilatational part of particle i's force state along offset o, per unit ω |ξ| (t_ij =
 /// ω (this · |ξ| + B_i e^d)): c_dil θ_i / m_i, or Q_i c_ik with the position-aware dilatation.
 double position_aware_dilatational_coefficient(const Model& m, std::size_t i, const Offset& o);
@@ -80,7 +80,7 @@ inline double deviatoric_coefficient(const Model& m, std::size_t i, const Offset
 }
 void strain_energy(const Model& m, Field& W);
 
-/// Partial stress σ_i = Σ_j t_ij M_ij ⊗ ξ β V (physics.md §5), components xx yy zz xy yz xz;
+/// Partial stress σ_i = Σ_j t_ij M_ij ⊗ ξ β V (docs/theory.md §5), components xx yy zz xy yz xz;
 /// in 2D plane strain σ_zz = λ θ (plane stress 0).
 void partial_stress(const Model& m, std::array<Field, 6>& sigma);
 

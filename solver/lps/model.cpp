@@ -22,7 +22,7 @@ std::size_t Model::bond_count() const {
 
 namespace {
 
-/// The surface correction factor g_i on the deviatoric stiffness (physics.md §3):
+/// The surface correction factor g_i on the deviatoric stiffness (docs/theory.md §3):
 /// bond_count: n_bulk / n_i (the paper's bond-count ratio, applied as a stiffening);
 /// volume: V_H,bulk / V_H,i with V_H = Σ β V over the family (Le & Bobaru 2018's volume ratio,
 /// per particle so that the state-based force stays momentum conserving).

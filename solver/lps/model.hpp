@@ -15,7 +15,7 @@ using Field = std::vector<double>;
 using VecField = std::array<Field, 3>; ///< x, y, z components (z unused in 2D)
 
 /// LPS constants, pre-folded so that the kernel reads t_ij = ω (A_i x + B_i e^d_i) with
-/// A_i = c_dil θ_i / m_i and B_i = g_i c_dev / m_i (physics.md §1):
+/// A_i = c_dil θ_i / m_i and B_i = g_i c_dev / m_i (docs/theory.md §1):
 /// 3D: c_dil = 3K, c_dev = 15μ, θ = (3/m) Σ ω x e V;  2D: c_dil = 2κ', c_dev = 8μ, θ = (2/m) Σ ...
 struct LpsConstants {
     double c_dil = 0, c_dev = 0; ///< see above

@@ -67,7 +67,7 @@ Elastic elastic_constants(const Material& mat, const Discretization& disc) {
     c.K = mechanics::bulk_modulus(E, nu);
     c.mu = lame.mu;
     c.lambda = lame.lambda;
-    // physics.md §1: plane strain κ' = K + μ/3 = λ + μ; plane stress κ' = E / (2(1 − ν)).
+    // docs/theory.md §1: plane strain κ' = K + μ/3 = λ + μ; plane stress κ' = E / (2(1 − ν)).
     c.kappa2d = stress ? E / (2 * (1 - nu)) : c.K + c.mu / 3;
     c.E_prime = mechanics::effective_modulus(in_plane.elastic);
     // Dilatational speed from the in-plane P-wave modulus λ + 2μ (plane strain, 3D) or
@@ -598,7 +598,7 @@ Scene read(const toml::table& root, const std::string& file,
         if (mat.nu >= 0.5) s.fail("nu", "expected ν < 0.5 (ν = 0.5 is incompressible)");
         mat.rho = s.number("rho", std::nullopt, 0, inf, true, "kg/m^3");
         if (s.has("K_f") && s.has("G_c")) s.fail("G_c", "give either K_f or G_c, not both");
-        // plane-strain relation (physics.md §2)
+        // plane-strain relation (docs/theory.md §2)
         const double Ep = mechanics::effective_modulus({mat.E, mat.nu, true});
         if (s.has("G_c")) {
             mat.G_c = s.number("G_c", std::nullopt, 0, inf, true, "J/m^2");

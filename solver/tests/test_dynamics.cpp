@@ -25,7 +25,7 @@ void perturb(Model& m, double amplitude, uint64_t seed) {
 TEST(Dynamics, PWaveSpeedPlaneStrain2D) {
     double c_d;
     const double c = test::wave_speed(2, c_d);
-    // c_d within 2 % at m = 3 (c_d = 5654.3 m/s for this steel, physics.md §6).
+    // c_d within 2 % at m = 3 (c_d = 5654.3 m/s for this steel, docs/theory.md §6).
     EXPECT_NEAR(c_d, 5654.3, 0.1);
     EXPECT_NEAR(c / c_d, 1.0, 0.02) << "measured " << c << " m/s";
     std::printf("2D front speed %.1f m/s vs c_d %.1f m/s (%.3f %%)\n", c, c_d, 100 * (c / c_d - 1));

@@ -1,5 +1,5 @@
 // LPS kernel: patch tests (homogeneous strain, rigid motion), the partial stress, the stencil
-// counts and the thread independence of the force (physics.md §1, §5).
+// counts and the thread independence of the force (docs/theory.md §1, §5).
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -105,7 +105,7 @@ TEST_P(PatchTest, HomogeneousStrainGivesClassicalFields) {
     }
     EXPECT_GT(checked, 10);
     // W and σ depend on the lattice's fourth moment, which is isotropic on a continuum family
-    // (physics.md §1) but not on a lattice: with LAMMPS' partial volumes the anisotropy
+    // (docs/theory.md §1) but not on a lattice: with LAMMPS' partial volumes the anisotropy
     // Σξx⁴/(3Σξx²ξy²) is 0.993 at m = 3 (2D) — a per-cent level deviatoric error is the
     // lattice's, not the kernel's. The bound 3 % would catch any wrong constant (a factor
     // 15 vs 8, or K vs κ', changes W by > 10 %).
@@ -166,7 +166,7 @@ INSTANTIATE_TEST_SUITE_P(Dims, PatchTest,
                          });
 
 TEST(Stencil, NeighbourCounts) {
-    // physics.md §1: 28 offsets in 2D and 122 in 3D for δ = 3 dx (and any δ in [3, √10) dx).
+    // docs/theory.md §1: 28 offsets in 2D and 122 in 3D for δ = 3 dx (and any δ in [3, √10) dx).
     Model m2 = build_model(test::scene_from(test::block_scene(2, 10, 10, 1, 1e-3, 3.0)));
     EXPECT_EQ(m2.stencil.offsets.size(), 28u);
     Model m3 = build_model(test::scene_from(
@@ -180,7 +180,7 @@ TEST(Stencil, FourthMomentSetsTheDefault) {
     // The LPS deviatoric energy of a homogeneous strain is (α/2) Σ ω β V (ξ·ε_d·ξ)²/|ξ|² with
     // α = 15μ/m (3D) or 8μ/m (2D), m = Σ ω β V |ξ|²; the classical one is μ ε_d:ε_d. Their ratio
     // for a uniaxial strain along x (ε_d = diag(2/3, −1/3, −1/3) in 3D, diag(½, −½) in 2D)
-    // measures the lattice's fourth-moment anisotropy (physics.md §1), and it decides the
+    // measures the lattice's fourth-moment anisotropy (docs/theory.md §1), and it decides the
     // default partial volumes (docs/solver.md): lammps in 2D, isotropic in 3D.
     auto ratio = [](int dim, const char* pv) {
         Model m = build_model(test::scene_from(test::block_scene(
@@ -267,7 +267,7 @@ TEST(Stencil, ExactPartialVolumesTileTheBall) {
 
 TEST(Kernel, WeightedVolumeMatchesLatticeSum) {
     // Interior m_i = Σ ω x² β V over the stencil; with ω = 1/x and no partial volumes the
-    // continuum value is 2πδ³/3 (physics.md §1); the lattice sum approaches it within a few %.
+    // continuum value is 2πδ³/3 (docs/theory.md §1); the lattice sum approaches it within a few %.
     Model m = build_model(test::scene_from(test::block_scene(
         2, 30, 30, 1, 1e-3, 6.0, "", "partial_volume = \"none\"\nsurface_correction = \"none\"")));
     const std::size_t c = m.lat.index(15, 15, 0);
@@ -518,7 +518,7 @@ TEST(PositionAwareDeviatoric, RefusedWhereItCannotHold) {
 
 // ------------------------------------------------------------- the kernel against the formulas
 
-/// θ, f and the bond states from the formulas (physics.md §1), one particle and one bond at a
+/// θ, f and the bond states from the formulas (docs/theory.md §1), one particle and one bond at a
 /// time (lps::bond_state, exact sqrt and division): what the kernel's vectorised row loops
 /// (chunks of a row, masked dead bonds and row ends, the corrected reciprocal square root)
 /// must reproduce. Breaks bonds with e > s0 |ξ| (s0 = min of the two ends) first.

@@ -89,11 +89,12 @@ TEST(Scene, ElasticConstantsAndRayleighSpeed) {
     mat.E = 190e9, mat.nu = 0.3, mat.rho = 8000;
     Discretization d;
     const Elastic c = elastic_constants(mat, d);
-    // physics.md §6: c_d = 5654.3, c_s = 3022.4, c_R = 2803.0 m/s for this steel (plane strain).
+    // docs/theory.md §6: c_d = 5654.3, c_s = 3022.4, c_R = 2803.0 m/s for this steel
+    // (plane strain).
     EXPECT_NEAR(c.c_d, 5654.3, 0.1);
     EXPECT_NEAR(c.c_s, 3022.4, 0.1);
     EXPECT_NEAR(c.c_R, 2803.0, 0.1);
-    EXPECT_NEAR(c.c_R / c.c_s, 0.927413, 1e-6); // physics.md: Rayleigh root at ν = 0.3
+    EXPECT_NEAR(c.c_R / c.c_s, 0.927413, 1e-6); // docs/theory.md §6: Rayleigh root at ν = 0.3
 }
 
 /// One malformed input: a text edit of the valid scene (or an override) and the expected error.

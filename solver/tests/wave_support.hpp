@@ -8,7 +8,7 @@ namespace perisif::test {
 
 /// A strip along x, impacted at x = 0 with v0 (a velocity step), lateral motion held on the
 /// long edges so the wave is one-dimensional (plane strain): its front moves at
-/// c_d = sqrt((λ + 2μ)/ρ) (physics.md §6).
+/// c_d = sqrt((λ + 2μ)/ρ) (docs/theory.md §6).
 inline std::string strip_scene(int dim, int nx, int ny, double dx, double v0) {
     const double H = ny * dx;
     const std::string zmin = dim == 3 ? ", -1" : "", zmax = dim == 3 ? ", 1" : "";

@@ -118,7 +118,7 @@ inline constexpr RmsWindow kKalthoffWindow{10e-6, 25e-6, 25e-6, true};
 
 namespace perisif::verification {
 
-/// Pressurized crack (cases.md §3), each quantity defined here once:
+/// Pressurized crack (docs/scenes.md §3), each quantity defined here once:
 ///   first bond:  the first history row with a broken bond;
 ///   initiation:  initiation_row; Δt_f = t_i − t_first bond;
 ///   K_Icr:       the peak K_I (contour 0, valid evaluations) up to and including t_i (the peak

@@ -1,4 +1,4 @@
-// Edge crack (docs/cases.md §1; the paper's Fig. 5): K_I/σ of the PD J-integral against the
+// Edge crack (docs/scenes.md §1; the paper's Fig. 5): K_I/σ of the PD J-integral against the
 // converged deal.II factor of the same plate on three contours, their spread, and K at
 // initiation against the input toughness K_f.
 //   K/σ:        least-squares slope (through the origin) of K_I against σ over the load steps

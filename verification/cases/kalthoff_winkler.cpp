@@ -1,4 +1,4 @@
-// Kalthoff–Winkler (docs/cases.md §2): the crack path under the 16.5 m/s impact against the
+// Kalthoff–Winkler (docs/scenes.md §2): the crack path under the 16.5 m/s impact against the
 // paper's findings, and K_II(t) under the 200 MPa step against the deal.II elastodynamic
 // reference of the same half model. The metrics (initiation, angle, speed, branching, the K_II
 // error) are defined once in case_support.hpp.
@@ -34,7 +34,7 @@ struct Kalthoff {
     /// for the findings it checks.
     double quick_slab_dx = 0.5e-3;
     double sif_end_time = 30e-6;
-    /// The paper's findings (cases.md §2): initiation 23 µs; crack at 68–70° (its principal
+    /// The paper's findings (docs/scenes.md §2): initiation 23 µs; crack at 68–70° (its principal
     /// stress direction 68°, the experiment ≈ 70°); 1725 m/s, against 1600 (DEM) and 1800 m/s
     /// (XFEM) of the methods it compares with; one crack.
     double t_init_paper = 23e-6, angle_lo = 68, angle_hi = 70, v_lo = 1600, v_hi = 1800;

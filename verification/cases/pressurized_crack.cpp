@@ -1,4 +1,4 @@
-// Pressurized crack (docs/cases.md §3; the paper's §4, Figs. 16–18, Table 2): the static K of the
+// Pressurized crack (docs/scenes.md §3; the paper's §4, Figs. 16–18, Table 2): the static K of the
 // scene, the early K(t) under the t0 = 10 ms ramp, and the loading-rate study with the paper's
 // claims as checks. The metrics are pressurized_metrics (case_support.hpp).
 #include <algorithm>

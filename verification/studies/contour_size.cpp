@@ -44,7 +44,7 @@ steps = 1
 )";
     const Scene scene = parse_scene(toml, "williams_contour_sweep");
     const double dx = scene.discretization.dx;
-    // cases.md §2's steel, as the scene gives it; the tip is the notch's end.
+    // docs/scenes.md §2's steel, as the scene gives it; the tip is the notch's end.
     const pa::Material steel{{scene.material.E, scene.material.nu, true}, scene.material.rho};
     const Vec2 tip = scene.geometry.notches.front().end;
     const std::vector<pa::Williams> mixes = {{1e6, 0}, {0, 1e6}, {1e6, 0.5e6}};

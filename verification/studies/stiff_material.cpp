@@ -1,5 +1,5 @@
-// The stiff material (the paper's Fig. 19b): E = 302 GPa (printed 30.2×10¹⁰; cases.md) against
-// the base 30.2 GPa at t0 = 10 and 1 ms, in the paper's model (the 3D slab, dx = 0.1 m: the
+// The stiff material (the paper's Fig. 19b): E = 302 GPa (printed 30.2×10¹⁰; docs/scenes.md §4)
+// against the base 30.2 GPa at t0 = 10 and 1 ms, in the paper's model (the 3D slab, dx = 0.1 m: the
 // checks) and in 2D (dx = 0.05 m, beside it).
 //   "at low loading rates ... the critical SIF is higher for the softer material";
 //   "the characteristic time to fracture decreases as the material stiffness increases": the

@@ -31,7 +31,7 @@ Case stability_surface();
 
 namespace perisif::verification {
 
-// The paper's further studies of the pressurized crack (cases.md §3; full campaign).
+// The paper's further studies of the pressurized crack (docs/scenes.md §3; full campaign).
 /// S0*/S0 = 0.3, 0.5, 0.7, 1.0 at t0 = 10 and 1 ms (paper Fig. 19a).
 Case tip_weakening_study();
 /// The stiff material E = 302 GPa at t0 = 10 and 1 ms against the base material (Fig. 19b).

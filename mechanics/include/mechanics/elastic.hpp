@@ -1,5 +1,5 @@
 // Isotropic linear elasticity in the plane and in 3D: elastic constants and wave speeds.
-// Plain doubles, SI units, no project dependencies. shared/docs/physics.md §1 (the constants the
+// Plain doubles, SI units, no project dependencies. docs/theory.md §1 (the constants the
 // peridynamic model takes) and §6 (wave speeds) give the same formulas with their provenance.
 #pragma once
 
@@ -35,7 +35,7 @@ struct YoungPoisson {
 };
 YoungPoisson young_poisson(double K, double mu);
 
-// Wave speeds (physics.md §6).
+// Wave speeds (docs/theory.md §6).
 struct WaveSpeeds {
     double c_d = 0.0; // dilatational: sqrt((lambda + 2 mu)/rho) with the in-plane lambda
     double c_s = 0.0; // shear: sqrt(mu/rho)

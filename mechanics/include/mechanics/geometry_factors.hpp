@@ -1,6 +1,6 @@
 // Geometry factors of linear elastic fracture mechanics, K = F sigma sqrt(pi a), and the
 // pressurised centre crack. Plain doubles, no project dependencies; each formula cites its
-// source (shared/docs/cases.md quotes the values the cases use).
+// source (docs/scenes.md quotes the values the cases use).
 #pragma once
 
 namespace perisif::mechanics {
@@ -8,7 +8,7 @@ namespace perisif::mechanics {
 // Single edge notched tension strip, crack length a, strip width W, 0 <= a/W < 1.
 // Tada, Paris & Irwin, The Stress Analysis of Cracks Handbook (long strip; claimed 0.5 % for
 // any a/W): F = sqrt((2W/(pi a)) tan(pi a/2W)) [0.752 + 2.02 a/W + 0.37 (1 - sin(pi a/2W))^3]
-//               / cos(pi a/2W).  F(0.2) = 1.3667 (cases.md), F(0) = 1.122.
+//               / cos(pi a/2W).  F(0.2) = 1.3667 (docs/scenes.md §1), F(0) = 1.122.
 double tada_edge_factor(double a_over_W);
 // Brown & Srawley (1966) polynomial, 0.5 % for a/W <= 0.6:
 // F = 1.12 - 0.231 α + 10.55 α^2 - 21.72 α^3 + 30.39 α^4, α = a/W.  F(0.2) = 1.3707.

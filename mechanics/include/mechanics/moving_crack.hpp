@@ -1,5 +1,5 @@
 // Functions of a crack running at speed v (Freund, Dynamic Fracture Mechanics, 1990, §4.3;
-// Nishioka & Atluri 1983; shared/docs/physics.md §6). Plain doubles, no project dependencies.
+// Nishioka & Atluri 1983; docs/theory.md §6). Plain doubles, no project dependencies.
 #pragma once
 
 #include "mechanics/elastic.hpp"

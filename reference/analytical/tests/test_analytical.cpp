@@ -23,7 +23,7 @@ namespace {
 
 constexpr double pi = std::numbers::pi;
 
-// Maraging steel 18Ni300 (cases.md §2) and the assumed "Case 1" rock (cases.md), both states.
+// Maraging steel 18Ni300 (docs/scenes.md §2) and the assumed "Case 1" rock (§4), both states.
 const pa::Material steel{{190e9, 0.3, true}, 8000.0};
 const pa::Material rock_stress{{30.2e9, 0.25, false}, 2500.0};
 
@@ -140,14 +140,14 @@ const pa::CrackTip tilted{{0.3, -0.2}, 0.7};
 // =============================================================================== 1. wave speeds
 TEST(WaveSpeeds, SteelMatchesPhysicsDoc) {
     const pa::WaveSpeeds w = pa::wave_speeds(steel);
-    // physics.md §6 [derived] and cases.md §2, quoted to 0.1 m/s.
+    // docs/theory.md §6 [derived] and docs/scenes.md §2, quoted to 0.1 m/s.
     EXPECT_NEAR(w.c_d, 5654.3, 0.05);
     EXPECT_NEAR(w.c_s, 3022.4, 0.05);
     EXPECT_NEAR(w.c_R, 2803.0, 0.05);
 }
 
 TEST(WaveSpeeds, RayleighRatioForNu03) {
-    // physics.md §6: nu = 0.3 (plane strain) gives c_R = 0.927413 c_s.
+    // docs/theory.md §6: nu = 0.3 (plane strain) gives c_R = 0.927413 c_s.
     const double k = std::sqrt((1.0 - 2.0 * 0.3) / (2.0 * (1.0 - 0.3))); // c_s/c_d, plane strain
     EXPECT_NEAR(pa::rayleigh_ratio(k), 0.927413, 5e-7);
 }
@@ -195,7 +195,7 @@ TEST(WaveSpeeds, RejectsUnphysicalInput) {
 
 // ========================================================================== 2. geometry factors
 TEST(GeometryFactors, TadaEdgeStripMatchesCasesDoc) {
-    EXPECT_NEAR(pa::tada_edge_factor(0.2), 1.3667, 5e-5); // cases.md §1
+    EXPECT_NEAR(pa::tada_edge_factor(0.2), 1.3667, 5e-5); // docs/scenes.md §1
 }
 
 TEST(GeometryFactors, TadaEdgeTendsToTheHalfPlaneEdgeCrack) {
@@ -206,7 +206,7 @@ TEST(GeometryFactors, TadaEdgeTendsToTheHalfPlaneEdgeCrack) {
 }
 
 TEST(GeometryFactors, BrownSrawleyPolynomial) {
-    EXPECT_NEAR(pa::brown_srawley_edge_factor(0.2), 1.3707, 5e-5); // cases.md §1
+    EXPECT_NEAR(pa::brown_srawley_edge_factor(0.2), 1.3707, 5e-5); // docs/scenes.md §1
     EXPECT_DOUBLE_EQ(pa::brown_srawley_edge_factor(0.0), 1.12);    // leading coefficient
     // Hand arithmetic: 1.12 - 0.0462 + 0.422 - 0.17376 + 0.048624 = 1.370664.
     EXPECT_NEAR(pa::brown_srawley_edge_factor(0.2), 1.370664, 1e-12);
@@ -234,10 +234,10 @@ TEST(GeometryFactors, PaperComparisonFormulas) {
     EXPECT_DOUBLE_EQ(pa::tangent_factor(0.0), 1.0); // limit tan(x)/x -> 1
     // Paper Eq. 15 at sigma = 1 MPa, a = 40 mm: 1.12 * sqrt(0.04 pi) = 0.3970297 MPa sqrt(m).
     EXPECT_NEAR(pa::paper_edge_K_half_plane(1e6, 0.04), 0.3970297e6, 0.1);
-    // Eq. 16 at a/W = 0.2 (cases.md §1 scene): sigma sqrt(pi a) times the factor above.
+    // Eq. 16 at a/W = 0.2 (docs/scenes.md §1 scene): sigma sqrt(pi a) times the factor above.
     EXPECT_NEAR(pa::paper_edge_K_tangent(1e6, 0.04, 0.2),
                 1e6 * std::sqrt(0.04 * pi) * std::sqrt(tan18 / (pi / 10.0)), 1e-6);
-    // cases.md §1: "the 1.122 x tangent factor is 17 % below" Tada's strip factor (16.5 %).
+    // docs/scenes.md §1: 1.122 x the tangent factor lies 17 % (16.5 %) below Tada's strip factor.
     const double deficit = 1.0 - 1.122 * pa::tangent_factor(0.2) / pa::tada_edge_factor(0.2);
     EXPECT_GT(deficit, 0.16);
     EXPECT_LT(deficit, 0.175);
@@ -268,7 +268,8 @@ TEST(GeometryFactors, CentreCrackCorrections) {
 
 // ================================================================= 3. partially pressurised crack
 TEST(PressurisedCentreCrack, CasesDocValue) {
-    // cases.md §3: a = 1.5 m, b = 0.75 m: K_I = 0.7236 p; exactly sqrt(1.5 pi)/3 (arcsin = pi/6).
+    // docs/scenes.md §3: a = 1.5 m, b = 0.75 m: K_I = 0.7236 p;
+    // exactly sqrt(1.5 pi)/3 (arcsin = pi/6).
     const double K = pa::partially_pressurised_K({1.5, 0.75, 1.0});
     EXPECT_NEAR(K, 0.7236, 5e-5);
     EXPECT_NEAR(K, std::sqrt(1.5 * pi) / 3.0, 1e-15);
@@ -333,7 +334,7 @@ TEST(Williams, GradientMatchesFiniteDifference) {
 
 TEST(Williams, StressIsHookeOfTheGradient) {
     // The displacement formulas (with kappa) and the stress formulas are independent in
-    // physics.md §8; C : eps(grad u) == sigma ties them together, for each plane state.
+    // docs/theory.md §8; C : eps(grad u) == sigma ties them together, for each plane state.
     for (const auto& c : williams_cases) {
         for (Vec2 p : ring_points(0.01, 0.0, 17)) { // includes the faces theta = ±pi
             const Vec2 x = c.tip.position + rotate(p, c.tip.angle);
@@ -404,7 +405,7 @@ TEST(Williams, OpeningDisplacement) {
         EXPECT_NEAR(K.K_I, c.K.K_I, 1e-9 * kmax(c.K));
         EXPECT_NEAR(K.K_II, c.K.K_II, 1e-9 * kmax(c.K));
     }
-    // Negative K_I is interpenetration (physics.md §6, Kalthoff–Winkler).
+    // Negative K_I is interpenetration (docs/theory.md §6, Kalthoff–Winkler).
     EXPECT_LT(pa::williams_opening(steel.elastic, {-1e6, 0.0}, 1e-3).y, 0.0);
 }
 
@@ -444,7 +445,8 @@ TEST(Williams, RotatedTipRotatesTheFields) {
 
 namespace {
 // J_e = closed integral over the circle of radius r around the tip of
-// [(W + T) n.e - t.(grad u e)] ds, with e the crack direction (physics.md §6, Freund 1990 §5.2).
+// [(W + T) n.e - t.(grad u e)] ds, with e the crack direction (docs/theory.md §6;
+// Freund 1990 §5.2).
 template <class FieldAt>
 double circle_J(const pa::CrackTip& tip, double r, Vec2 e, FieldAt field) {
     return integrate(
@@ -465,7 +467,7 @@ struct Sample {
 } // namespace
 
 TEST(Williams, JIntegralEqualsIrwin) {
-    // Irwin: J = (K_I^2 + K_II^2)/E' (physics.md §6), on any circle (the fields are r^(-1/2)).
+    // Irwin: J = (K_I^2 + K_II^2)/E' (docs/theory.md §6), on any circle (the fields are r^(-1/2)).
     for (const auto& c : williams_cases) {
         const double E_prime =
             c.elastic.plane_strain ? c.elastic.E / (1 - c.elastic.nu * c.elastic.nu) : c.elastic.E;
@@ -478,7 +480,7 @@ TEST(Williams, JIntegralEqualsIrwin) {
         };
         for (double r : {1e-3, 0.3}) {
             EXPECT_NEAR(circle_J(c.tip, r, e1, at), G, 1e-10 * G);
-            // physics.md §6 [derived]: the circle part of J_2 is -2 K_I K_II/E'.
+            // docs/theory.md §6 [derived]: the circle part of J_2 is -2 K_I K_II/E'.
             EXPECT_NEAR(circle_J(c.tip, r, e2, at), -2 * c.K.K_I * c.K.K_II / E_prime, 1e-10 * G);
         }
     }
@@ -510,7 +512,7 @@ Direct direct_functions(const pa::Material& m, double v) {
 } // namespace
 
 TEST(MovingCrackFunctions, StaticLimit) {
-    // A_I, A_II -> 1 - nu (plane strain), 1/(1 + nu) (plane stress): physics.md §6, and the
+    // A_I, A_II -> 1 - nu (plane strain), 1/(1 + nu) (plane stress): docs/theory.md §6, and the
     // second follows from G = K^2/E with E' = E in plane stress.
     const double cs = pa::wave_speeds(steel).c_s, cs2 = pa::wave_speeds(rock_stress).c_s;
     for (double v : {0.0, 1e-6 * cs}) {
@@ -746,7 +748,7 @@ TEST(Freund, CrackFacesAreTractionFree) {
 }
 
 TEST(Freund, StaticLimitIsWilliams) {
-    // (c): the moving fields tend to the static Williams fields (physics.md §8) as v -> 0; they
+    // (c): the moving fields tend to the static Williams fields (docs/theory.md §8) as v -> 0; they
     // are written without cancellation, so v = 0 itself gives Williams to rounding, and the
     // difference shrinks as (v/c_s)^2 (the speed enters through beta^2 = 1 - v^2/c^2).
     const double cs = pa::wave_speeds(steel).c_s, mu = ref_elastic(steel.elastic).mu;

@@ -1,6 +1,6 @@
-// CI-level checks of the static edge-crack reference (cases.md §1) on coarse meshes of the scene
-// files themselves. The converged checks (Tada within 0.3 %, level-to-level change < 0.1 %) are
-// in test_fem_campaign.cpp under the label campaign.
+// CI-level checks of the static edge-crack reference (docs/scenes.md §1) on coarse meshes of the
+// scene files themselves. The converged checks (Tada within 0.3 %, level-to-level change < 0.1 %)
+// are in test_fem_campaign.cpp under the label campaign.
 #include "fem_test_support.hpp"
 #include "scene_adapter.hpp"
 
@@ -20,9 +20,9 @@ StaticResult solve(const std::string& scene_name, const std::vector<Override>& o
 
 TEST(FemEdgeCrack, LongStripReproducesTadaOnACoarseMesh) {
     // Level 0 of the scene's mesh (≈ 25k dofs, < 1 s). Tada's long-strip factor F(0.2) = 1.3667
-    // (cases.md §1; Tada, Paris & Irwin) is itself quoted as accurate to 0.5 %, which is the
+    // (docs/scenes.md §1; Tada, Paris & Irwin) is itself quoted as accurate to 0.5 %, which is the
     // tolerance here; this coarse mesh measures 1.36728 (+0.045 %, README.md), and the 0.3 %
-    // criterion of cases.md is checked on the converged mesh in the campaign.
+    // criterion of docs/scenes.md §1 is checked on the converged mesh in the campaign.
     const StaticResult r = solve("edge_crack_long_strip.toml", {{"fem.levels", "[0]"}});
     const StaticLevelResult& l = r.levels.back();
     EXPECT_NEAR(l.F / mechanics::tada_edge_factor(0.2), 1.0, 5e-3);
@@ -30,7 +30,8 @@ TEST(FemEdgeCrack, LongStripReproducesTadaOnACoarseMesh) {
     // this level; 1e-4 leaves a margin while still catching a wrong q gradient or a missing term.
     EXPECT_LT(l.ring_spread, 1e-4);
     for (const auto& ring : l.rings) {
-        // J = K_I²/E' for pure mode I (physics.md §6): the domain J is an independent integrand.
+        // J = K_I²/E' for pure mode I (docs/theory.md §6): the domain J is an independent
+        // integrand.
         EXPECT_NEAR(ring.K_from_J / ring.K_I, 1.0, 1e-4) << "ring " << ring.side;
         // Mirror symmetry about the crack plane: no mode II (relative to K_I, round-off and
         // the mesh's tiny asymmetry from the crack-face vertex duplication only).
@@ -58,10 +59,10 @@ TEST(FemEdgeCrack, SquarePlateCoarseLevelsAgreeWithTheConvergedValue) {
 
 TEST(FemEdgeCrack, KScalesWithTheLoadAndNotWithTheMaterial) {
     // Linear elasticity: doubling the tractions doubles K_I (to round-off). And K_I/σ depends on
-    // the geometry only (cases.md §1): the stresses of a simply connected plane body loaded by
-    // tractions alone do not depend on E or ν (Michell), and the slit plate is simply connected.
+    // the geometry only (docs/scenes.md §1): the stresses of a simply connected plane body loaded
+    // by tractions alone do not depend on E or ν (Michell), and the slit plate is simply connected.
     // The FE solution inherits this up to its discretisation error, measured 4e-6 for the steel
-    // of cases.md §2 on this coarse mesh; 1e-4 would still catch a misplaced E or ν.
+    // of docs/scenes.md §2 on this coarse mesh; 1e-4 would still catch a misplaced E or ν.
     const std::vector<Override> coarse{{"fem.levels", "[0]"}, {"fem.tip_refinements", "6"}};
     auto with = [&](std::vector<Override> extra) {
         extra.insert(extra.end(), coarse.begin(), coarse.end());

@@ -31,8 +31,8 @@ json run_program(const std::string& program, const std::string& scene_name,
 }
 
 TEST(FemCampaign, SquareEdgeCrackPlateIsConverged) {
-    // cases.md §1: the reference for this scene is the converged deal.II solution. Converged =
-    // F changes by < 0.1 % between the two finest levels and the rings agree to < 0.1 %.
+    // docs/scenes.md §1: the reference for this scene is the converged deal.II solution. Converged
+    // = F changes by < 0.1 % between the two finest levels and the rings agree to < 0.1 %.
     const json j = run_program(PERISIF_FEM_EDGE_CRACK, "edge_crack.toml", "edge_crack");
     const json& levels = j.at("levels");
     ASSERT_GE(levels.size(), 3u);
@@ -44,7 +44,7 @@ TEST(FemCampaign, SquareEdgeCrackPlateIsConverged) {
 }
 
 TEST(FemCampaign, LongStripReproducesTadaWithinPointThreePercent) {
-    // cases.md §1: a long strip (H/W >= 6) run of the same program must reproduce Tada's
+    // docs/scenes.md §1: a long strip (H/W >= 6) run of the same program must reproduce Tada's
     // F(0.2) = 1.3667 within 0.3 %.
     const json j =
         run_program(PERISIF_FEM_EDGE_CRACK, "edge_crack_long_strip.toml", "edge_crack_long_strip");
@@ -57,8 +57,8 @@ TEST(FemCampaign, LongStripReproducesTadaWithinPointThreePercent) {
 }
 
 TEST(FemCampaign, KalthoffWinklerIsConvergedInMeshAndTimeStep) {
-    // cases.md §2: the reference up to initiation is a converged elastodynamic run, with mesh and
-    // time-step convergence shown. Accepted: K_II at 20 and 25 µs changes by < 0.5 % from the
+    // docs/scenes.md §2: the reference up to initiation is a converged elastodynamic run, with mesh
+    // and time-step convergence shown. Accepted: K_II at 20 and 25 µs changes by < 0.5 % from the
     // second-finest to the finest mesh and by < 0.5 % when Δt is halved; rings agree to 0.2 %.
     // (Measured: README.md.)
     const json j = run_program(PERISIF_FEM_KALTHOFF, "kalthoff_winkler.toml", "kalthoff_winkler");

@@ -24,7 +24,7 @@ std::string error_key(F&& f) {
 }
 
 TEST(FemScene, EdgeCrackSceneGivesThePlateOfCasesMd) {
-    // cases.md §1: 200 × 200 mm, notch a = 40 mm at mid-height, σ = 1 MPa on top and bottom.
+    // docs/scenes.md §1: 200 × 200 mm, notch a = 40 mm at mid-height, σ = 1 MPa on top and bottom.
     const StaticSetup s = static_setup(scene("edge_crack.toml"));
     const SlitRectangle& g = s.problem.geometry;
     EXPECT_DOUBLE_EQ(g.Lx, 0.2);
@@ -39,7 +39,7 @@ TEST(FemScene, EdgeCrackSceneGivesThePlateOfCasesMd) {
 }
 
 TEST(FemScene, KalthoffSceneGivesTheHalfModelOfCasesMd) {
-    // cases.md §2: 100 × 100 mm upper half, notch at y = 25 mm, 50 mm long, u_y = 0 on y = 0,
+    // docs/scenes.md §2: 100 × 100 mm upper half, notch at y = 25 mm, 50 mm long, u_y = 0 on y = 0,
     // 200 MPa on x = 0 for 0 < y < 25 mm pushing in +x.
     const DynamicSetup s = dynamic_setup(scene("kalthoff_winkler.toml"));
     const SlitRectangle& g = s.problem.geometry;
@@ -62,7 +62,7 @@ TEST(FemScene, KalthoffSceneGivesTheHalfModelOfCasesMd) {
 }
 
 TEST(FemScene, KalthoffImpactSceneGivesTheVelocityLoadAndTheToughness) {
-    // cases.md §2: the crack-path scene imposes 16.5 m/s on x = 0 below the notch, sustained;
+    // docs/scenes.md §2: the crack-path scene imposes 16.5 m/s on x = 0 below the notch, sustained;
     // K_f = sqrt(E' G_c) of the scene's G_c = 2.2e4 J/m² (plane strain).
     const DynamicSetup s = dynamic_setup(scene("kalthoff_winkler_impact.toml"));
     EXPECT_TRUE(s.problem.tractions.empty());
@@ -81,9 +81,9 @@ TEST(FemScene, KalthoffImpactSceneGivesTheVelocityLoadAndTheToughness) {
 }
 
 TEST(FemScene, PressurizedSceneGivesTheQuarterModel) {
-    // cases.md §3: 30 m box, crack 13.5 < x < 16.5 m at y = 15 m, pressure 10 MPa on both faces
-    // over |x − 15| < 0.75 m. The quarter: x >= 15, y >= 15, the crack face on the bottom edge
-    // up to the tip at x = 16.5, u_x = 0 on x = 15, u_y = 0 on the ligament.
+    // docs/scenes.md §3: 30 m box, crack 13.5 < x < 16.5 m at y = 15 m, pressure 10 MPa on both
+    // faces over |x − 15| < 0.75 m. The quarter: x >= 15, y >= 15, the crack face on the bottom
+    // edge up to the tip at x = 16.5, u_x = 0 on x = 15, u_y = 0 on the ligament.
     const PressurizedStaticSetup ps = pressurized_static_setup(scene("pressurized_crack.toml"));
     const StaticProblem& p = ps.setup.problem;
     const SlitRectangle& g = p.geometry;

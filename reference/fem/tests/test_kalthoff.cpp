@@ -1,4 +1,4 @@
-// CI-level checks of the elastodynamic reference (cases.md §2) on the 1 mm mesh of the
+// CI-level checks of the elastodynamic reference (docs/scenes.md §2) on the 1 mm mesh of the
 // Kalthoff–Winkler scene (81k dofs, 600 steps, a few seconds). The mesh and Δt convergence study
 // is in test_fem_campaign.cpp under the label campaign.
 #include "fem_test_support.hpp"
@@ -35,9 +35,9 @@ struct CoarseRun {
 };
 
 void nothing_happens_before_the_p_wave(const CoarseRun& c) {
-    // The incident P front reaches the tip at a / c_d = 8.84 µs (cases.md §2). Up to 90 % of that
-    // the tip must be quiet; the explicit Q2 scheme's dispersive precursor is measured at 7e-5 of
-    // K_II(20 µs) at 8.0 µs (README.md), 1e-3 leaves a margin.
+    // The incident P front reaches the tip at a / c_d = 8.84 µs (docs/scenes.md §2). Up to 90 % of
+    // that the tip must be quiet; the explicit Q2 scheme's dispersive precursor is measured at 7e-5
+    // of K_II(20 µs) at 8.0 µs (README.md), 1e-3 leaves a margin.
     const double arrival = c.crack_length / c.material.c_d();
     EXPECT_NEAR(arrival, 8.843e-6, 1e-9);
     const double scale = std::abs(c.mean(c.run.K_II, c.sample_at(20e-6)));
@@ -49,7 +49,7 @@ void nothing_happens_before_the_p_wave(const CoarseRun& c) {
 }
 
 void rings_agree(const CoarseRun& c) {
-    // Path independence of the dynamic interaction integral (physics.md §7) holds only with the
+    // Path independence of the dynamic interaction integral (docs/theory.md §7) holds only with the
     // inertia term ∫ρ ü_i u^aux_i,1 q dA: measured spread 5e-4 at 20 and 25 µs on this mesh, while
     // the same run with the term's sign flipped spreads by 7 % at 25 µs (README.md).
     for (const double t : {15e-6, 20e-6, 25e-6, 30e-6}) {
@@ -61,9 +61,9 @@ void rings_agree(const CoarseRun& c) {
 }
 
 void mode_two_dominates_and_the_faces_close(const CoarseRun& c) {
-    // cases.md §2 / paper §3.2: K_I < 0 (faces pressed together), K_II dominates. With the crack
-    // frame x1 = +x (towards the tip), x2 = +y, the impacted strip below the notch moves in +x
-    // relative to the plate above: K_II < 0. Converged values (README.md, campaign run on the
+    // docs/scenes.md §2 / paper §3.2: K_I < 0 (faces pressed together), K_II dominates. With the
+    // crack frame x1 = +x (towards the tip), x2 = +y, the impacted strip below the notch moves in
+    // +x relative to the plate above: K_II < 0. Converged values (README.md, campaign run on the
     // 0.25 mm mesh): K_II(20 µs) = -2.3646e7, K_II(25 µs) = -3.3518e7 Pa m^½; this mesh measured
     // within 0.04 % of them, 1 % is the CI tolerance.
     const std::size_t i20 = c.sample_at(20e-6), i25 = c.sample_at(25e-6);
@@ -79,7 +79,7 @@ void energy_is_conserved(const CoarseRun& c) {
     // measured imbalance 5e-4 of the work at 30 µs on this mesh).
     const std::size_t n = c.run.t.size() - 1;
     EXPECT_NEAR((c.run.kinetic[n] + c.run.strain[n]) / c.run.work[n], 1.0, 2e-3);
-    // J = (K_I² + K_II²)/E' for the stationary crack (physics.md §6), ring by ring.
+    // J = (K_I² + K_II²)/E' for the stationary crack (docs/theory.md §6), ring by ring.
     const std::size_t i = c.sample_at(20e-6);
     for (unsigned k = 0; k < c.run.J.size(); ++k) {
         const double kk = c.run.K_I[k][i] * c.run.K_I[k][i] + c.run.K_II[k][i] * c.run.K_II[k][i];

@@ -1,7 +1,7 @@
 // CI-level checks of the elastodynamic reference on the Kalthoff–Winkler impact scene (16.5 m/s
-// sustained on x = 0 below the notch; cases.md §2) on the 1 mm mesh (81k dofs, 500 steps, a few
-// seconds), and its LEFM initiation by the maximum-hoop-stress criterion (physics.md §9). The
-// converged study is in test_fem_campaign.cpp; the values quoted are in README.md.
+// sustained on x = 0 below the notch; docs/scenes.md §2) on the 1 mm mesh (81k dofs, 500 steps, a
+// few seconds), and its LEFM initiation by the maximum-hoop-stress criterion (docs/theory.md §9).
+// The converged study is in test_fem_campaign.cpp; the values quoted are in README.md.
 #include "fem_json.hpp"
 #include "fem_test_support.hpp"
 #include "lefm.hpp"

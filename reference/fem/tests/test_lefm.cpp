@@ -1,6 +1,6 @@
-// The LEFM post-processing of lefm.hpp: the maximum-hoop-stress criterion (physics.md §9) against
-// its closed-form special cases and a brute-force maximisation, and the ramp-hold superposition,
-// crossing and RMS helpers against hand-computed values.
+// The LEFM post-processing of lefm.hpp: the maximum-hoop-stress criterion (docs/theory.md §9)
+// against its closed-form special cases and a brute-force maximisation, and the ramp-hold
+// superposition, crossing and RMS helpers against hand-computed values.
 #include "lefm.hpp"
 
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
-// The pressurised centre crack (cases.md §3) on coarse meshes (label unit): the crack-face term
-// of the interaction integral, and the unit-ramp superposition against a direct ramp-hold run.
+// The pressurised centre crack (docs/scenes.md §3) on coarse meshes (label unit): the crack-face
+// term of the interaction integral, and the unit-ramp superposition against a direct ramp-hold run.
 // The comparison with Tada's formula is in test_pressurized_box.cpp (verification), the converged
 // studies in test_fem_campaign.cpp.
 #include "fem_test_support.hpp"

@@ -1,4 +1,4 @@
-// The static quarter model of the pressurised centre crack (cases.md §3) against Tada's
+// The static quarter model of the pressurised centre crack (docs/scenes.md §3) against Tada's
 // infinite-plate formula, in boxes large enough for the formula to hold (label verification).
 #include "fem_test_support.hpp"
 #include "scene_adapter.hpp"
@@ -33,8 +33,8 @@ StaticLevelResult in_box(double L) {
 }
 
 TEST(FemPressurized, LargeBoxesApproachTadasInfinitePlate) {
-    // K_I = 2 p sqrt(a/π) arcsin(b/a) (Tada, Paris & Irwin; cases.md §3) holds for an infinite
-    // plate. The finite box raises K by a term ∝ (a/L)² (measured: 2.55 %, 0.64 %, 0.16 %,
+    // K_I = 2 p sqrt(a/π) arcsin(b/a) (Tada, Paris & Irwin; docs/scenes.md §3) holds for an
+    // infinite plate. The finite box raises K by a term ∝ (a/L)² (measured: 2.55 %, 0.64 %, 0.16 %,
     // 0.040 % for L = 30, 60, 120, 240 m, a factor 4 per doubling), so the boxes of 120 and 240 m
     // extrapolate to L → ∞ as K(240) − (K(120) − K(240))/3. Measured: 3.6e-6 below the formula;
     // 1e-4 allows for the coarse mesh and would catch a wrong load, symmetry or doubling (each

@@ -15,7 +15,7 @@ namespace {
 
 using williams::Mode;
 
-// Case 1 material (cases.md, assumed): any positive E and 0 < ν < 0.5 would do.
+// Case 1 material (docs/scenes.md §4, assumed): any positive E and 0 < ν < 0.5 would do.
 constexpr double E = 30.2e9, nu = 0.25;
 const double mu = E / (2 * (1 + nu));
 const double kappa = williams::kappa(nu, false);
@@ -46,7 +46,7 @@ TEST(FemWilliams, GradientMatchesCentralDifferences) {
 
 TEST(FemWilliams, StressAndDisplacementAreCompatible) {
     // Plane strain: ε = (σ − ν tr σ I)/(2μ) must equal the symmetric displacement gradient
-    // (physics.md §8 lists the two separately; this ties them together).
+    // (docs/theory.md §8 lists the two separately; this ties them together).
     for (const Mode mode : {Mode::I, Mode::II})
         for (const double th : angles) {
             const auto f =
@@ -94,7 +94,7 @@ TEST(FemWilliams, CrackFacesAreTractionFreeAndOpenAsPhysicsMdSays) {
             EXPECT_NEAR(f->stress[1][1], 0.0, 1e-12 * s);
             EXPECT_NEAR(f->stress[0][1], 0.0, 1e-12 * s);
         }
-        // physics.md §8: Δu2 = ((κ+1)/μ) sqrt(r/2π) K_I, Δu1 = ((κ+1)/μ) sqrt(r/2π) K_II.
+        // docs/theory.md §8: Δu2 = ((κ+1)/μ) sqrt(r/2π) K_I, Δu1 = ((κ+1)/μ) sqrt(r/2π) K_II.
         const double opening = (kappa + 1) / mu * std::sqrt(r / (2 * std::numbers::pi));
         const int c = mode == Mode::I ? 1 : 0;
         EXPECT_NEAR(up.u[c] - lo.u[c], opening, 1e-12 * opening);
@@ -115,7 +115,7 @@ TEST(FemInteractionIntegral, ReturnsKOfAnInterpolatedWilliamsField) {
     c.refinements = 2;
     const auto rings = check_exact_williams_field(c);
     ASSERT_EQ(rings.size(), 3u);
-    // J = (K_I² + K_II²)/E' (physics.md §6, stationary crack).
+    // J = (K_I² + K_II²)/E' (docs/theory.md §6, stationary crack).
     const double J = (c.K_I * c.K_I + c.K_II * c.K_II) / c.material.E_prime();
     for (const auto& r : rings) {
         EXPECT_NEAR(r.K_I / c.K_I, 1.0, 3e-4) << "ring " << r.side;
@@ -146,7 +146,7 @@ TEST(FemInteractionIntegral, ReturnsKOfASolvedPatchWithWilliamsBoundaryValues) {
 }
 
 TEST(FemTada, EdgeCrackFactorAtOneFifth) {
-    // cases.md §1 quotes Tada's long-strip factor F(0.2) = 1.3667.
+    // docs/scenes.md §1 quotes Tada's long-strip factor F(0.2) = 1.3667.
     EXPECT_NEAR(mechanics::tada_edge_factor(0.2), 1.3667, 5e-5);
 }
 

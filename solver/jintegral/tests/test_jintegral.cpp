@@ -4,7 +4,7 @@
 //
 // Every imposed field comes from reference/analytical (Williams 1957; Freund 1990 §4.3), whose
 // own tests check it against the field equations. Lattices: 2D, m = 3, dx = 1 mm, steel
-// (E = 190 GPa, ν = 0.3, ρ = 8000 kg/m³, cases.md §2), plane strain.
+// (E = 190 GPa, ν = 0.3, ρ = 8000 kg/m³, docs/scenes.md §2), plane strain.
 #include "jintegral/jintegral.hpp"
 
 #include <gtest/gtest.h>
@@ -159,7 +159,7 @@ TEST(Fields, StressAndEnergyAreTheKernelsOwn) {
 
 TEST(Fields, GradientsAreExactForLinearFieldsEvenAtCrackFaces) {
     // ∇u = (Σ ω η⊗ξ βV) K⁻¹ with K = Σ ω ξ⊗ξ βV over the intact bonds is exact for a linear
-    // field on any family with an invertible K (physics.md §5): faces and corners included.
+    // field on any family with an invertible K (docs/theory.md §5): faces and corners included.
     PlateSpec spec;
     spec.nx = spec.ny = 30;
     spec.notch_end_x = 0.015;
@@ -189,8 +189,8 @@ TEST(Fields, GradientsAreExactForLinearFieldsEvenAtCrackFaces) {
 
 TEST(Fields, SkinCorrectionScalesByTheBondRatio) {
     // A particle next to a straight cut between rows loses the offsets that cross it: with
-    // δ = 3dx, 5 (dj = 1) + 5 (dj = 2) + 1 (dj = 3) = 11 of the 28 (physics.md §1), ratio 17/28;
-    // damage stays 0 because the reference bonds are counted after the notch (model.hpp).
+    // δ = 3dx, 5 (dj = 1) + 5 (dj = 2) + 1 (dj = 3) = 11 of the 28 (docs/theory.md §1), ratio
+    // 17/28; damage stays 0 because the reference bonds are counted after the notch (model.hpp).
     PlateSpec spec;
     spec.nx = spec.ny = 30;
     spec.notch_end_x = 0.015;
@@ -207,8 +207,8 @@ TEST(Fields, SkinCorrectionScalesByTheBondRatio) {
 }
 
 TEST(Fields, NearFaceStressUnderUniaxialStrainWithAndWithoutSkinCorrection) {
-    // physics.md §3 asks for the near-surface stress error under uniform strain before and after
-    // the correction. Uniaxial σ11 = S along the cut (traction-free faces, an exact state):
+    // docs/theory.md §3 asks for the near-surface stress error under uniform strain before and
+    // after the correction. Uniaxial σ11 = S along the cut (traction-free faces, an exact state):
     // the partial stress of the face row (17 of 28 bonds) against S.
     PlateSpec spec;
     spec.nx = spec.ny = 30;
@@ -326,7 +326,7 @@ TEST(WilliamsFieldVariants, TipAtAParticleColumnAndTStress) {
 }
 
 TEST(WilliamsFieldVariants, J2SeparationIsExactForPureModesOnly) {
-    // ModeSeparation::J2 (physics.md §6 stationary relations). The crack-face term of J_2
+    // ModeSeparation::J2 (docs/theory.md §6 stationary relations). The crack-face term of J_2
     // sampled by the face particles (dx/2 off the face) carries a spurious O(1) part of
     // K_I K_II (the mode-I field's tangential terms at angle π − dx/2s, integrated down to
     // s ~ dx: scale free, it does not shrink with dx); pure modes have none (W even in θ on
