@@ -64,7 +64,8 @@ RunSpec edge_crack_fem_run(Level level) {
 Case edge_crack() {
     Case c;
     c.name = "edge_crack";
-    c.description = "Quasi-static edge crack, 200 × 200 mm, a = 40 mm (cases.md §1, paper Fig. 5)";
+    c.description =
+        "Quasi-static edge crack, 200 × 200 mm, a = 40 mm (docs/scenes.md §1, paper Fig. 5)";
     c.runs = [](Level level) {
         std::vector<RunSpec> r;
         for (double dx : kEdge.dx(level))

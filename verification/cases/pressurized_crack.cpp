@@ -328,7 +328,8 @@ RunSpec pressurized_fem_ramps_run(Level level) {
 Case pressurized_crack() {
     Case c;
     c.name = "pressurized_crack";
-    c.description = "Centre crack 3 m in a 30 m box, faces pressurised, ramp to 10 MPa (cases.md §3)";
+    c.description =
+        "Centre crack 3 m in a 30 m box, faces pressurised, ramp to 10 MPa (docs/scenes.md §3)";
     c.runs = [](Level level) {
         const double dx = kPc.dx(level);
         std::vector<RunSpec> r{pressurized_dynamic_run(PdModel::PlaneStrain, dx)};
