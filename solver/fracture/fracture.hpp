@@ -5,11 +5,14 @@
 
 namespace perisif::fracture {
 
-/// The critical stretch s0 of the scene's rule for a horizon δ (docs/theory.md §2):
-///  paper          s0 = sqrt(5 G_c / (9 K δ))  (3D bond-based, Silling & Askari 2005; the paper's
-///  Eq. 3) bond_based_2d  s0 = sqrt(π G_c / (3 κ' δ))               [derived] osb_2d         s0 =
-///  sqrt(G_c / ([(6/π) μ + (16/(9π²)) (κ' − 2μ)] δ))   [verify] osb_3d         s0 = sqrt(G_c / ([3μ
-///  + (3/4)⁴ (K − 5μ/3)] δ))  (Madenci & Oterkus) given          the scene's fracture.s0
+/// The critical stretch s0 of the scene's rule for a horizon δ (docs/theory.md §2), times the
+/// scene's fracture.stretch_scale:
+///   paper           s0 = sqrt(5 G_c / (9 K δ))   (3D bond-based, Silling & Askari 2005; the
+///                   paper's Eq. 3)
+///   bond_based_2d   s0 = sqrt(π G_c / (3 κ' δ))   (derived)
+///   osb_2d          s0 = sqrt(G_c / ([(6/π) μ + (16/(9π²)) (κ' − 2μ)] δ))   (unconfirmed)
+///   osb_3d          s0 = sqrt(G_c / ([3μ + (3/4)⁴ (K − 5μ/3)] δ))   (Madenci & Oterkus)
+///   given           the scene's fracture.s0
 double critical_stretch(const Scene& scene);
 
 /// Does the bond from p to p + ξ cross the notch segment (2D segment test in the x–y plane)?

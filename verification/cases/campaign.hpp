@@ -107,7 +107,12 @@ struct Case {
     std::function<std::vector<CostPoint>(const Runs&, Level)> cost_points;
 };
 
-/// Every verification case (edge crack, Kalthoff–Winkler, pressurized crack, elastic block).
+/// Every case and study of the campaigns, in the order the report lists them (registry.cpp):
+/// the paper's scenes (edge crack, Kalthoff–Winkler, pressurized crack) and the centre crack
+/// (verification/cases/), then the studies of verification/studies/ (time step, horizon, contour
+/// size, rate past branching, the deal.II discretisation, critical stretch, surface treatment,
+/// tip weakening, stiff material, the pressurized crack's K convergence, absorbing box, 2D
+/// against the 3D slab, model equivalence).
 const std::vector<Case>& cases();
 
 struct CampaignOptions {
