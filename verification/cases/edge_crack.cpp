@@ -1,4 +1,4 @@
-// Edge crack (docs/cases.md §1; the paper's Fig. 5): K_I/σ of the PD J-integral against the
+// Edge crack (docs/scenes.md §1; the paper's Fig. 5): K_I/σ of the PD J-integral against the
 // converged deal.II factor of the same plate on three contours, their spread, and K at
 // initiation against the input toughness K_f.
 //   K/σ:        least-squares slope (through the origin) of K_I against σ over the load steps
@@ -64,7 +64,8 @@ RunSpec edge_crack_fem_run(Level level) {
 Case edge_crack() {
     Case c;
     c.name = "edge_crack";
-    c.description = "Quasi-static edge crack, 200 × 200 mm, a = 40 mm (cases.md §1, paper Fig. 5)";
+    c.description =
+        "Quasi-static edge crack, 200 × 200 mm, a = 40 mm (docs/scenes.md §1, paper Fig. 5)";
     c.runs = [](Level level) {
         std::vector<RunSpec> r;
         for (double dx : kEdge.dx(level))

@@ -1,4 +1,4 @@
-// Pressurized crack (docs/cases.md §3; the paper's §4, Figs. 16–18, Table 2): the static K of the
+// Pressurized crack (docs/scenes.md §3; the paper's §4, Figs. 16–18, Table 2): the static K of the
 // scene, the early K(t) under the t0 = 10 ms ramp, and the loading-rate study with the paper's
 // claims as checks. The metrics are pressurized_metrics (case_support.hpp).
 #include <algorithm>
@@ -328,7 +328,8 @@ RunSpec pressurized_fem_ramps_run(Level level) {
 Case pressurized_crack() {
     Case c;
     c.name = "pressurized_crack";
-    c.description = "Centre crack 3 m in a 30 m box, faces pressurised, ramp to 10 MPa (cases.md §3)";
+    c.description =
+        "Centre crack 3 m in a 30 m box, faces pressurised, ramp to 10 MPa (docs/scenes.md §3)";
     c.runs = [](Level level) {
         const double dx = kPc.dx(level);
         std::vector<RunSpec> r{pressurized_dynamic_run(PdModel::PlaneStrain, dx)};
