@@ -5,7 +5,7 @@ before), the variant and the cost.
 
 From these points, per quantity:
 - the cheapest point (by wall time) of each method whose |error| is within 1 % and within 5 %;
-- for each PD family with at least three points that have an error, the observed order of the
+- for each PD family with at least two points that have an error, the observed order of the
   error against wall time and against dx: the least-squares slope of ln|error| against ln(wall
   time), and of ln|error| against ln(dx).
 """
@@ -18,7 +18,11 @@ from dataclasses import dataclass, field
 from typing import Optional
 
 THRESHOLDS = (0.01, 0.05)  # |relative error| within which a variant counts as accurate
-MIN_ORDER_POINTS = 3  # points a family needs before an observed order is fitted
+MIN_ORDER_POINTS = 2  # points a family needs before an observed order is fitted (two: their slope)
+
+# The cost axes of the charts: (key, axis label). "size" is particles for PD and dofs for
+# deal.II; "work" is bonds × steps (PD only: a deal.II level has neither).
+COST_AXES = (("wall", "wall time (s)"), ("size", "particles (PD) or dofs (deal.II)"), ("work", "bonds × steps (PD)"))
 
 
 @dataclass
@@ -44,9 +48,12 @@ class CostPoint:
     dofs: Optional[float]
     threads: Optional[int]
     wall_time_s: Optional[float]
+    is_reference: bool = False  # the deal.II level that is the reference itself (no error)
 
     def why_not_drawn(self) -> str:
         """'' when the point can be drawn on log axes, else the reason."""
+        if self.is_reference:
+            return "the reference itself"
         if self.error is None:
             return "no error"
         if self.error == 0:
@@ -109,8 +116,53 @@ def parse_points(raw, source: str = "summary.json") -> list[CostPoint]:
             particles=_number(p.get("particles"), where, "particles"), bonds=_number(p.get("bonds"), where, "bonds"),
             steps=_number(p.get("steps"), where, "steps"), dofs=_number(p.get("dofs"), where, "dofs"),
             threads=int(threads) if threads is not None else None,
-            wall_time_s=_number(p.get("wall_time_s"), where, "wall_time_s")))
+            wall_time_s=_number(p.get("wall_time_s"), where, "wall_time_s"),
+            is_reference=_flag(p.get("is_reference"), where, "is_reference")))
     return out
+
+
+def _flag(v, where: str, key: str) -> bool:
+    if v is None:
+        return False
+    if not isinstance(v, bool):
+        raise AccuracyInputError(f"{where}.{key}: expected true or false, got {v!r}")
+    return v
+
+
+def cost(p: CostPoint, axis: str) -> Optional[float]:
+    """The point's cost on one of COST_AXES (None where it has none): wall time, particles or
+    dofs, bonds × steps."""
+    if axis == "wall":
+        v = p.wall_time_s
+    elif axis == "size":
+        v = p.particles if p.method == "pd" else p.dofs
+    elif axis == "work":
+        v = p.bonds * p.steps if p.method == "pd" and p.bonds and p.steps else None
+    else:
+        raise ValueError(f"unknown cost axis {axis!r}")
+    return v if v is not None and v > 0 else None
+
+
+def pareto_front(points: list, axis: str) -> list:
+    """The drawn points that no other point beats on both cost and |error|, in order of cost:
+    the least error that each cost buys."""
+    ps = sorted((p for p in points if p.drawn and cost(p, axis) is not None),
+                key=lambda p: (cost(p, axis), abs(p.error)))
+    out, best = [], math.inf
+    for p in ps:
+        if abs(p.error) < best:
+            out.append(p)
+            best = abs(p.error)
+    return out
+
+
+def slope_against(points: list, axis: str) -> Optional[float]:
+    """Least-squares slope of ln|error| against ln(cost) over the drawn points with that cost
+    (None under MIN_ORDER_POINTS points or when the costs do not vary)."""
+    ps = [p for p in points if p.drawn and cost(p, axis) is not None]
+    if len(ps) < MIN_ORDER_POINTS:
+        return None
+    return ls_slope([math.log(cost(p, axis)) for p in ps], [math.log(abs(p.error)) for p in ps])
 
 
 def slug(text: str) -> str:
@@ -206,7 +258,7 @@ def family_orders(points: list) -> list[FamilyOrder]:
         if len(ps) < MIN_ORDER_POINTS:
             continue
         ps = sorted(ps, key=lambda p: p.wall_time_s)
-        vs_wall = ls_slope([math.log(p.wall_time_s) for p in ps], [math.log(abs(p.error)) for p in ps])
+        vs_wall = slope_against(ps, "wall")
         with_dx = [p for p in ps if p.dx is not None and p.dx > 0]
         vs_dx = (ls_slope([math.log(p.dx) for p in with_dx], [math.log(abs(p.error)) for p in with_dx])
                  if len(with_dx) >= MIN_ORDER_POINTS else None)
@@ -254,6 +306,19 @@ def _order(v) -> str:
 
 
 PD_COLS = ["run", "family", "Δx", "m", "dim.", "particles", "wall time (s)", "threads", "|error|"]
+
+
+def variant_text(p) -> str:
+    """Δx, m, dimension and the options of a PD point, or the level of a deal.II one."""
+    if p.method == "fem":
+        return p.level or p.run
+    parts = [f"Δx = {_dx(p)}", f"m = {_g(p.m)}"]
+    if p.dimension:
+        parts.append(f"{p.dimension}D")
+    # The point's own options (the contour size, ...); the run's scene overrides (dotted keys) are
+    # in summary.json.
+    parts += [f"{k} = {v}" for k, v in sorted(p.options.items()) if "." not in k]
+    return ", ".join(parts)
 FEM_COLS = ["run", "family", "level", "dofs", "wall time (s)", "threads", "|error|"]
 
 

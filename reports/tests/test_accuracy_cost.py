@@ -130,8 +130,20 @@ class Analysis(unittest.TestCase):
             ax = plot.fig.axes[0]
             self.assertEqual(ax.get_title(), EDGE)
             self.assertEqual((ax.get_xscale(), ax.get_yscale()), ("log", "log"))
-            lines = {l.get_label(): l for l in ax.get_lines()}
+            lines = {l.get_gid() or l.get_label(): l for l in ax.get_lines()}
             pdl = lines[PD2D]
+            # The legend gives each family's fitted slope against wall time (-29/14).
+            self.assertEqual(pdl.get_label(), f"{PD2D} (slope {ORDER_WALL:.2f})")
+            self.assertEqual(lines[SLAB].get_label(), SLAB)  # one point: no slope
+            # The Pareto front: deal.II level 0 (0.4 s, 0.3 %) then level 1 (1.2 s, 0.04 %); no PD
+            # point has less error for its cost.
+            front = lines["Pareto front"]
+            self.assertEqual(sorted(set(front.get_xdata())), [0.4, 1.2])
+            self.assertEqual(sorted(set(front.get_ydata())), [0.0004, 0.003])
+            # The band below the reference's own error.
+            band = [p for p in ax.patches if p.get_gid() == "unresolved band"]
+            self.assertEqual(len(band), 1)
+            self.assertAlmostEqual(max(y for _, y in band[0].get_xy()), 4e-4, delta=1e-12)
             self.assertEqual(list(pdl.get_xdata()), [1.0, 2.0, 8.0])  # joined in order of cost
             self.assertEqual(list(pdl.get_ydata()), [0.08, 0.04, 0.00125])
             self.assertEqual(list(lines[SLAB].get_ydata()), [0.045])  # the point without an error is left out
@@ -147,6 +159,49 @@ class Analysis(unittest.TestCase):
             self.assertIn("Not drawn: edge_slab_dx1mm (no error)", plot.caption)
         finally:
             P.close(plot.fig)
+
+    def test_size_and_work_panels(self):
+        from perisif_report import plotting as P
+        from perisif_report.figures.accuracy import accuracy_vs_size
+
+        q = next(q for q in A.by_quantity(A.parse_points(SUMMARY["accuracy_cost"])) if q.name == EDGE)
+        plot = accuracy_vs_size(None, q.name, q.points)
+        try:
+            size, work = plot.fig.axes[:2]
+            lines = {l.get_gid() or l.get_label(): l for l in size.get_lines()}
+            self.assertEqual(list(lines[PD2D].get_xdata()), [10000, 40000, 640000])  # particles
+            self.assertEqual(list(lines["deal.II Q2, tip-graded"].get_xdata()), [10022, 40000])  # dofs
+            # d ln|error| / d ln(particles): particles 10 000 × (1, 4, 64), errors 0.08 / (1, 2, 64):
+            # in log x = (0, 2, 6) a, y = (0, -1, -6) a; x - mean = (-8, -2, 10) a/3, y - mean =
+            # (7, 4, -11) a/3; slope = (-56 - 8 - 110) / (64 + 4 + 100) = -174/168 = -29/28.
+            self.assertEqual(lines[PD2D].get_label(), f"{PD2D} (slope {-29 / 28:.2f})")
+            wl = {l.get_gid() or l.get_label(): l for l in work.get_lines()}
+            self.assertEqual(list(wl[PD2D].get_xdata()), [27 * 20 * 10000, 27 * 20 * 40000, 27 * 20 * 640000])
+            self.assertNotIn("deal.II Q2, tip-graded", wl)  # no bonds: not on the work axis
+        finally:
+            P.close(plot.fig)
+
+    def test_cost_axes_and_front(self):
+        pts = A.parse_points(SUMMARY["accuracy_cost"])
+        fem0 = next(p for p in pts if p.level == "level 0")
+        self.assertEqual((A.cost(fem0, "wall"), A.cost(fem0, "size"), A.cost(fem0, "work")), (0.4, 10022, None))
+        edge = [p for p in pts if p.quantity == EDGE]
+        self.assertEqual([(p.run, p.level) for p in A.pareto_front(edge, "wall")],
+                         [("edge_fem", "level 0"), ("edge_fem", "level 1")])
+        # By particles or dofs, PD at 10 000 particles (8 %) is beaten by level 0 (10 022 dofs, 0.3 %)
+        # only at a larger size: the front starts with PD.
+        self.assertEqual([(p.run, p.level) for p in A.pareto_front(edge, "size")],
+                         [("edge_dx2mm", ""), ("edge_fem", "level 0"), ("edge_fem", "level 1")])
+
+    def test_reference_point_is_not_drawn(self):
+        raw = json.loads(json.dumps(SUMMARY["accuracy_cost"]))
+        raw.append(dict(fem(EDGE, "edge_fem", "deal.II Q2, tip-graded", "level 2", 4.0, None, 160000, 4e-4),
+                        is_reference=True))
+        pts = A.parse_points(raw)
+        self.assertEqual(pts[-1].why_not_drawn(), "the reference itself")
+        raw[-1]["is_reference"] = "yes"
+        with self.assertRaises(A.AccuracyInputError):
+            A.parse_points(raw)
 
 
 class Report(unittest.TestCase):

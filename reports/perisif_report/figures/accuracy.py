@@ -1,14 +1,18 @@
 """Accuracy against cost per headline quantity, from summary.json "accuracy_cost": |relative
-error| against wall time, PD families and deal.II levels, with the 1 % and 5 % lines and the
-reference's own error."""
+error| against wall time (accuracy_vs_wall_time), and against particles or dofs and bonds × steps
+(accuracy_vs_size). PD families and deal.II levels are joined in order of cost, each point
+labelled, with the Pareto front, each family's fitted slope, the 1 % and 5 % lines, and the
+reference's own error drawn as a band below which a PD error is not resolved."""
 from __future__ import annotations
 
 from .. import plotting as P
-from ..accuracy import THRESHOLDS, family_orders
+from ..accuracy import COST_AXES, THRESHOLDS, cost, family_orders, pareto_front, slope_against
 from ..inputs import fmt_length
 from ..registry import Plot, quantity_figure
 
 THRESHOLD_STYLE = {0.01: dict(color="#2ca02c", ls="-", lw=0.9), 0.05: dict(color="#ff7f0e", ls="-", lw=0.9)}
+FEM_MARKERS = ["D", "s", "^", "v"]
+AXIS_LABEL = dict(COST_AXES)
 
 
 def _label(family, prefix):
@@ -16,65 +20,112 @@ def _label(family, prefix):
     return family if family.lower().startswith(prefix.lower()) else f"{prefix} {family}"
 
 
-def _families(points, method):
+def _families(points, method, axis):
     fams: dict = {}
     for p in points:
-        if p.method == method and p.drawn:
+        if p.method == method and p.drawn and cost(p, axis) is not None:
             fams.setdefault(p.family, []).append(p)
-    return {f: sorted(ps, key=lambda p: (p.wall_time_s, p.run)) for f, ps in fams.items()}
+    return {f: sorted(ps, key=lambda p: (cost(p, axis), p.run)) for f, ps in fams.items()}
 
 
-@quantity_figure("accuracy_vs_wall_time", when=lambda quantity, points: any(p.drawn for p in points), order=10)
-def accuracy_vs_wall_time(ctx, quantity, points):
-    fig, ax = P.figure(1, 1, w=7.6, h=4.8)
-    a = ax[0][0]
-    for i, (fam, ps) in enumerate(_families(points, "pd").items()):
-        xs = [p.wall_time_s for p in ps]
-        ys = [abs(p.error) for p in ps]
-        a.loglog(xs, ys, marker=P.MARKERS[i % len(P.MARKERS)], ls="-", lw=1, label=_label(fam, "PD"))
-        for p, x, y in zip(ps, xs, ys):
-            if p.dx is not None:
-                a.annotate(f"Δx={fmt_length(p.dx)}", (x, y), textcoords="offset points", xytext=(4, 3), fontsize=6.5)
-    fem_markers = ["D", "s", "^", "v"]
-    for i, (fam, ps) in enumerate(_families(points, "fem").items()):
-        xs = [p.wall_time_s for p in ps]
-        ys = [abs(p.error) for p in ps]
-        a.loglog(xs, ys, marker=fem_markers[i % len(fem_markers)], ls="--", lw=1, color=P.FEM_COLOR,
-                 label=_label(fam, "deal.II"))
-        for p, x, y in zip(ps, xs, ys):
-            a.annotate(p.level or p.run, (x, y), textcoords="offset points", xytext=(4, -9), fontsize=6.5)
+def _point_label(p, mixed_m):
+    if p.method == "fem":
+        return p.level or p.run
+    text = f"Δx={fmt_length(p.dx)}" if p.dx is not None else p.run
+    if mixed_m and p.m is not None:
+        text += f", m={p.m:g}"
+    return text
+
+
+def _reference_errors(points):
+    out = []
+    for p in points:
+        if p.reference_error is not None and p.reference_error > 0 and p.reference_error not in out:
+            out.append(p.reference_error)
+    return out
+
+
+def draw_panel(a, points, axis):
+    """One log-log panel of |error| against the cost `axis`; returns {family label: slope}."""
+    slopes = {}
+    for method, prefix in (("pd", "PD"), ("fem", "deal.II")):
+        for i, (fam, ps) in enumerate(_families(points, method, axis).items()):
+            xs = [cost(p, axis) for p in ps]
+            ys = [abs(p.error) for p in ps]
+            s = slope_against(ps, axis)
+            label = _label(fam, prefix)
+            slopes[label] = s
+            legend = label + (f" (slope {s:.2f})" if s is not None else "")
+            if method == "pd":
+                a.loglog(xs, ys, marker=P.MARKERS[i % len(P.MARKERS)], ls="-", lw=1, label=legend, gid=label)
+            else:
+                a.loglog(xs, ys, marker=FEM_MARKERS[i % len(FEM_MARKERS)], ls="--", lw=1, color=P.FEM_COLOR,
+                         label=legend, gid=label)
+            mixed_m = len({p.m for p in ps}) > 1
+            for p, x, y in zip(ps, xs, ys):
+                a.annotate(_point_label(p, mixed_m), (x, y), textcoords="offset points",
+                           xytext=(4, 3) if method == "pd" else (4, -9), fontsize=6.5)
+    front = pareto_front(points, axis)
+    if len(front) > 1:
+        a.step([cost(p, axis) for p in front], [abs(p.error) for p in front], where="post", color="#999999",
+               lw=4, alpha=0.35, zorder=0, label="Pareto front", gid="Pareto front")
     for t in THRESHOLDS:
         a.axhline(t, label=f"{t * 100:g} %", **THRESHOLD_STYLE[t])
-    ref_errors = []
-    for p in points:
-        if p.reference_error is not None and p.reference_error > 0 and p.reference_error not in ref_errors:
-            ref_errors.append(p.reference_error)
+    ref_errors = _reference_errors(points)
+    ys = [abs(p.error) for p in points if p.drawn] + list(THRESHOLDS) + ref_errors
+    lo, hi = min(ys) / 3, max(ys) * 2
     for r in ref_errors:
         a.axhline(r, color=P.REF_COLOR, ls="--", lw=1.1, label=f"reference's own error {r:.2g}")
-    # Room above the 5 % line and below the lowest point or line, so that none sits on the frame.
-    ys = [abs(p.error) for p in points if p.drawn] + list(THRESHOLDS) + ref_errors
-    a.set_ylim(min(ys) / 2, max(ys) * 2)
-    P.tidy_log(a)
-    a.set_xlabel("wall time (s)")
-    a.set_ylabel("|relative error| against the reference")
-    a.set_title(quantity, fontsize=9)
-    a.legend(loc="best")
-    fig.tight_layout()
-
-    sources = []
+        a.axhspan(lo, r, color=P.REF_COLOR, alpha=0.12, lw=0, gid="unresolved band")
     for p in points:
-        if p.reference_source and p.reference_source not in sources:
-            sources.append(p.reference_source)
+        x = cost(p, axis)
+        if p.is_reference and x is not None:
+            a.axvline(x, color=P.FEM_COLOR, ls=":", lw=1.0, label=f"cost of the reference ({p.level or p.run})")
+    a.set_ylim(lo, hi)
+    P.tidy_log(a)
+    a.set_xlabel(AXIS_LABEL[axis])
+    a.set_ylabel("|relative error| against the reference")
+    return slopes
+
+
+def _sources(points):
+    out = []
+    for p in points:
+        if p.reference_source and p.reference_source not in out:
+            out.append(p.reference_source)
+    return out
+
+
+def _skipped(points):
+    return [f"{p.run}{' ' + p.level if p.level else ''} ({p.why_not_drawn()})" for p in points if not p.drawn]
+
+
+COMMON = ("Each family (one variant held, the resolution varied) is joined in order of cost and its points "
+          "are labelled; the legend gives its fitted slope d ln|error| / d ln(cost) (least squares, two "
+          "points or more). Grey steps: the Pareto front, the least error any variant reaches for the cost. "
+          "Solid lines: 1 % and 5 %. Dashed line and shaded band: the reference's own error (its finest level "
+          "against the one before), below which a PD error is not resolved. Dotted vertical: the cost of the "
+          "reference itself.")
+
+
+def _drawable(quantity, points):
+    return any(p.drawn for p in points)
+
+
+@quantity_figure("accuracy_vs_wall_time", when=_drawable, order=10)
+def accuracy_vs_wall_time(ctx, quantity, points):
+    fig, ax = P.figure(1, 1, w=8.4, h=5.2)
+    a = ax[0][0]
+    draw_panel(a, points, "wall")
+    a.set_title(quantity, fontsize=9)
+    a.legend(loc="best", fontsize=6.5)
+    fig.tight_layout()
     threads = sorted({str(p.threads) for p in points if p.drawn and p.threads is not None})
     cap = (f"|Relative error| of {quantity} against its reference, against wall time (threads: "
-           f"{', '.join(threads) or '?'}). Each PD family is joined in order of wall time, its points labelled "
-           f"with Δx; deal.II points are labelled by mesh level. Solid lines: 1 % and 5 %. Dashed: the "
-           f"reference's own error (its finest level against the one before), below which a PD error is not "
-           f"resolved.")
-    if not ref_errors:
-        cap += " The reference gives no error of its own (none drawn)."
-    orders = family_orders(points)
-    for o in orders:
+           f"{', '.join(threads) or '?'}). " + COMMON)
+    if not _reference_errors(points):
+        cap += " The reference gives no error of its own (no band)."
+    for o in family_orders(points):
         parts = []
         if o.vs_wall is not None:
             parts.append(f"{o.vs_wall:.3f} against wall time")
@@ -82,7 +133,33 @@ def accuracy_vs_wall_time(ctx, quantity, points):
             parts.append(f"{o.vs_dx:.3f} against Δx")
         if parts:
             cap += f" Observed order of PD {o.family}: {', '.join(parts)}."
-    skipped = [f"{p.run}{' ' + p.level if p.level else ''} ({p.why_not_drawn()})" for p in points if not p.drawn]
-    if skipped:
-        cap += f" Not drawn: {', '.join(skipped)}."
-    return Plot(fig, quantity, cap, [f"reference: {s}" for s in sources])
+    if _skipped(points):
+        cap += f" Not drawn: {', '.join(_skipped(points))}."
+    return Plot(fig, quantity, cap, [f"reference: {s}" for s in _sources(points)])
+
+
+def _has_size(quantity, points):
+    return any(p.drawn and cost(p, "size") is not None for p in points)
+
+
+@quantity_figure("accuracy_vs_size", when=_has_size, order=11)
+def accuracy_vs_size(ctx, quantity, points):
+    fig, ax = P.figure(1, 2, w=12.5, h=5.0)
+    notes = []
+    for a, axis in zip(ax[0], ("size", "work")):
+        if any(p.drawn and cost(p, axis) is not None for p in points):
+            draw_panel(a, points, axis)
+            a.legend(loc="best", fontsize=6)
+        else:
+            a.text(0.5, 0.5, f"no point has {AXIS_LABEL[axis]}", transform=a.transAxes, ha="center", va="center",
+                   fontsize=8, color="#777777")
+            a.set_xlabel(AXIS_LABEL[axis])
+            notes.append(f"no point has {AXIS_LABEL[axis]}")
+    fig.suptitle(quantity, fontsize=9)
+    fig.tight_layout()
+    cap = (f"|Relative error| of {quantity} against its reference, against the problem size (left: particles "
+           f"for PD, dofs for deal.II) and the PD work (right: bonds × time or load steps; deal.II levels have "
+           f"no bonds and are left out there). " + COMMON)
+    if _skipped(points):
+        cap += f" Not drawn: {', '.join(_skipped(points))}."
+    return Plot(fig, f"{quantity}: against size and work", cap, [f"reference: {s}" for s in _sources(points)], notes)
