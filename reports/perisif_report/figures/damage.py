@@ -17,19 +17,23 @@ def _has_damage(run):
     return fracture_enabled(run) or float(np.nanmax(run.final_state["damage"], initial=0.0)) > 0
 
 
-@run_figure("damage", when=_has_damage, order=25)
-def damage_map(ctx, run):
-    fs = run.final_state
+def mid_layer(fs):
+    """(x, y, damage, note) of a final state: every particle in 2D; in a 3D slab the particle
+    layer nearest the mid-plane (layers would hide each other)."""
     x, y, d = fs["x"], fs["y"], fs["damage"]
-    layer_note = ""
     z = fs.get("z")
     if z is not None and len(z) == len(x) and len(np.unique(np.round(z, 12))) > 1:
-        # 3D slab: draw the particle layer nearest the mid-plane (layers would hide each other).
         zs = np.unique(np.round(z, 12))
         zm = zs[np.argmin(np.abs(zs - np.median(zs)))]
         keep = np.abs(z - zm) < 1e-9 + 1e-6 * (zs.max() - zs.min())
-        x, y, d = x[keep], y[keep], d[keep]
-        layer_note = f" Layer z = {zm * 1e3:.4g} mm of {len(zs)} (3D)."
+        return x[keep], y[keep], d[keep], f" Layer z = {zm * 1e3:.4g} mm of {len(zs)} (3D)."
+    return x, y, d, ""
+
+
+@run_figure("damage", when=_has_damage, order=25)
+def damage_map(ctx, run):
+    fs = run.final_state
+    x, y, d, layer_note = mid_layer(fs)
     dx = float(fs["attrs"].get("dx") or (run.result.get("model") or {}).get("dx") or 0)
     size = (run.result.get("model") or {}).get("body_size") or [np.ptp(x) + dx, np.ptp(y) + dx]
     w, hgt = float(size[0]), float(size[1] if len(size) > 1 else size[0])
