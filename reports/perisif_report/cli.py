@@ -115,7 +115,10 @@ def main(argv=None) -> int:
     from . import studies
 
     study_tables = studies.collect(inputs)
-    study_maps = studies.draw_maps(ctx, study_tables)
+    # Maps over two parameters where the tables (or the accuracy points) allow them; a row of cells
+    # per study for the others.
+    study_maps = studies.draw_grid_maps(ctx, study_tables)
+    study_maps += studies.draw_maps(ctx, [t for t in study_tables if not studies.in_grid_map(t)])
     from . import rate_study
 
     rate_study.draw(ctx, study_tables)  # the paper's Figs. 18-19 where the full campaign's tables are there

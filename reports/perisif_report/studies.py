@@ -125,3 +125,228 @@ def tables_markdown(tables) -> list[str]:
             L.append("| " + " | ".join(cells) + " |")
         L.append("")
     return L
+
+
+# ---------------------------------------------------------------------------------------------
+# Works/fails maps over two parameters: the Kalthoff–Winkler convergence as a (Δx, m) grid, the
+# rate study as a (rate, Δx) grid, the contour size as a (2r/δ, Δx) grid. Each cell is one run or
+# point, coloured by the study's verdict or by the measured error against the stated threshold.
+
+ERROR_BANDS = ((0.01, WORKS, "≤ 1 %"), (0.05, "#ffb300", "1–5 %"), (float("inf"), FAILS, "> 5 %"))
+
+
+def error_colour(e) -> str:
+    """The colour of a cell with |relative error| e against the 1 % and 5 % thresholds."""
+    if e is None or not math.isfinite(e):
+        return UNKNOWN
+    for limit, colour, _ in ERROR_BANDS:
+        if abs(e) <= limit:
+            return colour
+    return FAILS
+
+
+def _verdict_colour(works) -> str:
+    return WORKS if works is True else (FAILS if works is False else UNKNOWN)
+
+
+def _fmt(v, digits=3) -> str:
+    return f"{v:.{digits}g}" if isinstance(v, (int, float)) and math.isfinite(v) else "—"
+
+
+def draw_grid(a, cells, xs, ys, xlabel, ylabel):
+    """cells: {(x, y): (colour, text)}; xs, ys: the axis values in order (categorical)."""
+    a.grid(False)
+    for (x, y), (colour, text) in cells.items():
+        i, j = xs.index(x), ys.index(y)
+        a.add_patch(P.plt.Rectangle((i, j), 0.95, 0.92, color=colour, alpha=0.9))
+        a.text(i + 0.475, j + 0.46, text, ha="center", va="center", fontsize=6.5,
+               color="white" if colour in (WORKS, FAILS) else "black")
+    a.set_xlim(0, len(xs))
+    a.set_ylim(0, len(ys))
+    a.set_xticks([i + 0.475 for i in range(len(xs))])
+    a.set_xticklabels([f"{x:g}" for x in xs], fontsize=7)
+    a.set_yticks([j + 0.46 for j in range(len(ys))])
+    a.set_yticklabels([f"{y:g}" for y in ys], fontsize=7)
+    a.set_xlabel(xlabel)
+    a.set_ylabel(ylabel)
+    for s in a.spines.values():
+        s.set_visible(False)
+
+
+def _col(t, name):
+    cols = t.get("columns", [])
+    return cols.index(name) if name in cols else None
+
+
+def _value(row, i):
+    vals = row.get("values", [])
+    v = vals[i] if i is not None and i < len(vals) else None
+    return float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else None
+
+
+def kw_grid(tables):
+    """The kalthoff_convergence table as {model: {(dx mm, m): (works, row)}}."""
+    out: dict = {}
+    for t in tables:
+        if t.get("name") != "kalthoff_convergence":
+            continue
+        for r in t["rows"]:
+            parts = [p.strip() for p in str(r.get("parameter", "")).split(",")]
+            if len(parts) != 3:
+                continue
+            try:
+                dx, m = float(parts[1]), float(parts[2])
+            except ValueError:
+                continue
+            out.setdefault(parts[0], {})[(dx, m)] = (r.get("works"), r, t)
+    return out
+
+
+def rate_grid(tables):
+    """The rate_study_<model>_dx<dx>mm tables as {model: {(rate, dx m): (works, row)}}."""
+    out: dict = {}
+    for t in tables:
+        name = str(t.get("name", ""))
+        if not name.startswith("rate_study_"):
+            continue
+        try:
+            model, dx = name[len("rate_study_"):].split("_dx")
+            dx_m = float(dx.replace("mm", "")) / 1e3
+        except ValueError:
+            continue
+        for r in t["rows"]:
+            try:
+                rate = float(r.get("parameter"))
+            except (TypeError, ValueError):
+                continue
+            out.setdefault(model.upper(), {})[(rate, dx_m)] = (r.get("works"), r, t)
+    return out
+
+
+def _save_map(ctx, plot, key, case):
+    try:
+        files = ctx._save(plot, key)
+    except Exception as e:  # a broken map must not lose the report
+        P.plt.close("all")
+        ctx.errors.append(f"figure {key}: saving failed: {type(e).__name__}: {e}")
+        return None
+    commits = ", ".join(sorted({str(c.summary.get("git_commit", "?")) for c in ctx.inputs.campaigns}))
+    rec = FigureRecord(key=key, name=key.split("/")[-1], title=plot.title, caption=plot.caption,
+                       provenance=f"From summary.json; campaign commit {commits}.", files=files, scope="campaign",
+                       case=case, notes=list(plot.notes))
+    ctx.figures.append(rec)
+    return rec
+
+
+def kw_map(grid) -> Plot:
+    models = [m for m in ("2D", "3D") if m in grid] + [m for m in grid if m not in ("2D", "3D")]
+    fig, ax = P.figure(1, len(models), w=4.6 * len(models) + 0.6, h=3.8)
+    criterion = ""
+    for a, model in zip(ax[0], models):
+        cells = {}
+        for (dx, m), (works, row, t) in grid[model].items():
+            criterion = t.get("criterion", "")
+            ti, ang = _value(row, _col(t, "initiation (µs)")), _value(row, _col(t, "angle (°)"))
+            kii = _value(row, _col(t, "K_II error, 2r = 15 mm (%)"))
+            text = f"{_fmt(ti)} µs\n{_fmt(ang)}°" + (f"\nK_II {kii:.2g} %" if kii is not None else "")
+            if row.get("note"):
+                text += f"\n{row['note']}"
+            cells[(dx, m)] = (_verdict_colour(works), text)
+        xs = sorted({k[0] for k in cells}, reverse=True)
+        ys = sorted({k[1] for k in cells})
+        draw_grid(a, cells, xs, ys, "Δx (mm)", "m = δ/Δx")
+        a.set_title(f"{model}", fontsize=8)
+    fig.suptitle("Kalthoff–Winkler crack path: where PD works (green) and fails (red) over (Δx, m)", fontsize=9)
+    fig.tight_layout()
+    return Plot(fig, "Map: Kalthoff–Winkler convergence over (Δx, m)",
+                "Each cell is one 16.5 m/s impact run at (Δx, m): its initiation time and crack angle (and the K_II(t) "
+                "error of the 200 MPa run at the same Δx, 2r = 15 mm, where there is one). Green: works, red: fails, "
+                f"by the study's criterion: {criterion}. Grey: no run.",
+                notes=[f"works = {criterion}"])
+
+
+def rate_map(grid) -> Plot:
+    models = sorted(grid)
+    fig, ax = P.figure(1, len(models), w=5.4 * len(models) + 0.6, h=3.4)
+    criterion = ""
+    for a, model in zip(ax[0], models):
+        cells = {}
+        for (rate, dx), (works, row, t) in grid[model].items():
+            criterion = t.get("criterion", "")
+            k = _value(row, _col(t, "K_Icr (MPa√m)"))
+            ti = _value(row, _col(t, "t_i (ms)"))
+            text = f"K {_fmt(k)}\nt_i {_fmt(ti)}" + (f"\n{row['note']}" if row.get("note") else "")
+            cells[(rate, dx)] = (_verdict_colour(works), text)
+        xs = sorted({k[0] for k in cells})
+        ys = sorted({k[1] for k in cells}, reverse=True)
+        draw_grid(a, cells, xs, ys, "P0/t0 (MPa/ms)", "Δx (m)")
+        a.set_title("3D periodic slab" if model == "3D" else "2D plane strain" if model == "2D" else model, fontsize=8)
+    fig.suptitle("Pressurized crack, loading rate: where PD works (green) and fails (red) over (rate, Δx)", fontsize=9)
+    fig.tight_layout()
+    return Plot(fig, "Map: loading-rate study over (rate, Δx)",
+                "Each cell is one rate run: K_Icr (MPa√m) and the initiation time t_i (ms). Green: works, red: fails, "
+                f"by the study's criterion: {criterion} (the paper has branching above 2.5 MPa/ms). Grey: no run.",
+                notes=[f"works = {criterion}"])
+
+
+def contour_grid(points):
+    """{quantity: {(2r/δ, Δx): |error|}} of the accuracy_cost points that name their contour."""
+    out: dict = {}
+    for p in points:
+        side = p.options.get("contour 2r")
+        if p.method != "pd" or not side or p.dx is None or p.m is None or p.error is None:
+            continue
+        value, unit = side.split()
+        metres = float(value) * {"mm": 1e-3, "m": 1.0, "µm": 1e-6}[unit]
+        ratio = round(metres / (p.m * p.dx), 3)
+        out.setdefault((p.quantity, p.dimension, p.m), {})[(ratio, p.dx * 1e3)] = p.error
+    return out
+
+
+def contour_map(grid) -> Plot:
+    keys = sorted(grid, key=str)
+    fig, ax = P.figure(1, len(keys), w=4.8 * len(keys) + 0.6, h=3.4)
+    for a, key in zip(ax[0], keys):
+        quantity, dim, m = key
+        cells = {k: (error_colour(e), f"{abs(e) * 100:.2g} %") for k, e in grid[key].items()}
+        xs = sorted({k[0] for k in cells})
+        ys = sorted({k[1] for k in cells}, reverse=True)
+        draw_grid(a, cells, xs, ys, "2r/δ", "Δx (mm)")
+        a.set_title(f"{quantity}\n{dim}D, m = {m:g}", fontsize=7.5)
+    fig.suptitle("Contour size: the J-integral's |error| over (2r/δ, Δx)", fontsize=9)
+    fig.tight_layout()
+    bands = ", ".join(f"{label}" for _, _, label in ERROR_BANDS)
+    return Plot(fig, "Map: contour size over (2r/δ, Δx)",
+                "Each cell is one contour of one run (summary.json accuracy_cost, the points that name their contour "
+                "2r): its |relative error| against the quantity's reference. Colour by the thresholds: green ≤ 1 %, "
+                f"amber 1–5 %, red > 5 % ({bands}). δ = m Δx.",
+                notes=["thresholds: 1 % and 5 % of the reference, as in the accuracy-against-cost table"])
+
+
+def in_grid_map(table) -> bool:
+    """Whether a study's table is drawn in one of the two-parameter maps."""
+    name = str(table.get("name", ""))
+    return name == "kalthoff_convergence" or name.startswith("rate_study_")
+
+
+def draw_grid_maps(ctx, tables) -> list:
+    """The (Δx, m), (rate, Δx) and (2r/δ, Δx) maps for what the inputs hold."""
+    from .accuracy import points_of
+
+    records = []
+    jobs = [("kalthoff_winkler/map_dx_m", "kalthoff_winkler", kw_grid(tables), kw_map),
+            ("pressurized_crack/map_rate_dx", "pressurized_crack", rate_grid(tables), rate_map),
+            ("contour_size/map_contour_dx", "contour_size", contour_grid(points_of(ctx.inputs)), contour_map)]
+    for key, case, grid, fn in jobs:
+        if not grid:
+            continue
+        try:
+            plot = fn(grid)
+        except Exception as e:  # one broken map must not lose the report
+            P.plt.close("all")
+            ctx.errors.append(f"figure {key}: {type(e).__name__}: {e}")
+            continue
+        rec = _save_map(ctx, plot, key, case)
+        if rec is not None:
+            records.append(rec)
+    return records
