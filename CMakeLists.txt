@@ -70,6 +70,9 @@ add_test(NAME report.generator COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/repo
 set_tests_properties(report.generator PROPERTIES LABELS unit TIMEOUT 300)
 add_test(NAME report.accuracy_cost COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/reports/tests/test_accuracy_cost.py)
 set_tests_properties(report.accuracy_cost PROPERTIES LABELS unit TIMEOUT 300)
+# The page in headless Chromium (ci/setup installs Debian's chromium): every image loads, a screenshot.
+add_test(NAME report.browser COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/reports/tests/test_browser.py)
+set_tests_properties(report.browser PROPERTIES LABELS unit TIMEOUT 600)
 
 # The quick verification campaign: every case at coarse resolution with its checks (README's
 # main job runs the same command). The full studies: label `campaign`.

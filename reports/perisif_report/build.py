@@ -32,6 +32,25 @@ class FigureRecord:
         return "fig-" + file_stem(self.key)
 
 
+def empty_axes(fig) -> list[str]:
+    """The visible axes of a figure that show nothing: no line with a finite point, no marker or
+    scatter collection, no patch, no image and no text (a panel that says why it has no data is
+    not empty). A figure with one is not saved."""
+    import numpy as np
+
+    out = []
+    for i, a in enumerate(fig.axes):
+        if not a.get_visible():
+            continue
+        has = any(np.isfinite(np.asarray(l.get_xydata(), dtype=float)).all(axis=1).any() for l in a.get_lines()
+                  if len(l.get_xydata()))
+        has = has or any(len(getattr(c, "get_offsets", lambda: [])()) or len(c.get_paths()) for c in a.collections)
+        has = has or bool(a.patches) or bool(a.images) or bool(a.texts)
+        if not has:
+            out.append(f"panel {i + 1} ({a.get_title() or a.get_ylabel() or 'untitled'})")
+    return out
+
+
 def file_stem(key: str) -> str:
     return "".join(ch if ch.isalnum() or ch in "-_." else "_" for ch in key.replace("/", "__"))
 
@@ -60,6 +79,10 @@ class Context:
 
     # -----------------------------------------------------------------------------------------
     def _save(self, plot, key):
+        empty = empty_axes(plot.fig)
+        if empty:
+            P.close(plot.fig)
+            raise ValueError(f"empty axes: {', '.join(empty)}")
         os.makedirs(os.path.join(self.out_dir, "figures"), exist_ok=True)
         stem = file_stem(key)
         files = {}
