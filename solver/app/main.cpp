@@ -98,6 +98,9 @@ int main(int argc, char** argv) {
     bool no_report = false;
     campaign->add_flag("--no-report", no_report, "Skip the HTML report");
     campaign->add_flag("--quiet", co.quiet, "Only the summary");
+    campaign->add_flag("--no-run", co.no_run,
+                       "Run nothing: write summary.json and the report from the run directories "
+                       "as they stand, whatever build wrote them");
 
     perisif::PostOptions po;
     std::vector<std::string> post_sets, post_dumps, post_fields;

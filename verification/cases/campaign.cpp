@@ -304,13 +304,17 @@ Prepared prepare_run(const RunSpec& spec, const fs::path& dir, const CampaignOpt
     Executed ex;
     ex.outcome.dir = dir;
     try {
-        if (spec.method == RunSpec::Method::Computed) {
+        if (spec.method == RunSpec::Method::Computed && !opt.no_run) {
             fs::create_directories(dir);
             nlohmann::json r = spec.compute();
             r["status"] = "completed";
             r["wall_time_s"] =
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             io::write_json_atomic(dir / "result.json", r);
+            read_outcome(ex);
+        } else if (opt.no_run) {
+            ex.skipped = fs::exists(dir / "result.json");
+            if (!ex.skipped) ex.error = "not run (--no-run)";
             read_outcome(ex);
         } else if (spec.method == RunSpec::Method::PD &&
                    pd_done(dir, load_scene(scenes_dir() / spec.scene, spec.overrides))) {
@@ -460,12 +464,15 @@ nlohmann::json cost_point_json(const CostPoint& p, const std::map<std::string, R
         nlohmann::json options = nlohmann::json::object();
         for (const auto& o : spec.overrides)
             if (o.key != "discretization.dx" && o.key != "discretization.m") options[o.key] = o.value;
+        for (const auto& [key, value] : p.options)
+            options[key] = value;
         variant = {{"dx", spec.dx}, {"m", spec.m}, {"options", options}};
     }
     const nlohmann::json res = r != runs.end() && r->second.result.is_object()
                                    ? r->second.result
                                    : nlohmann::json::object();
-    if (res.contains("model")) {
+    // A PD result's "model" is its discretisation; a deal.II result may name its model in words.
+    if (res.contains("model") && res["model"].is_object()) {
         variant["dimension"] = res["model"].value("dimension", 2);
         j["particles"] = res["model"].value("particles", 0);
         j["bonds"] = res["model"].value("bonds", 0.0);
@@ -480,6 +487,7 @@ nlohmann::json cost_point_json(const CostPoint& p, const std::map<std::string, R
     j["wall_time_s"] = number_or_null(std::isfinite(p.wall_time_s) ? p.wall_time_s
                                                                    : res.value("wall_time_s", NAN));
     if (std::isfinite(p.size)) j["dofs"] = p.size;
+    j["is_reference"] = p.is_reference;
     return j;
 }
 

@@ -94,6 +94,10 @@ struct CostPoint {
     double reference_error = NAN; ///< the reference's own error: a PD error below it is not resolved
     std::string level;            ///< a deal.II level of the run ("" for the run itself) ...
     double size = NAN, wall_time_s = NAN; ///< ... with its own dofs and wall time
+    /// The level that is the reference itself (error null): charted by its cost alone.
+    bool is_reference = false;
+    /// Variant options beyond the run's overrides, e.g. {"contour 2r", "40 mm"}.
+    std::map<std::string, std::string> options;
 };
 
 struct Case {
@@ -125,6 +129,9 @@ struct CampaignOptions {
     std::filesystem::path program;
     bool quiet = false;
     bool report = true;
+    /// Run nothing: take every run directory as it stands, whatever build wrote it, and write
+    /// summary.json and the report from them (a run without a result counts as failed).
+    bool no_run = false;
     std::vector<std::string> only; ///< case names (empty: all)
 };
 

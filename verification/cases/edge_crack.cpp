@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -22,9 +23,11 @@ namespace {
 /// The case's parameters, from which its runs and checks are derived.
 struct EdgeCrack {
     std::string scene = "edge_crack.toml";
-    /// Quick: dx = 2 mm and 0.1 MPa load steps; full: the paper's 0.05 MPa steps at 2 and 1 mm.
+    /// Quick: dx = 2.5 and 2 mm and 0.1 MPa load steps; full: the paper's 0.05 MPa steps at 2 and
+    /// 1 mm. The checks read the finest of the level; the coarser run gives the quick accuracy
+    /// against cost its second resolution.
     std::vector<double> dx(Level l) const {
-        return l == Level::Quick ? std::vector<double>{2e-3} : std::vector<double>{2e-3, 1e-3};
+        return l == Level::Quick ? std::vector<double>{2.5e-3, 2e-3} : std::vector<double>{2e-3, 1e-3};
     }
     std::vector<Override> load_stepping(Level l) const {
         // The initiation step of a load-controlled plate runs the crack through it: FIRE cannot
@@ -47,6 +50,22 @@ const EdgeCrack kEdge;
 
 std::string pd_run(double dx) {
     return pd_name("edge_crack", dx, 3);
+}
+
+/// K at the initiation step, (K/σ) × σ there, and the step's ΔK = (K/σ) Δσ that bounds its
+/// overestimate of the critical K (NaN without an initiation).
+struct InitiationK {
+    double K = NAN, dK = NAN;
+    std::optional<std::size_t> row;
+};
+InitiationK initiation_k(const RunOutcome& r, double k_over_sigma_value, double sigma_unit) {
+    InitiationK out;
+    const auto lf = col(r, "load_factor");
+    out.row = initiation_row(r, r.scene().discretization.dx);
+    if (!out.row) return out;
+    out.K = k_over_sigma_value * lf[*out.row] * sigma_unit;
+    if (*out.row > 0) out.dK = k_over_sigma_value * (lf[*out.row] - lf[*out.row - 1]) * sigma_unit;
+    return out;
 }
 
 } // namespace
@@ -116,11 +135,11 @@ Case edge_crack() {
         out.push_back(spread);
 
         const auto lf = col(*r, "load_factor");
-        const auto init = initiation_row(*r, sc.discretization.dx);
         const double K_f = sc.material.K_f;
         const double ks = ratios.size() > kEdge.k_contour ? ratios[kEdge.k_contour] : NAN;
-        const double K_init = init ? ks * lf[*init] * sigma_unit : NAN;
-        const double dK = init && *init > 0 ? ks * (lf[*init] - lf[*init - 1]) * sigma_unit : NAN;
+        const InitiationK ik = initiation_k(*r, ks, sigma_unit);
+        const auto init = ik.row;
+        const double K_init = ik.K, dK = ik.dK;
         Check ki = band({"k_icr_over_k_f", "K_Icr at the initiation step (MPa√m)", CheckKind::Computed, run},
                         K_init / 1e6, K_f * (1 - kEdge.k_tolerance) / 1e6,
                         (K_f * (1 + kEdge.k_tolerance) + dK) / 1e6,
@@ -156,34 +175,61 @@ Case edge_crack() {
     c.cost_points = [](const Runs& runs, Level level) {
         std::vector<CostPoint> out;
         const RunOutcome* fem = get(runs, kEdgeCrackFem);
+        std::vector<double> dxs = kEdge.dx(level);
+        if (level == Level::Full) dxs.push_back(2e-3); // the slab's (model equivalence)
+        std::vector<std::pair<PdModel, double>> pd_runs;
+        for (PdModel model : {PdModel::PlaneStrain, PdModel::Slab})
+            for (double dx : dxs)
+                if (std::find(pd_runs.begin(), pd_runs.end(), std::pair{model, dx}) == pd_runs.end())
+                    pd_runs.push_back({model, dx});
+        // K_Icr against LEFM's K_f (the scene's input toughness), contour 2r = 40 mm: its error
+        // includes the one load step by which K at the initiation step overestimates it.
+        const std::string qk = "edge crack K_Icr / K_f";
+        for (auto [model, dx] : pd_runs) {
+            const std::string name = edge_crack_run(model, dx, level).name;
+            const RunOutcome* r = get(runs, name);
+            if (!r) continue;
+            const double sigma_unit = load_value(r->scene(), Load::Kind::Traction);
+            const auto sides = contour_sides(*r);
+            if (sides.size() <= kEdge.k_contour) continue;
+            const double K_f = r->scene().material.K_f;
+            const InitiationK ik = initiation_k(*r, k_over_sigma(*r, kEdge.k_contour, sigma_unit), sigma_unit);
+            CostPoint p{qk, name, fmt::format("PD {}, m = 3", model_name(model)), ik.K / K_f - 1,
+                        {K_f, "LEFM: initiation at K_I = K_f, the scene's input toughness"}, NAN};
+            p.options["contour 2r"] = fmt::format("{:g} mm", sides[kEdge.k_contour] * 1e3);
+            out.push_back(p);
+        }
         if (!fem) return out;
         const auto& final = fem->result["final"];
         const Reference ref{final["K_I_over_sigma"].get<double>(),
                             "deal.II, same plate, finest level (" + kEdgeCrackFem + ")"};
         const double ref_error = std::abs(final.value("F_change_from_previous_level", NAN));
         const std::string q = "edge crack K_I/σ";
-        std::vector<double> dxs = kEdge.dx(level);
-        if (level == Level::Full) dxs.push_back(2e-3); // the slab's (model equivalence)
-        for (PdModel model : {PdModel::PlaneStrain, PdModel::Slab})
-            for (double dx : dxs)
-                if (const RunOutcome* r = get(runs, edge_crack_run(model, dx, level).name)) {
-                    const double ks = k_over_sigma(*r, kEdge.k_contour,
-                                                   load_value(r->scene(), Load::Kind::Traction));
-                    CostPoint p{q, edge_crack_run(model, dx, level).name,
-                                fmt::format("PD {}, m = 3", model_name(model)),
-                                std::abs(ks / ref.value - 1), ref, ref_error};
-                    if (std::none_of(out.begin(), out.end(), [&](const CostPoint& o) { return o.run == p.run; }))
-                        out.push_back(p);
-                }
+        // Every contour of every run: the contour size is a variant (one family per 2r).
+        for (auto [model, dx] : pd_runs) {
+            const std::string name = edge_crack_run(model, dx, level).name;
+            const RunOutcome* r = get(runs, name);
+            if (!r) continue;
+            const double sigma_unit = load_value(r->scene(), Load::Kind::Traction);
+            const auto sides = contour_sides(*r);
+            for (std::size_t k = 0; k < sides.size(); ++k) {
+                const std::string side = fmt::format("{:g} mm", sides[k] * 1e3);
+                CostPoint p{q, name, fmt::format("PD {}, m = 3, 2r = {}", model_name(model), side),
+                            std::abs(k_over_sigma(*r, k, sigma_unit) / ref.value - 1), ref, ref_error};
+                p.options["contour 2r"] = side;
+                out.push_back(p);
+            }
+        }
         // The deal.II levels against the finest (which is the reference itself).
         const double F_ref = final["F"].get<double>();
         for (const auto& l : fem->result["levels"]) {
-            if (l["level"] == final["level"]) continue;
-            CostPoint p{q, kEdgeCrackFem, "deal.II Q2, tip-graded", std::abs(l["F"].get<double>() / F_ref - 1),
-                        ref, ref_error};
+            const bool finest = l["level"] == final["level"];
+            CostPoint p{q, kEdgeCrackFem, "deal.II Q2, tip-graded",
+                        finest ? NAN : std::abs(l["F"].get<double>() / F_ref - 1), ref, ref_error};
             p.level = fmt::format("level {}", l["level"].get<int>());
             p.size = l["n_dofs"].get<double>();
             p.wall_time_s = l["seconds"].get<double>();
+            p.is_reference = finest;
             out.push_back(p);
         }
         return out;

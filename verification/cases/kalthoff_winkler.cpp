@@ -2,6 +2,7 @@
 // paper's findings, and K_II(t) under the 200 MPa step against the deal.II elastodynamic
 // reference of the same half model. The metrics (initiation, angle, speed, branching, the K_II
 // error) are defined once in case_support.hpp.
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <tuple>
@@ -28,7 +29,9 @@ struct Kalthoff {
     /// The paper's own model, the 3D slab: its crack-path findings are checked there (2D
     /// initiates 7 µs early and branches; the model-equivalence table), at dx = 1, 0.5, 0.25 mm.
     std::vector<double> slab_dxs = {1e-3, 0.5e-3, 0.25e-3};
-    double quick_dx = 0.5e-3;
+    /// The quick campaign's K_II(t) runs (the checks read the finest) and its 2D crack-path
+    /// runs, which chart the initiation time against LEFM beside the slab's.
+    std::vector<double> quick_dxs = {1e-3, 0.5e-3};
     /// The quick campaign's slab impact: 0.5 mm (280 000 particles, about 5 minutes on 2 cores).
     /// At 1 mm the slab initiates at 26.0 µs, branches and runs at 53° (measured): too coarse
     /// for the findings it checks.
@@ -45,7 +48,7 @@ struct Kalthoff {
     double min_order = 0.5; ///< observed order of the K_II error in dx (measured 0.81)
 
     std::vector<double> dx_of(Level l) const {
-        return l == Level::Quick ? std::vector<double>{quick_dx} : dxs;
+        return l == Level::Quick ? quick_dxs : dxs;
     }
     std::string contour_list(double dx, double m) const {
         std::string c;
@@ -204,6 +207,8 @@ Case kalthoff_winkler() {
         std::vector<RunSpec> r;
         if (level == Level::Quick) {
             r.push_back(kKw.impact(PdModel::Slab, kKw.quick_slab_dx, 3));
+            for (double dx : kKw.quick_dxs)
+                r.push_back(kKw.impact(PdModel::PlaneStrain, dx, 3));
         } else {
             for (double dx : kKw.slab_dxs)
                 r.push_back(kKw.impact(PdModel::Slab, dx, 3));
@@ -328,6 +333,51 @@ Case kalthoff_winkler() {
     };
     c.cost_points = [](const Runs& runs, Level level) {
         std::vector<CostPoint> out;
+        // The crack-path runs' initiation time against LEFM's: deal.II's stationary crack under
+        // the same impact, maximum hoop stress reaching K_f. PD initiates later (the paper's
+        // Δt_f); the relative delay is charted as the error.
+        if (const RunOutcome* ifem = get(runs, kKalthoffImpactFem)) {
+            const auto& init = ifem->result["initiation"];
+            const std::string q = "Kalthoff–Winkler initiation time against LEFM";
+            const Reference ref{init.value("reached", false) ? init["t_init"].get<double>() : NAN,
+                                "deal.II elastodynamic, stationary crack, maximum hoop stress = K_f, finest "
+                                "mesh (" + kKalthoffImpactFem + ")"};
+            const double ref_error = std::abs(init.value("t_init_change_from_previous_mesh", NAN));
+            std::vector<std::tuple<PdModel, double, double>> impacts;
+            if (level == Level::Quick) {
+                impacts.push_back({PdModel::Slab, kKw.quick_slab_dx, 3});
+                for (double dx : kKw.quick_dxs)
+                    impacts.push_back({PdModel::PlaneStrain, dx, 3});
+            } else {
+                for (double dx : kKw.slab_dxs)
+                    impacts.push_back({PdModel::Slab, dx, 3});
+                for (auto [dx, m] : kKw.path_runs)
+                    impacts.push_back({PdModel::PlaneStrain, dx, m});
+            }
+            for (auto [model, dx, m] : impacts) {
+                const std::string name = kKw.impact(model, dx, m).name;
+                if (const RunOutcome* r = get(runs, name))
+                    out.push_back({q, name, fmt::format("PD {}, m = {:g}", model_name(model), m),
+                                   kalthoff_path(*r, dx).t_init / ref.value - 1, ref, ref_error});
+            }
+            // deal.II's meshes (and its Δt/2 rerun) against its finest mesh.
+            const auto& fr = ifem->result["runs"];
+            const std::string final_label = ifem->result["final"]["label"];
+            for (const auto& l : init["runs"]) {
+                const std::string label = l["label"];
+                const auto mesh = std::find_if(fr.begin(), fr.end(),
+                                               [&](const auto& x) { return x["label"] == label; });
+                if (mesh == fr.end()) continue;
+                const bool finest = label == final_label;
+                CostPoint p{q, kKalthoffImpactFem, "deal.II Q2, uniform",
+                            finest ? NAN : l["t_init"].get<double>() / ref.value - 1, ref, ref_error};
+                p.level = label;
+                p.size = (*mesh).value("n_dofs", NAN);
+                p.wall_time_s = (*mesh).value("seconds", NAN);
+                p.is_reference = finest;
+                out.push_back(p);
+            }
+        }
         const RunOutcome* fem = get(runs, kKalthoffFem);
         if (!fem) return out;
         const Reference ref{NAN, "deal.II elastodynamic, finest mesh (" + kKalthoffFem + ")"};
@@ -343,23 +393,29 @@ Case kalthoff_winkler() {
                               fr[i - 1]["K_II"][0].get<std::vector<double>>(), {}};
                 ref_error = rms_difference(prev, finest, kKalthoffWindow);
             }
+        // Every contour of every run: the contour size is a variant (one family per 2r).
         for (PdModel model : {PdModel::PlaneStrain, PdModel::Slab})
             for (double dx : kKw.dx_of(level))
                 if (const RunOutcome* r = get(runs, kKw.sif(model, dx).name)) {
-                    // The contour shared by every dx: the largest (15 mm).
-                    const double e = kalthoff_kii_error(*r, *fem, contour_sides(*r).size() - 1);
-                    out.push_back({q, kKw.sif(model, dx).name,
-                                   fmt::format("PD {}, m = 3, 2r = 15 mm", model_name(model)), e, ref,
-                                   ref_error});
+                    const auto sides = contour_sides(*r);
+                    for (std::size_t k = 0; k < sides.size(); ++k) {
+                        const std::string side = fmt::format("{:g} mm", sides[k] * 1e3);
+                        CostPoint p{q, kKw.sif(model, dx).name,
+                                    fmt::format("PD {}, m = 3, 2r = {}", model_name(model), side),
+                                    kalthoff_kii_error(*r, *fem, k), ref, ref_error};
+                        p.options["contour 2r"] = side;
+                        out.push_back(p);
+                    }
                 }
         for (const auto& run : fr) {
-            if (run["label"] == label) continue;
             KHistory h{run["t"].get<std::vector<double>>(), run["K_II"][0].get<std::vector<double>>(), {}};
-            CostPoint p{q, kKalthoffFem, "deal.II Q2, uniform", rms_difference(h, finest, kKalthoffWindow),
-                        ref, ref_error};
+            const bool is_finest = run["label"] == label;
+            CostPoint p{q, kKalthoffFem, "deal.II Q2, uniform",
+                        is_finest ? NAN : rms_difference(h, finest, kKalthoffWindow), ref, ref_error};
             p.level = run["label"].get<std::string>();
             p.size = run.value("n_dofs", NAN);
             p.wall_time_s = run.value("seconds", NAN);
+            p.is_reference = is_finest;
             out.push_back(p);
         }
         return out;

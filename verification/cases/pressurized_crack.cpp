@@ -19,6 +19,9 @@ struct Pressurized {
     /// The static K and the early K(t) in 2D (elastic: 2D stands for the slab there); the
     /// fracture findings in the paper's model, the 3D slab.
     double quick_dx = 0.1, full_dx = 0.05;
+    /// The quick campaign's second 2D resolution (static and dynamic), for its accuracy against
+    /// cost; the checks read quick_dx.
+    double quick_coarser_dx = 0.2;
     double quick_slab_dx = 0.1;
     /// The rate study in both models at three resolutions each; its claims are checked in the
     /// slab's finest.
@@ -254,6 +257,40 @@ std::vector<Check> paper_t0_10ms_checks(const RunOutcome& r, const std::string& 
 /// first broken bond and the end of deal.II's window], over deal.II's peak there, i.e. the
 /// dynamic J under the transient load before any bond breaks; then, as reported numbers, PD's
 /// initiation delay after the LEFM time t_f and K_Icr / K_f.
+/// The ramp's t0 in the run's scene (NaN without a pressure load).
+double ramp_t0(const Scene& sc) {
+    double t0 = NAN;
+    for (const Load& l : sc.loads)
+        if (l.kind == Load::Kind::Pressure) t0 = l.profile.t0;
+    return t0;
+}
+
+/// The RMS K_I(t) error of lefm_ramp_checks and its window's end.
+struct RampError {
+    double error = NAN, t_end = NAN;
+};
+RampError ramp_k_error(const RunOutcome& r, const RunOutcome& fem) {
+    const Scene& sc = r.scene();
+    const double t0 = ramp_t0(sc);
+    const PressurizedMetrics p = pressurized_metrics(r, sc.discretization.dx);
+    double window_end = NAN;
+    for (const auto& ramp : fem.result["ramps"])
+        if (std::abs(ramp["t0"].get<double>() - t0) <= 1e-9 * t0) window_end = ramp["window_end"].get<double>();
+    const KHistory ref = fem_ramp_k(fem, t0, fem_ring_near(fem, contour_sides(r).front()));
+    RampError out;
+    out.t_end = window_end;
+    if (std::isfinite(p.t_first_bond)) out.t_end = std::min(out.t_end, p.t_first_bond);
+    if (!ref.t.empty())
+        out.error = rms_difference(pd_k(r, "K_I", 0), ref, RmsWindow{0, out.t_end, out.t_end, false});
+    return out;
+}
+
+/// The static run's K_I/p (contour 0, at the last load step).
+double static_k_over_p(const RunOutcome& r) {
+    const auto lf = col(r, "load_factor"), K = col(r, "J/contour0/K_I");
+    return K.back() / (load_value(r.scene(), Load::Kind::Pressure) * lf.back());
+}
+
 std::vector<Check> lefm_ramp_checks(const RunOutcome& r, const std::string& run,
                                     const RunOutcome& fem, const std::string& id_suffix) {
     const Scene& sc = r.scene();
@@ -266,21 +303,17 @@ std::vector<Check> lefm_ramp_checks(const RunOutcome& r, const std::string& run,
     const std::string src = fmt::format("deal.II elastodynamic quarter model, stationary crack, "
                                         "t0 = {:g} ms ramp, finest mesh ({})",
                                         t0 * 1e3, kPressurizedFemRamps);
-    double t_f = NAN, window_end = NAN;
+    double t_f = NAN;
     for (const auto& ramp : fem.result["ramps"])
-        if (std::abs(ramp["t0"].get<double>() - t0) <= 1e-9 * t0) {
+        if (std::abs(ramp["t0"].get<double>() - t0) <= 1e-9 * t0)
             t_f = ramp["t_f"].is_number() ? ramp["t_f"].get<double>() : NAN;
-            window_end = ramp["window_end"].get<double>();
-        }
     const double side = contour_sides(r).front();
-    const KHistory ref = fem_ramp_k(fem, t0, fem_ring_near(fem, side));
-    double t_end = window_end;
-    if (std::isfinite(p.t_first_bond)) t_end = std::min(t_end, p.t_first_bond);
-    const RmsWindow w{0, t_end, t_end, false};
+    const RampError re = ramp_k_error(r, fem);
+    const double t_end = re.t_end;
     Check ck = at_most({"lefm.k_before_first_bond" + id_suffix,
                         fmt::format("RMS K_I error 0 – first broken bond / peak, 2r = {:g} m", side),
                         CheckKind::Computed, run},
-                       ref.t.empty() ? NAN : rms_difference(pd_k(r, "K_I", 0), ref, w),
+                       re.error,
                        kPc.dynamic_k_tolerance, src,
                        "3 %: the static K_I/p tolerance of the same contour (the dynamic J adds "
                        "only its inertia term)");
@@ -332,8 +365,11 @@ Case pressurized_crack() {
     c.runs = [](Level level) {
         const double dx = kPc.dx(level);
         std::vector<RunSpec> r{pressurized_dynamic_run(PdModel::PlaneStrain, dx)};
-        if (level == Level::Quick)
+        if (level == Level::Quick) {
             r.push_back(pressurized_dynamic_run(PdModel::Slab, kPc.quick_slab_dx));
+            r.push_back(pressurized_dynamic_run(PdModel::PlaneStrain, kPc.quick_coarser_dx));
+            r.push_back(static_run(kPc.quick_coarser_dx));
+        }
         if (level == Level::Full) {
             for (double h : kPc.rate_dx_slab)
                 for (double t0 : kPc.rate_t0)
@@ -413,8 +449,6 @@ Case pressurized_crack() {
         const std::string st = pd_name("pc_static", dx, 3);
         if (const RunOutcome* r = get(runs, st)) {
             const Scene& sc = r->scene();
-            const auto lf = col(*r, "load_factor"), K = col(*r, "J/contour0/K_I");
-            const double p = load_value(sc, Load::Kind::Pressure) * lf.back();
             const auto& range = sc.find_set("faces")->range;
             const double a = 0.5 * notch_length(sc), b = 0.5 * ((*range)[1] - (*range)[0]);
             const double K_inf = analytical::partially_pressurised_K({a, b, 1.0});
@@ -423,7 +457,7 @@ Case pressurized_crack() {
             const RunOutcome* fs = get(runs, kPressurizedFemStatic);
             const double K_fem = fs ? fs->result["final"]["K_I_over_p"].get<double>() : NAN;
             Check cs = relative({"static_k_over_p", "static K_I / p (m^½)", CheckKind::Computed, st},
-                                K.back() / p,
+                                static_k_over_p(*r),
                                 {K_fem, "deal.II quarter model of the same box, finest level (" +
                                             kPressurizedFemStatic + ")"},
                                 0.03, "the J-integral's 3 % for a centre crack");
@@ -445,10 +479,8 @@ Case pressurized_crack() {
             hs.push_back(kPc.full_dx);
             for (double h : hs)
                 if (const RunOutcome* r = get(runs, pd_name("pc_static", h, 3)); r && fs) {
-                    const auto lf = col(*r, "load_factor"), K = col(*r, "J/contour0/K_I");
-                    const double p = load_value(r->scene(), Load::Kind::Pressure) * lf.back();
                     const double rel =
-                        K.back() / p / fs->result["final"]["K_I_over_p"].get<double>() - 1,
+                        static_k_over_p(*r) / fs->result["final"]["K_I_over_p"].get<double>() - 1,
                                  e = std::abs(rel);
                     values += fmt::format("{}dx {:g} m: {:+.2f} %", values.empty() ? "" : "; ", h,
                                           100 * rel);
@@ -489,6 +521,109 @@ Case pressurized_crack() {
         if (level == Level::Full)
             for (Check& ch : rate_checks(runs, PdModel::Slab, kPc.rate_dx_slab.back()))
                 out.push_back(ch);
+        return out;
+    };
+    c.cost_points = [](const Runs& runs, Level level) {
+        std::vector<CostPoint> out;
+        const std::vector<double> static_dxs =
+            level == Level::Quick ? std::vector<double>{kPc.quick_coarser_dx, kPc.quick_dx}
+                                  : std::vector<double>{kPc.static_dx_coarser[0], kPc.static_dx_coarser[1], kPc.full_dx};
+        if (const RunOutcome* fs = get(runs, kPressurizedFemStatic)) {
+            const auto& final = fs->result["final"];
+            const std::string q = "pressurized crack static K_I/p";
+            const Reference ref{final["K_I_over_p"].get<double>(),
+                                "deal.II quarter model of the same box, finest level (" +
+                                    kPressurizedFemStatic + ")"};
+            const double ref_error = std::abs(final.value("K_I_change_from_previous_level", NAN));
+            for (double h : static_dxs)
+                if (const RunOutcome* r = get(runs, pd_name("pc_static", h, 3)))
+                    out.push_back({q, pd_name("pc_static", h, 3), "PD 2D plane strain, m = 3",
+                                   std::abs(static_k_over_p(*r) / ref.value - 1), ref, ref_error});
+            for (const auto& l : fs->result["levels"]) {
+                const bool finest = l["level"] == final["level"];
+                CostPoint p{q, kPressurizedFemStatic, "deal.II Q2, tip-graded",
+                            finest ? NAN : std::abs(l["K_I_over_p"].get<double>() / ref.value - 1), ref,
+                            ref_error};
+                p.level = fmt::format("level {}", l["level"].get<int>());
+                p.size = l["n_dofs"].get<double>();
+                p.wall_time_s = l["seconds"].get<double>();
+                p.is_reference = finest;
+                out.push_back(p);
+            }
+        }
+        const RunOutcome* fem = get(runs, kPressurizedFemRamps);
+        if (!fem) return out;
+        // K_I(t) under the t0 = 10 ms ramp before the first broken bond (lefm_ramp_checks).
+        {
+            const double t0 = 10e-3;
+            const std::string q = "pressurized crack K_I(t), t0 = 10 ms, RMS before the first bond / peak";
+            double ref_error = NAN, window_end = NAN;
+            for (const auto& ramp : fem->result["ramps"])
+                if (std::abs(ramp["t0"].get<double>() - t0) <= 1e-9 * t0) {
+                    ref_error = std::abs(ramp.value("rms_change_from_previous_mesh", NAN));
+                    window_end = ramp["window_end"].get<double>();
+                }
+            const Reference ref{NAN, fmt::format("deal.II elastodynamic quarter model, t0 = 10 ms ramp, "
+                                                 "finest mesh ({})",
+                                                 kPressurizedFemRamps)};
+            std::vector<std::pair<PdModel, double>> dyn;
+            if (level == Level::Quick)
+                dyn = {{PdModel::PlaneStrain, kPc.quick_coarser_dx},
+                       {PdModel::PlaneStrain, kPc.quick_dx},
+                       {PdModel::Slab, kPc.quick_slab_dx}};
+            else
+                dyn = {{PdModel::PlaneStrain, kPc.full_dx}};
+            std::vector<std::pair<std::string, std::string>> named; // run, family
+            for (auto [model, h] : dyn)
+                named.push_back({pressurized_dynamic_run(model, h).name,
+                                 fmt::format("PD {}, m = 3, to 4 ms", model_name(model))});
+            if (level == Level::Full) {
+                for (double h : kPc.rate_dx_slab)
+                    named.push_back({pressurized_rate_name(rate_run(PdModel::Slab, h, t0)),
+                                     fmt::format("PD {}, m = 3, rate study", model_name(PdModel::Slab))});
+                for (double h : kPc.rate_dx_2d)
+                    named.push_back({pressurized_rate_name(rate_run(PdModel::PlaneStrain, h, t0)),
+                                     fmt::format("PD {}, m = 3, rate study", model_name(PdModel::PlaneStrain))});
+            }
+            for (const auto& [name, family] : named)
+                if (const RunOutcome* r = get(runs, name))
+                    out.push_back({q, name, family, ramp_k_error(*r, *fem).error, ref, ref_error});
+            // Each mesh's K_I(t) against the finest's over the same window, ring nearest 0.75 m.
+            const std::size_t ring = fem_ring_near(*fem, 0.75);
+            const KHistory finest = fem_ramp_k(*fem, t0, ring);
+            const std::string label = fem->result["final"]["label"];
+            for (const auto& run : fem->result["runs"])
+                for (const auto& ramp : run["ramps"])
+                    if (std::abs(ramp["t0"].get<double>() - t0) <= 1e-9 * t0 && ring < ramp["K_I"].size()) {
+                        const bool is_finest = run["label"] == label;
+                        const KHistory h{ramp["t"].get<std::vector<double>>(),
+                                         ramp["K_I"][ring].get<std::vector<double>>(), {}};
+                        CostPoint p{q, kPressurizedFemRamps, "deal.II Q2, tip-graded",
+                                    is_finest ? NAN
+                                              : rms_difference(h, finest,
+                                                               RmsWindow{0, window_end, window_end, false}),
+                                    ref, ref_error};
+                        p.level = run["label"].get<std::string>();
+                        p.size = run.value("n_dofs", NAN);
+                        p.wall_time_s = run.value("seconds", NAN);
+                        p.is_reference = is_finest;
+                        out.push_back(p);
+                    }
+        }
+        // K_Icr at the slowest rate (0.1 MPa/ms, quasi-static: LEFM initiates at K_f).
+        if (level == Level::Full) {
+            const double t0 = kPc.rate_t0.front(), K_f = fem->result["K_f"].get<double>();
+            const std::string q = "pressurized crack K_Icr / K_f at 0.1 MPa/ms";
+            const Reference ref{K_f, "LEFM: initiation at K_I = K_f = sqrt(E' G_c)"};
+            for (auto [model, hs] : {std::pair{PdModel::Slab, kPc.rate_dx_slab},
+                                     std::pair{PdModel::PlaneStrain, kPc.rate_dx_2d}})
+                for (double h : hs) {
+                    const std::string name = pressurized_rate_name(rate_run(model, h, t0));
+                    if (const RunOutcome* r = get(runs, name))
+                        out.push_back({q, name, fmt::format("PD {}, m = 3", model_name(model)),
+                                       pressurized_metrics(*r, h).K_Icr / K_f - 1, ref, NAN});
+                }
+        }
         return out;
     };
     return c;
