@@ -300,7 +300,8 @@ def contour_grid(points):
         metres = float(value) * {"mm": 1e-3, "m": 1.0, "µm": 1e-6}[unit]
         ratio = round(metres / (p.m * p.dx), 3)
         out.setdefault((p.quantity, p.dimension, p.m), {})[(ratio, p.dx * 1e3)] = p.error
-    return out
+    # A contour study needs more than one contour size.
+    return {k: cells for k, cells in out.items() if len({r for r, _ in cells}) > 1}
 
 
 def contour_map(grid) -> Plot:

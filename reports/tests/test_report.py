@@ -35,6 +35,7 @@ from perisif_report.cli import main as report_main  # noqa: E402
 # The loading-rate figures (paper Figs. 18-19, Table 2) are tested in their own module; this runner
 # (ctest report.generator) runs them too.
 from test_rate_study_figures import RateStudyFigures, RateStudyTables  # noqa: E402,F401
+from test_maps import Grids  # noqa: E402,F401
 
 PROVENANCE = {"git_commit": "34a12625aa2e", "build_type": "Release", "compiler": "GNU 12.2.0",
               "hostname": "vm", "date_utc": "2026-12-14T13:44:17Z", "cpu_model": "test CPU", "threads": 2}
