@@ -42,7 +42,9 @@ PROBE = """<script>
     const bad = failed.filter(x => x).concat(imgs.filter(i => i.naturalWidth === 0).map(i => i.getAttribute("src")));
     const out = {images: imgs.length,
                  broken: Array.from(new Set(bad)),
-                 sizes: imgs.map(i => [i.getAttribute("src"), i.naturalWidth, i.naturalHeight])};
+                 sizes: imgs.map(i => [i.getAttribute("src"), i.naturalWidth, i.naturalHeight]),
+                 body: document.body.clientWidth,
+                 tables: Array.from(document.querySelectorAll("table")).map(t => t.offsetWidth)};
     const pre = document.createElement("pre");
     pre.id = "probe-result";
     pre.textContent = JSON.stringify(out);
@@ -64,7 +66,8 @@ def probe(page_dir, profile):
     probe_page = os.path.join(page_dir, "probe.html")
     with open(probe_page, "w", encoding="utf-8") as f:
         f.write(text.replace("</body>", PROBE + "</body>"))
-    r = chromium(["--virtual-time-budget=30000", "--dump-dom", "file://" + probe_page], profile)
+    r = chromium(["--window-size=1400,1000", "--virtual-time-budget=30000", "--dump-dom", "file://" + probe_page],
+                 profile)
     m = re.search(r'<pre id="probe-result">(.*?)</pre>', r.stdout, re.S)
     if not m:
         raise AssertionError(f"no probe result from chromium (rc {r.returncode}): {r.stderr[-2000:]}")
@@ -118,6 +121,11 @@ class Browser(unittest.TestCase):
         self.assertEqual(self.result["broken"], [])
         for src, w, h in self.result["sizes"]:
             self.assertGreater(w * h, 100 * 100, src)
+
+    def test_checks_table_fits_the_page(self):
+        # The checks table (the first) is read without scrolling sideways at 1400 px: its notes
+        # wrap inside their cells.
+        self.assertLessEqual(self.result["tables"][0], self.result["body"])
 
     def test_every_figure_shows_something(self):
         pngs = sorted(set(re.findall(r'href="(figures/[^"]+\.png)"', self.html)))
