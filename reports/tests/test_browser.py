@@ -122,10 +122,12 @@ class Browser(unittest.TestCase):
         for src, w, h in self.result["sizes"]:
             self.assertGreater(w * h, 100 * 100, src)
 
-    def test_checks_table_fits_the_page(self):
-        # The checks table (the first) is read without scrolling sideways at 1400 px: its notes
-        # wrap inside their cells.
-        self.assertLessEqual(self.result["tables"][0], self.result["body"])
+    def test_tables_fit_the_page(self):
+        # Every table is read without scrolling sideways at 1400 px: the notes under a value and
+        # long names (check ids, run directories) wrap inside their cells.
+        self.assertGreater(len(self.result["tables"]), 3)
+        for w in self.result["tables"]:
+            self.assertLessEqual(w, self.result["body"])
 
     def test_every_figure_shows_something(self):
         pngs = sorted(set(re.findall(r'href="(figures/[^"]+\.png)"', self.html)))
