@@ -665,6 +665,7 @@ int run_campaign(const CampaignOptions& opt) {
     // those of the cases before it.
     Runs runs;
     nlohmann::json run_list = nlohmann::json::array();
+    std::vector<std::string> other_builds; ///< completed runs of another results fingerprint
     std::vector<Check> checks;
     nlohmann::json studies = nlohmann::json::array();
     std::vector<CostPoint> points;
@@ -700,6 +701,14 @@ int run_campaign(const CampaignOptions& opt) {
                                 {"threads", r.value("threads", threads)},
                                 {"ok", ex.outcome.ok},
                                 {"failure", ex.error}});
+            // A run not written by this build (only --no-run takes one): its verdicts are that
+            // build's, and the summary says so.
+            const std::string fp = r.contains("provenance") && r["provenance"].is_object()
+                                       ? r["provenance"].value("results_fingerprint", "")
+                                       : "";
+            if (ex.outcome.ok && spec.method != RunSpec::Method::Computed &&
+                fp != build_info::results_fingerprint)
+                other_builds.push_back(spec.name);
         }
         for (Check& ch : c.checks(runs, opt.level)) {
             ch.case_name = c.name;
@@ -755,10 +764,16 @@ int run_campaign(const CampaignOptions& opt) {
         {"checks", checks_json},     {"runs", run_list},
         {"studies", studies},        {"accuracy_cost", cost_json},
         {"pd_overrides", pd_overrides_json(opt.pd_overrides)},
+        {"no_run", opt.no_run},      {"runs_of_other_builds", other_builds},
         {"passed", passed},
         {"total", counted},          {"reported", checks.size() - counted}};
     io::write_json_atomic(out / "summary.json", summary);
 
+    if (!other_builds.empty())
+        fmt::print(stderr,
+                   "\ncampaign {}: {} of its runs were written by another build (results "
+                   "fingerprint): their checks are that build's, not this one's\n",
+                   level, other_builds.size());
     fmt::print(stderr, "\ncampaign {}: {} of {} checks pass, {} reported ({:.0f} s)\n", level,
                passed, counted, checks.size() - counted, wall);
     for (const Check& c : checks)

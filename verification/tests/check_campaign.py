@@ -5,7 +5,8 @@ and to verification/known_shortfalls.toml.
 Passes only when
   - the summary was written by this run of this build: its git commit and results fingerprint
     are the ones `perisif --version` prints, and it is newer than the start of this test (a
-    summary left by an earlier or a foreign build is rejected, never read);
+    summary left by an earlier or a foreign build is rejected, never read), and every run it
+    reads was written by this build (none listed under runs_of_other_builds);
   - the campaign's exit status agrees with its checks (0 exactly when every counted check passes);
   - every counted check passes, except the listed shortfalls, each of which must still fail with
     its value inside the listed band (a shortfall that starts passing, drifts out of its band or
@@ -44,6 +45,9 @@ if summary.get("git_commit") != commit or summary.get("results_fingerprint") != 
                     f"{fingerprint}")
 if summary_file.stat().st_mtime < started:
     problems.append(f"{summary_file} is older than this test: the campaign did not write it")
+if summary.get("no_run") or summary.get("runs_of_other_builds"):
+    problems.append(f"{summary_file} takes runs of other builds "
+                    f"({summary.get('runs_of_other_builds')}): their verdicts are not this build's")
 if problems:  # a foreign or stale summary: none of its verdicts is read
     for p in problems:
         print("  " + p)
