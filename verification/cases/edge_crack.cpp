@@ -101,6 +101,15 @@ RunSpec edge_crack_run(PdModel model, double dx, Level level) {
     return pd_in(model, "edge_crack", kEdge.scene, dx, 3, o);
 }
 
+/// The same run with linear kinematics (material.kinematics = "linear"): the cheaper model's
+/// K_I/σ and K_Icr beside the default's on the accuracy-against-cost charts (no check reads it).
+RunSpec edge_crack_linear_run(double dx, Level level) {
+    RunSpec r = edge_crack_run(PdModel::PlaneStrain, dx, level);
+    r.name = pd_name("edge_crack_linear", dx, 3);
+    r.overrides.push_back({"material.kinematics", "linear"});
+    return r;
+}
+
 RunSpec edge_crack_fem_run(Level level) {
     std::vector<Override> o;
     if (level == Level::Quick) o = {{"fem.levels", "[0, 1]"}};
@@ -116,6 +125,8 @@ Case edge_crack() {
         std::vector<RunSpec> r;
         for (double dx : kEdge.dx(level))
             r.push_back(edge_crack_run(PdModel::PlaneStrain, dx, level));
+        for (double dx : kEdge.dx(level))
+            r.push_back(edge_crack_linear_run(dx, level));
         r.push_back(edge_crack_fem_run(level));
         return r;
     };
@@ -205,16 +216,24 @@ Case edge_crack() {
         const RunOutcome* fem = get(runs, kEdgeCrackFem);
         std::vector<double> dxs = kEdge.dx(level);
         if (level == Level::Full) dxs.push_back(2e-3); // the slab's (model equivalence)
-        std::vector<std::pair<PdModel, double>> pd_runs;
+        // (run name, family): the default model in 2D and in the slab, and 2D with linear
+        // kinematics.
+        std::vector<std::pair<std::string, std::string>> pd_runs;
+        auto add = [&](const std::string& name, const std::string& family) {
+            for (const auto& p : pd_runs)
+                if (p.first == name) return;
+            pd_runs.push_back({name, family});
+        };
         for (PdModel model : {PdModel::PlaneStrain, PdModel::Slab})
             for (double dx : dxs)
-                if (std::find(pd_runs.begin(), pd_runs.end(), std::pair{model, dx}) == pd_runs.end())
-                    pd_runs.push_back({model, dx});
+                add(edge_crack_run(model, dx, level).name, fmt::format("PD {}", model_name(model)));
+        for (double dx : kEdge.dx(level))
+            add(edge_crack_linear_run(dx, level).name,
+                fmt::format("PD {}, linear kinematics", model_name(PdModel::PlaneStrain)));
         // K_Icr against LEFM's K_f (the scene's input toughness), contour 2r = 40 mm: its error
         // includes the one load step by which K at the initiation step overestimates it.
         const std::string qk = "edge crack K_Icr / K_f";
-        for (auto [model, dx] : pd_runs) {
-            const std::string name = edge_crack_run(model, dx, level).name;
+        for (const auto& [name, family] : pd_runs) {
             const RunOutcome* r = get(runs, name);
             if (!r) continue;
             const double sigma_unit = load_value(r->scene(), Load::Kind::Traction);
@@ -222,7 +241,7 @@ Case edge_crack() {
             if (sides.size() <= kEdge.k_contour) continue;
             const double K_f = r->scene().material.K_f;
             const InitiationK ik = initiation_k(*r, k_over_sigma(*r, kEdge.k_contour, sigma_unit), sigma_unit);
-            CostPoint p{qk, name, fmt::format("PD {}, m = 3", model_name(model)), ik.K / K_f - 1,
+            CostPoint p{qk, name, family + ", m = 3", ik.K / K_f - 1,
                         {K_f, "LEFM: initiation at K_I = K_f, the scene's input toughness"}, NAN};
             p.options["contour 2r"] = fmt::format("{:g} mm", sides[kEdge.k_contour] * 1e3);
             out.push_back(p);
@@ -234,15 +253,14 @@ Case edge_crack() {
         const double ref_error = std::abs(final.value("F_change_from_previous_level", NAN));
         const std::string q = "edge crack K_I/σ";
         // Every contour of every run: the contour size is a variant (one family per 2r).
-        for (auto [model, dx] : pd_runs) {
-            const std::string name = edge_crack_run(model, dx, level).name;
+        for (const auto& [name, family] : pd_runs) {
             const RunOutcome* r = get(runs, name);
             if (!r) continue;
             const double sigma_unit = load_value(r->scene(), Load::Kind::Traction);
             const auto sides = contour_sides(*r);
             for (std::size_t k = 0; k < sides.size(); ++k) {
                 const std::string side = fmt::format("{:g} mm", sides[k] * 1e3);
-                CostPoint p{q, name, fmt::format("PD {}, m = 3, 2r = {}", model_name(model), side),
+                CostPoint p{q, name, fmt::format("{}, m = 3, 2r = {}", family, side),
                             std::abs(k_over_sigma(*r, k, sigma_unit) / ref.value - 1), ref, ref_error};
                 p.options["contour 2r"] = side;
                 out.push_back(p);
