@@ -74,6 +74,10 @@ class Context:
             self._refs[run.key] = for_case(run.case, run, lines_from_summary(self._summary_lines, run.case))
         return self._refs[run.key]
 
+    def campaign_commits(self) -> str:
+        """The commits of the campaigns given, for a figure's provenance."""
+        return ", ".join(sorted({str(c.summary.get("git_commit", "?")) for c in self.inputs.campaigns}))
+
     def checks_of_case(self, case):
         return [ch for c in self.inputs.campaigns for ch in c.checks if canonical_case(ch.get("case")) == canonical_case(case)]
 
@@ -103,16 +107,23 @@ class Context:
             return
         if plot is None:
             return
+        self.save_figure(plot, key, b.key, provenance, scope, case, run=run, quantity=quantity)
+
+    def save_figure(self, plot, key, name, provenance, scope, case, run=None, quantity=None):
+        """Writes the plot's files and records the figure; a figure that cannot be saved (an
+        empty panel, a write error) is reported in the errors and returns None, so that it never
+        loses the rest of the report."""
         try:
             files = self._save(plot, key)
         except Exception as e:
             P.plt.close("all")
             self.errors.append(f"figure {key}: saving failed: {type(e).__name__}: {e}")
-            return
-        self.figures.append(FigureRecord(key=key, name=b.key, title=plot.title, caption=plot.caption,
-                                         provenance=provenance, files=files, scope=scope, case=case, run=run,
-                                         references=list(plot.references), notes=list(plot.notes),
-                                         quantity=quantity))
+            return None
+        rec = FigureRecord(key=key, name=name, title=plot.title, caption=plot.caption, provenance=provenance,
+                           files=files, scope=scope, case=case, run=run, references=list(plot.references),
+                           notes=list(plot.notes), quantity=quantity)
+        self.figures.append(rec)
+        return rec
 
     def build_all(self):
         import warnings
@@ -130,16 +141,14 @@ class Context:
             for e in c.entries:
                 by_case.setdefault(canonical_case(e.case), []).append(e)
         for case, entries in sorted(by_case.items()):
-            commits = sorted({str(c.summary.get("git_commit", "?")) for c in self.inputs.campaigns})
-            prov = f"Case {case}; {len(entries)} runs; campaign commit {', '.join(commits)}."
+            prov = f"Case {case}; {len(entries)} runs; campaign commit {self.campaign_commits()}."
             for b in builders_for_case(case, entries):
                 self._run_builder(b, f"{case}/{b.key}", (case, entries), prov, "campaign", case)
         # Accuracy against cost, once per quantity of summary.json "accuracy_cost".
         from .accuracy import by_quantity, points_of
 
         for q in by_quantity(points_of(self.inputs)):
-            commits = sorted({str(c.summary.get("git_commit", "?")) for c in self.inputs.campaigns})
-            prov = f"Quantity {q.name}; {len(q.points)} points; campaign commit {', '.join(commits)}."
+            prov = f"Quantity {q.name}; {len(q.points)} points; campaign commit {self.campaign_commits()}."
             for b in builders_for_quantity(q.name, q.points):
                 self._run_builder(b, f"{q.slug}/{b.key}", (q.name, q.points), prov, "quantity", None, quantity=q.name)
         for run in self.inputs.runs:

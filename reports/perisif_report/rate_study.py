@@ -261,24 +261,6 @@ def _no_data(ax):
             color="#777777")
 
 
-def _save(ctx, plot, key, name, case, provenance) -> Optional[FigureRecord]:
-    try:
-        files = ctx._save(plot, key)
-    except Exception as e:  # a broken figure must not lose the report
-        P.plt.close("all")
-        ctx.errors.append(f"figure {key}: saving failed: {type(e).__name__}: {e}")
-        return None
-    rec = FigureRecord(key=key, name=name, title=plot.title, caption=plot.caption, provenance=provenance,
-                       files=files, scope="campaign", case=case, references=list(plot.references),
-                       notes=list(plot.notes))
-    ctx.figures.append(rec)
-    return rec
-
-
-def _commit(ctx) -> str:
-    return ", ".join(sorted({str(c.summary.get("git_commit", "?")) for c in ctx.inputs.campaigns}))
-
-
 def fig18(series: list[Series]) -> Plot:
     """K_Icr, t_i, Δt_f, speed and mean K_Id against P0/t0, and K_Icr against t_i (Fig. 18's axes)."""
     fig, ax = P.figure(2, 3, w=13.0, h=7.6)
@@ -459,8 +441,8 @@ def draw(ctx, tables) -> list[FigureRecord]:
             ctx.errors.append(f"figure {key}: {type(e).__name__}: {e}")
             continue
         prov = (f"From summary.json studies: {', '.join(sorted({s.name for s in series}))}; "
-                f"campaign commit {_commit(ctx)}.")
-        rec = _save(ctx, plot, key, name, case, prov)
+                f"campaign commit {ctx.campaign_commits()}.")
+        rec = ctx.save_figure(plot, key, name, prov, "campaign", case)
         if rec is not None:
             records.append(rec)
     return records

@@ -74,16 +74,9 @@ def draw_maps(ctx, tables) -> list:
                             "the study's criterion (listed in its table) applied to the measured numbers.",
                     notes=[f"{t.get('title')}: works = {t.get('criterion')}" for t in mine])
         key = "studies/map_" + "".join(ch if ch.isalnum() else "_" for ch in str(method))
-        try:
-            files = ctx._save(plot, key)
-        except Exception as e:  # a broken map must not lose the report
-            ctx.errors.append(f"figure {key}: saving failed: {type(e).__name__}: {e}")
-            continue
-        rec = FigureRecord(key=key, name="stability_map", title=plot.title, caption=plot.caption,
-                           provenance="From summary.json studies.", files=files, scope="campaign",
-                           case="stability", notes=list(plot.notes))
-        ctx.figures.append(rec)
-        records.append(rec)
+        rec = ctx.save_figure(plot, key, "stability_map", "From summary.json studies.", "campaign", "stability")
+        if rec is not None:
+            records.append(rec)
     return records
 
 
@@ -223,21 +216,6 @@ def rate_grid(tables):
     return out
 
 
-def _save_map(ctx, plot, key, case):
-    try:
-        files = ctx._save(plot, key)
-    except Exception as e:  # a broken map must not lose the report
-        P.plt.close("all")
-        ctx.errors.append(f"figure {key}: saving failed: {type(e).__name__}: {e}")
-        return None
-    commits = ", ".join(sorted({str(c.summary.get("git_commit", "?")) for c in ctx.inputs.campaigns}))
-    rec = FigureRecord(key=key, name=key.split("/")[-1], title=plot.title, caption=plot.caption,
-                       provenance=f"From summary.json; campaign commit {commits}.", files=files, scope="campaign",
-                       case=case, notes=list(plot.notes))
-    ctx.figures.append(rec)
-    return rec
-
-
 def kw_map(grid) -> Plot:
     models = [m for m in ("2D", "3D") if m in grid] + [m for m in grid if m not in ("2D", "3D")]
     fig, ax = P.figure(1, len(models), w=4.6 * len(models) + 0.6, h=3.8)
@@ -347,7 +325,8 @@ def draw_grid_maps(ctx, tables) -> list:
             P.plt.close("all")
             ctx.errors.append(f"figure {key}: {type(e).__name__}: {e}")
             continue
-        rec = _save_map(ctx, plot, key, case)
+        rec = ctx.save_figure(plot, key, key.split("/")[-1],
+                              f"From summary.json; campaign commit {ctx.campaign_commits()}.", "campaign", case)
         if rec is not None:
             records.append(rec)
     return records
