@@ -252,17 +252,20 @@ std::vector<Check> paper_t0_10ms_checks(const RunOutcome& r, const std::string& 
                   "paper §4: v_c = 880 m/s")};
 }
 
-/// A PD run of the scene against deal.II's K_I(t) of its ramp (pc_fem_ramps): the RMS of
-/// K_I(PD, contour 0) − K_I(deal.II, the ring nearest the contour) over [0, the earlier of the
-/// first broken bond and the end of deal.II's window], over deal.II's peak there, i.e. the
-/// dynamic J under the transient load before any bond breaks; then, as reported numbers, PD's
-/// initiation delay after the LEFM time t_f and K_Icr / K_f.
 /// The ramp's t0 in the run's scene (NaN without a pressure load).
 double ramp_t0(const Scene& sc) {
     double t0 = NAN;
     for (const Load& l : sc.loads)
         if (l.kind == Load::Kind::Pressure) t0 = l.profile.t0;
     return t0;
+}
+
+/// deal.II's summary of the ramp with this t0 (its window, t_f, mesh change), or null.
+const nlohmann::json* fem_ramp_summary(const RunOutcome& fem, double t0) {
+    const nlohmann::json* found = nullptr;
+    for (const auto& ramp : fem.result["ramps"])
+        if (std::abs(ramp["t0"].get<double>() - t0) <= 1e-9 * t0) found = &ramp;
+    return found;
 }
 
 /// The RMS K_I(t) error of lefm_ramp_checks and its window's end.
@@ -273,9 +276,8 @@ RampError ramp_k_error(const RunOutcome& r, const RunOutcome& fem) {
     const Scene& sc = r.scene();
     const double t0 = ramp_t0(sc);
     const PressurizedMetrics p = pressurized_metrics(r, sc.discretization.dx);
-    double window_end = NAN;
-    for (const auto& ramp : fem.result["ramps"])
-        if (std::abs(ramp["t0"].get<double>() - t0) <= 1e-9 * t0) window_end = ramp["window_end"].get<double>();
+    const nlohmann::json* ramp = fem_ramp_summary(fem, t0);
+    const double window_end = ramp ? (*ramp)["window_end"].get<double>() : NAN;
     const KHistory ref = fem_ramp_k(fem, t0, fem_ring_near(fem, contour_sides(r).front()));
     RampError out;
     out.t_end = window_end;
@@ -291,22 +293,23 @@ double static_k_over_p(const RunOutcome& r) {
     return K.back() / (load_value(r.scene(), Load::Kind::Pressure) * lf.back());
 }
 
+/// A PD run of the scene against deal.II's K_I(t) of its ramp (pc_fem_ramps): the RMS of
+/// K_I(PD, contour 0) − K_I(deal.II, the ring nearest the contour) over [0, the earlier of the
+/// first broken bond and the end of deal.II's window], over deal.II's peak there, i.e. the
+/// dynamic J under the transient load before any bond breaks; then, as reported numbers, PD's
+/// initiation delay after the LEFM time t_f and K_Icr / K_f.
 std::vector<Check> lefm_ramp_checks(const RunOutcome& r, const std::string& run,
                                     const RunOutcome& fem, const std::string& id_suffix) {
     const Scene& sc = r.scene();
     const double dx = sc.discretization.dx;
-    double t0 = NAN;
-    for (const Load& l : sc.loads)
-        if (l.kind == Load::Kind::Pressure) t0 = l.profile.t0;
+    const double t0 = ramp_t0(sc);
     const PressurizedMetrics p = pressurized_metrics(r, dx);
     std::vector<Check> out;
     const std::string src = fmt::format("deal.II elastodynamic quarter model, stationary crack, "
                                         "t0 = {:g} ms ramp, finest mesh ({})",
                                         t0 * 1e3, kPressurizedFemRamps);
-    double t_f = NAN;
-    for (const auto& ramp : fem.result["ramps"])
-        if (std::abs(ramp["t0"].get<double>() - t0) <= 1e-9 * t0)
-            t_f = ramp["t_f"].is_number() ? ramp["t_f"].get<double>() : NAN;
+    const nlohmann::json* ramp = fem_ramp_summary(fem, t0);
+    const double t_f = ramp && (*ramp)["t_f"].is_number() ? (*ramp)["t_f"].get<double>() : NAN;
     const double side = contour_sides(r).front();
     const RampError re = ramp_k_error(r, fem);
     const double t_end = re.t_end;
@@ -558,12 +561,10 @@ Case pressurized_crack() {
         {
             const double t0 = 10e-3;
             const std::string q = "pressurized crack K_I(t), t0 = 10 ms, RMS before the first bond / peak";
-            double ref_error = NAN, window_end = NAN;
-            for (const auto& ramp : fem->result["ramps"])
-                if (std::abs(ramp["t0"].get<double>() - t0) <= 1e-9 * t0) {
-                    ref_error = std::abs(ramp.value("rms_change_from_previous_mesh", NAN));
-                    window_end = ramp["window_end"].get<double>();
-                }
+            const nlohmann::json* summary = fem_ramp_summary(*fem, t0);
+            const double ref_error =
+                summary ? std::abs(summary->value("rms_change_from_previous_mesh", NAN)) : NAN;
+            const double window_end = summary ? (*summary)["window_end"].get<double>() : NAN;
             const Reference ref{NAN, fmt::format("deal.II elastodynamic quarter model, t0 = 10 ms ramp, "
                                                  "finest mesh ({})",
                                                  kPressurizedFemRamps)};
