@@ -16,8 +16,8 @@ layer only the neighbours SIDEWAYS lists):
   3  run        solver/simulation: one scene's run, its output and `perisif post`;
                 reference/fem: the deal.II references (they read scenes, write run directories);
                 neither includes the other
-  2  physics    the solver's libraries (jintegral, fracture, loads, integrate, lps, lattice:
-                one library, perisif_core, whose folders include each other);
+  2  physics    the solver's libraries (jintegral, fracture, loads, integrate, lps, lattice,
+                parallel: one library, perisif_core, whose folders include each other);
                 reference/analytical: closed-form reference solutions. The solver's libraries
                 and reference/analytical do not include each other.
   1  base       solver/scene: the scene format; solver/io: result files; mechanics: the shared
@@ -45,6 +45,7 @@ LAYERS = {
     "solver/integrate": 2,
     "solver/lps": 2,
     "solver/lattice": 2,
+    "solver/parallel": 2,
     "reference/analytical": 2,
     "solver/scene": 1,
     "solver/io": 1,
@@ -53,7 +54,7 @@ LAYERS = {
 }
 # Includes allowed within one layer: (including, included).
 SOLVER_LIBRARIES = ["solver/jintegral", "solver/fracture", "solver/loads", "solver/integrate",
-                    "solver/lps", "solver/lattice"]
+                    "solver/lps", "solver/lattice", "solver/parallel"]
 SIDEWAYS = {(a, b) for a in SOLVER_LIBRARIES for b in SOLVER_LIBRARIES}
 SIDEWAYS |= {("tests", "verification"), ("tests", "benchmarks"), ("benchmarks", "tests")}
 SIDEWAYS |= {(a, b) for a in ("solver/scene", "solver/io") for b in ("mechanics", "generated")}

@@ -13,7 +13,7 @@ target_link_libraries(perisif_core PUBLIC perisif_scene perisif_mechanics OpenMP
                       hdf5::hdf5 ${VTK_LIBRARIES})
 
 # Each module lists its own sources and tests.
-foreach(module lattice lps fracture loads integrate jintegral io simulation app)
+foreach(module lattice lps fracture loads integrate jintegral io parallel simulation app)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

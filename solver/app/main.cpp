@@ -1,5 +1,7 @@
 // perisif: the command-line program. Exit status 0 on success, 1 when a run fails numerically
-// or a campaign check fails, 2 on bad input (scene, --set, output directory).
+// or a campaign check fails, 2 on bad input (scene, --set, output directory). Under an MPI
+// launcher (`mpirun -np N perisif run SCENE`) every rank runs the same command; rank 0 alone
+// reports, and all ranks exit with the same status.
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -11,6 +13,7 @@
 #include "simulation/run.hpp"
 #include "io/particle_frames.hpp"
 #include "io/run_dir.hpp"
+#include "parallel/comm.hpp"
 #include "perisif/build_info.hpp"
 #include "verification/cases/campaign.hpp"
 
@@ -29,7 +32,8 @@ std::vector<perisif::Override> parse_overrides(const std::vector<std::string>& s
 
 } // namespace
 
-int main(int argc, char** argv) {
+static int run_program(int argc, char** argv) {
+    const bool root = perisif::par::world().root();
     CLI::App app{
         "PeriSIF: peridynamic stress intensity factors, verified.\n"
         "Runs LPS peridynamic scenes (2D plane strain or 3D periodic slab) with the dynamic "
@@ -60,6 +64,8 @@ int main(int argc, char** argv) {
                     "OpenMP threads (default: OMP_NUM_THREADS or all cores)")
         ->check(CLI::Range(1, 1024));
     run->add_flag("--quiet", ro.quiet, "No progress output");
+    // Test hook (hidden): behave as if interrupted after this step, writing the checkpoint.
+    run->add_option("--stop-after-step", ro.stop_after_step)->group("");
     run->add_flag(
         "--force", ro.force,
         "Replace an existing completed run directory (only once the new run is complete)");
@@ -140,6 +146,7 @@ int main(int argc, char** argv) {
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
+        if (!root) return e.get_exit_code() == 0 ? 0 : 2;
         return app.exit(e) == 0 ? 0 : 2;
     }
 
@@ -154,12 +161,17 @@ int main(int argc, char** argv) {
             ro.overrides = parse_overrides(sets);
             const perisif::RunSummary s = perisif::run_scene(ro);
             if (!s.ok) {
-                fmt::print(stderr, "perisif: run failed: {} (result.json in {})\n", s.failure,
+                if (root)
+                    fmt::print(stderr, "perisif: run failed: {} (result.json in {})\n", s.failure,
                            s.dir.string());
                 return 1;
             }
             return 0;
         }
+        if (perisif::par::world().distributed())
+            throw perisif::SceneError("(command line)", 0, app.get_subcommands().front()->get_name(),
+                                      "only `perisif run` runs on several ranks; start this "
+                                      "command without an MPI launcher");
         if (*post) {
             if (post_dumps.empty() && post_fields.empty())
                 throw perisif::SceneError("(command line)", 0, "post",
@@ -194,18 +206,32 @@ int main(int argc, char** argv) {
             std::vector<std::filesystem::path> in(report_inputs.begin(), report_inputs.end());
             return perisif::verification::make_report(report_out, in);
         }
+    } catch (const perisif::par::RootFailed&) {
+        return 2; // rank 0 reported it
     } catch (const perisif::SceneError& e) {
-        fmt::print(stderr, "perisif: error: {}\n", e.what());
+        if (root) fmt::print(stderr, "perisif: error: {}\n", e.what());
         return 2;
     } catch (const perisif::io::DataFileError& e) {
-        fmt::print(stderr, "perisif: error: {}\n", e.what());
+        if (root) fmt::print(stderr, "perisif: error: {}\n", e.what());
         return 2;
     } catch (const perisif::io::RunDirError& e) {
-        fmt::print(stderr, "perisif: error: {}\n", e.what());
+        if (root) fmt::print(stderr, "perisif: error: {}\n", e.what());
         return 2;
     } catch (const std::exception& e) {
-        fmt::print(stderr, "perisif: internal error: {}\n", e.what());
+        const auto& w = perisif::par::world();
+        fmt::print(stderr, "perisif: internal error{}: {}\n",
+                   w.distributed() ? fmt::format(" on rank {}", w.rank()) : "", e.what());
+        // The other ranks may wait in a collective for this one: stop them all.
+        if (w.distributed()) w.abort(3);
         return 3;
     }
     return 0;
+}
+
+
+int main(int argc, char** argv) {
+    perisif::par::init(argc, argv);
+    const int status = run_program(argc, argv);
+    perisif::par::finalize();
+    return status;
 }

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <utility>
 
 #include <omp.h>
 
@@ -49,16 +50,37 @@ inline int rows(const Lattice& lat) {
 /// contribute 0 × (finite value); i + shift stays inside the arrays by clamping.
 struct Blocks {
     int rows_per_block, count;
+    /// Whole lattice: blocks of rows_per_block rows over all rows. Own rows only (a slab of a
+    /// decomposed model): the rows y in [y0, y1) of each z layer, in blocks that stay inside
+    /// one layer (per_layer of them).
+    bool whole = true;
+    int y0 = 0, y1 = 0, ny = 0, per_layer = 1, total_rows = 0;
+    std::pair<int, int> range(int b) const {
+        if (whole) return {b * rows_per_block, std::min(total_rows, (b + 1) * rows_per_block)};
+        const int layer = b / per_layer, q = b % per_layer;
+        const int r0 = layer * ny + y0 + q * rows_per_block;
+        return {r0, std::min(layer * ny + y1, r0 + rows_per_block)};
+    }
 };
-inline Blocks blocks(const Lattice& lat) {
+inline Blocks blocks(const Model& m) {
     // ~4096 particles a block, so that its u, f and per-particle coefficients stay in L2, but at
     // least 4 blocks per thread so that small models still share the work evenly. The blocking
     // does not change any particle's summation order (offsets in stencil order), so results do
-    // not depend on it or on the thread count.
+    // not depend on it, on the thread count or on how the lattice is cut into slabs.
+    const Lattice& lat = m.lat;
+    const int own = m.whole() ? rows(lat) : (m.own_y1 - m.own_y0) * lat.nz;
     const int by_cache = std::max(1, 4096 / std::max(1, lat.nx));
-    const int by_threads = std::max(1, rows(lat) / (4 * omp_get_max_threads()));
+    const int by_threads = std::max(1, own / (4 * omp_get_max_threads()));
     const int rpb = std::min(by_cache, by_threads);
-    return {rpb, (rows(lat) + rpb - 1) / rpb};
+    Blocks b{rpb, (own + rpb - 1) / rpb};
+    b.total_rows = rows(lat);
+    if (!m.whole()) {
+        b.whole = false;
+        b.y0 = m.own_y0, b.y1 = m.own_y1, b.ny = lat.ny;
+        b.per_layer = (m.own_y1 - m.own_y0 + rpb - 1) / rpb;
+        b.count = b.per_layer * lat.nz;
+    }
+    return b;
 }
 
 template <class Fn>
@@ -510,12 +532,11 @@ static long bonds_and_dilatation_d(Model& m) {
     long broken = 0;
 #ifdef PERISIF_LPS_SIMD
     if (form_of(m) == Form::Lps) {
-        const Blocks bl = blocks(lat);
+        const Blocks bl = blocks(m);
         const bool fr = m.fracture, lin = m.linear_kinematics;
 #pragma omp parallel for schedule(static) reduction(+ : broken)
         for (int blk = 0; blk < bl.count; ++blk) {
-            const int r0 = blk * bl.rows_per_block,
-                      r1 = std::min(rows(lat), r0 + bl.rows_per_block);
+            const auto [r0, r1] = bl.range(blk);
             broken += fr ? (lin ? dilatation_rows_simd<D, true, true>(m, r0, r1)
                                 : dilatation_rows_simd<D, true, false>(m, r0, r1))
                          : (lin ? dilatation_rows_simd<D, false, true>(m, r0, r1)
@@ -531,10 +552,10 @@ static long bonds_and_dilatation_d(Model& m) {
     const double* uz = m.u[2].data();
     const double* s0 = m.s0.data();
     double* th = m.theta.data();
-    const Blocks bl = blocks(lat);
+    const Blocks bl = blocks(m);
 #pragma omp parallel for schedule(static) reduction(+ : broken)
     for (int blk = 0; blk < bl.count; ++blk) {
-        const int r0 = blk * bl.rows_per_block, r1 = std::min(rows(lat), r0 + bl.rows_per_block);
+        const auto [r0, r1] = bl.range(blk);
         const std::size_t p0 = std::size_t(r0) * lat.nx, p1 = std::size_t(r1) * lat.nx;
         for (std::size_t i = p0; i < p1; ++i)
             th[i] = 0;
@@ -689,12 +710,11 @@ static void internal_force_d(Model& m) {
     const std::size_t N = m.size();
 #ifdef PERISIF_LPS_SIMD
     if (form_of(m) == Form::Lps) {
-        const Blocks bl = blocks(lat);
+        const Blocks bl = blocks(m);
         const bool lin = m.linear_kinematics;
 #pragma omp parallel for schedule(static)
         for (int blk = 0; blk < bl.count; ++blk) {
-            const int r0 = blk * bl.rows_per_block,
-                      r1 = std::min(rows(lat), r0 + bl.rows_per_block);
+            const auto [r0, r1] = bl.range(blk);
             if (lin)
                 force_rows_simd<D, true>(m, r0, r1);
             else
@@ -717,10 +737,10 @@ static void internal_force_d(Model& m) {
     double* fx = m.f[0].data();
     double* fy = m.f[1].data();
     double* fz = m.f[2].data();
-    const Blocks bl = blocks(lat);
+    const Blocks bl = blocks(m);
 #pragma omp parallel for schedule(static)
     for (int blk = 0; blk < bl.count; ++blk) {
-        const int r0 = blk * bl.rows_per_block, r1 = std::min(rows(lat), r0 + bl.rows_per_block);
+        const auto [r0, r1] = bl.range(blk);
         for (std::size_t i = std::size_t(r0) * lat.nx; i < std::size_t(r1) * lat.nx; ++i)
             fx[i] = fy[i] = fz[i] = 0;
         for (std::size_t k = 0; k < m.stencil.offsets.size(); ++k) {

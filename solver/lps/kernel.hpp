@@ -56,9 +56,19 @@ long bonds_and_dilatation(Model& m);
 /// f_i = Σ_j (t_ij + t_ji) M_ij β V (gather form, race-free). Needs bonds_and_dilatation first.
 void internal_force(Model& m);
 
-/// Both passes: the force evaluation of one step. Returns the bonds broken.
+/// Both passes: the force evaluation of one step. Returns the bonds broken (of the own rows).
+/// A model cut into slabs fills its halo rows first with what each pass reads of its partners:
+/// u for the stretches and θ; then the dilatation pass's per-particle results.
 inline long evaluate(Model& m) {
+    if (m.halo) m.halo->fill(m, {&m.u[0], &m.u[1], &m.u[2]});
     const long broken = bonds_and_dilatation(m);
+    if (m.halo) {
+        m.halo->fill(m, {&m.coef_force});
+        if (m.position_aware)
+            for (auto& g : m.pa_G)
+                m.halo->fill(m, {&g});
+        if (m.pa_deviatoric) m.halo->fill(m, {&m.theta});
+    }
     internal_force(m);
     return broken;
 }

@@ -4,6 +4,8 @@
 // integrators, read by the J-integral and the writers. The per-bond maths lives in lps/kernel.cpp.
 #include <array>
 #include <cstdint>
+#include <initializer_list>
+#include <memory>
 #include <vector>
 
 #include "lattice/lattice.hpp"
@@ -21,6 +23,17 @@ struct LpsConstants {
     double c_dil = 0, c_dev = 0; ///< see above
     double theta_norm = 0;       ///< d (3 or 2): θ = (d/m) Σ ω x e V, e^d = e − θ x / d
     double bulk = 0;             ///< K (3D) or κ' (2D): W = (bulk/2) θ² + ...
+};
+
+struct Model;
+
+/// A model cut into slabs along y (parallel/decomposition.hpp) holds its own rows of particles
+/// and, on each side, the rows of its neighbours that its bonds reach (one horizon); the force
+/// passes compute only its own rows, once the halo rows of what they read are filled in.
+struct HaloExchange {
+    virtual ~HaloExchange() = default;
+    /// Copies the neighbours' values of these per-particle fields into the halo rows.
+    virtual void fill(Model& m, std::initializer_list<Field*> fields) const = 0;
 };
 
 struct Model {
@@ -69,6 +82,12 @@ struct Model {
     Field s0;                  ///< per-particle critical stretch (∞ for no-fail particles)
     std::vector<int> bonds0;   ///< bonds in the reference configuration (after the notches)
     std::vector<uint8_t> bond; ///< bond[k·N + i]: 1 intact, 0 broken or absent
+
+    /// The rows y in [own_y0, own_y1) of every z layer are this model's own (own_y1 < 0: all);
+    /// the others are halo, filled by `halo` before each pass that reads them.
+    int own_y0 = 0, own_y1 = -1;
+    std::shared_ptr<const HaloExchange> halo;
+    bool whole() const { return own_y1 < 0; }
 
     double time = 0;
     long step = 0;

@@ -23,6 +23,8 @@
 #include "jintegral/jintegral.hpp"
 #include "loads/loads.hpp"
 #include "lps/kernel.hpp"
+#include "parallel/comm.hpp"
+#include "parallel/decomposition.hpp"
 #include "io/this_build.hpp"
 #include "perisif/build_info.hpp"
 
@@ -68,6 +70,12 @@ extern "C" void on_signal(int sig) {
 /// Δt, the state of a restart), solve (the dynamic time loop or the quasi-static load loop),
 /// record (one history row: energies, the energy bound, J), write (final state, history,
 /// result.json, the run directory committed or failed).
+///
+/// On several ranks (parallel/decomposition.hpp) every rank builds the whole model, takes its
+/// slab and steps it; rank 0 keeps the whole model, into which the slabs' own rows are gathered
+/// before each record, field frame and checkpoint, and does all that reads it (the stable step,
+/// energies, J, the tip, the files). Every decision that ends the loop is taken by all ranks
+/// together, so that they leave it at the same step.
 class Simulation {
 public:
     explicit Simulation(const RunOptions& opt) : opt_(opt) {}
@@ -95,6 +103,19 @@ private:
     static constexpr long kEnergyCheckFrom = 20;
 
     void setup();
+    /// The model the time loop advances: the rank's slab, or the whole model on one rank.
+    Model& stepped() { return dec_ ? dec_->local() : model_; }
+    /// The whole model's state on rank 0 (a collective on several ranks).
+    void gather() {
+        if (!dec_) return;
+        const auto t0 = Clock::now();
+        dec_->gather(model_);
+        gather_s_ += std::chrono::duration<double>(Clock::now() - t0).count();
+    }
+    double gather_s_ = 0, record_s_ = 0; ///< seconds in the gathers and the records
+    /// Energies of the whole model: the work and absorbed energy summed over the ranks (a
+    /// collective), kinetic and strain energy from the whole model (rank 0 only).
+    Energies energies();
     void solve_dynamic();
     void solve_quasi_static();
     void record(double factor, const FireResult* fr);
@@ -115,6 +136,7 @@ private:
     RunSummary write();
 
     const RunOptions& opt_;
+    const par::Comm& comm_ = par::world();
     const Clock::time_point t_start_ = Clock::now();
     Clock::time_point t_loop_;
     bool restarting_ = false, quasi_static_ = false;
@@ -122,7 +144,7 @@ private:
     std::filesystem::path out_;
     std::optional<io::RunDirectory> dir_;
     int threads_ = 0;
-    Progress progress_{opt_.quiet};
+    Progress progress_{opt_.quiet || !comm_.root()};
 
     Model model_;
     std::optional<LoadSet> loads_;
@@ -136,6 +158,8 @@ private:
     std::size_t damped_particles_ = 0;
     double damping_max_ = 0;
     std::optional<Verlet> verlet_;
+    std::optional<par::Decomposition> dec_;
+    bool stopped_ = false; ///< interrupted (signal or test hook), as all ranks agreed
 
     // The loop's state.
     std::string failure_, energy_failure_;
@@ -168,7 +192,12 @@ void Simulation::setup() {
                                   : opt_.out_dir;
     // Refuses an unwritable or completed DIR before any work (a restart replaces its own
     // interrupted directory, only once the continued run is complete).
-    dir_.emplace(out_, opt_.force || restarting_);
+    if (comm_.distributed() && scene_.solver.mode == Solver::Mode::QuasiStatic)
+        throw SceneError(scene_.file, 0, "solver.mode",
+                         fmt::format("quasi-static runs run on one rank (FIRE's global "
+                                     "reductions are not decomposed); this run has {} ranks",
+                                     comm_.size()));
+    par::on_root(comm_, [&] { dir_.emplace(out_, opt_.force || restarting_); });
     if (opt_.threads > 0) omp_set_num_threads(opt_.threads);
     threads_ = omp_get_max_threads();
 
@@ -180,7 +209,9 @@ void Simulation::setup() {
                          "a prescribed velocity has no meaning in a quasi-static run; "
                          "use traction, pressure, fixed or symmetry loads");
 
-    limit_ = stable_time_step(model_, *loads_);
+    // Rank 0's Lanczos on the whole model; one Δt for all ranks.
+    if (comm_.root()) limit_ = stable_time_step(model_, *loads_);
+    comm_.broadcast(&limit_, sizeof limit_);
     dt_ = scene_.solver.safety * limit_.dt_limit;
     if (scene_.solver.dt) {
         dt_ = *scene_.solver.dt;
@@ -204,10 +235,12 @@ void Simulation::setup() {
                                    "1 (a singular fit, or fitted bond weights not all positive)",
                                    model_.pa_deviatoric_fallbacks));
 
-    io::write_file_atomic(dir_->file("scene.resolved.toml"), scene_.resolved_toml);
+    if (comm_.root()) {
+        io::write_file_atomic(dir_->file("scene.resolved.toml"), scene_.resolved_toml);
+        fields_.emplace(FieldWriter{*dir_, {}});
+        if (scene_.jintegral.enabled) jeval_.emplace(model_, scene_);
+    }
     rec_.emplace(scene_);
-    fields_.emplace(FieldWriter{*dir_, {}});
-    if (scene_.jintegral.enabled) jeval_.emplace(model_, scene_);
     tip_ = {scene_.geometry.origin[0], scene_.geometry.origin[1]};
     if (const Notch* n = scene_.find_notch(scene_.jintegral.notch)) tip_ = n->end;
 
@@ -223,11 +256,13 @@ void Simulation::setup() {
         dt_ = resumed_->dt;
         limit_.dt_limit = resumed_->dt_limit;
         if (jeval_) jeval_->restore_state(resumed_->jstate);
-        std::filesystem::create_directories(dir_->file("fields"));
-        for (const auto& e : resumed_->frames)
-            std::filesystem::copy_file(opt_.restart / e.file, dir_->file(e.file),
-                                       std::filesystem::copy_options::overwrite_existing);
-        fields_->entries = resumed_->frames;
+        if (comm_.root()) {
+            std::filesystem::create_directories(dir_->file("fields"));
+            for (const auto& e : resumed_->frames)
+                std::filesystem::copy_file(opt_.restart / e.file, dir_->file(e.file),
+                                           std::filesystem::copy_options::overwrite_existing);
+            fields_->entries = resumed_->frames;
+        }
         progress_.line(fmt::format("perisif: restarting {} from step {} (t = {:.6g} s)",
                                    scene_.info.name, resumed_->steps_done, resumed_->time));
         steps_done_ = resumed_->steps_done;
@@ -240,8 +275,26 @@ void Simulation::setup() {
     damped_particles_ = damping.particles.size();
     damping_max_ =
         damping.rate.empty() ? 0.0 : *std::max_element(damping.rate.begin(), damping.rate.end());
-    verlet_.emplace(model_, *loads_, dt_, damping);
-    if (resumed_) verlet_->set_external_work(resumed_->work), verlet_->set_absorbed(resumed_->absorbed);
+    if (comm_.distributed()) {
+        dec_.emplace(model_, scene_, *loads_, damping, comm_);
+        verlet_.emplace(dec_->local(), dec_->loads(), dt_, dec_->damping());
+        // The other ranks keep the whole lattice's shape only (for positions in messages).
+        if (!comm_.root()) {
+            Model shape;
+            shape.lat = model_.lat;
+            model_ = std::move(shape);
+        }
+        progress_.line(fmt::format("perisif: {} ranks, slabs of {}–{} rows along y, halo {} rows "
+                                   "({} threads each)",
+                                   comm_.size(), model_.lat.ny / comm_.size(),
+                                   (model_.lat.ny + comm_.size() - 1) / comm_.size(),
+                                   par::halo_rows(dec_->local()), threads_));
+    } else {
+        verlet_.emplace(model_, *loads_, dt_, damping);
+    }
+    // The work and absorbed energy so far count once (on rank 0); the ranks add their own.
+    if (resumed_ && comm_.root())
+        verlet_->set_external_work(resumed_->work), verlet_->set_absorbed(resumed_->absorbed);
     t_loop_ = Clock::now();
 }
 
@@ -252,9 +305,36 @@ void Simulation::evaluate_j() {
     if (e.tip.found) tip_ = e.tip.position;
 }
 
+Energies Simulation::energies() {
+    const double work = comm_.sum(verlet_->external_work());
+    const double absorbed = comm_.sum(verlet_->absorbed());
+    if (!dec_)
+        return {lps::total_kinetic_energy(model_), lps::total_strain_energy(model_), work,
+                absorbed};
+    // Each rank its own particles: the slab's u (halo included) and θ are those of the last
+    // force evaluation, which is the current state (the second half kick changes v only).
+    const Model& l = dec_->local();
+    Field W, v2(l.size(), 0.0);
+    lps::strain_energy(l, W);
+    for (int c = 0; c < l.dim(); ++c)
+        for (std::size_t i = 0; i < l.size(); ++i)
+            v2[i] += l.v[c][i] * l.v[c][i];
+    const double V = l.lat.volume;
+    return {0.5 * l.rho * V * dec_->sum_own(v2), V * dec_->sum_own(W), work, absorbed};
+}
+
 void Simulation::record(double factor, const FireResult* fr) {
-    const Energies en{lps::total_kinetic_energy(model_), lps::total_strain_energy(model_),
-                      verlet_->external_work(), verlet_->absorbed()};
+    const auto t0 = Clock::now();
+    struct Timer {
+        Clock::time_point t0;
+        double& s;
+        ~Timer() { s += std::chrono::duration<double>(Clock::now() - t0).count(); }
+    } timer{t0, record_s_};
+    const Energies en = energies();
+    if (!comm_.root()) { // rank 0 decides the energy bound
+        comm_.broadcast(energy_failure_);
+        return;
+    }
     if (!quasi_static_) {
         if (model_.step == 0) initial_energy_ = en.kinetic + en.strain;
         const double allowed =
@@ -269,10 +349,12 @@ void Simulation::record(double factor, const FireResult* fr) {
                             "limit {:.4g} s)",
                             model_.step, model_.time, en.kinetic + en.strain, kEnergyBound,
                             en.external_work, initial_energy_, dt_, limit_.dt_limit);
+            comm_.broadcast(energy_failure_);
             return;
         }
         good_ = {model_.u, model_.v, model_.time, model_.step};
     }
+    comm_.broadcast(energy_failure_);
     rec_->record_state(model_, factor, en);
     if (fr) {
         rec_->h.set("fire/iterations", double(fr->iterations));
@@ -284,13 +366,16 @@ void Simulation::record(double factor, const FireResult* fr) {
 }
 
 void Simulation::checkpoint() {
+    const double work = comm_.sum(verlet_->external_work());
+    const double absorbed = comm_.sum(verlet_->absorbed());
+    if (!comm_.root()) return;
     io::Checkpoint c;
     c.steps_done = steps_done_;
     c.step = model_.step;
     c.bonds_broken = model_.bonds_broken;
     c.time = model_.time;
-    c.work = verlet_->external_work();
-    c.absorbed = verlet_->absorbed();
+    c.work = work;
+    c.absorbed = absorbed;
     c.initial_energy = initial_energy_;
     c.dt = dt_;
     c.dt_limit = limit_.dt_limit;
@@ -309,44 +394,56 @@ void Simulation::solve_dynamic() {
                        : long(std::ceil(scene_.solver.end_time / dt_ - 1e-9));
     verlet_->initialize();
     if (!resumed_) {
+        gather();
         record(1.0, nullptr);
-        fields_->write(model_, scene_, tip_);
+        if (comm_.root()) fields_->write(model_, scene_, tip_);
     }
     for (long s = first_step_; s <= total_steps_; ++s) {
-        if (!verlet_->step()) {
+        // What ends the loop at this step, agreed by all ranks (one reduction a step): bit 0, a
+        // non-finite velocity on some rank; bit 1, an interruption.
+        long stop = (verlet_->step() ? 0 : 1) | (interrupted(s) ? 2 : 0);
+        stop = comm_.max(stop);
+        if (stop & 1) {
             std::size_t bad = 0;
-            for (std::size_t i = 0; i < model_.size(); ++i)
-                if (!std::isfinite(model_.v[0][i]) || !std::isfinite(model_.v[1][i]) ||
-                    !std::isfinite(model_.v[2][i])) {
-                    bad = i;
-                    break;
-                }
+            if (dec_) {
+                bad = std::size_t(std::max(0l, dec_->first_nonfinite()));
+            } else {
+                for (std::size_t i = 0; i < model_.size(); ++i)
+                    if (!std::isfinite(model_.v[0][i]) || !std::isfinite(model_.v[1][i]) ||
+                        !std::isfinite(model_.v[2][i])) {
+                        bad = i;
+                        break;
+                    }
+            }
             const auto x = model_.lat.position(bad);
             failure_ = fmt::format(
                 "NaN or Inf in the velocity at step {} (t = {:.6g} s), first at particle {} "
                 "({:.4g}, {:.4g}, {:.4g}) m; Δt = {:.4g} s against a computed limit of {:.4g} "
                 "s "
                 "— likely an unstable time step or a load too large for the lattice",
-                model_.step, model_.time, bad, x[0], x[1], x[2], dt_, limit_.dt_limit);
+                stepped().step, stepped().time, bad, x[0], x[1], x[2], dt_, limit_.dt_limit);
             break;
         }
         steps_done_ = s;
-        if (s % scene_.output.history_interval == 0 ||
-            (jeval_ && s % scene_.jintegral.interval == 0) || s == total_steps_)
-            record(1.0, nullptr);
+        const bool record_due = s % scene_.output.history_interval == 0 ||
+                                (scene_.jintegral.enabled && s % scene_.jintegral.interval == 0) ||
+                                s == total_steps_;
+        if (record_due || field_frame_due(s) || checkpoint_due(s) || (stop & 2)) gather();
+        if (record_due) record(1.0, nullptr);
         if (!energy_failure_.empty()) {
             failure_ = energy_failure_;
             break;
         }
-        if (field_frame_due(s)) fields_->write(model_, scene_, tip_);
+        if (field_frame_due(s) && comm_.root()) fields_->write(model_, scene_, tip_);
         const double rate = double(s - first_step_ + 1) * model_.size() /
                             std::chrono::duration<double>(Clock::now() - t_loop_).count();
-        progress_.update(s, total_steps_, model_.time, rate);
+        progress_.update(s, total_steps_, stepped().time, rate);
         if (checkpoint_due(s)) checkpoint();
-        if (interrupted(s)) {
+        if (stop & 2) {
+            stopped_ = true;
             failure_ = g_signal ? fmt::format("interrupted by signal {} at step {}",
-                                              int(g_signal), model_.step)
-                                : fmt::format("stopped after step {} (test hook)", model_.step);
+                                              int(g_signal), stepped().step)
+                                : fmt::format("stopped after step {} (test hook)", stepped().step);
             checkpoint();
             break;
         }
@@ -393,6 +490,7 @@ void Simulation::solve_quasi_static() {
         }
         if (checkpoint_due(s)) checkpoint();
         if (interrupted(s)) {
+            stopped_ = true;
             failure_ = g_signal ? fmt::format("interrupted by signal {} at load step {}",
                                               int(g_signal), s)
                                 : fmt::format("stopped after load step {} (test hook)", s);
@@ -403,8 +501,20 @@ void Simulation::solve_quasi_static() {
 }
 
 RunSummary Simulation::write() {
+    gather();
+    // On several ranks the energies are the slabs' (a collective, before rank 0 goes on alone):
+    // after a divergence, those of the state that failed; on one rank, of the state written.
+    Energies en;
+    if (dec_) en = energies();
+    const double halo_mean = dec_ ? comm_.sum(dec_->halo_seconds()) / comm_.size() : 0.0;
+    if (!comm_.root()) {
+        RunSummary sum;
+        sum.ok = failure_.empty();
+        sum.failure = failure_;
+        return sum;
+    }
     const bool diverged =
-        !failure_.empty() && !interrupted(steps_done_) && !quasi_static_ && !good_.u[0].empty();
+        !failure_.empty() && !stopped_ && !quasi_static_ && !good_.u[0].empty();
     if (diverged) {
         // Keep the last good state (the last history record that passed the checks).
         model_.u = good_.u;
@@ -413,6 +523,7 @@ RunSummary Simulation::write() {
         model_.step = good_.step;
         fields_->write(model_, scene_, tip_);
     }
+    if (!dec_) en = energies();
 
     const double wall = std::chrono::duration<double>(Clock::now() - t_start_).count();
     const double loop = std::chrono::duration<double>(Clock::now() - t_loop_).count();
@@ -423,10 +534,9 @@ RunSummary Simulation::write() {
     rec_->h.set_attribute("git_commit", build_info::git_commit);
     rec_->h.write_h5(dir_->file("history.h5"));
 
-    const Energies en = verlet_->energies();
     nlohmann::json r;
     r["scene"] = scene_.info.name;
-    const bool was_interrupted = !failure_.empty() && interrupted(steps_done_);
+    const bool was_interrupted = !failure_.empty() && stopped_;
     r["status"] = failure_.empty() ? "completed" : (was_interrupted ? "interrupted" : "failed");
     if (was_interrupted) r["restart"] = fmt::format("perisif run --restart {}", out_.string());
     if (restarting_) r["restarted_from_step"] = first_step_ - 1;
@@ -443,6 +553,26 @@ RunSummary Simulation::write() {
     r["wall_time_s"] = wall;
     r["loop_time_s"] = loop;
     r["threads"] = threads_;
+    r["ranks"] = comm_.size();
+    if (dec_) {
+        r["parallel"] = {
+            {"decomposition", "slabs along y"},
+            {"ranks", comm_.size()},
+            {"threads_per_rank", threads_},
+            {"halo_rows", par::halo_rows(model_)},
+            {"halo_bytes_per_step_rank0", dec_->halo_bytes_per_step()},
+            {"halo_messages_per_step_rank0", dec_->halo_messages_per_step()},
+            {"halo_s_rank0", dec_->halo_seconds()},
+            {"halo_s_mean", halo_mean},
+            {"gather_s_rank0", gather_s_},
+            {"record_s_rank0", record_s_},
+            {"rows_per_rank", [&] {
+                 nlohmann::json a = nlohmann::json::array();
+                 for (const auto& sl : dec_->slabs())
+                     a.push_back(sl.y_end - sl.y_begin);
+                 return a;
+             }()}};
+    }
     if (force_evals > 0 && loop > 0) {
         r["particle_steps_per_s"] = double(model_.size()) * force_evals / loop;
         r["bond_updates_per_s"] = bonds * force_evals / loop;
