@@ -100,5 +100,15 @@ add_test(NAME verification.campaign_set
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/verification/tests/check_campaign_set.py $<TARGET_FILE:perisif>
                  ${CMAKE_BINARY_DIR}/campaign-set stability_time_step material.kinematics linear)
 set_tests_properties(verification.campaign_set PROPERTIES LABELS verification TIMEOUT 600)
+# The dynamic PD runs of a campaign on 2 MPI ranks each (--ranks through an mpirun launcher):
+# the same runs and check values as run directly.
+if(PERISIF_WITH_MPI AND PERISIF_MPIRUN)
+  add_test(NAME verification.campaign_ranks
+           COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/verification/tests/check_campaign_ranks.py
+                   $<TARGET_FILE:perisif> ${CMAKE_BINARY_DIR}/campaign-ranks centre_crack
+                   stability_time_step)
+  set_tests_properties(verification.campaign_ranks PROPERTIES LABELS verification TIMEOUT 600
+                       PROCESSORS 2)
+endif()
 add_test(NAME campaign.full COMMAND perisif campaign full --out ${CMAKE_BINARY_DIR}/campaign-full)
 set_tests_properties(campaign.full PROPERTIES LABELS campaign TIMEOUT 36000)

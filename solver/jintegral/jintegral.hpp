@@ -203,6 +203,10 @@ public:
     Evaluator(const Model& m, const Scene& scene);
     Evaluation evaluate(const Model& m, double time);
     const std::vector<Evaluation>& history() const { return history_; }
+    /// The rows y in [first, second) whose u, v, f, b and θ the next evaluate() reads (the
+    /// contour window around the tip the bond states give now, and its partners); the tip search
+    /// itself reads the bond states only. A run cut into slabs gathers just these rows.
+    std::array<int, 2> rows_read(const Model& m) const;
     /// Checkpoint support: the tip path and the tip history, which the angle, speed and length
     /// of later evaluations read (the contours of past evaluations are not kept).
     std::vector<double> save_state() const;
@@ -221,6 +225,10 @@ private:
     std::array<double, 2> notch_direction_{};
     ContourOptions contour_opt_;
     FieldOptions field_opt_;
+    TrackerSettings tracker_settings(int layer) const;
+    /// The window whose fields the contours read: the largest square around the tip (its
+    /// bounding box when aligned with the crack) and 2dx.
+    Window contour_window(const Lattice& lat, Vec2 tip, int layer) const;
     std::vector<Vec2> path_; ///< tip path vertices, at least δ apart, from the notch tip
 };
 

@@ -200,6 +200,35 @@ Vec2 locate_tip(const Model& m, const CrackCluster& c, const TrackerSettings& s)
 
 // ----------------------------------------------------------------------------------- evaluator
 
+TrackerSettings Evaluator::tracker_settings(int layer) const {
+    TrackerSettings ts;
+    ts.threshold = scene_.jintegral.damage_threshold;
+    ts.reference = scene_.jintegral.reference_point;
+    ts.notch_tip = notch_tip_;
+    ts.notch_direction = notch_direction_;
+    ts.layer = layer;
+    return ts;
+}
+
+Window Evaluator::contour_window(const Lattice& lat, Vec2 tip, int layer) const {
+    double rmax = 0;
+    for (double s : scene_.jintegral.contours)
+        rmax = std::max(rmax, 0.5 * s);
+    const double half = (contour_opt_.align_with_crack ? std::sqrt(2.0) : 1.0) * rmax + 2 * lat.dx;
+    return window_around(lat, tip, half, layer);
+}
+
+std::array<int, 2> Evaluator::rows_read(const Model& m) const {
+    const int layer = evaluation_layer(m.lat);
+    const TrackerSettings ts = tracker_settings(layer);
+    const Window w = contour_window(m.lat, locate_tip(m, find_crack(m, ts), ts), layer);
+    // The window's sites read their partners' state, up to the stencil's reach in rows.
+    int reach = 0;
+    for (const Offset& o : m.stencil.offsets)
+        reach = std::max(reach, std::abs(o.dj));
+    return {std::max(0, w.j0 - reach), std::min(m.lat.ny, w.j1 + reach)};
+}
+
 Evaluator::Evaluator(const Model& m, const Scene& scene) : scene_(scene) {
     const Notch* n = scene.find_notch(scene.jintegral.notch);
     if (!n)
@@ -293,17 +322,12 @@ bool segment_hits_box(Vec2 a, Vec2 b, Vec2 lo, Vec2 hi) {
 
 Evaluation Evaluator::evaluate(const Model& m, double time) {
     const Lattice& lat = m.lat;
-    const double dx = lat.dx, delta = horizon_reach(m);
+    const double delta = horizon_reach(m);
     const int layer = evaluation_layer(lat);
     Evaluation ev;
     ev.time = time;
 
-    TrackerSettings ts;
-    ts.threshold = scene_.jintegral.damage_threshold;
-    ts.reference = scene_.jintegral.reference_point;
-    ts.notch_tip = notch_tip_;
-    ts.notch_direction = notch_direction_;
-    ts.layer = layer;
+    const TrackerSettings ts = tracker_settings(layer);
     // The damage only where the walk from the notch tip goes (the crack and its rim): the cost
     // follows the crack, not the body.
     const CrackCluster cc = find_crack(m, ts);
@@ -350,11 +374,7 @@ Evaluation Evaluator::evaluate(const Model& m, double time) {
     }
 
     // Contours: fields on a window that covers the largest square (rotated: its bounding box).
-    double rmax = 0;
-    for (double s : scene_.jintegral.contours)
-        rmax = std::max(rmax, 0.5 * s);
-    const double half = (contour_opt_.align_with_crack ? std::sqrt(2.0) : 1.0) * rmax + 2 * dx;
-    const Window w = window_around(lat, tip.position, half, layer);
+    const Window w = contour_window(lat, tip.position, layer);
     // σ and W (a square root per bond) only at the sites the contours read them: their lines
     // and the crack faces; the window's other fields everywhere (the area term needs them).
     FieldOptions lean = field_opt_;

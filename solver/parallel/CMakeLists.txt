@@ -3,6 +3,7 @@
 # development files the program runs on one rank as before.
 target_sources(perisif_core PRIVATE comm.cpp decomposition.cpp)
 find_package(MPI COMPONENTS CXX)
+set(PERISIF_WITH_MPI ${MPI_CXX_FOUND} CACHE INTERNAL "perisif runs on several MPI ranks")
 if(MPI_CXX_FOUND)
   target_link_libraries(perisif_core PUBLIC MPI::MPI_CXX)
   set_source_files_properties(comm.cpp TARGET_DIRECTORY perisif_core

@@ -94,9 +94,11 @@ void Comm::broadcast(std::vector<double>& v) const {
     v.resize(n);
     if (n) MPI_Bcast(v.data(), int(n), MPI_DOUBLE, 0, MPI_COMM_WORLD);
 }
-void Comm::gather(const std::vector<uint8_t>& mine, std::vector<uint8_t>& all) const {
+void Comm::gather(const std::vector<uint8_t>& mine, std::vector<uint8_t>& all,
+                  std::vector<std::size_t>* sizes) const {
     if (size_ == 1) {
         all = mine;
+        if (sizes) sizes->assign(1, mine.size());
         return;
     }
     // Counts go as bytes in int: a gathered block over 2 GiB would need MPI 4's large counts.
@@ -112,6 +114,7 @@ void Comm::gather(const std::vector<uint8_t>& mine, std::vector<uint8_t>& all) c
         }
         if (total > (1l << 31) - 1) throw std::runtime_error("the gathered state exceeds 2 GiB");
         all.resize(std::size_t(total));
+        if (sizes) sizes->assign(counts.begin(), counts.end());
     }
     MPI_Gatherv(mine.data(), n, MPI_BYTE, all.data(), counts.data(), displs.data(), MPI_BYTE, 0,
                 MPI_COMM_WORLD);
@@ -136,8 +139,10 @@ long Comm::min(long x) const { return x; }
 void Comm::broadcast(void*, std::size_t) const {}
 void Comm::broadcast(std::string&) const {}
 void Comm::broadcast(std::vector<double>&) const {}
-void Comm::gather(const std::vector<uint8_t>& mine, std::vector<uint8_t>& all) const {
+void Comm::gather(const std::vector<uint8_t>& mine, std::vector<uint8_t>& all,
+                  std::vector<std::size_t>* sizes) const {
     all = mine;
+    if (sizes) sizes->assign(1, mine.size());
 }
 void Comm::exchange(const std::vector<double>&, int, std::vector<double>&, int) const {
     throw std::logic_error("halo exchange on one rank");

@@ -30,8 +30,10 @@ public:
     void broadcast(std::string& s) const;
     void broadcast(std::vector<double>& v) const;
     /// Each rank's bytes, concatenated in rank order, into `all` on the root (untouched
-    /// elsewhere; its storage is reused from call to call).
-    void gather(const std::vector<uint8_t>& mine, std::vector<uint8_t>& all) const;
+    /// elsewhere; its storage is reused from call to call), and on the root each rank's count
+    /// into `sizes` if given.
+    void gather(const std::vector<uint8_t>& mine, std::vector<uint8_t>& all,
+                std::vector<std::size_t>* sizes = nullptr) const;
     /// Sends `send` to rank `to` and receives `recv.size()` doubles from rank `from` (either
     /// may be −1: none).
     void exchange(const std::vector<double>& send, int to, std::vector<double>& recv,

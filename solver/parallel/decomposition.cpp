@@ -197,6 +197,12 @@ Decomposition::Decomposition(const Model& w, const Scene& scene, const LoadSet& 
     }
     l.bonds0 = cut(w.bonds0);
     l.bond = cut(w.bond);
+    if (l.fracture)
+        for (std::size_t k = 0; k < l.stencil.offsets.size(); ++k)
+            for_rows(l.lat, s.first, s.y_begin, s.y_end, [&](std::size_t b, std::size_t n) {
+                bonds_sent_.insert(bonds_sent_.end(), l.bond.begin() + std::ptrdiff_t(k * l.size() + b),
+                                   l.bond.begin() + std::ptrdiff_t(k * l.size() + b + n));
+            });
     if (comm.distributed()) {
         l.own_y0 = s.y_begin - s.first;
         l.own_y1 = s.y_end - s.first;
@@ -250,54 +256,80 @@ std::size_t Decomposition::global_index(std::size_t i) const {
     return ix + layer_ * iz + nx * (iy + std::size_t(slab().first));
 }
 
-void Decomposition::gather(Model& w) const {
+void Decomposition::gather_bonds(Model& w) {
+    const Model& l = local_;
+    const Slab& s = slab();
+    std::vector<uint64_t> events; // whole-lattice bond indices k·N + p
+    const std::size_t N = w.lat.size();
+    if (l.fracture) {
+        const std::size_t Nl = l.size();
+        std::size_t at = 0;
+        for (std::size_t k = 0; k < l.stencil.offsets.size(); ++k)
+            for_rows(l.lat, s.first, s.y_begin, s.y_end, [&](std::size_t b, std::size_t n) {
+                const uint8_t* now = l.bond.data() + k * Nl + b;
+                uint8_t* sent = bonds_sent_.data() + at;
+                for (std::size_t i = 0; i < n; ++i)
+                    if (now[i] != sent[i]) {
+                        events.push_back(k * N + global_index(b + i));
+                        sent[i] = now[i];
+                    }
+                at += n;
+            });
+    }
+    send_.resize(sizeof(long) + events.size() * sizeof(uint64_t));
+    uint8_t* q = send_.data();
+    const long broken = l.bonds_broken;
+    q = put(q, &broken, 1);
+    put(q, events.data(), events.size());
+    std::vector<std::size_t> sizes;
+    comm_.gather(send_, recv_, &sizes);
+    if (!comm_.root()) return;
+    // The ranks' blocks in rank order: the count of bonds broken, then that rank's events.
+    const uint8_t* p = recv_.data();
+    long total = 0;
+    for (std::size_t r = 0; r < slabs_.size(); ++r) {
+        long b;
+        std::memcpy(&b, p, sizeof b);
+        p += sizeof b;
+        total += b;
+        const std::size_t bytes = sizes[r] - sizeof(long);
+        for (std::size_t e = 0; e < bytes / sizeof(uint64_t); ++e) {
+            uint64_t idx;
+            std::memcpy(&idx, p + e * sizeof idx, sizeof idx);
+            w.bond[idx] = 0; // a bond only ever breaks
+        }
+        p += bytes;
+    }
+    w.bonds_broken = total;
+    w.time = l.time;
+    w.step = l.step;
+}
+
+void Decomposition::gather_rows(Model& w, int y0, int y1) {
     const Model& l = local_;
     const Slab& s = slab();
     // The buffers keep their storage between gathers (a fresh 100 MB buffer a record costs
     // more in page faults than the copy itself).
     const auto fields = gathered_fields(l);
-    const std::size_t own = std::size_t(s.y_end - s.y_begin) * l.lat.nx * l.lat.nz;
-    send_.resize(sizeof(long) + own * (fields.size() * sizeof(double) +
-                                       (l.fracture ? l.stencil.offsets.size() : 0)));
+    const int a = std::max(s.y_begin, y0), b = std::min(s.y_end, y1);
+    const std::size_t rows = std::size_t(std::max(0, b - a));
+    send_.resize(rows * l.lat.nx * l.lat.nz * fields.size() * sizeof(double));
     uint8_t* q = send_.data();
-    const long broken = l.bonds_broken;
-    q = put(q, &broken, 1);
     for (const Field* f : fields)
-        for_rows(l.lat, s.first, s.y_begin, s.y_end,
-                 [&](std::size_t b, std::size_t n) { q = put(q, f->data() + b, n); });
-    if (l.fracture) {
-        const std::size_t Nl = l.size();
-        for (std::size_t k = 0; k < l.stencil.offsets.size(); ++k)
-            for_rows(l.lat, s.first, s.y_begin, s.y_end, [&](std::size_t b, std::size_t n) {
-                q = put(q, l.bond.data() + k * Nl + b, n);
-            });
-    }
+        for_rows(l.lat, s.first, a, b,
+                 [&](std::size_t at, std::size_t n) { q = put(q, f->data() + at, n); });
     comm_.gather(send_, recv_);
     if (!comm_.root()) return;
     const uint8_t* p = recv_.data();
-    long total_broken = 0;
-    const std::size_t N = w.size();
     for (const Slab& r : slabs_) {
-        long b;
-        std::memcpy(&b, p, sizeof b);
-        p += sizeof b;
-        total_broken += b;
         // The whole lattice's rows are global rows: first = 0.
+        const int ra = std::max(r.y_begin, y0), rb = std::min(r.y_end, y1);
         for (Field* f : gathered_fields(w))
-            for_rows(w.lat, 0, r.y_begin, r.y_end, [&](std::size_t at, std::size_t n) {
+            for_rows(w.lat, 0, ra, rb, [&](std::size_t at, std::size_t n) {
                 std::memcpy(f->data() + at, p, n * sizeof(double));
                 p += n * sizeof(double);
             });
-        if (w.fracture)
-            for (std::size_t k = 0; k < w.stencil.offsets.size(); ++k)
-                for_rows(w.lat, 0, r.y_begin, r.y_end, [&](std::size_t at, std::size_t n) {
-                    std::memcpy(w.bond.data() + k * N + at, p, n);
-                    p += n;
-                });
     }
-    w.bonds_broken = total_broken;
-    w.time = l.time;
-    w.step = l.step;
 }
 
 double Decomposition::sum_own(const Field& f) const {

@@ -45,10 +45,17 @@ public:
     const Slab& slab() const { return slabs_[comm_.rank()]; }
     const std::vector<Slab>& slabs() const { return slabs_; }
 
-    /// Copies the own rows of u, v, f, b, θ and the force coefficients (and, when bonds may
-    /// break, the bond states) of every rank into `whole` on rank 0, with the bonds broken so
-    /// far (a collective: every rank calls it).
-    void gather(Model& whole) const;
+    /// The whole state on rank 0: the bond states, and u, v, f, b, θ and the force
+    /// coefficients of every row (collectives: every rank calls them).
+    void gather(Model& whole) {
+        gather_bonds(whole);
+        gather_rows(whole, 0, whole.lat.ny);
+    }
+    /// The bond states on rank 0 (the bonds broken since the last gather: one index each), the
+    /// bonds broken so far, the time and the step.
+    void gather_bonds(Model& whole);
+    /// u, v, f, b, θ and the force coefficients of the rows y0 <= y < y1 on rank 0.
+    void gather_rows(Model& whole, int y0, int y1);
     /// Σ f_i over the own particles, added over the ranks (a collective; every rank gets it).
     double sum_own(const Field& f) const;
     /// The smallest whole-lattice index among the own particles with a non-finite velocity,
@@ -68,7 +75,9 @@ private:
     Model local_;
     LoadSet loads_;
     Damping damping_;
-    mutable std::vector<uint8_t> send_, recv_; ///< the gather's buffers
+    std::vector<uint8_t> send_, recv_; ///< the gather's buffers
+    /// The own particles' bond states as rank 0 last received them (K blocks of the own rows).
+    std::vector<uint8_t> bonds_sent_;
     std::shared_ptr<double> halo_seconds_ = std::make_shared<double>(0.0);
     std::size_t layer_ = 0; ///< whole-lattice particles per z layer (nx·ny)
     /// Whole-lattice index of local particle i.

@@ -112,6 +112,18 @@ private:
         dec_->gather(model_);
         gather_s_ += std::chrono::duration<double>(Clock::now() - t0).count();
     }
+    /// What a history row reads of the whole model on rank 0: the bond states (the tip search)
+    /// and the rows of the J-integral's window (a collective on several ranks).
+    void gather_for_record() {
+        if (!dec_) return;
+        const auto t0 = Clock::now();
+        dec_->gather_bonds(model_);
+        std::array<int, 2> rows{0, 0};
+        if (comm_.root() && jeval_) rows = jeval_->rows_read(model_);
+        comm_.broadcast(rows.data(), sizeof rows);
+        dec_->gather_rows(model_, rows[0], rows[1]);
+        gather_s_ += std::chrono::duration<double>(Clock::now() - t0).count();
+    }
     double gather_s_ = 0, record_s_ = 0; ///< seconds in the gathers and the records
     /// Energies of the whole model: the work and absorbed energy summed over the ranks (a
     /// collective), kinetic and strain energy from the whole model (rank 0 only).
@@ -119,6 +131,8 @@ private:
     void solve_dynamic();
     void solve_quasi_static();
     void record(double factor, const FireResult* fr);
+    /// Sets energy_failure_ when kinetic + strain energy exceed the bound (rank 0).
+    void check_energy_bound(const Energies& en);
     void evaluate_j();
     void checkpoint();
     bool interrupted(long s) const {
@@ -323,6 +337,23 @@ Energies Simulation::energies() {
     return {0.5 * l.rho * V * dec_->sum_own(v2), V * dec_->sum_own(W), work, absorbed};
 }
 
+void Simulation::check_energy_bound(const Energies& en) {
+    if (model_.step == 0) initial_energy_ = en.kinetic + en.strain;
+    const double allowed =
+        (1 + kEnergyBound) * std::max(en.external_work, 0.0) + initial_energy_;
+    if (model_.step >= kEnergyCheckFrom &&
+        en.kinetic + en.strain > allowed * (1 + 1e-12) + 1e-300) {
+        energy_failure_ =
+            fmt::format("energy bound exceeded at step {} (t = {:.6g} s): kinetic + strain "
+                        "= {:.6g} J > (1 + {}) × "
+                        "external work {:.6g} J + initial {:.6g} J — the solution is "
+                        "diverging (Δt = {:.4g} s, computed "
+                        "limit {:.4g} s)",
+                        model_.step, model_.time, en.kinetic + en.strain, kEnergyBound,
+                        en.external_work, initial_energy_, dt_, limit_.dt_limit);
+    }
+}
+
 void Simulation::record(double factor, const FireResult* fr) {
     const auto t0 = Clock::now();
     struct Timer {
@@ -331,30 +362,15 @@ void Simulation::record(double factor, const FireResult* fr) {
         ~Timer() { s += std::chrono::duration<double>(Clock::now() - t0).count(); }
     } timer{t0, record_s_};
     const Energies en = energies();
-    if (!comm_.root()) { // rank 0 decides the energy bound
-        comm_.broadcast(energy_failure_);
-        return;
-    }
     if (!quasi_static_) {
-        if (model_.step == 0) initial_energy_ = en.kinetic + en.strain;
-        const double allowed =
-            (1 + kEnergyBound) * std::max(en.external_work, 0.0) + initial_energy_;
-        if (model_.step >= kEnergyCheckFrom &&
-            en.kinetic + en.strain > allowed * (1 + 1e-12) + 1e-300) {
-            energy_failure_ =
-                fmt::format("energy bound exceeded at step {} (t = {:.6g} s): kinetic + strain "
-                            "= {:.6g} J > (1 + {}) × "
-                            "external work {:.6g} J + initial {:.6g} J — the solution is "
-                            "diverging (Δt = {:.4g} s, computed "
-                            "limit {:.4g} s)",
-                            model_.step, model_.time, en.kinetic + en.strain, kEnergyBound,
-                            en.external_work, initial_energy_, dt_, limit_.dt_limit);
-            comm_.broadcast(energy_failure_);
-            return;
-        }
-        good_ = {model_.u, model_.v, model_.time, model_.step};
+        // Rank 0 decides the energy bound; every rank keeps its part of the last good state.
+        if (comm_.root()) check_energy_bound(en);
+        comm_.broadcast(energy_failure_);
+        if (!energy_failure_.empty()) return;
+        const Model& g = stepped();
+        good_ = {g.u, g.v, g.time, g.step};
     }
-    comm_.broadcast(energy_failure_);
+    if (!comm_.root()) return;
     rec_->record_state(model_, factor, en);
     if (fr) {
         rec_->h.set("fire/iterations", double(fr->iterations));
@@ -428,7 +444,10 @@ void Simulation::solve_dynamic() {
         const bool record_due = s % scene_.output.history_interval == 0 ||
                                 (scene_.jintegral.enabled && s % scene_.jintegral.interval == 0) ||
                                 s == total_steps_;
-        if (record_due || field_frame_due(s) || checkpoint_due(s) || (stop & 2)) gather();
+        if (field_frame_due(s) || checkpoint_due(s) || (stop & 2))
+            gather();
+        else if (record_due)
+            gather_for_record();
         if (record_due) record(1.0, nullptr);
         if (!energy_failure_.empty()) {
             failure_ = energy_failure_;
@@ -501,9 +520,19 @@ void Simulation::solve_quasi_static() {
 }
 
 RunSummary Simulation::write() {
+    const bool diverged =
+        !failure_.empty() && !stopped_ && !quasi_static_ && !good_.u[0].empty();
+    // Keep the last good state (the last history record that passed the checks); on several
+    // ranks each rank restores its slab's part before the gather.
+    if (diverged && dec_) {
+        Model& l = dec_->local();
+        l.u = good_.u;
+        l.v = good_.v;
+        l.time = good_.time;
+        l.step = good_.step;
+    }
     gather();
-    // On several ranks the energies are the slabs' (a collective, before rank 0 goes on alone):
-    // after a divergence, those of the state that failed; on one rank, of the state written.
+    // On several ranks the energies are the slabs' (a collective, before rank 0 goes on alone).
     Energies en;
     if (dec_) en = energies();
     const double halo_mean = dec_ ? comm_.sum(dec_->halo_seconds()) / comm_.size() : 0.0;
@@ -513,14 +542,13 @@ RunSummary Simulation::write() {
         sum.failure = failure_;
         return sum;
     }
-    const bool diverged =
-        !failure_.empty() && !stopped_ && !quasi_static_ && !good_.u[0].empty();
     if (diverged) {
-        // Keep the last good state (the last history record that passed the checks).
-        model_.u = good_.u;
-        model_.v = good_.v;
-        model_.time = good_.time;
-        model_.step = good_.step;
+        if (!dec_) {
+            model_.u = good_.u;
+            model_.v = good_.v;
+            model_.time = good_.time;
+            model_.step = good_.step;
+        }
         fields_->write(model_, scene_, tip_);
     }
     if (!dec_) en = energies();

@@ -326,7 +326,12 @@ Prepared prepare_run(const RunSpec& spec, const fs::path& dir, const CampaignOpt
             if (opt.launcher.empty()) {
                 p.argv = argv;
             } else {
-                const LaunchedRun run{argv, spec.ranks, threads, spec.name, dir};
+                // Several ranks for a dynamic PD run only: a quasi-static run refuses them.
+                const bool dynamic =
+                    spec.method == RunSpec::Method::PD &&
+                    load_scene(scenes_dir() / spec.scene, spec.overrides).solver.mode ==
+                        Solver::Mode::Dynamic;
+                const LaunchedRun run{argv, dynamic ? opt.ranks : 1, threads, spec.name, dir};
                 p.argv = {"/bin/sh", "-c", expand_launcher(opt.launcher, run)};
             }
             return p;

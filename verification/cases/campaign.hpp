@@ -43,8 +43,6 @@ struct RunSpec {
     std::vector<Override> overrides;
     double dx = 0, m = 0;                    ///< for the accuracy-against-cost chart
     std::function<nlohmann::json()> compute; ///< Method::Computed only
-    /// Processes the run asks a launcher for ({ranks}); every run is a single process today.
-    int ranks = 1;
 };
 
 /// A finished run as the checks see it. Checks take every scene constant they use (material,
@@ -138,6 +136,9 @@ struct CampaignOptions {
     /// summary.json and the report from them (a run without a result counts as failed).
     bool no_run = false;
     std::vector<std::string> only; ///< case names (empty: all)
+    /// MPI ranks of each dynamic PD run ({ranks} of the launcher, which must be given when
+    /// this is above 1); quasi-static PD runs (one rank only) and deal.II runs keep 1.
+    int ranks = 1;
     /// Scene overrides appended to every PD run's own (--set): the same campaign on another
     /// model variant (e.g. material.kinematics=linear), its checks side by side with the
     /// default's. deal.II runs and in-process computations do not take them.
@@ -147,7 +148,7 @@ struct CampaignOptions {
 /// What a launcher template receives for one run.
 struct LaunchedRun {
     std::vector<std::string> command; ///< the run's argv
-    int ranks = 1;                    ///< RunSpec::ranks
+    int ranks = 1; ///< CampaignOptions::ranks for a dynamic PD run, else 1
     int threads = 1;
     std::string name; ///< the run's name
     std::filesystem::path dir;
