@@ -199,7 +199,86 @@ void write_vtu(const std::filesystem::path& path, const FieldFrame& frame) {
     commit_tmp_file(tmp, path);
 }
 
+namespace {
+/// The Source attributes of a .pvtu's Piece elements, in order.
+std::vector<std::string> pvtu_pieces(const std::filesystem::path& path) {
+    std::ifstream in(path);
+    if (!in) throw std::runtime_error(fmt::format("cannot read {}: no such file", path));
+    const std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::vector<std::string> out;
+    for (std::size_t at = xml.find("<Piece"); at != std::string::npos;
+         at = xml.find("<Piece", at + 1)) {
+        const std::size_t a = xml.find("Source=\"", at);
+        const std::size_t b = a == std::string::npos ? a : xml.find('"', a + 8);
+        if (b == std::string::npos)
+            throw std::runtime_error(fmt::format("cannot read {}: a Piece without Source", path));
+        out.push_back(xml.substr(a + 8, b - a - 8));
+    }
+    if (out.empty()) throw std::runtime_error(fmt::format("cannot read {}: no Piece", path));
+    return out;
+}
+} // namespace
+
+void write_pvtu(const std::filesystem::path& path, const FieldFrame& layout,
+                const std::vector<std::string>& pieces) {
+    auto arrays = [&](const char* indent) {
+        std::string x;
+        auto one = [&](const std::string& name, int nc) {
+            x += fmt::format("{}<PDataArray type=\"Float64\" Name=\"{}\" NumberOfComponents=\"{}\"/>\n",
+                             indent, xml_escape(name), nc);
+        };
+        for (const auto& a : layout.scalars)
+            one(a.name, 1);
+        for (const auto& a : layout.vectors)
+            one(a.name, 3);
+        for (const auto& a : layout.tensors)
+            one(a.name, 9);
+        return x;
+    };
+    std::string xml = "<?xml version=\"1.0\"?>\n"
+                      "<VTKFile type=\"PUnstructuredGrid\" version=\"1.0\" "
+                      "byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+                      "  <PUnstructuredGrid GhostLevel=\"0\">\n"
+                      "    <PPointData>\n";
+    xml += arrays("      ");
+    xml += "    </PPointData>\n"
+           "    <PPoints>\n"
+           "      <PDataArray type=\"Float64\" Name=\"Points\" NumberOfComponents=\"3\"/>\n"
+           "    </PPoints>\n";
+    for (const auto& p : pieces)
+        xml += fmt::format("    <Piece Source=\"{}\"/>\n", xml_escape(p));
+    xml += "  </PUnstructuredGrid>\n</VTKFile>\n";
+    write_file_atomic(path, xml);
+}
+
 FieldFrame read_vtu(const std::filesystem::path& path) {
+    if (path.extension() == ".pvtu") {
+        // The pieces in order, their points and arrays concatenated (the arrays by name).
+        FieldFrame all;
+        bool first = true;
+        for (const auto& src : pvtu_pieces(path)) {
+            FieldFrame f = read_vtu(path.parent_path() / src);
+            if (first) {
+                all = std::move(f);
+                first = false;
+                continue;
+            }
+            auto join = [&](auto& into, auto& from) {
+                if (into.size() != from.size())
+                    throw std::runtime_error(fmt::format("cannot read {}: the pieces hold other arrays", path));
+                for (std::size_t a = 0; a < into.size(); ++a) {
+                    if (into[a].name != from[a].name)
+                        throw std::runtime_error(fmt::format("cannot read {}: the pieces hold other arrays", path));
+                    into[a].v.insert(into[a].v.end(), from[a].v.begin(), from[a].v.end());
+                }
+            };
+            all.points.insert(all.points.end(), f.points.begin(), f.points.end());
+            join(all.scalars, f.scalars);
+            join(all.vectors, f.vectors);
+            join(all.tensors, f.tensors);
+        }
+        return all;
+    }
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec))
         throw std::runtime_error(fmt::format("cannot read {}: no such file", path));

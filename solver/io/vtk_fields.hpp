@@ -37,7 +37,14 @@ struct FieldFrame {
 // points or for empty/duplicate names; std::runtime_error naming the path if it cannot be written.
 void write_vtu(const std::filesystem::path& path, const FieldFrame& frame);
 
-// Reads a .vtu back (for tests and tools): 1-component arrays become scalars, 3 vectors,
+// The index of a frame written as pieces (one .vtu each, paths relative to the .pvtu: one per
+// MPI rank), which ParaView opens as one dataset; `layout` names the pieces' arrays (written
+// atomically).
+void write_pvtu(const std::filesystem::path& path, const FieldFrame& layout,
+                const std::vector<std::string>& pieces);
+
+// Reads a .vtu back (for tests and tools), or a .pvtu as its pieces' points and arrays
+// concatenated in order: 1-component arrays become scalars, 3 vectors,
 // 9 (or VTK's 6-component symmetric) tensors; time from "TIME" (else "TimeValue", else 0).
 // std::runtime_error naming the path on failure.
 FieldFrame read_vtu(const std::filesystem::path& path);

@@ -27,6 +27,10 @@ struct Lattice {
     Vec3 origin{};
     bool periodic_z = false;
     double volume = 0; ///< dx^d (2D: per unit thickness)
+    /// The whole lattice's row index of row 0: a slab of a decomposed lattice
+    /// (parallel/decomposition.hpp) keeps the whole lattice's origin, so that its positions are
+    /// those of the whole lattice bit for bit.
+    int row_offset = 0;
 
     std::size_t size() const { return std::size_t(nx) * ny * nz; }
     std::size_t index(int i, int j, int k) const {
@@ -34,7 +38,7 @@ struct Lattice {
     }
     std::array<double, 3> position(std::size_t p) const {
         const int i = int(p % nx), j = int((p / nx) % ny), k = int(p / (std::size_t(nx) * ny));
-        return {origin[0] + (i + 0.5) * dx, origin[1] + (j + 0.5) * dx,
+        return {origin[0] + (i + 0.5) * dx, origin[1] + (j + row_offset + 0.5) * dx,
                 dim == 3 ? origin[2] + (k + 0.5) * dx : 0.0};
     }
 };

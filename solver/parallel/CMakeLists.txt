@@ -20,11 +20,13 @@ if(MPI_CXX_FOUND AND PERISIF_MPIRUN)
   add_test(NAME parallel.ranks_2d
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_ranks.py
                    $<TARGET_FILE:perisif> ${CMAKE_BINARY_DIR}/test-parallel/ranks_2d
-                   --dim 2 --ranks 2 3 --restart --failures)
+                   --dim 2 --ranks 2 3 --restart --failures
+                   --compare-fields $<TARGET_FILE:perisif_compare_fields>)
   add_test(NAME parallel.ranks_3d
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_ranks.py
                    $<TARGET_FILE:perisif> ${CMAKE_BINARY_DIR}/test-parallel/ranks_3d
-                   --dim 3 --ranks 2 3 --restart)
+                   --dim 3 --ranks 2 3 --restart
+                   --compare-fields $<TARGET_FILE:perisif_compare_fields>)
   set_tests_properties(parallel.ranks_2d parallel.ranks_3d PROPERTIES LABELS unit TIMEOUT 300
                        PROCESSORS 2)
 endif()

@@ -156,7 +156,7 @@ Decomposition::Decomposition(const Model& w, const Scene& scene, const LoadSet& 
     // gathered_fields).
     l.lat = w.lat;
     l.lat.ny = s.last - s.first;
-    l.lat.origin[1] = w.lat.origin[1] + s.first * w.lat.dx;
+    l.lat.row_offset = s.first;
     l.stencil = w.stencil;
     l.elastic = w.elastic;
     l.lps = w.lps;

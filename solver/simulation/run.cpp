@@ -135,6 +135,10 @@ private:
     void check_energy_bound(const Energies& en);
     void evaluate_j();
     void checkpoint();
+    /// One field frame: on one rank fields/frame_NNNNN.vtu; on several, every rank writes its
+    /// slab's own rows as fields/frame_NNNNN/rank_RRRR.vtu and rank 0 the fields/frame_NNNNN.pvtu
+    /// that ParaView opens as one dataset (a collective). fields.pvd indexes the frames.
+    void write_fields();
     bool interrupted(long s) const {
         return g_signal != 0 || (opt_.stop_after_step > 0 && s >= opt_.stop_after_step);
     }
@@ -272,9 +276,17 @@ void Simulation::setup() {
         if (jeval_) jeval_->restore_state(resumed_->jstate);
         if (comm_.root()) {
             std::filesystem::create_directories(dir_->file("fields"));
-            for (const auto& e : resumed_->frames)
+            for (const auto& e : resumed_->frames) {
                 std::filesystem::copy_file(opt_.restart / e.file, dir_->file(e.file),
                                            std::filesystem::copy_options::overwrite_existing);
+                // A frame written as pieces: its directory of per-rank .vtu files too.
+                const std::filesystem::path pieces =
+                    std::filesystem::path(e.file).replace_extension("");
+                if (std::filesystem::path(e.file).extension() == ".pvtu")
+                    std::filesystem::copy(opt_.restart / pieces, dir_->file(pieces.string()),
+                                          std::filesystem::copy_options::recursive |
+                                              std::filesystem::copy_options::overwrite_existing);
+            }
             fields_->entries = resumed_->frames;
         }
         progress_.line(fmt::format("perisif: restarting {} from step {} (t = {:.6g} s)",
@@ -381,6 +393,40 @@ void Simulation::record(double factor, const FireResult* fr) {
     rec_->h.end_row();
 }
 
+void Simulation::write_fields() {
+    if (!dec_) {
+        fields_->write(model_, scene_, tip_);
+        return;
+    }
+    std::string dir = comm_.root() ? dir_->path().string() : std::string();
+    comm_.broadcast(dir);
+    long index = comm_.root() ? long(fields_->entries.size()) : 0;
+    comm_.broadcast(&index, sizeof index);
+    comm_.broadcast(tip_.data(), sizeof tip_);
+    const std::string stem = fmt::format("fields/frame_{:05d}", index);
+    const io::FieldFrame frame = make_frame(dec_->local(), scene_, tip_);
+    // A rank that cannot write stops them all, with its reason, once all have tried.
+    std::string error;
+    try {
+        std::filesystem::create_directories(std::filesystem::path(dir) / stem);
+        io::write_vtu(std::filesystem::path(dir) / stem / fmt::format("rank_{:04d}.vtu", comm_.rank()),
+                      frame);
+    } catch (const std::exception& e) {
+        error = fmt::format("rank {}: {}", comm_.rank(), e.what());
+    }
+    if (comm_.max(long(!error.empty()))) {
+        if (!error.empty()) throw std::runtime_error(error);
+        throw par::RootFailed("a field frame could not be written on another rank");
+    }
+    if (!comm_.root()) return;
+    std::vector<std::string> pieces;
+    for (int r = 0; r < comm_.size(); ++r)
+        pieces.push_back(fmt::format("frame_{:05d}/rank_{:04d}.vtu", index, r));
+    io::write_pvtu(dir_->file(stem + ".pvtu"), frame, pieces);
+    fields_->entries.push_back({dec_->local().time, stem + ".pvtu"});
+    io::write_pvd(dir_->file("fields.pvd"), fields_->entries);
+}
+
 void Simulation::checkpoint() {
     const double work = comm_.sum(verlet_->external_work());
     const double absorbed = comm_.sum(verlet_->absorbed());
@@ -412,7 +458,7 @@ void Simulation::solve_dynamic() {
     if (!resumed_) {
         gather();
         record(1.0, nullptr);
-        if (comm_.root()) fields_->write(model_, scene_, tip_);
+        write_fields();
     }
     for (long s = first_step_; s <= total_steps_; ++s) {
         // What ends the loop at this step, agreed by all ranks (one reduction a step): bit 0, a
@@ -453,7 +499,7 @@ void Simulation::solve_dynamic() {
             failure_ = energy_failure_;
             break;
         }
-        if (field_frame_due(s) && comm_.root()) fields_->write(model_, scene_, tip_);
+        if (field_frame_due(s)) write_fields();
         const double rate = double(s - first_step_ + 1) * model_.size() /
                             std::chrono::duration<double>(Clock::now() - t_loop_).count();
         progress_.update(s, total_steps_, stepped().time, rate);
@@ -532,6 +578,7 @@ RunSummary Simulation::write() {
         l.step = good_.step;
     }
     gather();
+    if (diverged && dec_) write_fields();
     // On several ranks the energies are the slabs' (a collective, before rank 0 goes on alone).
     Energies en;
     if (dec_) en = energies();
@@ -542,13 +589,11 @@ RunSummary Simulation::write() {
         sum.failure = failure_;
         return sum;
     }
-    if (diverged) {
-        if (!dec_) {
-            model_.u = good_.u;
-            model_.v = good_.v;
-            model_.time = good_.time;
-            model_.step = good_.step;
-        }
+    if (diverged && !dec_) {
+        model_.u = good_.u;
+        model_.v = good_.v;
+        model_.time = good_.time;
+        model_.step = good_.step;
         fields_->write(model_, scene_, tip_);
     }
     if (!dec_) en = energies();

@@ -20,9 +20,13 @@ std::array<double, 6> at(const std::array<Field, 6>& s, std::size_t i) {
 io::FieldFrame make_frame(const Model& m, const Scene& scene, const std::array<double, 2>& tip) {
     io::FieldFrame fr;
     fr.time = m.time;
+    // A slab of a decomposed model: its own rows only (the halo rows are its neighbours').
     std::vector<std::size_t> ids;
-    for (std::size_t i = 0; i < m.size(); ++i)
-        if (m.exists[i]) ids.push_back(i);
+    const std::size_t nx = std::size_t(m.lat.nx), ny = std::size_t(m.lat.ny);
+    for (std::size_t i = 0; i < m.size(); ++i) {
+        const int iy = int((i / nx) % ny);
+        if (m.exists[i] && (m.whole() || (iy >= m.own_y0 && iy < m.own_y1))) ids.push_back(i);
+    }
     for (std::size_t i : ids)
         fr.points.push_back(m.lat.position(i));
     auto want = [&](const char* f) {

@@ -18,8 +18,8 @@
 
 namespace perisif {
 
-/// One field frame of the fields the scene asks for (deleted particles left out); the hoop
-/// stress is taken about `tip`.
+/// One field frame of the fields the scene asks for (deleted particles left out; of a slab of a
+/// decomposed model, its own rows only); the hoop stress is taken about `tip`.
 io::FieldFrame make_frame(const Model& m, const Scene& scene, const std::array<double, 2>& tip);
 
 /// Writes fields/frame_NNNNN.vtu and refreshes fields.pvd.

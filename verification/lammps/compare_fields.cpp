@@ -4,9 +4,13 @@
 //   perisif_compare_fields RUN_A RUN_B --time T [--probe x,y,z]... [--json FILE]
 // Reports max_i |u_A − u_B| / max_i |u_B| (and the same for v), the particle where the
 // displacement difference is largest, and u at each probe (the particle nearest the point).
+// The frames may hold their particles in different orders (a frame written as per-rank pieces,
+// .pvtu), not different particles.
 // Exit status 0, 2 for bad input (missing run directory, no common frame, other particles).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <tuple>
 #include <fstream>
 #include <limits>
 
@@ -57,6 +61,43 @@ double norm(const std::array<double, 3>& a) {
     return std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
 }
 
+/// Puts A's particles in B's order when both hold the same particles in another order (a run on
+/// several ranks writes its frames as per-rank pieces); false when the particles differ.
+bool reorder_like(perisif::io::FieldFrame& A, const perisif::io::FieldFrame& B) {
+    const std::size_t n = A.points.size();
+    if (B.points.size() != n) return false;
+    auto order = [n](const perisif::io::FieldFrame& f) {
+        std::vector<std::size_t> o(n);
+        for (std::size_t i = 0; i < n; ++i)
+            o[i] = i;
+        std::sort(o.begin(), o.end(), [&](std::size_t a, std::size_t b) {
+            const auto &p = f.points[a], &q = f.points[b];
+            return std::tie(p[2], p[1], p[0]) < std::tie(q[2], q[1], q[0]);
+        });
+        return o;
+    };
+    const auto oa = order(A), ob = order(B);
+    std::vector<std::size_t> from(n); // B's particle i is A's particle from[i]
+    for (std::size_t k = 0; k < n; ++k) {
+        if (A.points[oa[k]] != B.points[ob[k]]) return false;
+        from[ob[k]] = oa[k];
+    }
+    auto permute = [&](auto& v) {
+        auto w = v;
+        for (std::size_t i = 0; i < n; ++i)
+            w[i] = v[from[i]];
+        v = std::move(w);
+    };
+    permute(A.points);
+    for (auto& a : A.scalars)
+        permute(a.v);
+    for (auto& a : A.vectors)
+        permute(a.v);
+    for (auto& a : A.tensors)
+        permute(a.v);
+    return true;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -87,15 +128,15 @@ int main(int argc, char** argv) {
                                             "{:.9g} s, B's at {:.9g} s",
                                             time, ta, tb));
         Frame A{perisif::io::read_vtu(fa)}, B{perisif::io::read_vtu(fb)};
+        if (A.f.points != B.f.points && !reorder_like(A.f, B.f))
+            throw DataFileError(fb.string(), 0,
+                                "the frames hold other particles: expected two runs of the same "
+                                "scene");
         for (Frame* F : {&A, &B}) {
             F->u = vec(F->f, "displacement");
             F->v = vec(F->f, "velocity");
         }
         if (!A.u || !B.u) throw DataFileError(fa.string(), 0, "no displacement in both frames");
-        if (A.f.points != B.f.points)
-            throw DataFileError(fb.string(), 0,
-                                "the frames hold other particles (or another order): expected "
-                                "two runs of the same scene");
         const std::size_t n = A.f.points.size();
         double umax = 0, du = 0, vmax = 0, dv = 0, uz_a = 0, uz_b = 0;
         std::size_t at = 0;

@@ -12,7 +12,12 @@ With --failures, on 2 ranks: a scene error is reported once and every rank exits
 nothing written; a completed run directory is refused the same way and left untouched; a run
 that diverges (Δt at 1.9× the stable limit) stops on every rank with the 1-rank diagnosis.
 
+With --compare-fields TOOL (perisif_compare_fields), every field frame of each run on several
+ranks (a .pvtu of per-rank pieces) must hold the 1-rank frame's particles with the same u and v,
+bit for bit.
+
 usage: check_ranks.py PERISIF OUT_DIR [--ranks 2 3 4] [--dim 2|3] [--restart] [--failures]
+                      [--compare-fields TOOL]
 """
 import argparse
 import json
@@ -36,7 +41,7 @@ SETS_2D = [
     "solver.end_time=40e-6",
     "jintegral.interval=10",
     "output.history_interval=10",
-    "output.field_interval=100",
+    "output.field_interval=30",
 ]
 # The same as the 3D periodic slab of docs/scenes.md §2 (7 layers, impact face unbounded in z).
 SETS_3D = SETS_2D + [
@@ -146,6 +151,7 @@ def main():
     ap.add_argument("--dim", type=int, default=2)
     ap.add_argument("--restart", action="store_true")
     ap.add_argument("--failures", action="store_true")
+    ap.add_argument("--compare-fields")
     a = ap.parse_args()
     out = pathlib.Path(a.out)
     shutil.rmtree(out, ignore_errors=True)
@@ -163,6 +169,8 @@ def main():
         d = out / f"np{n}"
         run(a.perisif, n, sets, d)
         print(compare(out / "np1", d, f"{n}"), flush=True)
+        if a.compare_fields:
+            frames(a.compare_fields, out / "np1", d)
     if a.restart:
         # Interrupted on 2 ranks after 60 steps (the test hook writes the checkpoint), continued
         # on 1, 2 and 3 ranks.
@@ -181,6 +189,53 @@ def main():
     print("PASS")
 
 
+def frames(tool, ref, other):
+    """Every frame of `other` (pieces) against the same frame of `ref`: u and v bitwise."""
+    import re
+    times = [float(t) for t in re.findall(r'timestep="([^"]+)"', (ref / "fields.pvd").read_text())]
+    files = re.findall(r'file="([^"]+)"', (other / "fields.pvd").read_text())
+    if len(files) != len(times) or not all(f.endswith(".pvtu") for f in files):
+        sys.exit(f"FAIL: {other}: frames {files}, expected {len(times)} .pvtu frames")
+    for t in times:
+        j = other / "cmp.json"
+        p = subprocess.run([tool, str(other), str(ref), "--time", repr(t), "--json", str(j)],
+                           capture_output=True, text=True)
+        if p.returncode != 0:
+            sys.exit(f"FAIL: {tool} {other} {ref} --time {t}: {p.stderr}")
+        r = json.loads(j.read_text())
+        if r["u_max_abs_difference"] != 0 or r["v_max_abs_difference"] != 0:
+            sys.exit(f"FAIL: the frame at t = {t} s of {other} differs: {r}")
+    msg = "u and v"
+    try:  # VTK's own reader of the pieces (ParaView's), where Debian's python3-vtk9 is installed
+        import vtk
+        from vtk.util.numpy_support import vtk_to_numpy
+    except ImportError:
+        vtk = None
+    if vtk is not None:
+        ref_files = re.findall(r'file="([^"]+)"', (ref / "fields.pvd").read_text())
+        for fa, fb in zip(files, ref_files):
+            grids = []
+            for path, reader in ((other / fa, vtk.vtkXMLPUnstructuredGridReader()),
+                                 (ref / fb, vtk.vtkXMLUnstructuredGridReader())):
+                reader.SetFileName(str(path))
+                reader.Update()
+                if reader.GetErrorCode() != 0:
+                    sys.exit(f"FAIL: VTK cannot read {path}")
+                grids.append(reader.GetOutput())
+            pts = [vtk_to_numpy(g.GetPoints().GetData()) for g in grids]
+            order = [np.lexsort((p[:, 0], p[:, 1], p[:, 2])) for p in pts]
+            if pts[0].shape != pts[1].shape or not np.array_equal(pts[0][order[0]], pts[1][order[1]]):
+                sys.exit(f"FAIL: {other / fa} holds other particles than {ref / fb}")
+            pd = [g.GetPointData() for g in grids]
+            names = sorted(pd[1].GetArrayName(i) for i in range(pd[1].GetNumberOfArrays()))
+            for name in names:
+                a, b = (vtk_to_numpy(d.GetArray(name)) for d in pd)
+                if not np.array_equal(a[order[0]], b[order[1]]):
+                    sys.exit(f"FAIL: {name} of {other / fa} differs from {ref / fb}")
+        msg = "every array (" + ", ".join(names) + "), read by VTK's parallel reader,"
+    print(f"  {len(times)} field frames of {other.name} (pieces): {msg} bitwise those of 1 rank")
+
+
 def failures(perisif, sets, out):
     def errors(p):
         return [l for l in p.stderr.splitlines() if l.startswith("perisif: error")]
@@ -192,6 +247,12 @@ def failures(perisif, sets, out):
     if any(out.glob("bad_scene*")):
         sys.exit("FAIL: a refused scene left files: " + str(list(out.glob("bad_scene*"))))
     print(f"scene error on 2 ranks: exit 2, reported once: {errors(p)[0]}")
+
+    # 50 rows (dx 2 mm) and a 3-row halo: at most 16 ranks; 17 are refused before any work.
+    p = run(perisif, 17, sets, out / "too_many", expect=2)
+    if len(errors(p)) != 1 or "ranks" not in errors(p)[0] or any(out.glob("too_many*")):
+        sys.exit(f"FAIL: 17 ranks for 50 rows:\n{p.stderr}")
+    print(f"17 ranks for 50 rows: exit 2, reported once, nothing written: {errors(p)[0]}")
 
     done = out / "np1" / "result.json"
     before = done.read_bytes(), done.stat().st_mtime_ns
