@@ -27,6 +27,12 @@ if(MPI_CXX_FOUND AND PERISIF_MPIRUN)
                    $<TARGET_FILE:perisif> ${CMAKE_BINARY_DIR}/test-parallel/ranks_3d
                    --dim 3 --ranks 2 3 --restart
                    --compare-fields $<TARGET_FILE:perisif_compare_fields>)
-  set_tests_properties(parallel.ranks_2d parallel.ranks_3d PROPERTIES LABELS unit TIMEOUT 300
-                       PROCESSORS 2)
+  # The position-aware dilatation and deviatoric part: their tensors and θ cross the cuts too.
+  add_test(NAME parallel.ranks_2d_position_aware
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_ranks.py
+                   $<TARGET_FILE:perisif> ${CMAKE_BINARY_DIR}/test-parallel/ranks_2d_pa
+                   --dim 2 --ranks 3 --set material.dilatation=position_aware
+                   --set material.deviatoric=position_aware)
+  set_tests_properties(parallel.ranks_2d parallel.ranks_3d parallel.ranks_2d_position_aware
+                       PROPERTIES LABELS unit TIMEOUT 300 PROCESSORS 2)
 endif()

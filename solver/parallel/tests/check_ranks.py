@@ -17,7 +17,7 @@ ranks (a .pvtu of per-rank pieces) must hold the 1-rank frame's particles with t
 bit for bit.
 
 usage: check_ranks.py PERISIF OUT_DIR [--ranks 2 3 4] [--dim 2|3] [--restart] [--failures]
-                      [--compare-fields TOOL]
+                      [--compare-fields TOOL] [--set KEY=VALUE]...
 """
 import argparse
 import json
@@ -152,11 +152,13 @@ def main():
     ap.add_argument("--restart", action="store_true")
     ap.add_argument("--failures", action="store_true")
     ap.add_argument("--compare-fields")
+    ap.add_argument("--set", action="append", default=[],
+                    help="an extra scene override for every run, e.g. a model variant")
     a = ap.parse_args()
     out = pathlib.Path(a.out)
     shutil.rmtree(out, ignore_errors=True)
     out.mkdir(parents=True)
-    sets = SETS_3D if a.dim == 3 else SETS_2D
+    sets = (SETS_3D if a.dim == 3 else SETS_2D) + a.set
     run(a.perisif, 1, sets, out / "np1")
     r1 = json.loads((out / "np1" / "result.json").read_text())
     if r1["bonds_broken"] == 0:
