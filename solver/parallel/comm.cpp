@@ -58,25 +58,22 @@ void finalize() {
 }
 
 #ifdef PERISIF_WITH_MPI
+namespace {
+/// One value reduced over the ranks, every rank getting the result.
+template <class T>
+T allreduce(T x, MPI_Datatype type, MPI_Op op, int size) {
+    if (size > 1) MPI_Allreduce(MPI_IN_PLACE, &x, 1, type, op, MPI_COMM_WORLD);
+    return x;
+}
+} // namespace
+
 void Comm::barrier() const {
     if (size_ > 1) MPI_Barrier(MPI_COMM_WORLD);
 }
-double Comm::sum(double x) const {
-    if (size_ > 1) MPI_Allreduce(MPI_IN_PLACE, &x, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
-    return x;
-}
-long Comm::sum(long x) const {
-    if (size_ > 1) MPI_Allreduce(MPI_IN_PLACE, &x, 1, MPI_LONG, MPI_SUM, MPI_COMM_WORLD);
-    return x;
-}
-long Comm::max(long x) const {
-    if (size_ > 1) MPI_Allreduce(MPI_IN_PLACE, &x, 1, MPI_LONG, MPI_MAX, MPI_COMM_WORLD);
-    return x;
-}
-long Comm::min(long x) const {
-    if (size_ > 1) MPI_Allreduce(MPI_IN_PLACE, &x, 1, MPI_LONG, MPI_MIN, MPI_COMM_WORLD);
-    return x;
-}
+double Comm::sum(double x) const { return allreduce(x, MPI_DOUBLE, MPI_SUM, size_); }
+long Comm::sum(long x) const { return allreduce(x, MPI_LONG, MPI_SUM, size_); }
+long Comm::max(long x) const { return allreduce(x, MPI_LONG, MPI_MAX, size_); }
+long Comm::min(long x) const { return allreduce(x, MPI_LONG, MPI_MIN, size_); }
 void Comm::broadcast(void* data, std::size_t bytes) const {
     if (size_ > 1) MPI_Bcast(data, int(bytes), MPI_BYTE, 0, MPI_COMM_WORLD);
 }
