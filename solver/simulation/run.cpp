@@ -350,6 +350,19 @@ Energies Simulation::energies() {
 }
 
 void Simulation::check_energy_bound(const Energies& en) {
+    // A state beyond the range of doubles (a load of 1e300 m/s, say) makes the energies inf or
+    // NaN, which the bound below never catches (every comparison with NaN is false): a failure
+    // at any step.
+    if (!std::isfinite(en.kinetic) || !std::isfinite(en.strain) ||
+        !std::isfinite(en.external_work)) {
+        energy_failure_ = fmt::format(
+            "non-finite energy at step {} (t = {:.6g} s): kinetic {} J, strain {} J, external "
+            "work {} J — the state has left the range of double precision (check the loads; "
+            "Δt = {:.4g} s, computed limit {:.4g} s)",
+            model_.step, model_.time, en.kinetic, en.strain, en.external_work, dt_,
+            limit_.dt_limit);
+        return;
+    }
     if (model_.step == 0) initial_energy_ = en.kinetic + en.strain;
     const double allowed =
         (1 + kEnergyBound) * std::max(en.external_work, 0.0) + initial_energy_;

@@ -76,6 +76,27 @@ int run_cli(const std::string& args) {
     return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 
+// A load far beyond any physical value drives the energies to inf and NaN while every
+// velocity stays finite: the run must fail, not complete with NaN energies.
+TEST(Run, NonFiniteEnergyFailsTheRun) {
+    fs::remove_all(kScratch / "huge_load");
+    RunOptions o;
+    // The Kalthoff-Winkler impact, coarse: its impacted face cannot fail, the bonds around it
+    // break at once, and the face flies off at 1e300 m/s without a non-finite velocity.
+    o.scene_file = fs::path(PERISIF_SOURCE_DIR) / "verification/scenes/kalthoff_winkler_impact.toml";
+    o.overrides = {{"discretization.dx", "2e-3"},
+                   {"jintegral.contours", "[15e-3]"},
+                   {"solver.end_time", "10e-6"},
+                   {"load[1].value", "1e300"}};
+    o.out_dir = kScratch / "huge_load";
+    o.quiet = true;
+    const RunSummary s = run_scene(o);
+    EXPECT_FALSE(s.ok);
+    EXPECT_NE(s.failure.find("non-finite energy at step"), std::string::npos) << s.failure;
+    const nlohmann::json r = io::read_json(s.dir / "result.json");
+    EXPECT_EQ(r["status"], "failed");
+}
+
 TEST(Run, BadInputExitsTwoAndLeavesEarlierRunUntouched) {
     ASSERT_TRUE(fs::exists(kPerisif)) << "build the perisif target";
     const fs::path dir = kScratch / "earlier";
