@@ -100,13 +100,12 @@ static int run_program(int argc, char** argv) {
                      "(placeholders: {command} the run's command, shell-quoted; {ranks}; "
                      "{threads}; {name} the run's name; {dir} its directory)")
         ->check([](const std::string& t) { return perisif::verification::launcher_problem(t); });
-    auto* ranks_opt =
-        campaign
-            ->add_option("--ranks", co.ranks,
-                         "MPI ranks of each dynamic PD run (default 1), through --launcher, "
-                         "whose {ranks} it fills: e.g. --launcher 'mpirun -np {ranks} {command}' "
-                         "or 'srun -n {ranks} -c {threads} {command}'")
-            ->check(CLI::Range(1, 65536));
+    campaign
+        ->add_option("--ranks", co.ranks,
+                     "MPI ranks of each dynamic PD run (default 1), through --launcher, whose "
+                     "{ranks} it fills: e.g. --launcher 'mpirun -np {ranks} {command}' or "
+                     "'srun -n {ranks} -c {threads} {command}'")
+        ->check(CLI::Range(1, 65536));
     campaign->add_option("--case", co.only, "Only these cases (repeatable)");
     std::vector<std::string> campaign_sets;
     campaign->add_option("--set", campaign_sets,
@@ -202,7 +201,6 @@ static int run_program(int argc, char** argv) {
                 throw perisif::SceneError("(command line)", 0, "--ranks",
                                           "several ranks per run need --launcher with {ranks}, e.g. "
                                           "--launcher 'mpirun -np {ranks} {command}'");
-            (void)ranks_opt;
             // The PD runs are children running this very program, so that their results carry
             // the fingerprint the campaign compares on resume (and the campaign library never
             // links the program: it only knows its path). An absolute path: a launcher may start

@@ -223,9 +223,7 @@ std::array<int, 2> Evaluator::rows_read(const Model& m) const {
     const TrackerSettings ts = tracker_settings(layer);
     const Window w = contour_window(m.lat, locate_tip(m, find_crack(m, ts), ts), layer);
     // The window's sites read their partners' state, up to the stencil's reach in rows.
-    int reach = 0;
-    for (const Offset& o : m.stencil.offsets)
-        reach = std::max(reach, std::abs(o.dj));
+    const int reach = m.stencil.row_reach();
     return {std::max(0, w.j0 - reach), std::min(m.lat.ny, w.j1 + reach)};
 }
 

@@ -3,6 +3,7 @@
 // x = origin + (i + ½)·dx, so their volumes dx^d tile the box exactly and an edge traction's
 // total force is exact. A bond is (particle i, stencil offset k); its partner is i + shift(k)
 // and there is no partner list: missing neighbours (outside the body, deleted) are dead bonds.
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -60,6 +61,13 @@ struct Stencil {
     std::vector<Offset> offsets;
     /// opposite[k]: the offset −k (the same bond seen from the partner).
     std::vector<int> opposite;
+    /// How many rows (y) a bond reaches: max |Δj| over the offsets.
+    int row_reach() const {
+        int h = 0;
+        for (const Offset& o : offsets)
+            h = std::max(h, o.dj < 0 ? -o.dj : o.dj);
+        return h;
+    }
 };
 
 Lattice make_lattice(const Scene& scene);

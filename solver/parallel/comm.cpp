@@ -67,9 +67,6 @@ T allreduce(T x, MPI_Datatype type, MPI_Op op, int size) {
 }
 } // namespace
 
-void Comm::barrier() const {
-    if (size_ > 1) MPI_Barrier(MPI_COMM_WORLD);
-}
 double Comm::sum(double x) const { return allreduce(x, MPI_DOUBLE, MPI_SUM, size_); }
 long Comm::sum(long x) const { return allreduce(x, MPI_LONG, MPI_SUM, size_); }
 long Comm::max(long x) const { return allreduce(x, MPI_LONG, MPI_MAX, size_); }
@@ -83,13 +80,6 @@ void Comm::broadcast(std::string& s) const {
     broadcast(&n, sizeof n);
     s.resize(n);
     if (n) broadcast(s.data(), n);
-}
-void Comm::broadcast(std::vector<double>& v) const {
-    if (size_ == 1) return;
-    unsigned long n = v.size();
-    broadcast(&n, sizeof n);
-    v.resize(n);
-    if (n) MPI_Bcast(v.data(), int(n), MPI_DOUBLE, 0, MPI_COMM_WORLD);
 }
 void Comm::gather(const std::vector<uint8_t>& mine, std::vector<uint8_t>& all,
                   std::vector<std::size_t>* sizes) const {
@@ -128,14 +118,12 @@ void Comm::abort(int status) const {
     std::exit(status);
 }
 #else
-void Comm::barrier() const {}
 double Comm::sum(double x) const { return x; }
 long Comm::sum(long x) const { return x; }
 long Comm::max(long x) const { return x; }
 long Comm::min(long x) const { return x; }
 void Comm::broadcast(void*, std::size_t) const {}
 void Comm::broadcast(std::string&) const {}
-void Comm::broadcast(std::vector<double>&) const {}
 void Comm::gather(const std::vector<uint8_t>& mine, std::vector<uint8_t>& all,
                   std::vector<std::size_t>* sizes) const {
     all = mine;

@@ -19,7 +19,6 @@ public:
     bool root() const { return rank_ == 0; }
     bool distributed() const { return size_ > 1; }
 
-    void barrier() const;
     /// Sum / max / min over the ranks (every rank gets the result).
     double sum(double x) const;
     long sum(long x) const;
@@ -28,7 +27,6 @@ public:
     /// The root's bytes to every rank.
     void broadcast(void* data, std::size_t bytes) const;
     void broadcast(std::string& s) const;
-    void broadcast(std::vector<double>& v) const;
     /// Each rank's bytes, concatenated in rank order, into `all` on the root (untouched
     /// elsewhere; its storage is reused from call to call), and on the root each rank's count
     /// into `sizes` if given.

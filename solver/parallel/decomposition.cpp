@@ -117,10 +117,7 @@ uint8_t* put(uint8_t* out, const T* p, std::size_t n) {
 } // namespace
 
 int halo_rows(const Model& whole) {
-    int h = 0;
-    for (const Offset& o : whole.stencil.offsets)
-        h = std::max(h, std::abs(o.dj));
-    return h;
+    return whole.stencil.row_reach();
 }
 
 std::vector<Slab> slabs(const Model& whole, const Scene& scene, int ranks) {
