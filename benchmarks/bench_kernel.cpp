@@ -89,8 +89,8 @@ void report(benchmark::State& st, const Model& m, double evals, const Meter& met
     st.counters["particles"] = N;
     st.counters["bonds_per_particle"] = bonds / N;
     st.counters["allocs_per_iter"] = iters > 0 ? double(allocs) / iters : 0.0;
-    st.SetLabel(fmt::format("{}D {}x{}x{} N={} {} threads={}", m.dim(), m.lat.nx, m.lat.ny,
-                            m.lat.nz, m.size(), what, omp_get_max_threads()));
+    st.SetLabel(fmt::format("{}D {}x{}x{} N={} {} ({}) threads={}", m.dim(), m.lat.nx, m.lat.ny,
+                            m.lat.nz, m.size(), what, lps::kernel_path(m), omp_get_max_threads()));
 }
 
 // --- the force evaluation and its passes -------------------------------------------------------

@@ -11,10 +11,7 @@
 
 #include <omp.h>
 
-#if defined(__AVX512F__) && defined(__AVX512BW__) && defined(__AVX512VL__) && defined(__AVX512DQ__)
-#define PERISIF_LPS_SIMD 1
-#include <immintrin.h>
-#endif
+#include "lps/simd.hpp"
 
 namespace perisif::lps {
 namespace {
@@ -260,17 +257,18 @@ static inline long dilatation_span_as(Form f, bool linear, const Offset& o, std:
 
 // --------------------------------------------------------------------------- the LPS fast path
 //
-// The LPS form (no position-aware terms) has its own pair of loops, written with AVX-512
-// intrinsics where the compiler targets AVX-512 (F, BW, VL, DQ: Intel since Skylake-SP, AMD
-// since Zen 4); elsewhere the span loops above serve every form. Three differences from those:
-//  * the offsets run innermost: 8 particles of a row (one vector) visit every stencil offset in
-//    stencil order with their sums (θ, or f) held in registers, so the per-offset load and
+// The LPS form (no position-aware terms) has its own pair of loops, written once over the
+// vector operations of lps/simd.hpp where the compiler targets AVX-512 (F, BW, VL, DQ: 8 doubles
+// a vector) or AVX2 with FMA (4 doubles); elsewhere the span loops above serve every form. Three
+// differences from those:
+//  * the offsets run innermost: the particles of one vector of a row visit every stencil offset
+//    in stencil order with their sums (θ, or f) held in registers, so the per-offset load and
 //    store of the sums goes away; partners are unaligned loads at i + shift, no gathers;
-//  * 1/|ξ+η| comes from the approximate reciprocal square root (rsqrt14, relative error
-//    < 2⁻¹⁴) corrected by the cubic (1 − ε)^(−½) ≈ 1 + ε/2 + 3ε²/8 + 5ε³/16 with
-//    ε = 1 − y² r₀²: the truncation error is below 35ε⁴/128 < 2⁻⁵⁴, so r is within about
-//    one ulp of the correctly rounded value, without the divider (one sqrt and one division per
-//    bond were the throughput limit of the span loops);
+//  * 1/|ξ+η| comes from the approximate reciprocal square root (rsqrt14, or rsqrtps on the
+//    single-precision square) corrected by the series of (1 − ε)^(−½) in ε = 1 − y² r₀² to a
+//    truncation below 2⁻⁵⁴ (simd.hpp), so r is within about one ulp of the correctly rounded
+//    value, without the divider (one sqrt and one division per bond were the throughput limit
+//    of the span loops);
 //  * the extension is e = y² r − |ξ| in one rounding (a fused multiply–add): the same
 //    precision as √(y²) − |ξ|, and the force factor t/y = t r needs no division.
 // Dead bonds (and the lanes past the row end) are masked: their loads are suppressed and
@@ -316,17 +314,6 @@ inline int row_offsets(Model& m, int k0, int k1, int iy, int iz, std::size_t row
     return n;
 }
 
-/// The lanes of a row's chunk that hold particles of the row.
-inline __mmask8 lane_mask(int left) {
-    return left >= 8 ? __mmask8(0xFF) : __mmask8((1u << left) - 1);
-}
-
-/// The intact bonds of the chunk's lanes for one offset (bytes ≠ 0).
-inline __mmask8 alive_mask(const uint8_t* b, __mmask8 lanes) {
-    const __m128i v = _mm_maskz_loadu_epi8(__mmask16(lanes), b);
-    return __mmask8(_mm_test_epi8_mask(v, v));
-}
-
 /// Requests the next row's bond states for every offset of the batch: one stream per offset,
 /// more than the hardware prefetchers follow (122 in the 3D slab).
 inline void prefetch_next_row(const RowOffset* ro, int n, int nx, bool last_row) {
@@ -336,28 +323,23 @@ inline void prefetch_next_row(const RowOffset* ro, int n, int nx, bool last_row)
             __builtin_prefetch(ro[q].bond + nx + c);
 }
 
-/// 1/√y2 to about one ulp (see the section comment).
-inline __m512d rsqrt_full(__m512d y2) {
-    const __m512d r0 = _mm512_rsqrt14_pd(y2);
-    const __m512d eps = _mm512_fnmadd_pd(_mm512_mul_pd(y2, r0), r0, _mm512_set1_pd(1.0));
-    __m512d p = _mm512_fmadd_pd(eps, _mm512_set1_pd(5.0 / 16.0), _mm512_set1_pd(3.0 / 8.0));
-    p = _mm512_fmadd_pd(p, eps, _mm512_set1_pd(0.5));
-    return _mm512_fmadd_pd(_mm512_mul_pd(r0, eps), p, r0);
-}
+using S = simd::Isa;
+using SV = S::V;
+using SM = S::M;
 
 /// The chunk's displacement differences η = u_j − u_i (masked loads) and y = ξ + η.
 template <int D>
 struct BondVectors {
-    __m512d eta[3], y[3];
+    SV eta[3], y[3];
 };
 template <int D>
-inline BondVectors<D> bond_vectors(const RowOffset& ro, __mmask8 alive, const double* const* u,
-                                   std::size_t i, const __m512d* ui) {
+inline BondVectors<D> bond_vectors(const RowOffset& ro, SM alive, const double* const* u,
+                                   std::size_t i, const SV* ui) {
     BondVectors<D> b;
     for (int a = 0; a < D; ++a) {
-        const __m512d uj = _mm512_maskz_loadu_pd(alive, u[a] + std::ptrdiff_t(i) + ro.shift);
-        b.eta[a] = _mm512_sub_pd(uj, ui[a]);
-        b.y[a] = _mm512_add_pd(_mm512_set1_pd(ro.xi[a]), b.eta[a]);
+        const SV uj = S::load(alive, u[a] + std::ptrdiff_t(i) + ro.shift);
+        b.eta[a] = S::sub(uj, ui[a]);
+        b.y[a] = S::add(S::set1(ro.xi[a]), b.eta[a]);
     }
     return b;
 }
@@ -365,18 +347,18 @@ inline BondVectors<D> bond_vectors(const RowOffset& ro, __mmask8 alive, const do
 /// The bond extension e (and, nonlinear, r = 1/|ξ + η|): nonlinear e = |ξ + η| − |ξ|, linear
 /// e = ξ·η/|ξ| (ro.xi holds ξ/|ξ| then).
 template <int D, bool Linear>
-inline __m512d extension(const RowOffset& ro, const BondVectors<D>& b, __m512d& r) {
+inline SV extension(const RowOffset& ro, const BondVectors<D>& b, SV& r) {
     if constexpr (Linear) {
-        __m512d e = _mm512_mul_pd(_mm512_set1_pd(ro.xi[0]), b.eta[0]);
+        SV e = S::mul(S::set1(ro.xi[0]), b.eta[0]);
         for (int a = 1; a < D; ++a)
-            e = _mm512_fmadd_pd(_mm512_set1_pd(ro.xi[a]), b.eta[a], e);
+            e = S::fmadd(S::set1(ro.xi[a]), b.eta[a], e);
         return e;
     } else {
-        __m512d y2 = _mm512_mul_pd(b.y[0], b.y[0]);
+        SV y2 = S::mul(b.y[0], b.y[0]);
         for (int a = 1; a < D; ++a)
-            y2 = _mm512_fmadd_pd(b.y[a], b.y[a], y2);
-        r = rsqrt_full(y2);
-        return _mm512_fmsub_pd(y2, r, _mm512_set1_pd(ro.x));
+            y2 = S::fmadd(b.y[a], b.y[a], y2);
+        r = S::rsqrt(y2);
+        return S::fmsub(y2, r, S::set1(ro.x));
     }
 }
 
@@ -393,8 +375,8 @@ long dilatation_rows_simd(Model& m, int r0, int r1) {
     const double* mv = m.mvol.data();
     const double* cdil = m.coef_dil.data();
     const double* cdev = m.coef_dev.data();
-    const __m512d dnorm = _mm512_set1_pd(m.lps.theta_norm);
-    const __m512d zero = _mm512_setzero_pd();
+    const SV dnorm = S::set1(m.lps.theta_norm);
+    const SV zero = S::zero();
     RowOffset ro[kRowBatch];
     long broken = 0;
     for (int r = r0; r < r1; ++r) {
@@ -404,53 +386,51 @@ long dilatation_rows_simd(Model& m, int r0, int r1) {
             const int k1 = std::min(K, k0 + kRowBatch);
             const int n = row_offsets<Linear>(m, k0, k1, iy, iz, row, true, ro);
             prefetch_next_row(ro, n, lat.nx, r + 1 == rows(lat));
-            for (int c = 0; c < lat.nx; c += 8) {
+            for (int c = 0; c < lat.nx; c += S::width) {
                 const std::size_t i = row + c;
-                const __mmask8 lanes = lane_mask(lat.nx - c);
-                __m512d ui[3];
+                const int left = lat.nx - c;
+                const SM lanes = S::lanes(left);
+                SV ui[3];
                 for (int a = 0; a < D; ++a)
-                    ui[a] = _mm512_maskz_loadu_pd(lanes, u[a] + i);
-                __m512d s0i = zero;
-                if constexpr (Fracture) s0i = _mm512_maskz_loadu_pd(lanes, s0 + i);
-                __m512d sum = k0 == 0 ? zero : _mm512_maskz_loadu_pd(lanes, th + i);
+                    ui[a] = S::load(lanes, u[a] + i);
+                SV s0i = zero;
+                if constexpr (Fracture) s0i = S::load(lanes, s0 + i);
+                SV sum = k0 == 0 ? zero : S::load(lanes, th + i);
                 for (int q = 0; q < n; ++q) {
                     const RowOffset& o = ro[q];
-                    __mmask8 alive = alive_mask(o.bond + c, lanes);
-                    if (!alive) continue;
+                    SM alive = S::alive(o.bond + c, lanes, left);
+                    if (!S::any(alive)) continue;
                     const BondVectors<D> b = bond_vectors<D>(o, alive, u, i, ui);
-                    __m512d rinv;
-                    const __m512d e = extension<D, Linear>(o, b, rinv);
+                    SV rinv;
+                    const SV e = extension<D, Linear>(o, b, rinv);
                     if constexpr (Fracture) {
                         // e ≤ s0 |ξ| with s0 = min(s0_i, s0_j): both ends of a pair compute the
                         // same y² and e bit for bit (ξ and η flip sign exactly), so the pair
                         // breaks on both sides in the same pass.
-                        const __m512d s0j =
-                            _mm512_maskz_loadu_pd(alive, s0 + std::ptrdiff_t(i) + o.shift);
-                        const __m512d lim =
-                            _mm512_mul_pd(_mm512_min_pd(s0i, s0j), _mm512_set1_pd(o.x));
-                        const __mmask8 gone = _mm512_mask_cmp_pd_mask(alive, e, lim, _CMP_NLE_UQ);
-                        if (gone) {
-                            broken += __builtin_popcount(unsigned(gone));
-                            _mm_mask_storeu_epi8(o.bond + c, __mmask16(gone), _mm_setzero_si128());
-                            alive = __mmask8(alive & ~gone);
+                        const SV s0j = S::load(alive, s0 + std::ptrdiff_t(i) + o.shift);
+                        const SV lim = S::mul(S::min(s0i, s0j), S::set1(o.x));
+                        const SM gone = S::not_le(alive, e, lim);
+                        if (S::any(gone)) {
+                            broken += S::count(gone);
+                            S::clear_bytes(o.bond + c, gone);
+                            alive = S::and_not(alive, gone);
                         }
                     }
-                    sum = _mm512_mask3_fmadd_pd(_mm512_set1_pd(o.w), e, sum, alive);
+                    sum = S::fmadd_in(S::set1(o.w), e, sum, alive);
                 }
                 if (k1 < K) {
-                    _mm512_mask_storeu_pd(th + i, lanes, sum);
+                    S::store(lanes, th + i, sum);
                     continue;
                 }
                 // θ_i = d Σ / m_i (0 for a particle without a family), P_i = θ_i (c_dil/m_i −
                 // B_i/d).
-                const __m512d mvi = _mm512_maskz_loadu_pd(lanes, mv + i);
-                const __mmask8 has = _mm512_mask_cmp_pd_mask(lanes, mvi, zero, _CMP_GT_OQ);
-                const __m512d t = _mm512_maskz_div_pd(has, _mm512_mul_pd(dnorm, sum), mvi);
-                const __m512d cd = _mm512_maskz_loadu_pd(lanes, cdil + i);
-                const __m512d cv = _mm512_maskz_loadu_pd(lanes, cdev + i);
-                _mm512_mask_storeu_pd(th + i, lanes, t);
-                _mm512_mask_storeu_pd(
-                    P + i, lanes, _mm512_mul_pd(t, _mm512_sub_pd(cd, _mm512_div_pd(cv, dnorm))));
+                const SV mvi = S::load(lanes, mv + i);
+                const SM has = S::greater(lanes, mvi, zero);
+                const SV t = S::div_in(has, S::mul(dnorm, sum), mvi);
+                const SV cd = S::load(lanes, cdil + i);
+                const SV cv = S::load(lanes, cdev + i);
+                S::store(lanes, th + i, t);
+                S::store(lanes, P + i, S::mul(t, S::sub(cd, S::div(cv, dnorm))));
             }
         }
     }
@@ -467,7 +447,7 @@ void force_rows_simd(Model& m, int r0, int r1) {
     const double* P = m.coef_force.data();
     const double* B = m.coef_dev.data();
     double* f[3] = {m.f[0].data(), m.f[1].data(), m.f[2].data()};
-    const __m512d zero = _mm512_setzero_pd();
+    const SV zero = S::zero();
     RowOffset ro[kRowBatch];
     for (int r = r0; r < r1; ++r) {
         const int iy = r % lat.ny, iz = r / lat.ny;
@@ -476,46 +456,44 @@ void force_rows_simd(Model& m, int r0, int r1) {
             const int k1 = std::min(K, k0 + kRowBatch);
             const int n = row_offsets<Linear>(m, k0, k1, iy, iz, row, false, ro);
             prefetch_next_row(ro, n, lat.nx, r + 1 == rows(lat));
-            for (int c = 0; c < lat.nx; c += 8) {
+            for (int c = 0; c < lat.nx; c += S::width) {
                 const std::size_t i = row + c;
-                const __mmask8 lanes = lane_mask(lat.nx - c);
-                __m512d ui[3], fi[3];
+                const int left = lat.nx - c;
+                const SM lanes = S::lanes(left);
+                SV ui[3], fi[3];
                 for (int a = 0; a < D; ++a) {
-                    ui[a] = _mm512_maskz_loadu_pd(lanes, u[a] + i);
-                    fi[a] = k0 == 0 ? zero : _mm512_maskz_loadu_pd(lanes, f[a] + i);
+                    ui[a] = S::load(lanes, u[a] + i);
+                    fi[a] = k0 == 0 ? zero : S::load(lanes, f[a] + i);
                 }
-                const __m512d Pi = _mm512_maskz_loadu_pd(lanes, P + i);
-                const __m512d Bi = _mm512_maskz_loadu_pd(lanes, B + i);
+                const SV Pi = S::load(lanes, P + i);
+                const SV Bi = S::load(lanes, B + i);
                 for (int q = 0; q < n; ++q) {
                     const RowOffset& o = ro[q];
-                    const __mmask8 alive = alive_mask(o.bond + c, lanes);
-                    if (!alive) continue;
+                    const SM alive = S::alive(o.bond + c, lanes, left);
+                    if (!S::any(alive)) continue;
                     const std::ptrdiff_t j = std::ptrdiff_t(i) + o.shift;
                     const BondVectors<D> b = bond_vectors<D>(o, alive, u, i, ui);
-                    __m512d rinv;
-                    const __m512d e = extension<D, Linear>(o, b, rinv);
-                    const __m512d Pj = _mm512_maskz_loadu_pd(alive, P + j);
-                    const __m512d Bj = _mm512_maskz_loadu_pd(alive, B + j);
+                    SV rinv;
+                    const SV e = extension<D, Linear>(o, b, rinv);
+                    const SV Pj = S::load(alive, P + j);
+                    const SV Bj = S::load(alive, B + j);
                     // t_ij + t_ji = ω [(P_i + P_j)|ξ| + (B_i + B_j) e]; times β V / y.
-                    const __m512d t =
-                        _mm512_fmadd_pd(_mm512_add_pd(Bi, Bj), e,
-                                        _mm512_mul_pd(_mm512_add_pd(Pi, Pj), _mm512_set1_pd(o.x)));
+                    const SV t =
+                        S::fmadd(S::add(Bi, Bj), e, S::mul(S::add(Pi, Pj), S::set1(o.x)));
                     if constexpr (Linear) {
-                        const __m512d Fb = _mm512_mul_pd(t, _mm512_set1_pd(o.w));
+                        const SV Fb = S::mul(t, S::set1(o.w));
                         for (int a = 0; a < D; ++a)
-                            fi[a] =
-                                _mm512_mask3_fmadd_pd(Fb, _mm512_set1_pd(o.xi[a]), fi[a], alive);
+                            fi[a] = S::fmadd_in(Fb, S::set1(o.xi[a]), fi[a], alive);
                     } else {
-                        const __m512d Fb =
-                            _mm512_mul_pd(t, _mm512_mul_pd(rinv, _mm512_set1_pd(o.w)));
+                        const SV Fb = S::mul(t, S::mul(rinv, S::set1(o.w)));
                         for (int a = 0; a < D; ++a)
-                            fi[a] = _mm512_mask3_fmadd_pd(Fb, b.y[a], fi[a], alive);
+                            fi[a] = S::fmadd_in(Fb, b.y[a], fi[a], alive);
                     }
                 }
                 for (int a = 0; a < D; ++a)
-                    _mm512_mask_storeu_pd(f[a] + i, lanes, fi[a]);
+                    S::store(lanes, f[a] + i, fi[a]);
                 if constexpr (D == 2)
-                    if (k1 == K) _mm512_mask_storeu_pd(f[2] + i, lanes, zero);
+                    if (k1 == K) S::store(lanes, f[2] + i, zero);
             }
         }
     }
@@ -621,6 +599,13 @@ static long bonds_and_dilatation_d(Model& m) {
     }
     m.bonds_broken += broken;
     return broken;
+}
+
+const char* kernel_path(const Model& m) {
+#ifdef PERISIF_LPS_SIMD
+    if (form_of(m) == Form::Lps) return S::width == 8 ? "AVX-512 rows" : "AVX2 rows";
+#endif
+    return "span loops";
 }
 
 long bonds_and_dilatation(Model& m) {

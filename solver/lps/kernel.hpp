@@ -56,6 +56,10 @@ long bonds_and_dilatation(Model& m);
 /// f_i = Σ_j (t_ij + t_ji) M_ij β V (gather form, race-free). Needs bonds_and_dilatation first.
 void internal_force(Model& m);
 
+/// Which loops evaluate this model: "AVX-512 rows" or "AVX2 rows" (the LPS fast path, as the
+/// build's instruction set allows) or "span loops" (every other form, or no AVX2 target).
+const char* kernel_path(const Model& m);
+
 /// Both passes: the force evaluation of one step. Returns the bonds broken (of the own rows).
 /// A model cut into slabs fills its halo rows first with what each pass reads of its partners:
 /// u for the stretches and θ; then the dilatation pass's per-particle results.

@@ -640,6 +640,7 @@ RunSummary Simulation::write() {
     r["loop_time_s"] = loop;
     r["threads"] = threads_;
     r["ranks"] = comm_.size();
+    r["kernel_path"] = lps::kernel_path(model_);
     if (dec_) {
         r["parallel"] = {
             {"decomposition", "slabs along y"},

@@ -632,6 +632,23 @@ INSTANTIATE_TEST_SUITE_P(
                       KernelCase{"cube_11x9x8_linear", 3, 11, 9, 8, false, true, false}),
     [](const ::testing::TestParamInfo<KernelCase>& p) { return std::string(p.param.name); });
 
+TEST(Kernel, FastPathIsTheOneTheBuildTargets) {
+    // The LPS form runs the row loops of the widest instruction set the compiler targets; the
+    // position-aware forms always run the span loops. (A build that silently lost its fast path
+    // would still pass every accuracy test, only slower.)
+    Model lps = build_model(test::scene_from(test::block_scene(2, 12, 10, 1, 1e-3, 3.0)));
+    Model pa = build_model(test::scene_from(
+        test::block_scene(2, 12, 10, 1, 1e-3, 3.0, "", "dilatation = \"position_aware\"\n")));
+#if defined(__AVX512F__) && defined(__AVX512BW__) && defined(__AVX512VL__) && defined(__AVX512DQ__)
+    EXPECT_STREQ(lps::kernel_path(lps), "AVX-512 rows");
+#elif defined(__AVX2__) && defined(__FMA__)
+    EXPECT_STREQ(lps::kernel_path(lps), "AVX2 rows");
+#else
+    EXPECT_STREQ(lps::kernel_path(lps), "span loops");
+#endif
+    EXPECT_STREQ(lps::kernel_path(pa), "span loops");
+}
+
 TEST(Kernel, OneAndTwoThreadsAgreeWithFracture) {
     // Bond breaking, both kinematics, 3D periodic: the bond states, θ and f bit for bit.
     for (bool linear : {false, true}) {
