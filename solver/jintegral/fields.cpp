@@ -111,11 +111,19 @@ ElasticSums elastic_pass(const Model& m, std::size_t i, int ix, int iy, int iz) 
 struct RowGradients {
     std::vector<double> K[3], Nu[4], Nv[4];
     std::vector<int> intact;
+    /// n sites, zeroed (the scalar form accumulates into them).
     void reset(int n) {
         for (auto* g :
              {&K[0], &K[1], &K[2], &Nu[0], &Nu[1], &Nu[2], &Nu[3], &Nv[0], &Nv[1], &Nv[2], &Nv[3]})
             g->assign(n, 0.0);
         intact.assign(n, 0);
+    }
+    /// n sites, left as they are (the vector form stores every site's sums whole).
+    void resize(int n) {
+        for (auto* g :
+             {&K[0], &K[1], &K[2], &Nu[0], &Nu[1], &Nu[2], &Nu[3], &Nv[0], &Nv[1], &Nv[2], &Nv[3]})
+            g->resize(n);
+        intact.resize(n);
     }
 };
 
@@ -126,7 +134,7 @@ void gradient_row(const Model& m, int i0, int i1, int j, int k, RowGradients& g)
     const Lattice& lat = m.lat;
     const std::size_t N = m.size();
     const double V = lat.volume;
-    g.reset(i1 - i0);
+    g.resize(i1 - i0);
     const std::size_t row = lat.index(0, j, k);
     const double* u0 = m.u[0].data() + row;
     const double* u1 = m.u[1].data() + row;
@@ -251,7 +259,11 @@ inline void solve_gradient(const double N[4], const double K[3], double G[4]) {
     const double det = K[0] * K[2] - K[1] * K[1];
     const double scale = K[0] * K[2];
     const bool ok = std::abs(det) > 1e-12 * scale;
-    const double i0 = K[2] / det, i1 = -K[1] / det, i2 = K[0] / det;
+    // Divided by a selected denominator, so that no division is conditional: g++ (which does
+    // not speculate a division that may trap) can then if-convert the selects and vectorise the
+    // row loop. The values are those of K/det where ok, 0 elsewhere, as before the change.
+    const double d = ok ? det : 1.0;
+    const double i0 = K[2] / d, i1 = -K[1] / d, i2 = K[0] / d;
     const double inv[3] = {ok ? i0 : 0.0, ok ? i1 : 0.0, ok ? i2 : 0.0};
     for (int a = 0; a < 2; ++a) {
         G[2 * a + 0] = N[2 * a + 0] * inv[0] + N[2 * a + 1] * inv[1];
@@ -282,19 +294,27 @@ static void store_elastic(const Model& m, const FieldOptions& opt, int i, int j,
 
 ParticleFields compute_fields(const Model& m, const FieldOptions& opt, const Window& w) {
     ParticleFields f;
+    compute_fields(m, opt, w, f);
+    return f;
+}
+
+void compute_fields(const Model& m, const FieldOptions& opt, const Window& w, ParticleFields& f) {
     f.window = w;
     const std::size_t n = w.size();
+    // σ and W start at zero (sites that are deleted, or not asked for, keep it); the row pass
+    // below writes every other field at every site, so those only take the window's size.
     for (auto& c : f.stress)
         c.assign(n, 0.0);
+    f.W.assign(n, 0.0);
     for (auto* group : {&f.grad_u, &f.grad_v})
         for (auto& c : *group)
-            c.assign(n, 0.0);
-    for (auto* c : {&f.W, &f.kinetic, &f.damage, &f.bond_ratio, &f.accel[0], &f.accel[1]})
-        c->assign(n, 0.0);
+            c.resize(n);
+    for (auto* c : {&f.kinetic, &f.damage, &f.bond_ratio, &f.accel[0], &f.accel[1]})
+        c->resize(n);
     const double bulk_bonds = double(m.stencil.offsets.size());
     const int dim = m.dim();
     const int rows = (w.j1 - w.j0) * (w.k1 - w.k0);
-    if (w.i1 <= w.i0) return f;
+    if (w.i1 <= w.i0) return;
 #pragma omp parallel
     {
         RowGradients g;
@@ -331,13 +351,20 @@ ParticleFields compute_fields(const Model& m, const FieldOptions& opt, const Win
             double* __restrict dmg = f.damage.data() + l0;
             double* __restrict ratio = f.bond_ratio.data() + l0;
             const double rho = m.rho;
+            const int n_row = w.i1 - w.i0;
+            const double* __restrict gK[3] = {g.K[0].data(), g.K[1].data(), g.K[2].data()};
+            const double* __restrict gNu[4] = {g.Nu[0].data(), g.Nu[1].data(), g.Nu[2].data(),
+                                               g.Nu[3].data()};
+            const double* __restrict gNv[4] = {g.Nv[0].data(), g.Nv[1].data(), g.Nv[2].data(),
+                                               g.Nv[3].data()};
+            const int* __restrict g_intact = g.intact.data();
             auto row_fields = [&](auto three_d) {
 #pragma GCC ivdep
-                for (int c = 0; c < w.i1 - w.i0; ++c) {
-                    const double K[3] = {g.K[0][c], g.K[1][c], g.K[2][c]};
-                    const double Nu[4] = {g.Nu[0][c], g.Nu[1][c], g.Nu[2][c], g.Nu[3][c]};
-                    const double Nv[4] = {g.Nv[0][c], g.Nv[1][c], g.Nv[2][c], g.Nv[3][c]};
-                    const int intact = g.intact[c];
+                for (int c = 0; c < n_row; ++c) {
+                    const double K[3] = {gK[0][c], gK[1][c], gK[2][c]};
+                    const double Nu[4] = {gNu[0][c], gNu[1][c], gNu[2][c], gNu[3][c]};
+                    const double Nv[4] = {gNv[0][c], gNv[1][c], gNv[2][c], gNv[3][c]};
+                    const int intact = g_intact[c];
                     double Gu[4], Gv[4];
                     solve_gradient(Nu, K, Gu);
                     solve_gradient(Nv, K, Gv);
@@ -352,9 +379,13 @@ ParticleFields compute_fields(const Model& m, const FieldOptions& opt, const Win
                     kin[c] = 0.5 * rho * vv;
                     a0[c] = (f0[c] + bf0[c]) / rho;
                     a1[c] = (f1[c] + bf1[c]) / rho;
-                    const double phi = 1.0 - double(intact) / b0[c];
-                    dmg[c] = b0[c] > 0 ? phi : 0.0;
                     ratio[c] = intact / bulk_bonds;
+                }
+                // φ = 1 − intact/bonds0 in a loop of its own: its guarded division keeps the
+                // loop above from vectorising (g++ does not if-convert it).
+                for (int c = 0; c < n_row; ++c) {
+                    const double phi = 1.0 - double(g_intact[c]) / b0[c];
+                    dmg[c] = b0[c] > 0 ? phi : 0.0;
                 }
             };
             if (dim == 3)
@@ -369,7 +400,6 @@ ParticleFields compute_fields(const Model& m, const FieldOptions& opt, const Win
                 }
         }
     }
-    return f;
 }
 
 void add_stress_and_energy(const Model& m, const FieldOptions& opt,
@@ -383,6 +413,8 @@ void add_stress_and_energy(const Model& m, const FieldOptions& opt,
         k = w.k0 + int(l / (std::size_t(ni) * nj));
         return m.lat.index(i, j, k);
     };
+    // Each site writes only its own entries: the sites are shared among the threads.
+#pragma omp parallel for schedule(static)
     for (std::size_t n = 0; n < sites.size(); ++n) {
         int i, j, k;
         if (n + 1 < sites.size()) {

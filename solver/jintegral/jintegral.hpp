@@ -69,6 +69,8 @@ ParticleFields compute_fields(const Model& m, const FieldOptions& opt);
 /// Only the sites of `w` (the J-integral's use: a window around the tip keeps the cost of an
 /// evaluation below that of one time step).
 ParticleFields compute_fields(const Model& m, const FieldOptions& opt, const Window& w);
+/// The same into f, reusing its storage (an evaluator's fields from one evaluation to the next).
+void compute_fields(const Model& m, const FieldOptions& opt, const Window& w, ParticleFields& f);
 /// σ and W at the given sites of f's window (window indices), as compute_fields forms them.
 void add_stress_and_energy(const Model& m, const FieldOptions& opt,
                            const std::vector<std::size_t>& sites, ParticleFields& f);
@@ -230,6 +232,9 @@ private:
     /// bounding box when aligned with the crack) and 2dx.
     Window contour_window(const Lattice& lat, Vec2 tip, int layer) const;
     std::vector<Vec2> path_; ///< tip path vertices, at least δ apart, from the notch tip
+    /// The last evaluation's fields: their storage is reused by the next one (none of their
+    /// values is: compute_fields writes every entry it is read for).
+    ParticleFields fields_;
 };
 
 } // namespace perisif::jint
