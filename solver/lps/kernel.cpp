@@ -603,7 +603,7 @@ static long bonds_and_dilatation_d(Model& m) {
 
 const char* kernel_path(const Model& m) {
 #ifdef PERISIF_LPS_SIMD
-    if (form_of(m) == Form::Lps) return S::width == 8 ? "AVX-512 rows" : "AVX2 rows";
+    if (form_of(m) == Form::Lps) return S::path;
 #endif
     return "span loops";
 }
