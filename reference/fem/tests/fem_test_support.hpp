@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 namespace perisif::fem::testing {
 
 inline std::string scene_path(const std::string& name) {
@@ -21,10 +23,14 @@ inline Scene scene(const std::string& name, const std::vector<Override>& overrid
     return load_scene(scene_path(name), overrides);
 }
 
-/// Run a program; returns its exit status, stdout+stderr in `log`.
+/// Run a program; returns its exit status, stdout+stderr in `log`. The log file is named by
+/// this process's id and a count: ctest runs the tests as concurrent processes, and a name from
+/// the unseeded std::rand() was the same in each, so one test read (or removed) another's log.
 inline int run(const std::string& command, std::string* log = nullptr) {
-    const std::filesystem::path out = std::filesystem::temp_directory_path() /
-                                      ("perisif_fem_test_" + std::to_string(std::rand()) + ".log");
+    static int count = 0;
+    const std::filesystem::path out =
+        std::filesystem::temp_directory_path() /
+        ("perisif_fem_test_" + std::to_string(::getpid()) + "_" + std::to_string(count++) + ".log");
     const int rc = std::system((command + " > " + out.string() + " 2>&1").c_str());
     if (log) {
         std::ifstream in(out);
