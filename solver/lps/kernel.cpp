@@ -16,6 +16,12 @@
 namespace perisif::lps {
 namespace {
 
+/// One contiguous range of particles for one offset: i in [i0, i1), partners at j = i + shift.
+struct Span {
+    std::size_t i0, i1;
+    std::ptrdiff_t shift;
+};
+
 /// Where the partners of one row lie for one offset: j = i + shift for ix in [lo, hi).
 struct RowSpan {
     std::ptrdiff_t shift;
@@ -105,7 +111,7 @@ inline void for_each_span(const Lattice& lat, const Offset& o, int r0, int r1, F
                     std::max<std::ptrdiff_t>(std::ptrdiff_t(a) * lat.nx, -shift);
                 const std::ptrdiff_t i1 =
                     std::min<std::ptrdiff_t>(std::ptrdiff_t(b) * lat.nx, N - shift);
-                if (i0 < i1) fn(std::size_t(i0), std::size_t(i1), shift);
+                if (i0 < i1) fn(Span{std::size_t(i0), std::size_t(i1), shift});
             }
         }
         r = layer_end;
@@ -143,8 +149,8 @@ void weighted_volume(Model& m) {
 enum class Form { Lps, PositionAware, PositionAwareDeviatoric };
 
 inline Form form_of(const Model& m) {
-    return m.pa_deviatoric ? Form::PositionAwareDeviatoric
-                           : m.position_aware ? Form::PositionAware : Form::Lps;
+    return m.position_aware_deviatoric() ? Form::PositionAwareDeviatoric
+                           : m.position_aware() ? Form::PositionAware : Form::Lps;
 }
 
 /// The slots of the symmetric-tensor components a dimension uses (model.hpp: xx yy zz xy yz xz).
@@ -170,15 +176,28 @@ struct PositionAwareSums {
     double *U1 = nullptr, *U2 = nullptr;
 };
 
+/// What the dilatation loops read (u, the critical stretches) and sum into (θ, and the
+/// position-aware sums).
+struct DilatationArrays {
+    const double *ux, *uy, *uz, *s0;
+    double* theta;
+    PositionAwareSums pa;
+};
+
 /// The dilatation loop over one span for one offset; with Fracture, bonds past the critical
 /// stretch break first. Branch-free so that g++ vectorises it (bond bytes become 0/1 factors).
 /// Every sum of the position-aware forms comes from the same stretch, one sqrt per bond.
 template <int D, bool Fracture, Form F, bool Linear = false>
-static inline long dilatation_span(const Offset& o, std::size_t i0, std::size_t i1,
-                                   std::ptrdiff_t sh, double w, const double* __restrict ux,
-                                   const double* __restrict uy, const double* __restrict uz,
-                                   const double* __restrict s0, uint8_t* __restrict bk,
-                                   double* __restrict th, const PositionAwareSums& pa) {
+static inline long dilatation_span(const Offset& o, Span sp, double w, uint8_t* __restrict bk,
+                                   const DilatationArrays& in) {
+    const double* __restrict ux = in.ux;
+    const double* __restrict uy = in.uy;
+    const double* __restrict uz = in.uz;
+    const double* __restrict s0 = in.s0;
+    double* __restrict th = in.theta;
+    const PositionAwareSums& pa = in.pa;
+    const std::size_t i0 = sp.i0, i1 = sp.i1;
+    const std::ptrdiff_t sh = sp.shift;
     static_assert(F != Form::PositionAwareDeviatoric || D == 2,
                   "the position-aware deviatoric part is 2D");
     static_assert(!Linear || F == Form::Lps, "linear kinematics: the LPS form only");
@@ -197,6 +216,9 @@ static inline long dilatation_span(const Offset& o, std::size_t i0, std::size_t 
     double* __restrict U1 = pa.U1;
     double* __restrict U2 = pa.U2;
     long broken = 0;
+    // The arrays are distinct (restrict, above); g++ takes that from the parameters only, so
+    // the loop says it itself.
+#pragma GCC ivdep
     for (std::size_t i = i0; i < i1; ++i) {
         const std::size_t j = std::size_t(std::ptrdiff_t(i) + sh);
         const double ex = ux[j] - ux[i], ey = uy[j] - uy[i], ez = D == 3 ? uz[j] - uz[i] : 0.0;
@@ -234,23 +256,17 @@ static inline long dilatation_span(const Offset& o, std::size_t i0, std::size_t 
 }
 
 template <int D, bool Fracture>
-static inline long dilatation_span_as(Form f, bool linear, const Offset& o, std::size_t i0,
-                                      std::size_t i1, std::ptrdiff_t sh, double w, const double* ux,
-                                      const double* uy, const double* uz, const double* s0,
-                                      uint8_t* bk, double* th, const PositionAwareSums& pa) {
+static inline long dilatation_span_as(Form f, bool linear, const Offset& o, Span sp, double w,
+                                      uint8_t* bk, const DilatationArrays& in) {
     switch (f) {
     case Form::Lps:
-        return linear ? dilatation_span<D, Fracture, Form::Lps, true>(o, i0, i1, sh, w, ux, uy, uz,
-                                                                      s0, bk, th, pa)
-                      : dilatation_span<D, Fracture, Form::Lps>(o, i0, i1, sh, w, ux, uy, uz, s0,
-                                                                bk, th, pa);
+        return linear ? dilatation_span<D, Fracture, Form::Lps, true>(o, sp, w, bk, in)
+                      : dilatation_span<D, Fracture, Form::Lps>(o, sp, w, bk, in);
     case Form::PositionAware:
-        return dilatation_span<D, Fracture, Form::PositionAware>(o, i0, i1, sh, w, ux, uy, uz, s0,
-                                                                 bk, th, pa);
+        return dilatation_span<D, Fracture, Form::PositionAware>(o, sp, w, bk, in);
     default:
         if constexpr (D == 2)
-            return dilatation_span<D, Fracture, Form::PositionAwareDeviatoric>(
-                o, i0, i1, sh, w, ux, uy, uz, s0, bk, th, pa);
+            return dilatation_span<D, Fracture, Form::PositionAwareDeviatoric>(o, sp, w, bk, in);
         return 0; // refused at set-up (build_model)
     }
 }
@@ -540,15 +556,15 @@ static long bonds_and_dilatation_d(Model& m) {
         const Form form = form_of(m);
         PositionAwareSums pa;
         double* const* T = pa.T;
-        if (m.position_aware)
+        if (m.position_aware())
             for (int c : tensor_slots<D>()) {
-                pa.T[c] = m.pa_T[c].data();
+                pa.T[c] = m.pa->T[c].data();
                 std::fill(pa.T[c] + p0, pa.T[c] + p1, 0.0);
             }
         const bool dev = form == Form::PositionAwareDeviatoric;
         if (dev) {
-            pa.U1 = m.pa_U[1].data();
-            pa.U2 = m.pa_U[2].data();
+            pa.U1 = m.pa->U[1].data();
+            pa.U2 = m.pa->U[2].data();
             std::fill(pa.U1 + p0, pa.U1 + p1, 0.0);
             std::fill(pa.U2 + p0, pa.U2 + p1, 0.0);
         }
@@ -558,18 +574,17 @@ static long bonds_and_dilatation_d(Model& m) {
             const Offset& o = m.stencil.offsets[k];
             uint8_t* bk = m.bond.data() + k * N;
             const double w = o.omega * o.length * o.beta * V;
-            for_each_span(lat, o, r0, r1, [&](std::size_t i0, std::size_t i1, std::ptrdiff_t sh) {
-                broken += fracture ? dilatation_span_as<D, true>(form, linear, o, i0, i1, sh, w, ux,
-                                                                 uy, uz, s0, bk, th, pa)
-                                   : dilatation_span_as<D, false>(form, linear, o, i0, i1, sh, w,
-                                                                  ux, uy, uz, s0, bk, th, pa);
+            const DilatationArrays in{ux, uy, uz, s0, th, pa};
+            for_each_span(lat, o, r0, r1, [&](Span sp) {
+                broken += fracture ? dilatation_span_as<D, true>(form, linear, o, sp, w, bk, in)
+                                   : dilatation_span_as<D, false>(form, linear, o, sp, w, bk, in);
             });
         }
         const double* mv = m.mvol.data();
         const double* cdil = m.coef_dil.data();
         const double* cdev = m.coef_dev.data();
         double* P = m.coef_force.data();
-        if (!m.position_aware) {
+        if (!m.position_aware()) {
             for (std::size_t i = p0; i < p1; ++i) {
                 th[i] = mv[i] > 0 ? dnorm * th[i] / mv[i] : 0.0;
                 P[i] = th[i] * (cdil[i] - cdev[i] / dnorm);
@@ -582,16 +597,16 @@ static long bonds_and_dilatation_d(Model& m) {
                 const double E1 = th[i];
                 double t = 0;
                 for (int c : tensor_slots<D>())
-                    t += m.pa_A[c][i] * T[c][i];
+                    t += m.pa->A[c][i] * T[c][i];
                 // S_i = Σ ω h β V |ξ| e_d; h = 1 without the deviatoric part (R_0 = m_i).
                 const double S =
-                    dev ? m.pa_H[0][i] * (E1 - t * mv[i] / dnorm) +
-                              m.pa_H[1][i] * (U1[i] - t * m.pa_R[1][i] / dnorm) +
-                              m.pa_H[2][i] * (U2[i] - t * m.pa_R[2][i] / dnorm)
+                    dev ? m.pa->H[0][i] * (E1 - t * mv[i] / dnorm) +
+                              m.pa->H[1][i] * (U1[i] - t * m.pa->R[1][i] / dnorm) +
+                              m.pa->H[2][i] * (U2[i] - t * m.pa->R[2][i] / dnorm)
                         : E1 - t * mv[i] / dnorm;
                 const double Q = m.lps.bulk * t - cdev[i] * S / dnorm;
                 for (int c : tensor_slots<D>())
-                    m.pa_G[c][i] = Q * m.pa_A[c][i];
+                    m.pa->G[c][i] = Q * m.pa->A[c][i];
                 th[i] = mv[i] > 0 ? t : 0.0;
                 P[i] = -cdev[i] * th[i] / dnorm;
             }
@@ -620,6 +635,10 @@ struct ForceInputs {
     const double* E[3];
     const double* theta;
 };
+/// What the force loops sum into.
+struct ForceOutputs {
+    double *fx, *fy, *fz;
+};
 
 /// The force loop over one span for one offset (a separate function with restrict pointers so
 /// that g++ vectorises it: inside the OpenMP region it would reload the arrays' pointers).
@@ -630,9 +649,13 @@ struct ForceInputs {
 ///   and deviatoric: ω [Σ_c (G_c,i + G_c,j) q_c |ξ| + h_i e_d,i + h_j e_d,j], h_i = Σ_c E_c,i
 ///                   b_c, e_d,i = e − θ_i|ξ|/2 (P and B are not used).
 template <int D, Form F, bool Linear = false>
-static inline void force_span(const Offset& o, std::size_t i0, std::size_t i1, std::ptrdiff_t sh,
-                              const ForceInputs& in, const uint8_t* __restrict bk,
-                              double* __restrict fx, double* __restrict fy, double* __restrict fz) {
+static inline void force_span(const Offset& o, Span sp, const ForceInputs& in,
+                              const uint8_t* __restrict bk, const ForceOutputs& out) {
+    double* __restrict fx = out.fx;
+    double* __restrict fy = out.fy;
+    double* __restrict fz = out.fz;
+    const std::size_t i0 = sp.i0, i1 = sp.i1;
+    const std::ptrdiff_t sh = sp.shift;
     static_assert(F != Form::PositionAwareDeviatoric || D == 2,
                   "the position-aware deviatoric part is 2D");
     const double* __restrict ux = in.ux;
@@ -656,6 +679,7 @@ static inline void force_span(const Offset& o, std::size_t i0, std::size_t i1, s
     const double xi0 = o.xi[0], xi1 = o.xi[1], xi2 = o.xi[2], x = o.length, xh = 0.5 * x;
     const double n0 = xi0 / x, n1 = xi1 / x, n2 = xi2 / x;
     const double wbv = o.omega * o.beta * in.V;
+#pragma GCC ivdep // (as in dilatation_span)
     for (std::size_t i = i0; i < i1; ++i) {
         const std::size_t j = std::size_t(std::ptrdiff_t(i) + sh);
         const double ex = ux[j] - ux[i], ey = uy[j] - uy[i], ez = D == 3 ? uz[j] - uz[i] : 0.0;
@@ -711,12 +735,12 @@ static void internal_force_d(Model& m) {
     ForceInputs in{m.u[0].data(),       m.u[1].data(),     m.u[2].data(),
                    m.coef_force.data(), m.coef_dev.data(), lat.volume,
                    {},                  {},                m.theta.data()};
-    if (m.position_aware)
+    if (m.position_aware())
         for (int c : tensor_slots<D>())
-            in.G[c] = m.pa_G[c].data();
-    if (m.pa_deviatoric)
+            in.G[c] = m.pa->G[c].data();
+    if (m.position_aware_deviatoric())
         for (int c = 0; c < 3; ++c)
-            in.E[c] = m.pa_E[c].data();
+            in.E[c] = m.pa->E[c].data();
     const Form form = form_of(m);
     const bool linear = m.linear_kinematics;
     double* fx = m.f[0].data();
@@ -731,21 +755,21 @@ static void internal_force_d(Model& m) {
         for (std::size_t k = 0; k < m.stencil.offsets.size(); ++k) {
             const Offset& o = m.stencil.offsets[k];
             const uint8_t* bk = m.bond.data() + k * N;
-            for_each_span(lat, o, r0, r1, [&](std::size_t i0, std::size_t i1, std::ptrdiff_t sh) {
+            const ForceOutputs out{fx, fy, fz};
+            for_each_span(lat, o, r0, r1, [&](Span sp) {
                 switch (form) {
                 case Form::Lps:
                     if (linear)
-                        force_span<D, Form::Lps, true>(o, i0, i1, sh, in, bk, fx, fy, fz);
+                        force_span<D, Form::Lps, true>(o, sp, in, bk, out);
                     else
-                        force_span<D, Form::Lps>(o, i0, i1, sh, in, bk, fx, fy, fz);
+                        force_span<D, Form::Lps>(o, sp, in, bk, out);
                     break;
                 case Form::PositionAware:
-                    force_span<D, Form::PositionAware>(o, i0, i1, sh, in, bk, fx, fy, fz);
+                    force_span<D, Form::PositionAware>(o, sp, in, bk, out);
                     break;
                 case Form::PositionAwareDeviatoric:
                     if constexpr (D == 2) // refused in 3D at set-up (build_model)
-                        force_span<2, Form::PositionAwareDeviatoric>(o, i0, i1, sh, in, bk, fx,
-                                                                     fy, fz);
+                        force_span<2, Form::PositionAwareDeviatoric>(o, sp, in, bk, out);
                     break;
                 }
             });
@@ -790,7 +814,7 @@ double position_aware_dilatational_coefficient(const Model& m, std::size_t i, co
     const auto q = tensor_weights(o);
     double g = 0;
     for (int c = 0; c < 6; ++c)
-        g += m.pa_G[c][i] * q[c];
+        g += m.pa->G[c][i] * q[c];
     return g;
 }
 

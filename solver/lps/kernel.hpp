@@ -68,10 +68,10 @@ inline long evaluate(Model& m) {
     const long broken = bonds_and_dilatation(m);
     if (m.halo) {
         m.halo->fill(m, {&m.coef_force});
-        if (m.position_aware)
-            for (auto& g : m.pa_G)
+        if (m.position_aware())
+            for (auto& g : m.pa->G)
                 m.halo->fill(m, {&g});
-        if (m.pa_deviatoric) m.halo->fill(m, {&m.theta});
+        if (m.position_aware_deviatoric()) m.halo->fill(m, {&m.theta});
     }
     internal_force(m);
     return broken;
@@ -82,15 +82,15 @@ inline long evaluate(Model& m) {
 /// ω (this · |ξ| + B_i e^d)): c_dil θ_i / m_i, or Q_i c_ik with the position-aware dilatation.
 double position_aware_dilatational_coefficient(const Model& m, std::size_t i, const Offset& o);
 inline double dilatational_coefficient(const Model& m, std::size_t i, const Offset& o) {
-    return m.position_aware ? position_aware_dilatational_coefficient(m, i, o)
+    return m.position_aware() ? position_aware_dilatational_coefficient(m, i, o)
                             : m.coef_dil[i] * m.theta[i];
 }
 /// The deviatoric part's coefficient, t_ij ∋ ω (this · e^d_i): B_i, or B_i h_ik with the
 /// position-aware deviatoric part.
 inline double deviatoric_coefficient(const Model& m, std::size_t i, const Offset& o) {
-    if (!m.pa_deviatoric) return m.coef_dev[i];
+    if (!m.position_aware_deviatoric()) return m.coef_dev[i];
     const auto b = deviatoric_basis(o);
-    return m.pa_E[0][i] * b[0] + m.pa_E[1][i] * b[1] + m.pa_E[2][i] * b[2];
+    return m.pa->E[0][i] * b[0] + m.pa->E[1][i] * b[1] + m.pa->E[2][i] * b[2];
 }
 void strain_energy(const Model& m, Field& W);
 

@@ -61,9 +61,9 @@ void position_aware_tensors(Model& m) {
                                                  {0, 1, 3}, {1, 2, 4}, {0, 2, 5}}
                : std::vector<std::array<int, 3>>{{0, 0, 0}, {1, 1, 1}, {0, 1, 3}};
     const int n = int(comps.size());
-    for (auto& a : m.pa_A)
+    for (auto& a : m.pa->A)
         a.assign(N, 0.0);
-    for (auto* f : {&m.pa_T, &m.pa_G})
+    for (auto* f : {&m.pa->T, &m.pa->G})
         for (auto& a : *f)
             a.assign(N, 0.0);
     const double V = m.lat.volume;
@@ -89,10 +89,10 @@ void position_aware_tensors(Model& m) {
         if (lu.rank() == n) {
             const Eigen::VectorXd a = lu.solve(rhs);
             for (int c = 0; c < n; ++c)
-                m.pa_A[comps[c][2]][i] = a(c);
+                m.pa->A[comps[c][2]][i] = a(c);
         } else {
             for (int c = 0; c < D; ++c)
-                m.pa_A[c][i] = D / m.mvol[i];
+                m.pa->A[c][i] = D / m.mvol[i];
         }
     }
 }
@@ -107,7 +107,7 @@ void position_aware_tensors(Model& m) {
 void position_aware_deviatoric(Model& m) {
     const std::size_t N = m.size(), K = m.stencil.offsets.size();
     const double V = m.lat.volume;
-    for (auto* f : {&m.pa_H, &m.pa_R, &m.pa_E, &m.pa_U})
+    for (auto* f : {&m.pa->H, &m.pa->R, &m.pa->E, &m.pa->U})
         for (auto& a : *f)
             a.assign(N, 0.0);
     auto g = [](const Offset& o, int p) {
@@ -134,7 +134,7 @@ void position_aware_deviatoric(Model& m) {
             const double w = o.omega * o.beta * V * o.length * o.length;
             const auto b = lps::deviatoric_basis(o);
             for (int c = 0; c < 3; ++c) {
-                m.pa_R[c][i] += w * b[c];
+                m.pa->R[c][i] += w * b[c];
                 for (int r = 0; r < 3; ++r)
                     M(r, c) += w * b[c] * g(o, pq[r][0]) * g(o, pq[r][1]);
             }
@@ -145,7 +145,7 @@ void position_aware_deviatoric(Model& m) {
         Eigen::Vector3d h(1.0, 0.0, 0.0);
         if (lu.rank() < 3) {
 #pragma omp atomic
-            ++m.pa_deviatoric_fallbacks;
+            ++m.pa->deviatoric_fallbacks;
         } else {
             // A weight h_ik ≤ 0 on an intact bond would make the energy indefinite for some
             // non-homogeneous motion: such a family keeps h = 1 (counted in the model).
@@ -160,11 +160,11 @@ void position_aware_deviatoric(Model& m) {
                 h = fit;
             else
 #pragma omp atomic
-                ++m.pa_deviatoric_fallbacks;
+                ++m.pa->deviatoric_fallbacks;
         }
         for (int c = 0; c < 3; ++c) {
-            m.pa_H[c][i] = h(c);
-            m.pa_E[c][i] = Bi * h(c);
+            m.pa->H[c][i] = h(c);
+            m.pa->E[c][i] = Bi * h(c);
         }
     }
 }
@@ -226,14 +226,17 @@ Model build_model(const Scene& scene) {
     m.linear_kinematics = scene.material.linear_kinematics;
     if (m.linear_kinematics && scene.material.position_aware) // the scene refuses it already
         throw std::invalid_argument("linear kinematics needs the LPS dilatation");
-    m.position_aware = scene.material.position_aware;
-    if (m.position_aware) position_aware_tensors(m);
-    m.pa_deviatoric = scene.material.position_aware_deviatoric;
     // The scene refuses these combinations already; the kernel relies on them.
-    if (m.pa_deviatoric && (!m.position_aware || m.dim() != 2))
+    if (scene.material.position_aware_deviatoric &&
+        (!scene.material.position_aware || m.dim() != 2))
         throw std::invalid_argument(
             "the position-aware deviatoric part needs 2D and the position-aware dilatation");
-    if (m.pa_deviatoric) position_aware_deviatoric(m);
+    if (scene.material.position_aware) {
+        m.pa.emplace();
+        m.pa->deviatoric = scene.material.position_aware_deviatoric;
+        position_aware_tensors(m);
+        if (m.pa->deviatoric) position_aware_deviatoric(m);
+    }
 
     // Critical stretch: bulk value, weakened ahead of every notch tip, infinite in no-fail sets.
     m.fracture = scene.fracture.enabled;

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <initializer_list>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "lattice/lattice.hpp"
@@ -36,6 +37,31 @@ struct HaloExchange {
     virtual void fill(Model& m, std::initializer_list<Field*> fields) const = 0;
 };
 
+/// Position-aware dilatation (material.dilatation = "position_aware"): θ_i = Σ ω β V c_ik |ξ| e
+/// with c_ik = ξᵀA_iξ/|ξ|² and A_i solving Σ_k ω β V c_ik ξ⊗ξ = I over the reference family, so
+/// that θ = tr ε under any homogeneous strain whatever the family's shape (the aim of Mitchell,
+/// Silling & Littlewood 2015); A = (d/m) I in the bulk gives LPS back. Components xx, yy, zz,
+/// xy, yz, xz (2D: xx, yy, xy in slots 0, 1, 3).
+///
+/// Position-aware deviatoric part (material.deviatoric = "position_aware", 2D, with the
+/// position-aware dilatation): W_i = (bulk/2) θ² + (B_i/2) Σ ω h_ik β V e_d² with the bond
+/// weight h_ik = Σ_c H_c,i b_c(ξ), b = (1, cos 4φ, sin 4φ) of the bond's direction φ, and H_i
+/// fitted to the reference family so that the deviatoric energy of every homogeneous strain is
+/// the bulk's (H = (1, 0, 0) in the bulk: LPS again). The force state is
+/// t_ij = ω [Q_i c_ij |ξ| + B_i h_ij e_d], e_d = e − θ_i|ξ|/d, and S_i = Σ ω h β V |ξ| e_d.
+struct PositionAware {
+    std::array<Field, 6> A; ///< A_i
+    std::array<Field, 6> T; ///< Σ ω β V |ξ| e q_c over intact bonds (last evaluation)
+    std::array<Field, 6> G; ///< Q_i A_i, Q_i = bulk θ_i − B_i S_i/d (force pass)
+    bool deviatoric = false; ///< the position-aware deviatoric part is on (its fields below)
+    /// Families that keep h = 1: a singular fit, or fitted weights h_ik ≤ 0 on an intact bond.
+    long deviatoric_fallbacks = 0;
+    std::array<Field, 3> H; ///< H_i
+    std::array<Field, 3> R; ///< Σ ω β V |ξ|² b_c over the reference family (S_i's θ term)
+    std::array<Field, 3> E; ///< B_i H_i: t ∋ ω (Σ_c E_c b_c) e_d
+    std::array<Field, 3> U; ///< Σ ω β V |ξ| e b_c over intact bonds, c = 1, 2 (c = 0 is θ's E1)
+};
+
 struct Model {
     Lattice lat;
     Stencil stencil;
@@ -57,29 +83,12 @@ struct Model {
     /// two numbers per partner instead of three (set by bonds_and_dilatation).
     Field coef_force;
     Field surface_factor; ///< g_i (surface correction of the deviatoric stiffness)
-    /// Position-aware dilatation (material.dilatation = "position_aware"): θ_i = Σ ω β V c_ik
-    /// |ξ| e with c_ik = ξᵀA_iξ/|ξ|² and A_i solving Σ_k ω β V c_ik ξ⊗ξ = I over the reference
-    /// family, so that θ = tr ε under any homogeneous strain whatever the family's shape (the
-    /// aim of Mitchell, Silling & Littlewood 2015); A = (d/m) I in the bulk gives LPS back.
-    /// Components xx, yy, zz, xy, yz, xz (2D: xx, yy, xy in slots 0, 1, 3).
-    bool position_aware = false;
-    std::array<Field, 6> pa_A; ///< A_i
-    std::array<Field, 6> pa_T; ///< Σ ω β V |ξ| e q_c over intact bonds (last evaluation)
-    std::array<Field, 6> pa_G; ///< Q_i A_i, Q_i = bulk θ_i − B_i S_i/d (force pass)
-    /// Position-aware deviatoric part (material.deviatoric = "position_aware", 2D, with the
-    /// position-aware dilatation): W_i = (bulk/2) θ² + (B_i/2) Σ ω h_ik β V e_d² with the bond
-    /// weight h_ik = Σ_c H_c,i b_c(ξ), b = (1, cos 4φ, sin 4φ) of the bond's direction φ, and
-    /// H_i fitted to the reference family so that the deviatoric energy of every homogeneous
-    /// strain is the bulk's (H = (1, 0, 0) in the bulk: LPS again). The force state is
-    /// t_ij = ω [Q_i c_ij |ξ| + B_i h_ij e_d], e_d = e − θ_i|ξ|/d, and S_i = Σ ω h β V |ξ| e_d.
-    bool pa_deviatoric = false;
-    /// Families that keep h = 1: a singular fit, or fitted weights h_ik ≤ 0 on an intact bond.
-    long pa_deviatoric_fallbacks = 0;
-    std::array<Field, 3> pa_H; ///< H_i
-    std::array<Field, 3> pa_R; ///< Σ ω β V |ξ|² b_c over the reference family (S_i's θ term)
-    std::array<Field, 3> pa_E; ///< B_i H_i: t ∋ ω (Σ_c E_c b_c) e_d
-    std::array<Field, 3> pa_U; ///< Σ ω β V |ξ| e b_c over intact bonds, c = 1, 2 (c = 0 is θ's E1)
-    Field s0;                  ///< per-particle critical stretch (∞ for no-fail particles)
+    /// The position-aware forms' per-particle state: present only with material.dilatation =
+    /// "position_aware" (the LPS form carries none of it).
+    std::optional<PositionAware> pa;
+    bool position_aware() const { return pa.has_value(); }
+    bool position_aware_deviatoric() const { return pa && pa->deviatoric; }
+    Field s0; ///< per-particle critical stretch (∞ for no-fail particles)
     std::vector<int> bonds0;   ///< bonds in the reference configuration (after the notches)
     std::vector<uint8_t> bond; ///< bond[k·N + i]: 1 intact, 0 broken or absent
 

@@ -102,8 +102,8 @@ auto gathered_fields(M& m) {
             f.push_back(&c);
     f.push_back(&m.theta);
     f.push_back(&m.coef_force);
-    if (m.position_aware)
-        for (auto& g : m.pa_G)
+    if (m.position_aware())
+        for (auto& g : m.pa->G)
             f.push_back(&g);
     return f;
 }
@@ -160,9 +160,6 @@ Decomposition::Decomposition(const Model& w, const Scene& scene, const LoadSet& 
     l.rho = w.rho;
     l.plane_strain = w.plane_strain;
     l.linear_kinematics = w.linear_kinematics;
-    l.position_aware = w.position_aware;
-    l.pa_deviatoric = w.pa_deviatoric;
-    l.pa_deviatoric_fallbacks = w.pa_deviatoric_fallbacks;
     l.time = w.time;
     l.step = w.step;
     l.fracture = w.fracture;
@@ -181,16 +178,21 @@ Decomposition::Decomposition(const Model& w, const Scene& scene, const LoadSet& 
                             {&l.coef_force, &w.coef_force}, {&l.surface_factor, &w.surface_factor},
                             {&l.s0, &w.s0}})
         *dst = cut(*src);
-    for (int c = 0; c < 6; ++c) {
-        l.pa_A[c] = cut(w.pa_A[c]);
-        l.pa_T[c] = cut(w.pa_T[c]);
-        l.pa_G[c] = cut(w.pa_G[c]);
-    }
-    for (int c = 0; c < 3; ++c) {
-        l.pa_H[c] = cut(w.pa_H[c]);
-        l.pa_R[c] = cut(w.pa_R[c]);
-        l.pa_E[c] = cut(w.pa_E[c]);
-        l.pa_U[c] = cut(w.pa_U[c]);
+    if (w.pa) {
+        l.pa.emplace();
+        l.pa->deviatoric = w.pa->deviatoric;
+        l.pa->deviatoric_fallbacks = w.pa->deviatoric_fallbacks;
+        for (int c = 0; c < 6; ++c) {
+            l.pa->A[c] = cut(w.pa->A[c]);
+            l.pa->T[c] = cut(w.pa->T[c]);
+            l.pa->G[c] = cut(w.pa->G[c]);
+        }
+        for (int c = 0; c < 3; ++c) {
+            l.pa->H[c] = cut(w.pa->H[c]);
+            l.pa->R[c] = cut(w.pa->R[c]);
+            l.pa->E[c] = cut(w.pa->E[c]);
+            l.pa->U[c] = cut(w.pa->U[c]);
+        }
     }
     l.bonds0 = cut(w.bonds0);
     l.bond = cut(w.bond);
@@ -357,7 +359,8 @@ std::size_t Decomposition::halo_bytes_per_step() const {
     // u (3 doubles) before the dilatation pass, the force coefficient (1) after it; more with
     // the position-aware forms.
     const Model& l = local_;
-    const std::size_t per = 4 + (l.position_aware ? 6 : 0) + (l.pa_deviatoric ? 1 : 0);
+    const std::size_t per =
+        4 + (l.position_aware() ? 6 : 0) + (l.position_aware_deviatoric() ? 1 : 0);
     const int r = comm_.rank();
     std::size_t rows = 0;
     if (r > 0) rows += std::size_t(slabs_[r - 1].last - slabs_[r - 1].y_end);
@@ -368,7 +371,8 @@ std::size_t Decomposition::halo_bytes_per_step() const {
 int Decomposition::halo_messages_per_step() const {
     const int r = comm_.rank();
     const int neighbours = (r > 0 ? 1 : 0) + (r + 1 < comm_.size() ? 1 : 0);
-    const int calls = 2 + (local_.position_aware ? 6 : 0) + (local_.pa_deviatoric ? 1 : 0);
+    const int calls =
+        2 + (local_.position_aware() ? 6 : 0) + (local_.position_aware_deviatoric() ? 1 : 0);
     return neighbours * calls;
 }
 

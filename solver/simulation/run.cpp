@@ -248,10 +248,10 @@ void Simulation::setup() {
                     scene_.info.name, model_.dim(), model_.lat.nx, model_.lat.ny, model_.lat.nz,
                     model_.size(), model_.stencil.offsets.size(), model_.bond_count(),
                     limit_.dt_limit, limit_.iterations, dt_, threads_));
-    if (model_.pa_deviatoric && model_.pa_deviatoric_fallbacks > 0)
+    if (model_.position_aware_deviatoric() && model_.pa->deviatoric_fallbacks > 0)
         progress_.line(fmt::format("perisif: position-aware deviatoric part: {} families keep h = "
                                    "1 (a singular fit, or fitted bond weights not all positive)",
-                                   model_.pa_deviatoric_fallbacks));
+                                   model_.pa->deviatoric_fallbacks));
 
     if (comm_.root()) {
         io::write_file_atomic(dir_->file("scene.resolved.toml"), scene_.resolved_toml);

@@ -456,9 +456,9 @@ TEST(PositionAwareDeviatoric, BulkParticlesAreUnchanged) {
         const bool in = interior(a, i, 2 * 3e-3 + 1e-3);
         if (in) {
             ++checked;
-            EXPECT_NEAR(b.pa_H[0][i], 1.0, 1e-12);
-            EXPECT_NEAR(b.pa_H[1][i], 0.0, 1e-12);
-            EXPECT_NEAR(b.pa_H[2][i], 0.0, 1e-12);
+            EXPECT_NEAR(b.pa->H[0][i], 1.0, 1e-12);
+            EXPECT_NEAR(b.pa->H[1][i], 0.0, 1e-12);
+            EXPECT_NEAR(b.pa->H[2][i], 0.0, 1e-12);
             for (int c = 0; c < 2; ++c)
                 EXPECT_NEAR(b.f[c][i], a.f[c][i], 1e-9 * fscale);
         } else {
@@ -494,13 +494,13 @@ mode = "delete_and_cut"
             for (std::size_t k = 0; k < m.stencil.offsets.size(); ++k) {
                 if (!m.bond[k * N + i]) continue;
                 const auto b = lps::deviatoric_basis(m.stencil.offsets[k]);
-                hmin = std::min(hmin, m.pa_H[0][i] * b[0] + m.pa_H[1][i] * b[1] +
-                                          m.pa_H[2][i] * b[2]);
+                hmin = std::min(hmin, m.pa->H[0][i] * b[0] + m.pa->H[1][i] * b[1] +
+                                          m.pa->H[2][i] * b[2]);
             }
         std::printf("24 x %d%s: smallest bond weight %.3f, %ld families keep h = 1\n", ny,
-                    *extra ? " notched" : "", hmin, m.pa_deviatoric_fallbacks);
+                    *extra ? " notched" : "", hmin, m.pa->deviatoric_fallbacks);
         EXPECT_GT(hmin, 0.0) << ny;
-        EXPECT_EQ(m.pa_deviatoric_fallbacks, 0) << ny; // the fit itself gives positive weights
+        EXPECT_EQ(m.pa->deviatoric_fallbacks, 0) << ny; // the fit itself gives positive weights
     }
 }
 
