@@ -136,7 +136,8 @@ struct Avx2 {
     static M greater(M m, V a, V b) { return _mm256_and_pd(_mm256_cmp_pd(a, b, _CMP_GT_OQ), m); }
     static M not_le(M m, V a, V b) { return _mm256_and_pd(_mm256_cmp_pd(a, b, _CMP_NLE_UQ), m); }
 
-    /// 1/√y2 to about one ulp: rsqrtps on the single-precision y2 and the quintic.
+    /// 1/√y2 to about one ulp: rsqrtps on the single-precision y2 and the quintic. (y2 must lie
+    /// in float's normal range, |ξ + η| between about 10⁻¹⁹ and 10¹⁹ m: a bond of the lattice.)
     static V rsqrt(V y2) {
         const V r0 = _mm256_cvtps_pd(_mm_rsqrt_ps(_mm256_cvtpd_ps(y2)));
         const V eps = fnmadd(mul(y2, r0), r0, set1(1.0));
