@@ -111,19 +111,13 @@ ElasticSums elastic_pass(const Model& m, std::size_t i, int ix, int iy, int iz) 
 struct RowGradients {
     std::vector<double> K[3], Nu[4], Nv[4];
     std::vector<int> intact;
-    /// n sites, zeroed (the scalar form accumulates into them).
-    void reset(int n) {
+    /// n sites, zeroed (the scalar form accumulates into them) or left as they are (the vector
+    /// form stores every site's sums whole).
+    void resize(int n, bool zeroed) {
         for (auto* g :
              {&K[0], &K[1], &K[2], &Nu[0], &Nu[1], &Nu[2], &Nu[3], &Nv[0], &Nv[1], &Nv[2], &Nv[3]})
-            g->assign(n, 0.0);
-        intact.assign(n, 0);
-    }
-    /// n sites, left as they are (the vector form stores every site's sums whole).
-    void resize(int n) {
-        for (auto* g :
-             {&K[0], &K[1], &K[2], &Nu[0], &Nu[1], &Nu[2], &Nu[3], &Nv[0], &Nv[1], &Nv[2], &Nv[3]})
-            g->resize(n);
-        intact.resize(n);
+            zeroed ? g->assign(n, 0.0) : g->resize(n);
+        zeroed ? intact.assign(n, 0) : intact.resize(n);
     }
 };
 
@@ -134,7 +128,7 @@ void gradient_row(const Model& m, int i0, int i1, int j, int k, RowGradients& g)
     const Lattice& lat = m.lat;
     const std::size_t N = m.size();
     const double V = lat.volume;
-    g.resize(i1 - i0);
+    g.resize(i1 - i0, false);
     const std::size_t row = lat.index(0, j, k);
     const double* u0 = m.u[0].data() + row;
     const double* u1 = m.u[1].data() + row;
@@ -222,7 +216,7 @@ void gradient_row(const Model& m, int i0, int i1, int j, int k, RowGradients& g)
     const Lattice& lat = m.lat;
     const std::size_t N = m.size();
     const double V = lat.volume;
-    g.reset(i1 - i0);
+    g.resize(i1 - i0, true);
     for (int i = i0; i < i1; ++i) {
         const std::size_t p = lat.index(i, j, k);
         const int r = i - i0;
@@ -261,7 +255,7 @@ inline void solve_gradient(const double N[4], const double K[3], double G[4]) {
     const bool ok = std::abs(det) > 1e-12 * scale;
     // Divided by a selected denominator, so that no division is conditional: g++ (which does
     // not speculate a division that may trap) can then if-convert the selects and vectorise the
-    // row loop. The values are those of K/det where ok, 0 elsewhere, as before the change.
+    // row loop. The values are K/det where ok, 0 elsewhere.
     const double d = ok ? det : 1.0;
     const double i0 = K[2] / d, i1 = -K[1] / d, i2 = K[0] / d;
     const double inv[3] = {ok ? i0 : 0.0, ok ? i1 : 0.0, ok ? i2 : 0.0};

@@ -396,18 +396,11 @@ Evaluation Evaluator::evaluate(const Model& m, double time) {
             const double h = (contour_opt_.align_with_crack ? std::sqrt(2.0) : 1.0) * 0.5 * side;
             const Vec2 lo{tip.position[0] - h, tip.position[1] - h},
                 hi{tip.position[0] + h, tip.position[1] + h};
-            // The window's sites that can lie in the square (one site of margin each way; the
+            // The window's sites in the square (window_around keeps those on its edges; the
             // position test below decides).
-            auto span = [&](double a, double b, int axis, int n0, int n1) {
-                const double o = lat.origin[axis];
-                const int first = int(std::floor((a - o) / lat.dx - 0.5)) - 1;
-                const int last = int(std::ceil((b - o) / lat.dx - 0.5)) + 1;
-                return std::array<int, 2>{std::max(n0, first), std::min(n1, last + 1)};
-            };
-            const auto si = span(lo[0], hi[0], 0, w.i0, w.i1);
-            const auto sj = span(lo[1], hi[1], 1, w.j0, w.j1);
-            for (int j = sj[0]; j < sj[1] && r.valid; ++j)
-                for (int i = si[0]; i < si[1]; ++i) {
+            const Window sq = window_around(lat, tip.position, h, layer);
+            for (int j = std::max(sq.j0, w.j0); j < std::min(sq.j1, w.j1) && r.valid; ++j)
+                for (int i = std::max(sq.i0, w.i0); i < std::min(sq.i1, w.i1); ++i) {
                     const std::size_t p = lat.index(i, j, layer);
                     const Vec2 x = pos2(lat, p);
                     // Damaged as find_crack decides it (the window's φ is fracture::damage's).

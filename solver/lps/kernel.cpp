@@ -150,7 +150,8 @@ enum class Form { Lps, PositionAware, PositionAwareDeviatoric };
 
 inline Form form_of(const Model& m) {
     return m.position_aware_deviatoric() ? Form::PositionAwareDeviatoric
-                           : m.position_aware() ? Form::PositionAware : Form::Lps;
+           : m.position_aware()          ? Form::PositionAware
+                                         : Form::Lps;
 }
 
 /// The slots of the symmetric-tensor components a dimension uses (model.hpp: xx yy zz xy yz xz).
@@ -570,11 +571,11 @@ static long bonds_and_dilatation_d(Model& m) {
         }
         const double* U1 = pa.U1;
         const double* U2 = pa.U2;
+        const DilatationArrays in{ux, uy, uz, s0, th, pa};
         for (std::size_t k = 0; k < m.stencil.offsets.size(); ++k) {
             const Offset& o = m.stencil.offsets[k];
             uint8_t* bk = m.bond.data() + k * N;
             const double w = o.omega * o.length * o.beta * V;
-            const DilatationArrays in{ux, uy, uz, s0, th, pa};
             for_each_span(lat, o, r0, r1, [&](Span sp) {
                 broken += fracture ? dilatation_span_as<D, true>(form, linear, o, sp, w, bk, in)
                                    : dilatation_span_as<D, false>(form, linear, o, sp, w, bk, in);
@@ -746,6 +747,7 @@ static void internal_force_d(Model& m) {
     double* fx = m.f[0].data();
     double* fy = m.f[1].data();
     double* fz = m.f[2].data();
+    const ForceOutputs out{fx, fy, fz};
     const Blocks bl = blocks(m);
 #pragma omp parallel for schedule(static)
     for (int blk = 0; blk < bl.count; ++blk) {
@@ -755,7 +757,6 @@ static void internal_force_d(Model& m) {
         for (std::size_t k = 0; k < m.stencil.offsets.size(); ++k) {
             const Offset& o = m.stencil.offsets[k];
             const uint8_t* bk = m.bond.data() + k * N;
-            const ForceOutputs out{fx, fy, fz};
             for_each_span(lat, o, r0, r1, [&](Span sp) {
                 switch (form) {
                 case Form::Lps:

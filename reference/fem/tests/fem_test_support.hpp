@@ -24,8 +24,9 @@ inline Scene scene(const std::string& name, const std::vector<Override>& overrid
 }
 
 /// Run a program; returns its exit status, stdout+stderr in `log`. The log file is named by
-/// this process's id and a count: ctest runs the tests as concurrent processes, and a name from
-/// the unseeded std::rand() was the same in each, so one test read (or removed) another's log.
+/// this process's id and a count: ctest runs the tests as concurrent processes, and a name that
+/// is the same in two of them (the unseeded std::rand()'s, say) lets one test read or remove
+/// the other's log.
 inline int run(const std::string& command, std::string* log = nullptr) {
     static int count = 0;
     const std::filesystem::path out =
