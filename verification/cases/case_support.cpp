@@ -160,6 +160,16 @@ double k_over_sigma(const RunOutcome& r, std::size_t k, double sigma_unit) {
     return slope(s, kk, true);
 }
 
+LefmInitiation lefm_initiation(const RunOutcome& fem) {
+    LefmInitiation out;
+    const auto it = fem.result.find("initiation");
+    if (it == fem.result.end() || !it->value("reached", false)) return out;
+    out.t = (*it)["t_init"].get<double>();
+    out.angle_deg = std::abs((*it)["theta_deg"].get<double>());
+    if (out.angle_deg > 90) out.angle_deg = 180 - out.angle_deg;
+    return out;
+}
+
 CrackPath kalthoff_path(const RunOutcome& r, double dx) {
     CrackPath p;
     const auto t = col(r, "time"), len = col(r, "tip/length"), x = col(r, "tip/x"),

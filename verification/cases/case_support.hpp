@@ -80,6 +80,15 @@ struct CrackPath {
 };
 CrackPath kalthoff_path(const RunOutcome& r, double dx);
 
+/// LEFM initiation of a deal.II elastodynamic run with a stationary crack (perisif_fem_kalthoff,
+/// "initiation"): when the maximum-hoop-stress K_eq(t) first reaches K_f, and the kink angle
+/// there from the notch line (folded into [0°, 90°], as the PD path angle). NaN when K_eq never
+/// reaches K_f in the run.
+struct LefmInitiation {
+    double t = NAN, angle_deg = NAN;
+};
+LefmInitiation lefm_initiation(const RunOutcome& fem);
+
 /// One history of a K component; `valid` empty: every sample valid (the deal.II histories).
 struct KHistory {
     std::vector<double> t, K, valid;

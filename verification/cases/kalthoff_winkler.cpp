@@ -128,11 +128,8 @@ std::vector<Check> lefm_impact_checks(const RunOutcome& r, const std::string& ru
                     sc.discretization.dimension == 3 ? "3D periodic slab" : "2D plane strain",
                     dx * 1e3, sc.discretization.m);
     const CrackPath p = kalthoff_path(r, dx);
-    const auto& init = fem.result["initiation"];
-    const bool reached = init.value("reached", false);
-    const double t_lefm = reached ? init["t_init"].get<double>() : NAN;
-    double theta = reached ? std::abs(init["theta_deg"].get<double>()) : NAN;
-    if (theta > 90) theta = 180 - theta; // from the notch line, as the PD angle
+    const LefmInitiation lefm = lefm_initiation(fem);
+    const double t_lefm = lefm.t, theta = lefm.angle_deg;
     const std::string src = "deal.II elastodynamic, stationary crack, 16.5 m/s impact, finest mesh (" +
                             kKalthoffImpactFem + ")";
     std::vector<Check> out;
@@ -339,7 +336,7 @@ Case kalthoff_winkler() {
         if (const RunOutcome* ifem = get(runs, kKalthoffImpactFem)) {
             const auto& init = ifem->result["initiation"];
             const std::string q = "Kalthoff–Winkler initiation time against LEFM";
-            const Reference ref{init.value("reached", false) ? init["t_init"].get<double>() : NAN,
+            const Reference ref{lefm_initiation(*ifem).t,
                                 "deal.II elastodynamic, stationary crack, maximum hoop stress = K_f, finest "
                                 "mesh (" + kKalthoffImpactFem + ")"};
             const double ref_error = std::abs(init.value("t_init_change_from_previous_mesh", NAN));
