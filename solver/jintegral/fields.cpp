@@ -1,8 +1,6 @@
 // Particle fields for the J-integral (docs/theory.md §5), evaluated on a window of sites only.
-// The intact bonds of each site form, with the kernel's own per-bond maths
-// (lps/kernel.cpp: t_ij = ω (D_ij x + B_ij e^d), D_ij = lps::dilatational_coefficient (c_dil θ_i /
-// m_i for LPS), B_ij = lps::deviatoric_coefficient (g_i c_dev / m_i, times h_ij with the
-// position-aware deviatoric part)):
+// The intact bonds of each site form, with the per-bond maths of the model's LPS form
+// (lps/forms.hpp: t_ij = ω (D_ij x + B_ij e^d), one end of each bond):
 //   σ_i  = Σ t_ij M ⊗ ξ β V                     (partial stress, = lps::partial_stress)
 //   W_i  = (bulk/2) θ² + ½ Σ B_ij ω (e^d)² β V   (= lps::strain_energy)
 //   K_i  = Σ ω ξ⊗ξ β V,  ∇u_i = (Σ ω η⊗ξ β V) K_i⁻¹,  ∇u̇_i likewise with u̇_j − u̇_i
@@ -78,30 +76,23 @@ struct ElasticSums {
 ElasticSums elastic_pass(const Model& m, std::size_t i, int ix, int iy, int iz) {
     ElasticSums s;
     const std::size_t N = m.size();
-    const double V = m.lat.volume, inv_d = 1.0 / m.lps.theta_norm;
-    const double th = m.theta[i];
-    for (std::size_t k = 0; k < m.stencil.offsets.size(); ++k) {
-        if (!m.bond[k * N + i]) continue;
-        const Offset& o = m.stencil.offsets[k];
-        std::size_t j = 0;
-        partner_of(m.lat, ix, iy, iz, o, j); // an intact bond always has its partner
-        // The kernel's bond state (ξ + (u_j − u_i): e = y − |ξ| amplifies any other rounding
-        // by |ξ|/e), or its linear-kinematics form.
-        const lps::BondState bs = lps::bond_state(m, o, i, j);
-        const double* yv = bs.yv;
-        const double y = bs.y;
-        const double e = bs.e, ed = e - th * o.length * inv_d;
-        const double cdev = lps::deviatoric_coefficient(m, i, o);
-        const double t = o.omega * (lps::dilatational_coefficient(m, i, o) * o.length + cdev * ed);
-        const double st = t * o.beta * V / y;
-        s.sigma[0] += st * yv[0] * o.xi[0];
-        s.sigma[1] += st * yv[1] * o.xi[1];
-        s.sigma[2] += st * yv[2] * o.xi[2];
-        s.sigma[3] += st * yv[0] * o.xi[1];
-        s.sigma[4] += st * yv[1] * o.xi[2];
-        s.sigma[5] += st * yv[0] * o.xi[2];
-        s.W_dev += 0.5 * cdev * o.omega * ed * ed * o.beta * V;
-    }
+    const double V = m.lat.volume;
+    lps::with_form(m, [&](const auto form) {
+        for (std::size_t k = 0; k < m.stencil.offsets.size(); ++k) {
+            if (!m.bond[k * N + i]) continue;
+            const Offset& o = m.stencil.offsets[k];
+            std::size_t j = 0;
+            partner_of(m.lat, ix, iy, iz, o, j); // an intact bond always has its partner
+            // The kernel's bond state (ξ + (u_j − u_i): e = y − |ξ| amplifies any other rounding
+            // by |ξ|/e), or its linear-kinematics form.
+            const lps::BondState b = lps::bond_state(m, o, i, j);
+            const lps::EndForce f = lps::end_force(m, form, form.at(o), i, o, b.e);
+            const auto st = lps::bond_stress(f, o, b, V);
+            for (int c = 0; c < 6; ++c)
+                s.sigma[c] += st[c];
+            s.W_dev += f.deviatoric_energy(o, V);
+        }
+    });
     return s;
 }
 

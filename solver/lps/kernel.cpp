@@ -1,4 +1,5 @@
-// The LPS hot loops (see kernel.hpp). The per-bond maths, once:
+// The LPS hot loops (see kernel.hpp). The per-bond maths of each form is in lps/forms.hpp; for
+// the LPS form:
 //   η = u_j − u_i, y = |ξ + η|, e = y − |ξ|, e^d_i = e − θ_i |ξ| / d,
 //   t_ij = ω (A_i |ξ| + B_i e^d_i), A_i = c_dil θ_i / m_i, B_i = g_i c_dev / m_i,
 //   f_i += (t_ij + t_ji) (ξ + η)/y · β V.
@@ -7,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <type_traits>
 #include <utility>
 
 #include <omp.h>
@@ -161,13 +163,6 @@ constexpr std::array<int, D == 3 ? 6 : 3> tensor_slots() {
         return {0, 1, 2, 3, 4, 5};
     else
         return {0, 1, 3};
-}
-
-/// q_c = ξ_a ξ_b / |ξ|² (twice that off the diagonal), so that c_ik = Σ_c A_c q_c = ξᵀAξ/|ξ|².
-inline std::array<double, 6> tensor_weights(const Offset& o) {
-    const double x2 = o.length * o.length;
-    return {o.xi[0] * o.xi[0] / x2,     o.xi[1] * o.xi[1] / x2,     o.xi[2] * o.xi[2] / x2,
-            2 * o.xi[0] * o.xi[1] / x2, 2 * o.xi[1] * o.xi[2] / x2, 2 * o.xi[0] * o.xi[2] / x2};
 }
 
 /// The position-aware sums of the dilatation pass: T_c = Σ ω β V |ξ| e q_c (the tensor θ is
@@ -628,56 +623,34 @@ long bonds_and_dilatation(Model& m) {
     return m.dim() == 3 ? bonds_and_dilatation_d<3>(m) : bonds_and_dilatation_d<2>(m);
 }
 
-/// Per-particle inputs of the force pass (G: position-aware; E, theta: its deviatoric part).
+/// What the force loops read of every particle besides the form's own arrays.
 struct ForceInputs {
-    const double *ux, *uy, *uz, *P, *cdev;
+    const double *ux, *uy, *uz;
     double V;
-    const double* G[6];
-    const double* E[3];
-    const double* theta;
 };
 /// What the force loops sum into.
 struct ForceOutputs {
     double *fx, *fy, *fz;
 };
 
-/// The force loop over one span for one offset (a separate function with restrict pointers so
-/// that g++ vectorises it: inside the OpenMP region it would reload the arrays' pointers).
-///   LPS:            t_ij + t_ji = ω [(P_i + P_j) |ξ| + (B_i + B_j) e], each end with its own θ,
-///                   m, g;
-///   position-aware: the |ξ| term gains Σ_c (G_c,i + G_c,j) q_c (c_ji has c_ij's form with A_j:
-///                   the quadratic form is even in ξ);
-///   and deviatoric: ω [Σ_c (G_c,i + G_c,j) q_c |ξ| + h_i e_d,i + h_j e_d,j], h_i = Σ_c E_c,i
-///                   b_c, e_d,i = e − θ_i|ξ|/2 (P and B are not used).
-template <int D, Form F, bool Linear = false>
-static inline void force_span(const Offset& o, Span sp, const ForceInputs& in,
+/// The force loop over one span for one offset: f_i += (t_ij + t_ji) M β V with the pair's
+/// force state from the form (lps/forms.hpp). A separate function with restrict pointers and
+/// the form taken by value, so that g++ vectorises it (inside the OpenMP region it would reload
+/// the arrays' pointers).
+template <int D, class FormT, bool Linear = false>
+static inline void force_span(const Offset& o, Span sp, const ForceInputs& in, const FormT form,
                               const uint8_t* __restrict bk, const ForceOutputs& out) {
     double* __restrict fx = out.fx;
     double* __restrict fy = out.fy;
     double* __restrict fz = out.fz;
     const std::size_t i0 = sp.i0, i1 = sp.i1;
     const std::ptrdiff_t sh = sp.shift;
-    static_assert(F != Form::PositionAwareDeviatoric || D == 2,
-                  "the position-aware deviatoric part is 2D");
     const double* __restrict ux = in.ux;
     const double* __restrict uy = in.uy;
     const double* __restrict uz = in.uz;
-    const double* __restrict P = in.P;
-    const double* __restrict cdev = in.cdev;
-    const double* __restrict G0 = in.G[0];
-    const double* __restrict G1 = in.G[1];
-    const double* __restrict G2 = in.G[2];
-    const double* __restrict G3 = in.G[3];
-    const double* __restrict G4 = in.G[4];
-    const double* __restrict G5 = in.G[5];
-    const double* __restrict E0 = in.E[0];
-    const double* __restrict E1 = in.E[1];
-    const double* __restrict E2 = in.E[2];
-    const double* __restrict th = in.theta;
-    const auto q = tensor_weights(o);
-    const auto b = deviatoric_basis(o);
-    static_assert(!Linear || F == Form::Lps, "linear kinematics: the LPS form only");
-    const double xi0 = o.xi[0], xi1 = o.xi[1], xi2 = o.xi[2], x = o.length, xh = 0.5 * x;
+    static_assert(!Linear || std::is_same_v<FormT, LpsForm>, "linear kinematics: the LPS form only");
+    const typename FormT::At at = form.at(o);
+    const double xi0 = o.xi[0], xi1 = o.xi[1], xi2 = o.xi[2], x = o.length;
     const double n0 = xi0 / x, n1 = xi1 / x, n2 = xi2 / x;
     const double wbv = o.omega * o.beta * in.V;
 #pragma GCC ivdep // (as in dilatation_span)
@@ -692,21 +665,7 @@ static inline void force_span(const Offset& o, Span sp, const ForceInputs& in,
         const double y =
             Linear ? x : std::max(std::sqrt(yx * yx + yy * yy + (D == 3 ? yz * yz : 0.0)), 1e-300);
         const double e = Linear ? n0 * ex + n1 * ey + (D == 3 ? n2 * ez : 0.0) : y - x;
-        double t;
-        if constexpr (F == Form::Lps) {
-            t = (P[i] + P[j]) * x + (cdev[i] + cdev[j]) * e;
-        } else {
-            double g = (G0[i] + G0[j]) * q[0] + (G1[i] + G1[j]) * q[1] + (G3[i] + G3[j]) * q[3];
-            if constexpr (D == 3)
-                g += (G2[i] + G2[j]) * q[2] + (G4[i] + G4[j]) * q[4] + (G5[i] + G5[j]) * q[5];
-            if constexpr (F == Form::PositionAware) {
-                t = (g + P[i] + P[j]) * x + (cdev[i] + cdev[j]) * e;
-            } else {
-                const double hi = E0[i] * b[0] + E1[i] * b[1] + E2[i] * b[2];
-                const double hj = E0[j] * b[0] + E1[j] * b[1] + E2[j] * b[2];
-                t = g * x + hi * (e - th[i] * xh) + hj * (e - th[j] * xh);
-            }
-        }
+        const double t = form.template pair<D>(at, i, j, x, e);
         const double Fb = double(bk[i]) * (wbv * t / y);
         fx[i] += Fb * yx;
         fy[i] += Fb * yy;
@@ -733,49 +692,37 @@ static void internal_force_d(Model& m) {
         return;
     }
 #endif
-    ForceInputs in{m.u[0].data(),       m.u[1].data(),     m.u[2].data(),
-                   m.coef_force.data(), m.coef_dev.data(), lat.volume,
-                   {},                  {},                m.theta.data()};
-    if (m.position_aware())
-        for (int c : tensor_slots<D>())
-            in.G[c] = m.pa->G[c].data();
-    if (m.position_aware_deviatoric())
-        for (int c = 0; c < 3; ++c)
-            in.E[c] = m.pa->E[c].data();
-    const Form form = form_of(m);
+    const ForceInputs in{m.u[0].data(), m.u[1].data(), m.u[2].data(), lat.volume};
     const bool linear = m.linear_kinematics;
     double* fx = m.f[0].data();
     double* fy = m.f[1].data();
     double* fz = m.f[2].data();
     const ForceOutputs out{fx, fy, fz};
     const Blocks bl = blocks(m);
+    with_form(m, [&](const auto form) {
+        using F = std::decay_t<decltype(form)>;
 #pragma omp parallel for schedule(static)
-    for (int blk = 0; blk < bl.count; ++blk) {
-        const auto [r0, r1] = bl.range(blk);
-        for (std::size_t i = std::size_t(r0) * lat.nx; i < std::size_t(r1) * lat.nx; ++i)
-            fx[i] = fy[i] = fz[i] = 0;
-        for (std::size_t k = 0; k < m.stencil.offsets.size(); ++k) {
-            const Offset& o = m.stencil.offsets[k];
-            const uint8_t* bk = m.bond.data() + k * N;
-            for_each_span(lat, o, r0, r1, [&](Span sp) {
-                switch (form) {
-                case Form::Lps:
-                    if (linear)
-                        force_span<D, Form::Lps, true>(o, sp, in, bk, out);
-                    else
-                        force_span<D, Form::Lps>(o, sp, in, bk, out);
-                    break;
-                case Form::PositionAware:
-                    force_span<D, Form::PositionAware>(o, sp, in, bk, out);
-                    break;
-                case Form::PositionAwareDeviatoric:
-                    if constexpr (D == 2) // refused in 3D at set-up (build_model)
-                        force_span<2, Form::PositionAwareDeviatoric>(o, sp, in, bk, out);
-                    break;
-                }
-            });
+        for (int blk = 0; blk < bl.count; ++blk) {
+            const auto [r0, r1] = bl.range(blk);
+            for (std::size_t i = std::size_t(r0) * lat.nx; i < std::size_t(r1) * lat.nx; ++i)
+                fx[i] = fy[i] = fz[i] = 0;
+            for (std::size_t k = 0; k < m.stencil.offsets.size(); ++k) {
+                const Offset& o = m.stencil.offsets[k];
+                const uint8_t* bk = m.bond.data() + k * N;
+                for_each_span(lat, o, r0, r1, [&](Span sp) {
+                    if constexpr (std::is_same_v<F, LpsForm>) {
+                        if (linear) {
+                            force_span<D, F, true>(o, sp, in, form, bk, out);
+                            return;
+                        }
+                    }
+                    if constexpr (D == 2 || !std::is_same_v<F, PositionAwareDeviatoricForm>)
+                        force_span<D, F>(o, sp, in, form, bk, out);
+                    // (the position-aware deviatoric part is refused in 3D at set-up, build_model)
+                });
+            }
         }
-    }
+    });
 }
 
 void internal_force(Model& m) {
@@ -786,7 +733,7 @@ void internal_force(Model& m) {
 }
 
 /// Walks every intact bond of every particle with its deformed geometry (bond_state); used by
-/// the (not hot) post-processing passes below. fn(i, offset, y-vector, y, e).
+/// the (not hot) post-processing passes below. fn(i, offset, its BondState).
 template <class Fn>
 static void for_each_bond(const Model& m, Fn&& fn) {
     const Lattice& lat = m.lat;
@@ -804,30 +751,21 @@ static void for_each_bond(const Model& m, Fn&& fn) {
                 if (!bk[ix]) continue;
                 const std::size_t i = row + ix;
                 const std::size_t j = std::size_t(std::ptrdiff_t(i) + s.shift);
-                const BondState b = bond_state(m, o, i, j);
-                fn(i, o, b.yv, b.y, b.e);
+                fn(i, o, bond_state(m, o, i, j));
             }
         }
     }
-}
-
-double position_aware_dilatational_coefficient(const Model& m, std::size_t i, const Offset& o) {
-    const auto q = tensor_weights(o);
-    double g = 0;
-    for (int c = 0; c < 6; ++c)
-        g += m.pa->G[c][i] * q[c];
-    return g;
 }
 
 void strain_energy(const Model& m, Field& W) {
     const std::size_t N = m.size();
     W.assign(N, 0.0);
     const double V = m.lat.volume;
-    const double inv_d = 1.0 / m.lps.theta_norm;
-    // Each particle's sum is written by the thread that owns its row only.
-    for_each_bond(m, [&](std::size_t i, const Offset& o, const double*, double, double e) {
-        const double ed = e - m.theta[i] * o.length * inv_d;
-        W[i] += 0.5 * deviatoric_coefficient(m, i, o) * o.omega * ed * ed * o.beta * V;
+    with_form(m, [&](const auto form) {
+        // Each particle's sum is written by the thread that owns its row only.
+        for_each_bond(m, [&](std::size_t i, const Offset& o, const BondState& b) {
+            W[i] += end_force(m, form, form.at(o), i, o, b.e).deviatoric_energy(o, V);
+        });
     });
     for (std::size_t i = 0; i < N; ++i)
         if (m.exists[i]) W[i] += 0.5 * m.lps.bulk * m.theta[i] * m.theta[i];
@@ -838,18 +776,12 @@ void partial_stress(const Model& m, std::array<Field, 6>& sigma) {
     for (auto& c : sigma)
         c.assign(N, 0.0);
     const double V = m.lat.volume;
-    const double inv_d = 1.0 / m.lps.theta_norm;
-    for_each_bond(m, [&](std::size_t i, const Offset& o, const double* yv, double y, double e) {
-        const double t = o.omega * (dilatational_coefficient(m, i, o) * o.length +
-                                    deviatoric_coefficient(m, i, o) *
-                                        (e - m.theta[i] * o.length * inv_d));
-        const double s = t * o.beta * V / y; // t M ⊗ ξ β V with M = y-vector / y
-        sigma[0][i] += s * yv[0] * o.xi[0];
-        sigma[1][i] += s * yv[1] * o.xi[1];
-        sigma[2][i] += s * yv[2] * o.xi[2];
-        sigma[3][i] += s * yv[0] * o.xi[1];
-        sigma[4][i] += s * yv[1] * o.xi[2];
-        sigma[5][i] += s * yv[0] * o.xi[2];
+    with_form(m, [&](const auto form) {
+        for_each_bond(m, [&](std::size_t i, const Offset& o, const BondState& b) {
+            const auto s = bond_stress(end_force(m, form, form.at(o), i, o, b.e), o, b, V);
+            for (int c = 0; c < 6; ++c)
+                sigma[c][i] += s[c];
+        });
     });
     if (m.dim() == 2 && m.plane_strain) // σ_zz = λ θ (docs/theory.md §1); plane stress leaves 0
         for (std::size_t i = 0; i < N; ++i)

@@ -1,7 +1,8 @@
 #pragma once
 // The state of one peridynamic body: structure-of-arrays per particle, one byte per
 // (offset, particle) for the bond state. Built once from a Scene (build_model), advanced by the
-// integrators, read by the J-integral and the writers. The per-bond maths lives in lps/kernel.cpp.
+// integrators, read by the J-integral and the writers. The per-bond maths lives in lps/forms.hpp,
+// the loops in lps/kernel.cpp.
 #include <array>
 #include <cstdint>
 #include <initializer_list>
