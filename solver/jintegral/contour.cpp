@@ -169,17 +169,16 @@ struct ReadFields {
     SiteValues area(std::size_t p, std::size_t l) const { return area_values(m, f, p, l); }
 };
 /// The same walk, noting the window sites whose σ and W it reads (the area term is skipped:
-/// it reads neither).
+/// it reads neither). Which sites the walk visits depends on the frame, the square and the
+/// window only, so it reads no field: it runs before the fields are formed.
 struct NoteLineSites {
-    const Model& m;
-    const ParticleFields& f;
     std::vector<std::size_t>& sites;
     static constexpr bool recording = true;
-    SiteValues line(std::size_t p, std::size_t l) const {
+    SiteValues line(std::size_t, std::size_t l) const {
         sites.push_back(l);
-        return values(m, f, p, l);
+        return {};
     }
-    SiteValues area(std::size_t p, std::size_t l) const { return area_values(m, f, p, l); }
+    SiteValues area(std::size_t, std::size_t) const { return {}; }
 };
 
 /// |(X, Y)| < R as std::hypot decides it, with hypot called only near the boundary (X² + Y²
@@ -424,9 +423,11 @@ ContourResult evaluate_contour(const Model& m, const ParticleFields& f, const Cr
     return contour(m, f, fr, side, opt, ReadFields{m, f});
 }
 
-void contour_line_sites(const Model& m, const ParticleFields& f, const CrackFrame& frame,
-                        double side, const ContourOptions& opt, std::vector<std::size_t>& sites) {
-    contour(m, f, frame, side, opt, NoteLineSites{m, f, sites});
+void contour_line_sites(const Model& m, const Window& w, const CrackFrame& frame, double side,
+                        const ContourOptions& opt, std::vector<std::size_t>& sites) {
+    ParticleFields geometry; // the walk reads the window only
+    geometry.window = w;
+    contour(m, geometry, frame, side, opt, NoteLineSites{sites});
 }
 
 } // namespace perisif::jint

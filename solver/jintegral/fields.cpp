@@ -73,26 +73,125 @@ struct ElasticSums {
     double W_dev = 0;
 };
 
-ElasticSums elastic_pass(const Model& m, std::size_t i, int ix, int iy, int iz) {
-    ElasticSums s;
-    const std::size_t N = m.size();
-    const double V = m.lat.volume;
-    lps::with_form(m, [&](const auto form) {
-        for (std::size_t k = 0; k < m.stencil.offsets.size(); ++k) {
-            if (!m.bond[k * N + i]) continue;
-            const Offset& o = m.stencil.offsets[k];
-            std::size_t j = 0;
-            partner_of(m.lat, ix, iy, iz, o, j); // an intact bond always has its partner
-            // The kernel's bond state (ξ + (u_j − u_i): e = y − |ξ| amplifies any other rounding
-            // by |ξ|/e), or its linear-kinematics form.
-            const lps::BondState b = lps::bond_state(m, o, i, j);
-            const lps::EndForce f = lps::end_force(m, form, form.at(o), i, o, b.e);
-            const auto st = lps::bond_stress(f, o, b, V);
-            for (int c = 0; c < 6; ++c)
-                s.sigma[c] += st[c];
-            s.W_dev += f.deviatoric_energy(o, V);
+/// One site's intact bonds as structure of arrays: what the per-bond arithmetic reads, gathered
+/// first so that the arithmetic (a square root and a division per bond) runs as one
+/// vectorisable loop, and what the sums take from it.
+struct SiteBonds {
+    std::vector<double> eta[3], xi[3], len, omega, beta, D, B; ///< gathered, per intact bond
+    std::vector<double> sy[3], wq;                             ///< results, per intact bond
+    void resize(std::size_t K) {
+        for (auto* v : {&eta[0], &eta[1], &eta[2], &xi[0], &xi[1], &xi[2], &len, &omega, &beta,
+                        &D, &B, &sy[0], &sy[1], &sy[2], &wq})
+            v->resize(K);
+    }
+};
+
+/// lps::bond_state, lps::end_force and lps::bond_stress over n gathered bonds of site i, in the
+/// same operations per bond (so the same bits): y = |ξ + η| (linear kinematics: |ξ|), e, e^d,
+/// t = ω (D |ξ| + B e^d), s = t β V / y. It stores s·yv (the stress sums take it times ξ) and
+/// ½ B ω (e^d)² β (the energy sum takes it times V).
+template <bool Linear>
+void bond_arithmetic(SiteBonds& sb, int n, double theta_i, double inv_d, double V) {
+    const double* __restrict e0 = sb.eta[0].data();
+    const double* __restrict e1 = sb.eta[1].data();
+    const double* __restrict e2 = sb.eta[2].data();
+    const double* __restrict x0 = sb.xi[0].data();
+    const double* __restrict x1 = sb.xi[1].data();
+    const double* __restrict x2 = sb.xi[2].data();
+    const double* __restrict len = sb.len.data();
+    const double* __restrict om = sb.omega.data();
+    const double* __restrict be = sb.beta.data();
+    const double* __restrict D = sb.D.data();
+    const double* __restrict B = sb.B.data();
+    double* __restrict s0 = sb.sy[0].data();
+    double* __restrict s1 = sb.sy[1].data();
+    double* __restrict s2 = sb.sy[2].data();
+    double* __restrict wq = sb.wq.data();
+#pragma GCC ivdep
+    for (int b = 0; b < n; ++b) {
+        double y0, y1, y2, y, e;
+        if constexpr (Linear) {
+            y0 = x0[b], y1 = x1[b], y2 = x2[b], y = len[b];
+            e = x0[b] / len[b] * e0[b] + x1[b] / len[b] * e1[b] + x2[b] / len[b] * e2[b];
+        } else {
+            y0 = x0[b] + e0[b], y1 = x1[b] + e1[b], y2 = x2[b] + e2[b];
+            y = std::sqrt(y0 * y0 + y1 * y1 + y2 * y2);
+            e = y - len[b];
         }
+        const double ed = e - theta_i * len[b] * inv_d;
+        const double t = om[b] * (D[b] * len[b] + B[b] * ed);
+        const double st = t * be[b] * V / y;
+        s0[b] = st * y0;
+        s1[b] = st * y1;
+        s2[b] = st * y2;
+        wq[b] = 0.5 * B[b] * om[b] * ed * ed * be[b];
+    }
+}
+
+/// Gathers the intact bonds of site i (at ix, iy, iz) into sb, in stencil order; returns how
+/// many. In 2D η_z is 0 without reading u_z (which a 2D model holds at 0).
+template <int D, class Form>
+int gather_bonds(const Model& m, const Form& form, std::size_t i, int ix, int iy, int iz,
+                 SiteBonds& sb) {
+    const std::size_t N = m.size(), K = m.stencil.offsets.size();
+    const uint8_t* bond = m.bond.data();
+    const double* u[3] = {m.u[0].data(), m.u[1].data(), m.u[2].data()};
+    double* __restrict eta[3] = {sb.eta[0].data(), sb.eta[1].data(), sb.eta[2].data()};
+    double* __restrict xi[3] = {sb.xi[0].data(), sb.xi[1].data(), sb.xi[2].data()};
+    double* __restrict len = sb.len.data();
+    double* __restrict om = sb.omega.data();
+    double* __restrict be = sb.beta.data();
+    double* __restrict Dc = sb.D.data();
+    double* __restrict Bc = sb.B.data();
+    int n = 0;
+    for (std::size_t k = 0; k < K; ++k) {
+        if (!bond[k * N + i]) continue;
+        const Offset& o = m.stencil.offsets[k];
+        std::size_t j = 0;
+        partner_of(m.lat, ix, iy, iz, o, j); // an intact bond always has its partner
+        // η = u_j − u_i: the kernel's bond state takes ξ + η (e = y − |ξ| amplifies any other
+        // rounding by |ξ|/e).
+        for (int a = 0; a < 3; ++a) {
+            eta[a][n] = a < D ? u[a][j] - u[a][i] : 0.0;
+            xi[a][n] = o.xi[a];
+        }
+        len[n] = o.length;
+        om[n] = o.omega;
+        be[n] = o.beta;
+        const lps::EndCoefficients c = form.end(form.at(o), i);
+        Dc[n] = c.D;
+        Bc[n] = c.B;
+        ++n;
+    }
+    return n;
+}
+
+ElasticSums elastic_pass(const Model& m, std::size_t i, int ix, int iy, int iz, SiteBonds& sb) {
+    ElasticSums s;
+    const std::size_t K = m.stencil.offsets.size();
+    const double V = m.lat.volume;
+    if (sb.len.size() < K) sb.resize(K);
+    const int n = lps::with_form(m, [&](const auto form) {
+        return m.dim() == 3 ? gather_bonds<3>(m, form, i, ix, iy, iz, sb)
+                            : gather_bonds<2>(m, form, i, ix, iy, iz, sb);
     });
+    const double inv_d = 1.0 / m.lps.theta_norm;
+    if (m.linear_kinematics)
+        bond_arithmetic<true>(sb, n, m.theta[i], inv_d, V);
+    else
+        bond_arithmetic<false>(sb, n, m.theta[i], inv_d, V);
+    // The sums in stencil order, as the per-bond form adds them (t M ⊗ ξ β V and its energy).
+    for (int b = 0; b < n; ++b) {
+        const double y0 = sb.sy[0][b], y1 = sb.sy[1][b], y2 = sb.sy[2][b];
+        const double x0 = sb.xi[0][b], x1 = sb.xi[1][b], x2 = sb.xi[2][b];
+        s.sigma[0] = std::fma(y0, x0, s.sigma[0]);
+        s.sigma[1] = std::fma(y1, x1, s.sigma[1]);
+        s.sigma[2] = std::fma(y2, x2, s.sigma[2]);
+        s.sigma[3] = std::fma(y0, x1, s.sigma[3]);
+        s.sigma[4] = std::fma(y1, x2, s.sigma[4]);
+        s.sigma[5] = std::fma(y0, x2, s.sigma[5]);
+        s.W_dev = std::fma(sb.wq[b], V, s.W_dev);
+    }
     return s;
 }
 
@@ -265,9 +364,9 @@ ParticleFields compute_fields(const Model& m, const FieldOptions& opt) {
 /// σ and W of site (i, j, k) into window index l (the skin correction scales them by the
 /// site's bond ratio, already in f).
 static void store_elastic(const Model& m, const FieldOptions& opt, int i, int j, int k,
-                          std::size_t l, ParticleFields& f) {
+                          std::size_t l, ParticleFields& f, SiteBonds& sb) {
     const std::size_t p = m.lat.index(i, j, k);
-    const ElasticSums s = elastic_pass(m, p, i, j, k);
+    const ElasticSums s = elastic_pass(m, p, i, j, k, sb);
     // The paper's compensation: the particle's elastic response scaled by its bond ratio.
     const double skin = opt.skin_correction ? f.bond_ratio[l] : 1.0;
     for (int c = 0; c < 6; ++c)
@@ -283,7 +382,22 @@ ParticleFields compute_fields(const Model& m, const FieldOptions& opt, const Win
     return f;
 }
 
+static void compute_window(const Model& m, const FieldOptions& opt, const Window& w,
+                           ParticleFields& f, const std::vector<std::size_t>* stress_sites);
+
 void compute_fields(const Model& m, const FieldOptions& opt, const Window& w, ParticleFields& f) {
+    compute_window(m, opt, w, f, nullptr);
+}
+
+void compute_fields(const Model& m, const FieldOptions& opt, const Window& w, ParticleFields& f,
+                    const std::vector<std::size_t>& stress_sites) {
+    compute_window(m, opt, w, f, &stress_sites);
+}
+
+/// The row pass of both: σ and W at every site (opt.stress_and_energy, no list), at the listed
+/// sites only, or nowhere.
+static void compute_window(const Model& m, const FieldOptions& opt, const Window& w,
+                           ParticleFields& f, const std::vector<std::size_t>* stress_sites) {
     f.window = w;
     const std::size_t n = w.size();
     // σ and W start at zero (sites that are deleted, or not asked for, keep it); the row pass
@@ -303,17 +417,28 @@ void compute_fields(const Model& m, const FieldOptions& opt, const Window& w, Pa
 #pragma omp parallel
     {
         RowGradients g;
+        SiteBonds sb;
 #pragma omp for schedule(dynamic, 4)
         for (int r = 0; r < rows; ++r) {
             const int j = w.j0 + r % (w.j1 - w.j0), k = w.k0 + r / (w.j1 - w.j0);
             gradient_row(m, w.i0, w.i1, j, k, g);
-            if (opt.stress_and_energy)
-                for (int i = w.i0; i < w.i1; ++i) {
-                    const std::size_t p = m.lat.index(i, j, k), l = w.local(i, j, k);
-                    if (!m.exists[p]) continue;
-                    f.bond_ratio[l] = g.intact[i - w.i0] / bulk_bonds;
-                    store_elastic(m, opt, i, j, k, l, f);
-                }
+            // σ and W of the row's sites that are asked for, while its bonds are in cache (the
+            // skin correction reads the bond ratio, which the row loop below also writes).
+            auto elastic_at = [&](int i) {
+                const std::size_t p = m.lat.index(i, j, k), l = w.local(i, j, k);
+                if (!m.exists[p]) return;
+                f.bond_ratio[l] = g.intact[i - w.i0] / bulk_bonds;
+                store_elastic(m, opt, i, j, k, l, f, sb);
+            };
+            if (stress_sites) {
+                const std::size_t l0 = w.local(w.i0, j, k);
+                auto it = std::lower_bound(stress_sites->begin(), stress_sites->end(), l0);
+                for (; it != stress_sites->end() && *it < l0 + std::size_t(w.i1 - w.i0); ++it)
+                    elastic_at(w.i0 + int(*it - l0));
+            } else if (opt.stress_and_energy) {
+                for (int i = w.i0; i < w.i1; ++i)
+                    elastic_at(i);
+            }
             // The row's sites are consecutive in the window and in the lattice: one vectorisable
             // loop (deleted particles keep their zeros).
             const std::size_t p0 = m.lat.index(w.i0, j, k), l0 = w.local(w.i0, j, k);
@@ -384,32 +509,6 @@ void compute_fields(const Model& m, const FieldOptions& opt, const Window& w, Pa
                     kin[c] = a0[c] = a1[c] = dmg[c] = ratio[c] = 0.0;
                 }
         }
-    }
-}
-
-void add_stress_and_energy(const Model& m, const FieldOptions& opt,
-                           const std::vector<std::size_t>& sites, ParticleFields& f) {
-    const Window& w = f.window;
-    const int ni = w.i1 - w.i0, nj = w.j1 - w.j0;
-    const std::size_t N = m.size(), K = m.stencil.offsets.size();
-    auto site = [&](std::size_t l, int& i, int& j, int& k) {
-        i = w.i0 + int(l % ni);
-        j = w.j0 + int((l / ni) % nj);
-        k = w.k0 + int(l / (std::size_t(ni) * nj));
-        return m.lat.index(i, j, k);
-    };
-    // Each site writes only its own entries: the sites are shared among the threads.
-#pragma omp parallel for schedule(static)
-    for (std::size_t n = 0; n < sites.size(); ++n) {
-        int i, j, k;
-        if (n + 1 < sites.size()) {
-            // The next site's bond states: one cache line per offset (the array is offset-major).
-            int i1, j1, k1;
-            const std::size_t q = site(sites[n + 1], i1, j1, k1);
-            for (std::size_t b = 0; b < K; ++b)
-                __builtin_prefetch(m.bond.data() + b * N + q);
-        }
-        if (m.exists[site(sites[n], i, j, k)]) store_elastic(m, opt, i, j, k, sites[n], f);
     }
 }
 

@@ -59,9 +59,9 @@ struct FieldOptions {
     /// their bond-count ratio (intact / bulk). Tests: without it K_II of a Williams field is
     /// 3 % high on the 5δ contour, with it 0.4 % low.
     bool skin_correction = true;
-    /// σ and W at every site; false leaves them zero for add_stress_and_energy to fill where
-    /// they are read (the J-integral: the contour lines and the crack faces, not the area,
-    /// whose integrand needs the gradients, velocities and accelerations only).
+    /// σ and W at every site; false leaves them zero (the J-integral forms them at the sites
+    /// it reads only: the contour lines and the crack faces, not the area, whose integrand
+    /// needs the gradients, velocities and accelerations only).
     bool stress_and_energy = true;
 };
 /// Every site of the lattice (the writers' use).
@@ -71,9 +71,11 @@ ParticleFields compute_fields(const Model& m, const FieldOptions& opt);
 ParticleFields compute_fields(const Model& m, const FieldOptions& opt, const Window& w);
 /// The same into f, reusing its storage (an evaluator's fields from one evaluation to the next).
 void compute_fields(const Model& m, const FieldOptions& opt, const Window& w, ParticleFields& f);
-/// σ and W at the given sites of f's window (window indices), as compute_fields forms them.
-void add_stress_and_energy(const Model& m, const FieldOptions& opt,
-                           const std::vector<std::size_t>& sites, ParticleFields& f);
+/// The same with σ and W at the given sites of w only (window indices, ascending, no
+/// repeats; opt.stress_and_energy is not read), each formed in the pass over its row while the
+/// row's bonds and partners are in cache.
+void compute_fields(const Model& m, const FieldOptions& opt, const Window& w, ParticleFields& f,
+                    const std::vector<std::size_t>& stress_sites);
 
 struct ContourResult {
     double side = 0;                   ///< 2r, m
@@ -149,11 +151,11 @@ struct ContourOptions {
 ContourResult evaluate_contour(const Model& m, const ParticleFields& f, const CrackFrame& frame,
                                double side, const ContourOptions& opt);
 
-/// Appends the window sites whose σ and W evaluate_contour reads for this square (its lines and
-/// the crack-face particles; the area term reads neither): the J-integral computes σ and W
-/// there only (FieldOptions::stress_and_energy).
-void contour_line_sites(const Model& m, const ParticleFields& f, const CrackFrame& frame,
-                        double side, const ContourOptions& opt, std::vector<std::size_t>& sites);
+/// Appends the sites of window w (window indices) whose σ and W evaluate_contour reads for this
+/// square: its lines and the crack-face particles (the area term reads neither). They depend on
+/// the geometry only, so the J-integral finds them first and forms σ and W there only.
+void contour_line_sites(const Model& m, const Window& w, const CrackFrame& frame, double side,
+                        const ContourOptions& opt, std::vector<std::size_t>& sites);
 
 /// K_I, K_II from the crack-axis J components and the face jump (Δu_1', Δu_2') behind the tip.
 struct ModeSplit {
@@ -235,6 +237,7 @@ private:
     /// The last evaluation's fields: their storage is reused by the next one (none of their
     /// values is: compute_fields writes every entry it is read for).
     ParticleFields fields_;
+    std::vector<std::size_t> stress_sites_; ///< the window sites whose σ and W are read (reused)
 };
 
 } // namespace perisif::jint

@@ -374,20 +374,17 @@ Evaluation Evaluator::evaluate(const Model& m, double time) {
     // Contours: fields on a window that covers the largest square (rotated: its bounding box).
     const Window w = contour_window(lat, tip.position, layer);
     // σ and W (a square root per bond) only at the sites the contours read them: their lines
-    // and the crack faces; the window's other fields everywhere (the area term needs them).
-    FieldOptions lean = field_opt_;
-    lean.stress_and_energy = false;
-    ParticleFields& f = fields_;
-    compute_fields(m, lean, w, f);
+    // and the crack faces, which the geometry alone decides; the window's other fields
+    // everywhere (the area term needs them).
     CrackFrame frame{tip.position, tip.angle, tip.speed};
-    {
-        std::vector<std::size_t> sites;
-        for (double side : scene_.jintegral.contours)
-            contour_line_sites(m, f, frame, side, contour_opt_, sites);
-        std::sort(sites.begin(), sites.end());
-        sites.erase(std::unique(sites.begin(), sites.end()), sites.end());
-        add_stress_and_energy(m, field_opt_, sites, f);
-    }
+    std::vector<std::size_t>& sites = stress_sites_;
+    sites.clear();
+    for (double side : scene_.jintegral.contours)
+        contour_line_sites(m, w, frame, side, contour_opt_, sites);
+    std::sort(sites.begin(), sites.end());
+    sites.erase(std::unique(sites.begin(), sites.end()), sites.end());
+    ParticleFields& f = fields_;
+    compute_fields(m, field_opt_, w, f, sites);
     for (double side : scene_.jintegral.contours) {
         ContourResult r = evaluate_contour(m, f, frame, side, contour_opt_);
         if (r.valid) {
