@@ -4,7 +4,8 @@
 //   K/σ:        least-squares slope (through the origin) of K_I against σ over the load steps
 //               before the first broken bond (k_over_sigma);
 //   initiation: the first load step after which the tracked tip has advanced ≥ dx;
-//   K_Icr:      (K/σ) × σ at the initiation step, contour 2r = 40 mm. The crack initiates between
+//   K_Icr:      (K/σ) × σ at the initiation step, contour 2r = 40 mm, in the 3D periodic slab at
+//               dx = 2 mm (the model-equivalence study: 2D differs there). The crack initiates between
 //               the last two load steps, so K_Icr overestimates the critical K by at most one
 //               step's ΔK = (K/σ) Δσ.
 #include <algorithm>
@@ -48,6 +49,11 @@ struct EdgeCrack {
     /// exact Williams field spreads ≤ 0.2 % in mode I over 2r = 2δ … 12δ.
     double spread_tolerance = 0.01;
     std::size_t k_contour = 1; ///< the contour whose K/σ gives K_Icr (2r = 40 mm)
+    /// K_Icr is checked in the 3D periodic slab (the paper's model) at dx = 2 mm: the model
+    /// equivalence study (verification/studies/model_equivalence.cpp) finds 2D's K at the
+    /// initiation step differs from the slab's by more than this check's tolerance, while K/σ
+    /// before initiation agrees within it (2D suffices there).
+    double initiation_dx = 2e-3;
 };
 const EdgeCrack kEdge;
 
@@ -69,6 +75,35 @@ InitiationK initiation_k(const RunOutcome& r, double k_over_sigma_value, double 
     out.K = k_over_sigma_value * lf[*out.row] * sigma_unit;
     if (*out.row > 0) out.dK = k_over_sigma_value * (lf[*out.row] - lf[*out.row - 1]) * sigma_unit;
     return out;
+}
+
+/// K_Icr against LEFM: K at the initiation step of run r (its own K/σ on the K_Icr contour).
+Check k_icr_check(const RunOutcome& r, const std::string& run) {
+    const Scene& sc = r.scene();
+    const double sigma_unit = load_value(sc, Load::Kind::Traction); // σ at load factor 1
+    const double dx = sc.discretization.dx, K_f = sc.material.K_f;
+    const auto lf = col(r, "load_factor");
+    const InitiationK ik = initiation_k(r, k_over_sigma(r, kEdge.k_contour, sigma_unit), sigma_unit);
+    Check ki = band({"k_icr_over_k_f", "K_Icr at the initiation step (MPa√m)", CheckKind::Computed, run},
+                    ik.K / 1e6, K_f * (1 - kEdge.k_tolerance) / 1e6,
+                    (K_f * (1 + kEdge.k_tolerance) + ik.dK) / 1e6,
+                    fmt::format("LEFM: initiation at K_I = K_f = {:.4g} MPa√m, the scene's "
+                                "input toughness (paper: 1.2892 at initiation, +2.3 %)",
+                                K_f / 1e6),
+                    "the crack initiates between the last two load steps, so K at the "
+                    "initiation step exceeds the critical K by at most one step's ΔK; ± the "
+                    "K/σ tolerance (1 %)");
+    ki.resolution = fmt::format("{}, dx = {:g} mm, m = 3, load steps of {:g} MPa",
+                                sc.discretization.dimension == 3 ? "3D periodic slab" : "2D plane strain",
+                                dx * 1e3, sc.solver.load_increment * sigma_unit / 1e6);
+    ki.note = ik.row ? fmt::format("initiation at σ = {:.4g} MPa; the step before: {:.4g} MPa",
+                                   lf[*ik.row] * sigma_unit / 1e6,
+                                   (*ik.row > 0 ? lf[*ik.row - 1] : 0.0) * sigma_unit / 1e6)
+                     : "no initiation";
+    ki.alternatives.push_back(
+        {"the same K_Icr within ± 5 % of K_f (the tolerance before the load-step bracket)",
+         ik.K / K_f - 1});
+    return ki;
 }
 
 } // namespace
@@ -127,6 +162,7 @@ Case edge_crack() {
             r.push_back(edge_crack_run(PdModel::PlaneStrain, dx, level));
         for (double dx : kEdge.dx(level))
             r.push_back(edge_crack_linear_run(dx, level));
+        r.push_back(edge_crack_run(PdModel::Slab, kEdge.initiation_dx, level));
         r.push_back(edge_crack_fem_run(level));
         return r;
     };
@@ -173,31 +209,13 @@ Case edge_crack() {
         spread.figure = "path_independence";
         out.push_back(spread);
 
-        const auto lf = col(*r, "load_factor");
-        const double K_f = sc.material.K_f;
-        const double ks = ratios.size() > kEdge.k_contour ? ratios[kEdge.k_contour] : NAN;
-        const InitiationK ik = initiation_k(*r, ks, sigma_unit);
-        const auto init = ik.row;
-        const double K_init = ik.K, dK = ik.dK;
-        Check ki = band({"k_icr_over_k_f", "K_Icr at the initiation step (MPa√m)", CheckKind::Computed, run},
-                        K_init / 1e6, K_f * (1 - kEdge.k_tolerance) / 1e6,
-                        (K_f * (1 + kEdge.k_tolerance) + dK) / 1e6,
-                        fmt::format("LEFM: initiation at K_I = K_f = {:.4g} MPa√m, the scene's "
-                                    "input toughness (paper: 1.2892 at initiation, +2.3 %)",
-                                    K_f / 1e6),
-                        "the crack initiates between the last two load steps, so K at the "
-                        "initiation step exceeds the critical K by at most one step's ΔK; ± the "
-                        "K/σ tolerance (1 %)");
-        ki.resolution = res + fmt::format(", load steps of {:g} MPa",
-                                          sc.solver.load_increment * sigma_unit / 1e6);
-        ki.note = init ? fmt::format("initiation at σ = {:.4g} MPa; the step before: {:.4g} MPa",
-                                     lf[*init] * sigma_unit / 1e6,
-                                     (*init > 0 ? lf[*init - 1] : 0.0) * sigma_unit / 1e6)
-                       : "no initiation";
-        ki.alternatives.push_back(
-            {"the same K_Icr within ± 5 % of K_f (the tolerance before the load-step bracket)",
-             K_init / K_f - 1});
-        out.push_back(ki);
+        const std::string slab_run = edge_crack_run(PdModel::Slab, kEdge.initiation_dx, level).name;
+        if (const RunOutcome* sr = get(runs, slab_run))
+            out.push_back(k_icr_check(*sr, slab_run));
+        else
+            out.push_back(missing({"k_icr_over_k_f", "K_Icr at the initiation step (MPa√m)",
+                                   CheckKind::Computed},
+                                  slab_run));
         if (fem) {
             // The reference itself: its change between the two finest levels bounds its own
             // error, and must stay below a tenth of the PD tolerance it supports.
