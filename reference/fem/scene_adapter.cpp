@@ -6,6 +6,8 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include "scene/section.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -20,155 +22,51 @@ namespace {
 
 constexpr double inf = std::numeric_limits<double>::infinity();
 
-/// The [fem] table with typed, range-checked getters. Scene::fem_toml is the table after the
-/// --set overrides, re-serialised, so its own line numbers mean nothing; the line of a key is
-/// looked up in the scene file itself (0 when the key came from --set or is absent).
+/// The [fem] table (or a subtable [fem.<sub>]) read with the scene's own reader
+/// (scene/section.hpp): errors name the file and line, or the --set that gave the value, and
+/// unknown keys are refused with the nearest known one. The getters add what the FEM options
+/// need: open lower bounds by default (a size or a count that must be positive) and ranges on
+/// every element of an array.
 class FemTable {
 public:
-    /// The [fem] table, or its subtable [fem.<sub>] (absent: empty).
     explicit FemTable(const Scene& scene, const std::string& sub = "")
-        : file_(scene.file), prefix_(sub.empty() ? "fem." : "fem." + sub + ".") {
-        try {
-            table_ = toml::parse(scene.fem_toml);
-        } catch (const toml::parse_error& e) {
-            throw SceneError(file_, 0, "fem", std::string(e.description()));
-        }
-        if (!sub.empty()) {
-            const toml::node* n = table_.get(sub);
-            if (n && !n->is_table())
-                throw SceneError(file_, 0, "fem." + sub, "expected a table [fem." + sub + "]");
-            table_ = n ? *n->as_table() : toml::table{};
-        }
-        try {
-            const toml::table original = toml::parse_file(scene.file);
-            const toml::table* t = original["fem"].as_table();
-            if (t && !sub.empty()) t = (*t)[sub].as_table();
-            if (t) {
-                table_line_ = static_cast<int>(t->source().begin.line);
-                // A key's line counts only while its value is still the file's: a value set by
-                // --set has no line (reported as line 0).
-                for (const auto& [k, node] : *t) {
-                    const toml::node* now = table_.get(k.str());
-                    if (now && text_of(*now) == text_of(node))
-                        lines_[std::string(k.str())] = static_cast<int>(node.source().begin.line);
-                }
-            }
-        } catch (const std::exception&) {
-            // No readable file (a scene parsed from a string): report without line numbers.
-        }
-    }
+        : t_(scene, sub.empty() ? "fem" : "fem." + sub) {}
 
     /// A subtable [fem.<k>] that another FemTable reads: known here.
-    void subtable(const std::string& k) {
-        read_.insert(k);
-        if (has(k) && !table_.get(k)->is_table()) fail(k, "expected a table");
-    }
-    [[noreturn]] void fail(const std::string& k, const std::string& what) const {
-        const auto it = lines_.find(k);
-        const int line = it != lines_.end() ? it->second : has(k) ? 0 : table_line_;
-        throw SceneError(file_, line, prefix_ + k, what);
-    }
-    bool has(const std::string& k) const { return table_.contains(k); }
+    void subtable(const std::string& k) { t_->table(k); }
+    [[noreturn]] void fail(const std::string& k, const std::string& what) const { t_->fail(k, what); }
+    bool has(const std::string& k) const { return t_->has(k); }
 
     double number(const std::string& k, double def, double lo, double hi, bool lo_open = true) {
-        read_.insert(k);
-        if (!has(k)) return def;
-        const toml::node& n = *table_.get(k);
-        double v;
-        if (auto d = n.value_exact<double>())
-            v = *d;
-        else if (auto i = n.value_exact<int64_t>())
-            v = static_cast<double>(*i);
-        else
-            fail(k, "expected a number");
-        check_range(k, v, lo, hi, lo_open);
-        return v;
+        return t_->number(k, def, lo, hi, lo_open);
     }
     long integer(const std::string& k, long def, long lo, long hi) {
-        read_.insert(k);
-        if (!has(k)) return def;
-        auto i = table_.get(k)->value_exact<int64_t>();
-        if (!i) fail(k, "expected an integer");
-        if (*i < lo || *i > hi)
-            fail(k, fmt::format("expected an integer in [{}, {}], got {}", lo, hi, *i));
-        return static_cast<long>(*i);
+        return t_->integer(k, def, lo, hi);
     }
-    bool boolean(const std::string& k, bool def) {
-        read_.insert(k);
-        if (!has(k)) return def;
-        auto b = table_.get(k)->value_exact<bool>();
-        if (!b) fail(k, "expected true or false");
-        return *b;
-    }
+    bool boolean(const std::string& k, bool def) { return t_->boolean(k, def); }
     std::string choice(const std::string& k, const std::string& def,
                        const std::vector<std::string>& options) {
-        read_.insert(k);
-        if (!has(k)) return def;
-        auto s = table_.get(k)->value_exact<std::string>();
-        if (!s || std::find(options.begin(), options.end(), *s) == options.end())
-            fail(k, fmt::format("expected one of \"{}\"", fmt::join(options, "\", \"")));
-        return *s;
+        std::vector<std::pair<std::string, std::string>> o;
+        for (const auto& x : options)
+            o.push_back({x, x});
+        return t_->choice<std::string>(k, def, o);
     }
     std::vector<double> numbers(const std::string& k, std::vector<double> def, double lo, double hi,
                                 bool lo_open = true) {
-        read_.insert(k);
-        if (!has(k)) return def;
-        const toml::array* a = table_.get(k)->as_array();
-        if (!a || a->empty()) fail(k, "expected a non-empty array of numbers");
-        std::vector<double> v;
-        for (const auto& e : *a) {
-            if (auto d = e.value_exact<double>())
-                v.push_back(*d);
-            else if (auto i = e.value_exact<int64_t>())
-                v.push_back(static_cast<double>(*i));
-            else
-                fail(k, "expected an array of numbers");
-            check_range(k, v.back(), lo, hi, lo_open);
-        }
+        const std::vector<double> v = t_->numbers(k, def, 1, std::size_t(-1));
+        for (double x : v)
+            if (x < lo || x > hi || (lo_open && x == lo))
+                fail(k, fmt::format("expected values in {}{}, {}], got {}", lo_open ? "(" : "[", lo,
+                                    hi, x));
         return v;
     }
     std::vector<long> integers(const std::string& k, std::vector<long> def, long lo, long hi) {
-        read_.insert(k);
-        if (!has(k)) return def;
-        const toml::array* a = table_.get(k)->as_array();
-        if (!a || a->empty()) fail(k, "expected a non-empty array of integers");
-        std::vector<long> v;
-        for (const auto& e : *a) {
-            auto i = e.value_exact<int64_t>();
-            if (!i) fail(k, "expected an array of integers");
-            if (*i < lo || *i > hi)
-                fail(k, fmt::format("expected integers in [{}, {}], got {}", lo, hi, *i));
-            v.push_back(static_cast<long>(*i));
-        }
-        return v;
+        return t_->integers(k, def, lo, hi);
     }
-    /// Every key present but never read is an error (a misspelt key must not be ignored).
-    void finish() const {
-        for (const auto& [k, node] : table_) {
-            const std::string name(k.str());
-            if (!read_.count(name))
-                fail(name, fmt::format("unknown key; known keys of this table: {}",
-                                       fmt::join(read_, ", ")));
-        }
-    }
+    void finish() const { t_->finish(); }
 
 private:
-    static std::string text_of(const toml::node& n) {
-        std::ostringstream os;
-        n.visit([&os](const auto& x) { os << x; });
-        return os.str();
-    }
-    void check_range(const std::string& k, double v, double lo, double hi, bool lo_open) const {
-        if (!std::isfinite(v) || v < lo || v > hi || (lo_open && v == lo))
-            fail(k, fmt::format("expected a value in {}{}, {}], got {}", lo_open ? "(" : "[", lo,
-                                hi, v));
-    }
-
-    std::string file_, prefix_;
-    toml::table table_;
-    int table_line_ = 0;
-    std::map<std::string, int> lines_;
-    std::set<std::string> read_;
+    mutable scene_reader::OwnedTable t_;
 };
 
 [[noreturn]] void scene_fail(const Scene& s, const std::string& key, const std::string& what) {

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <optional>
 #include <stdexcept>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -172,6 +173,9 @@ struct Output {
     long checkpoint_interval = 0;
 };
 
+/// A scene file as parsed (scene/section.hpp defines it: the TOML tree is the reader's business).
+struct SceneSource;
+
 struct Scene {
     std::string file; ///< path it was read from
     SceneInfo info;
@@ -185,12 +189,11 @@ struct Scene {
     JIntegral jintegral;
     Absorbing absorbing;
     Output output;
-    /// Any extra top-level tables ([fem], [verification]) are kept verbatim for the programs
-    /// that own them; the solver ignores them but they must be valid TOML.
     std::string resolved_toml; ///< the whole scene with every default filled in
-    /// Tables the solver does not read ([fem], [verification]), serialised as TOML after the
-    /// --set overrides were applied; their owners parse and validate them.
-    std::string fem_toml, verification_toml;
+    /// The parsed file after the --set overrides: the tables the solver passes through ([fem],
+    /// [verification]) are read from it by the programs that own them, with the scene's own
+    /// reader (scene/section.hpp: scene_reader::OwnedTable). Null for a scene built in code.
+    std::shared_ptr<const SceneSource> source;
     const ParticleSet* find_set(const std::string& name) const;
     const Notch* find_notch(const std::string& name) const;
 };

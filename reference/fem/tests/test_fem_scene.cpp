@@ -5,22 +5,39 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <optional>
+#include <sstream>
+
+#include <fmt/format.h>
 
 namespace perisif::fem {
 namespace {
 
 using testing::scene;
 
-/// The key of the SceneError `f` throws ("" if it throws none).
+/// The SceneError `f` throws, if it throws one.
 template <class F>
-std::string error_key(F&& f) {
+std::optional<SceneError> scene_error(F&& f) {
     try {
         f();
     } catch (const SceneError& e) {
-        return e.key();
+        return e;
     }
-    return "";
+    return std::nullopt;
+}
+/// Its key and its message ("" if it throws none).
+template <class F>
+std::string error_key(F&& f) {
+    const auto e = scene_error(f);
+    return e ? e->key() : "";
+}
+template <class F>
+std::string error_text(F&& f) {
+    const auto e = scene_error(f);
+    return e ? e->what() : "";
 }
 
 TEST(FemScene, EdgeCrackSceneGivesThePlateOfCasesMd) {
@@ -206,6 +223,38 @@ TEST(FemScene, BadFemKeysNameTheKey) {
                   dynamic_setup(scene("kalthoff_winkler.toml", {{"fem.levels", "[0]"}}));
               }),
               "fem.levels");
+}
+
+TEST(FemScene, FemTableIsReadByTheScenesOwnReader) {
+    // The same rules as every other table of the scene: a misspelt key gets the nearest known
+    // one, a value given by --set is named as such, and a bad value from the file names its line.
+    const std::string typo = error_text(
+        [] { static_setup(scene("edge_crack.toml", {{"fem.tip_refinement", "3"}})); });
+    EXPECT_NE(typo.find("fem.tip_refinement"), std::string::npos) << typo;
+    EXPECT_NE(typo.find("did you mean 'tip_refinements'?"), std::string::npos) << typo;
+    EXPECT_NE(typo.find("--set fem.tip_refinement=3"), std::string::npos) << typo;
+    const std::string range = error_text(
+        [] { static_setup(scene("edge_crack.toml", {{"fem.degree", "7"}})); });
+    EXPECT_NE(range.find("--set fem.degree=7: expected an integer in [1, 4], got 7"),
+              std::string::npos)
+        << range;
+    // A value in the file: its own line (the [fem] table's degree key of edge_crack.toml).
+    const std::string text = [] {
+        std::ifstream in(testing::scene_path("edge_crack.toml"));
+        std::stringstream ss;
+        ss << in.rdbuf();
+        return ss.str();
+    }();
+    const std::size_t at = text.find("\ndegree = 2");
+    ASSERT_NE(at, std::string::npos);
+    const int line = 2 + int(std::count(text.begin(), text.begin() + long(at), '\n'));
+    std::string bad = text;
+    bad.replace(at, 11, "\ndegree = \"two\"");
+    const std::string typed = error_text([&] { static_setup(parse_scene(bad, "bad.toml")); });
+    EXPECT_NE(typed.find(fmt::format("bad.toml:{}: fem.degree: expected an integer, got a string",
+                                     line)),
+              std::string::npos)
+        << typed;
 }
 
 TEST(FemScene, UnsupportedGeometryIsRejected) {
