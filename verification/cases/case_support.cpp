@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "mechanics/kink.hpp"
 #include "perisif/build_info.hpp"
 
 namespace perisif::verification {
@@ -168,6 +169,27 @@ LefmInitiation lefm_initiation(const RunOutcome& fem) {
     out.angle_deg = std::abs((*it)["theta_deg"].get<double>());
     if (out.angle_deg > 90) out.angle_deg = 180 - out.angle_deg;
     return out;
+}
+
+double lefm_kink_angle_at(const RunOutcome& fem, double t) {
+    const std::size_t rings = fem.result["fem"]["ring_sides"].size();
+    // K at t on each ring by linear interpolation of its samples, then the mean (as the deal.II
+    // program forms its initiation).
+    auto mean_at = [&](const char* component) {
+        double sum = 0;
+        for (std::size_t r = 0; r < rings; ++r) {
+            const KHistory h = fem_k(fem, component, r);
+            const auto it = std::upper_bound(h.t.begin(), h.t.end(), t);
+            if (h.t.empty() || t < h.t.front() || it == h.t.end()) return double(NAN);
+            const std::size_t j = std::size_t(it - h.t.begin());
+            const double w = (t - h.t[j - 1]) / (h.t[j] - h.t[j - 1]);
+            sum += (1 - w) * h.K[j - 1] + w * h.K[j];
+        }
+        return rings ? sum / double(rings) : double(NAN);
+    };
+    double a = std::abs(mechanics::max_hoop_stress(mean_at("K_I"), mean_at("K_II")).theta) * 180 / kPi;
+    if (a > 90) a = 180 - a;
+    return a;
 }
 
 CrackPath kalthoff_path(const RunOutcome& r, double dx) {

@@ -88,6 +88,9 @@ struct LefmInitiation {
     double t = NAN, angle_deg = NAN;
 };
 LefmInitiation lefm_initiation(const RunOutcome& fem);
+/// The maximum-hoop-stress kink angle (mechanics/kink.hpp) of the same run's ring-mean K_I, K_II
+/// at time t, folded as above; NaN outside its samples or where no direction is in tension.
+double lefm_kink_angle_at(const RunOutcome& fem, double t);
 
 /// One history of a K component; `valid` empty: every sample valid (the deal.II histories).
 struct KHistory {

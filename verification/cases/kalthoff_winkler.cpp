@@ -171,6 +171,15 @@ std::vector<Check> lefm_impact_checks(const RunOutcome& r, const std::string& ru
                                 "atan(3 dx / 20 mm)",
                                 resolution));
     ca.resolution = res;
+    // The same criterion at PD's own initiation time: the direction LEFM would give when the PD
+    // crack starts (the K ratio has changed since the LEFM initiation).
+    const double theta_pd = lefm_kink_angle_at(fem, p.t_init);
+    ca.note = fmt::format("deal.II's maximum-hoop-stress angle: {:.1f}° at the LEFM initiation "
+                          "({:.2f} µs), {:.1f}° at the PD initiation ({:.2f} µs)",
+                          theta, t_lefm * 1e6, theta_pd, p.t_init * 1e6);
+    ca.alternatives.push_back(
+        {"the PD angle minus deal.II's maximum-hoop-stress angle at the PD initiation time (deg)",
+         p.angle_deg - theta_pd});
     out.push_back(ca);
     return out;
 }
