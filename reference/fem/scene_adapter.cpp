@@ -25,8 +25,10 @@ constexpr double inf = std::numeric_limits<double>::infinity();
 /// The [fem] table (or a subtable [fem.<sub>]) read with the scene's own reader
 /// (scene/section.hpp): errors name the file and line, or the --set that gave the value, and
 /// unknown keys are refused with the nearest known one. The getters add what the FEM options
-/// need: open lower bounds by default (a size or a count that must be positive) and ranges on
-/// every element of an array.
+/// need: open lower bounds by default (a size or a count that must be positive), ranges on
+/// every element of an array, and defaults that are derived from the scene (a mesh size from
+/// the crack length, an end time from the solver's), which are not range-checked: a range
+/// concerns what the user gave.
 class FemTable {
 public:
     explicit FemTable(const Scene& scene, const std::string& sub = "")
@@ -38,10 +40,11 @@ public:
     bool has(const std::string& k) const { return t_->has(k); }
 
     double number(const std::string& k, double def, double lo, double hi, bool lo_open = true) {
-        return t_->number(k, def, lo, hi, lo_open);
+        return has(k) ? t_->number(k, std::nullopt, lo, hi, lo_open) : t_->number(k, def, -inf, inf);
     }
     long integer(const std::string& k, long def, long lo, long hi) {
-        return t_->integer(k, def, lo, hi);
+        constexpr long big = std::numeric_limits<long>::max();
+        return has(k) ? t_->integer(k, std::nullopt, lo, hi) : t_->integer(k, def, -big, big);
     }
     bool boolean(const std::string& k, bool def) { return t_->boolean(k, def); }
     std::string choice(const std::string& k, const std::string& def,
@@ -53,15 +56,18 @@ public:
     }
     std::vector<double> numbers(const std::string& k, std::vector<double> def, double lo, double hi,
                                 bool lo_open = true) {
+        const bool given = has(k);
         const std::vector<double> v = t_->numbers(k, def, 1, std::size_t(-1));
-        for (double x : v)
-            if (x < lo || x > hi || (lo_open && x == lo))
-                fail(k, fmt::format("expected values in {}{}, {}], got {}", lo_open ? "(" : "[", lo,
-                                    hi, x));
+        if (given)
+            for (double x : v)
+                if (x < lo || x > hi || (lo_open && x == lo))
+                    fail(k, fmt::format("expected values in {}{}, {}], got {}", lo_open ? "(" : "[",
+                                        lo, hi, x));
         return v;
     }
     std::vector<long> integers(const std::string& k, std::vector<long> def, long lo, long hi) {
-        return t_->integers(k, def, lo, hi);
+        constexpr long big = std::numeric_limits<long>::max();
+        return has(k) ? t_->integers(k, std::nullopt, lo, hi) : t_->integers(k, def, -big, big);
     }
     void finish() const { t_->finish(); }
 
@@ -198,9 +204,9 @@ Rings rings_of(const Scene& s, FemTable& fem, const SlitRectangle& g) {
     Rings r;
     const std::vector<double> def =
         s.jintegral.enabled ? s.jintegral.contours : std::vector<double>{};
-    r.sides = fem.numbers("contours", def, 0, inf);
-    if (r.sides.empty())
+    if (def.empty() && !fem.has("contours"))
         fem.fail("contours", "missing; give fem.contours or enable [jintegral] with contours");
+    r.sides = fem.numbers("contours", def, 0, inf);
     r.ring_width = fem.number("ring_width", 0.5, 0, 1);
     const Point2 tip = g.tip();
     for (const double side : r.sides) {

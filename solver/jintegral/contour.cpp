@@ -170,7 +170,9 @@ struct ReadFields {
 };
 /// The same walk, noting the window sites whose σ and W it reads (the area term is skipped:
 /// it reads neither). Which sites the walk visits depends on the frame, the square and the
-/// window only, so it reads no field: it runs before the fields are formed.
+/// window only, so it reads no field: it runs before the fields are formed, on a ParticleFields
+/// that holds the window alone. (contour() and face_pairs() must therefore decide where to go
+/// from the geometry, never from a field value.)
 struct NoteLineSites {
     std::vector<std::size_t>& sites;
     static constexpr bool recording = true;

@@ -5,9 +5,10 @@
 //   W_i  = (bulk/2) θ² + ½ Σ B_ij ω (e^d)² β V   (= lps::strain_energy)
 //   K_i  = Σ ω ξ⊗ξ β V,  ∇u_i = (Σ ω η⊗ξ β V) K_i⁻¹,  ∇u̇_i likewise with u̇_j − u̇_i
 // The in-plane 2×2 blocks are solved: exact for a field that does not vary along z.
-// Two passes: K, ∇u, ∇u̇ for every site of the window (row chunks, no square roots), and σ, W
-// where they are read (every site, or with FieldOptions::stress_and_energy = false only the
-// sites that add_stress_and_energy is given: the J-integral's contour lines and crack faces).
+// One pass over the window's rows: K, ∇u, ∇u̇ for every site (row chunks, no square roots), and
+// σ, W for the row's sites where they are read (every site; none with
+// FieldOptions::stress_and_energy = false; or the listed sites: the J-integral's contour lines
+// and crack faces), formed while the row's bonds and partners are in cache.
 #include <algorithm>
 #include <cmath>
 

@@ -59,9 +59,9 @@ struct FieldOptions {
     /// their bond-count ratio (intact / bulk). Tests: without it K_II of a Williams field is
     /// 3 % high on the 5δ contour, with it 0.4 % low.
     bool skin_correction = true;
-    /// σ and W at every site; false leaves them zero (the J-integral forms them at the sites
-    /// it reads only: the contour lines and the crack faces, not the area, whose integrand
-    /// needs the gradients, velocities and accelerations only).
+    /// σ and W at every site; false leaves them zero. (The J-integral gives compute_fields the
+    /// list of sites it reads them at instead: the contour lines and the crack faces, not the
+    /// area, whose integrand needs the gradients, velocities and accelerations only.)
     bool stress_and_energy = true;
 };
 /// Every site of the lattice (the writers' use).
@@ -72,8 +72,8 @@ ParticleFields compute_fields(const Model& m, const FieldOptions& opt, const Win
 /// The same into f, reusing its storage (an evaluator's fields from one evaluation to the next).
 void compute_fields(const Model& m, const FieldOptions& opt, const Window& w, ParticleFields& f);
 /// The same with σ and W at the given sites of w only (window indices, ascending, no
-/// repeats; opt.stress_and_energy is not read), each formed in the pass over its row while the
-/// row's bonds and partners are in cache.
+/// repeats: a site out of order is skipped; opt.stress_and_energy is not read), each formed in
+/// the pass over its row while the row's bonds and partners are in cache.
 void compute_fields(const Model& m, const FieldOptions& opt, const Window& w, ParticleFields& f,
                     const std::vector<std::size_t>& stress_sites);
 

@@ -8,8 +8,8 @@
 //   pair(): what the pair carries, t_ij + t_ji per unit ω (the force pass), from the folded
 //           per-particle coefficients P_i = θ_i (c_dil/m_i − B_i/d) that the dilatation pass
 //           writes (model.hpp).
-// `at(o)` holds what a form needs of the offset (its tensor and deviatoric weights), formed once
-// per offset by the loops. The forms:
+// `at(o)` holds what a form needs of the offset (its tensor and deviatoric weights): the force
+// loop forms it once per offset, the stress and energy passes once per bond. The forms:
 //   LpsForm:                     D = c_dil θ_i / m_i, B = g_i c_dev / m_i;
 //   PositionAwareForm:           D = c_ik Q_i = Σ_c G_c,i q_c (model.hpp), B as LPS;
 //   PositionAwareDeviatoricForm: D as position-aware, B = B_i h_ik = Σ_c E_c,i b_c.

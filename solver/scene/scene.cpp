@@ -660,11 +660,17 @@ void check_overrides(const Context& ctx, const std::vector<Override>& overrides)
     }
 }
 
+/// key path → "--set key=value", the label an error about an overridden value carries.
+std::map<std::string, std::string> override_labels(const std::vector<Override>& overrides) {
+    std::map<std::string, std::string> labels;
+    for (const auto& o : overrides)
+        labels[o.key] = "--set " + o.key + "=" + o.value;
+    return labels;
+}
+
 Scene read(const toml::table& root, const std::string& file,
            const std::vector<Override>& overrides) {
-    Context ctx{file, {}, {}};
-    for (const auto& o : overrides)
-        ctx.overrides[o.key] = "--set " + o.key + "=" + o.value;
+    Context ctx{file, {}, override_labels(overrides)};
     toml::table resolved;
     Section top(ctx, &root, resolved, "");
     Scene sc;
@@ -712,8 +718,7 @@ Scene parse_scene(const std::string& text, const std::string& file_label,
     // for the programs that read the tables the solver passes through.
     auto src = std::make_shared<SceneSource>();
     src->file = file_label;
-    for (const auto& o : overrides)
-        src->overrides[o.key] = "--set " + o.key + "=" + o.value;
+    src->overrides = override_labels(overrides);
     src->root = std::move(root);
     sc.source = std::move(src);
     return sc;
@@ -721,8 +726,8 @@ Scene parse_scene(const std::string& text, const std::string& file_label,
 
 namespace scene_reader {
 
-OwnedTable::OwnedTable(const Scene& scene, const std::string& path) {
-    const SceneSource* src = scene.source.get();
+OwnedTable::OwnedTable(const Scene& scene, const std::string& path) : source_(scene.source) {
+    const SceneSource* src = source_.get();
     ctx_.file = src ? src->file : scene.file;
     if (src) ctx_.overrides = src->overrides;
     const toml::table* t = src ? &src->root : nullptr;

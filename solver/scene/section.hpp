@@ -392,10 +392,14 @@ class OwnedTable {
 public:
     /// path: "fem" or "fem.static"; an absent table reads as empty (every key its default).
     OwnedTable(const Scene& scene, const std::string& path);
+    // The Section refers to this object's context and output table: not copied, not moved.
+    OwnedTable(const OwnedTable&) = delete;
+    OwnedTable& operator=(const OwnedTable&) = delete;
     Section& operator*() { return *section_; }
     Section* operator->() { return &*section_; }
 
 private:
+    std::shared_ptr<const SceneSource> source_; ///< keeps the table read alive
     Context ctx_;
     toml::table out_;
     std::optional<Section> section_;

@@ -161,13 +161,18 @@ double k_over_sigma(const RunOutcome& r, std::size_t k, double sigma_unit) {
     return slope(s, kk, true);
 }
 
+/// An angle in [0°, 180°] from the crack's direction, folded into [0°, 90°] from the notch line
+/// (the PD path angle's convention).
+static double from_notch_line(double a) {
+    return a > 90 ? 180 - a : a;
+}
+
 LefmInitiation lefm_initiation(const RunOutcome& fem) {
     LefmInitiation out;
     const auto it = fem.result.find("initiation");
     if (it == fem.result.end() || !it->value("reached", false)) return out;
     out.t = (*it)["t_init"].get<double>();
-    out.angle_deg = std::abs((*it)["theta_deg"].get<double>());
-    if (out.angle_deg > 90) out.angle_deg = 180 - out.angle_deg;
+    out.angle_deg = from_notch_line(std::abs((*it)["theta_deg"].get<double>()));
     return out;
 }
 
@@ -179,17 +184,16 @@ double lefm_kink_angle_at(const RunOutcome& fem, double t) {
         double sum = 0;
         for (std::size_t r = 0; r < rings; ++r) {
             const KHistory h = fem_k(fem, component, r);
-            const auto it = std::upper_bound(h.t.begin(), h.t.end(), t);
-            if (h.t.empty() || t < h.t.front() || it == h.t.end()) return double(NAN);
-            const std::size_t j = std::size_t(it - h.t.begin());
+            if (h.t.size() < 2 || t < h.t.front() || t > h.t.back()) return double(NAN);
+            const std::size_t j = std::min<std::size_t>(
+                h.t.size() - 1, std::size_t(std::upper_bound(h.t.begin(), h.t.end(), t) - h.t.begin()));
             const double w = (t - h.t[j - 1]) / (h.t[j] - h.t[j - 1]);
             sum += (1 - w) * h.K[j - 1] + w * h.K[j];
         }
         return rings ? sum / double(rings) : double(NAN);
     };
-    double a = std::abs(mechanics::max_hoop_stress(mean_at("K_I"), mean_at("K_II")).theta) * 180 / kPi;
-    if (a > 90) a = 180 - a;
-    return a;
+    return from_notch_line(
+        std::abs(mechanics::max_hoop_stress(mean_at("K_I"), mean_at("K_II")).theta) * 180 / kPi);
 }
 
 CrackPath kalthoff_path(const RunOutcome& r, double dx) {

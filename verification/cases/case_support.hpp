@@ -89,7 +89,8 @@ struct LefmInitiation {
 };
 LefmInitiation lefm_initiation(const RunOutcome& fem);
 /// The maximum-hoop-stress kink angle (mechanics/kink.hpp) of the same run's ring-mean K_I, K_II
-/// at time t, folded as above; NaN outside its samples or where no direction is in tension.
+/// at time t, folded as above; NaN outside its samples (the run's fem.end_time) or where no
+/// direction is in tension.
 double lefm_kink_angle_at(const RunOutcome& fem, double t);
 
 /// One history of a K component; `valid` empty: every sample valid (the deal.II histories).

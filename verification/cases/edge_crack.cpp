@@ -101,7 +101,7 @@ Check k_icr_check(const RunOutcome& r, const std::string& run) {
                                    (*ik.row > 0 ? lf[*ik.row - 1] : 0.0) * sigma_unit / 1e6)
                      : "no initiation";
     ki.alternatives.push_back(
-        {"the same K_Icr within ± 5 % of K_f (the tolerance before the load-step bracket)",
+        {"the same K_Icr relative to K_f (judged within ± 5 % of K_f)",
          ik.K / K_f - 1});
     return ki;
 }
@@ -173,8 +173,16 @@ Case edge_crack() {
         const std::string run = pd_run(dx);
         const RunOutcome* r = get(runs, run);
         if (!fem) out.push_back(missing({"fem", "deal.II reference", CheckKind::Computed}, kEdgeCrackFem));
+        // K_Icr, from the slab run (independent of the 2D run's checks below).
+        const std::string slab_run = edge_crack_run(PdModel::Slab, kEdge.initiation_dx, level).name;
+        const RunOutcome* sr = get(runs, slab_run);
+        const Check ki = sr ? k_icr_check(*sr, slab_run)
+                            : missing({"k_icr_over_k_f", "K_Icr at the initiation step (MPa√m)",
+                                       CheckKind::Computed},
+                                      slab_run);
         if (!r) {
             out.push_back(missing({"k_over_sigma", "K_I/σ", CheckKind::Computed}, run));
+            out.push_back(ki);
             return out;
         }
         const Scene& sc = r->scene();
@@ -209,13 +217,7 @@ Case edge_crack() {
         spread.figure = "path_independence";
         out.push_back(spread);
 
-        const std::string slab_run = edge_crack_run(PdModel::Slab, kEdge.initiation_dx, level).name;
-        if (const RunOutcome* sr = get(runs, slab_run))
-            out.push_back(k_icr_check(*sr, slab_run));
-        else
-            out.push_back(missing({"k_icr_over_k_f", "K_Icr at the initiation step (MPa√m)",
-                                   CheckKind::Computed},
-                                  slab_run));
+        out.push_back(ki);
         if (fem) {
             // The reference itself: its change between the two finest levels bounds its own
             // error, and must stay below a tenth of the PD tolerance it supports.

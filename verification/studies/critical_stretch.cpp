@@ -151,7 +151,9 @@ Case stability_critical_stretch() {
         // The slab itself against LEFM (its ratios to the slab are 1 by construction).
         StudyTable::Row slab = row_of("3D slab, paper rule (the target)", edge_slab, kw_slab);
         slab.works = false; // not a 2D rule: the row the others are measured against
-        slab.note = "the target itself; " + slab.note.substr(slab.note.find("LEFM:"));
+        const std::size_t verdicts = slab.note.find("slab: ");
+        slab.note = slab.note.substr(0, verdicts) + "the target itself; " +
+                    slab.note.substr(slab.note.find("LEFM:"));
         t.rows.push_back(slab);
         return std::vector<StudyTable>{t};
     };

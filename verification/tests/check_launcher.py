@@ -35,8 +35,12 @@ problems = []
 
 
 def campaign(name, *extra):
+    # The quasi-static runs' FIRE budget is cut, the same in A, B and C: the test compares the
+    # three campaigns with one another, not with a reference, and the edge crack's load steps
+    # past its first broken bond (the 3D slab's most of all) would otherwise take most of its
+    # time.
     cmd = [perisif, "campaign", "quick", "--out", str(out / name), "--threads", "1",
-           "--no-report"]
+           "--no-report", "--set", "solver.fire_max_iterations=200"]
     for c in cases:
         cmd += ["--case", c]
     r = subprocess.run(cmd + list(extra), stderr=subprocess.PIPE, text=True)
