@@ -114,14 +114,27 @@ double rel(double a, double b, double scale) {
 
 // ------------------------------------------------------------------------------------ fields
 
-TEST(Fields, StressAndEnergyAreTheKernelsOwn) {
-    // Same bond sums as lps::partial_stress and lps::strain_energy (kernel.hpp), here on a
-    // non-linear displacement with a crack so that every kind of family appears.
+/// The material options of each LPS form (lps/forms.hpp) and of linear kinematics.
+const std::vector<std::vector<Override>> kFormOptions = {
+    {},
+    {{"material.kinematics", "\"linear\""}},
+    {{"material.dilatation", "\"position_aware\""}},
+    {{"material.dilatation", "\"position_aware\""}, {"material.deviatoric", "\"position_aware\""}}};
+
+class FieldsPerForm : public ::testing::TestWithParam<std::size_t> {};
+
+TEST_P(FieldsPerForm, StressAndEnergyAreTheKernelsOwn) {
+    // Same bond sums as lps::partial_stress and lps::strain_energy (kernel.hpp), for each LPS
+    // form and both kinematics, here on a non-linear displacement with a crack so that every
+    // kind of family appears.
     PlateSpec spec;
     spec.nx = spec.ny = 40;
     spec.notch_end_x = 0.02;
     spec.surface_correction = "volume";
-    Model m = build_model(plate_scene(spec));
+    Model m = build_model(parse_scene(plate_toml(spec), "test_jintegral", kFormOptions[GetParam()]));
+    ASSERT_EQ(m.linear_kinematics, GetParam() == 1);
+    ASSERT_EQ(m.position_aware(), GetParam() >= 2);
+    ASSERT_EQ(m.position_aware_deviatoric(), GetParam() == 3);
     for (std::size_t p = 0; p < m.size(); ++p) {
         const auto x = m.lat.position(p);
         m.u[0][p] = 1e-6 * std::sin(100 * x[0]) + 2e-4 * x[1] * x[1];
@@ -156,6 +169,7 @@ TEST(Fields, StressAndEnergyAreTheKernelsOwn) {
             ASSERT_EQ(g.grad_u[1][l], f.grad_u[1][p]);
         }
 }
+INSTANTIATE_TEST_SUITE_P(Forms, FieldsPerForm, ::testing::Range<std::size_t>(0, kFormOptions.size()));
 
 TEST(Fields, GradientsAreExactForLinearFieldsEvenAtCrackFaces) {
     // ∇u = (Σ ω η⊗ξ βV) K⁻¹ with K = Σ ω ξ⊗ξ βV over the intact bonds is exact for a linear
