@@ -145,16 +145,12 @@ void weighted_volume(Model& m) {
     }
 }
 
-/// Which dilatation (and deviatoric weighting) the model uses: LPS, the position-aware θ, or the
-/// position-aware θ with the position-aware deviatoric part (2D). One instantiation each of the
-/// two span loops below, so that the LPS path carries none of the others' work.
-enum class Form { Lps, PositionAware, PositionAwareDeviatoric };
-
-inline Form form_of(const Model& m) {
-    return m.position_aware_deviatoric() ? Form::PositionAwareDeviatoric
-           : m.position_aware()          ? Form::PositionAware
-                                         : Form::Lps;
-}
+/// The LPS forms (lps/forms.hpp) as the span loops tell them apart: one instantiation of each
+/// loop per form, so that the LPS path carries none of the others' work.
+template <class F>
+inline constexpr bool kLps = std::is_same_v<F, LpsForm>;
+template <class F>
+inline constexpr bool kDeviatoric = std::is_same_v<F, PositionAwareDeviatoricForm>;
 
 /// The slots of the symmetric-tensor components a dimension uses (model.hpp: xx yy zz xy yz xz).
 template <int D>
@@ -183,7 +179,7 @@ struct DilatationArrays {
 /// The dilatation loop over one span for one offset; with Fracture, bonds past the critical
 /// stretch break first. Branch-free so that g++ vectorises it (bond bytes become 0/1 factors).
 /// Every sum of the position-aware forms comes from the same stretch, one sqrt per bond.
-template <int D, bool Fracture, Form F, bool Linear = false>
+template <int D, bool Fracture, class F, bool Linear = false>
 static inline long dilatation_span(const Offset& o, Span sp, double w, uint8_t* __restrict bk,
                                    const DilatationArrays& in) {
     const double* __restrict ux = in.ux;
@@ -194,9 +190,8 @@ static inline long dilatation_span(const Offset& o, Span sp, double w, uint8_t* 
     const PositionAwareSums& pa = in.pa;
     const std::size_t i0 = sp.i0, i1 = sp.i1;
     const std::ptrdiff_t sh = sp.shift;
-    static_assert(F != Form::PositionAwareDeviatoric || D == 2,
-                  "the position-aware deviatoric part is 2D");
-    static_assert(!Linear || F == Form::Lps, "linear kinematics: the LPS form only");
+    static_assert(!kDeviatoric<F> || D == 2, "the position-aware deviatoric part is 2D");
+    static_assert(!Linear || kLps<F>, "linear kinematics: the LPS form only");
     const double xi0 = o.xi[0], xi1 = o.xi[1], xi2 = o.xi[2], x = o.length, x2 = x * x;
     const double n0 = xi0 / x, n1 = xi1 / x, n2 = xi2 / x;
     const auto q = tensor_weights(o);
@@ -233,7 +228,7 @@ static inline long dilatation_span(const Offset& o, Span sp, double w, uint8_t* 
         }
         const double e = Linear ? el : std::sqrt(y2) - x, a = double(alive);
         th[i] += a * (w * e);
-        if constexpr (F != Form::Lps) {
+        if constexpr (!kLps<F>) {
             T0[i] += a * (wq0 * e);
             T1[i] += a * (wq1 * e);
             T3[i] += a * (wq3 * e);
@@ -243,7 +238,7 @@ static inline long dilatation_span(const Offset& o, Span sp, double w, uint8_t* 
                 T5[i] += a * (wq5 * e);
             }
         }
-        if constexpr (F == Form::PositionAwareDeviatoric) {
+        if constexpr (kDeviatoric<F>) {
             U1[i] += a * (wb1 * e);
             U2[i] += a * (wb2 * e);
         }
@@ -251,19 +246,16 @@ static inline long dilatation_span(const Offset& o, Span sp, double w, uint8_t* 
     return broken;
 }
 
-template <int D, bool Fracture>
-static inline long dilatation_span_as(Form f, bool linear, const Offset& o, Span sp, double w,
-                                      uint8_t* bk, const DilatationArrays& in) {
-    switch (f) {
-    case Form::Lps:
-        return linear ? dilatation_span<D, Fracture, Form::Lps, true>(o, sp, w, bk, in)
-                      : dilatation_span<D, Fracture, Form::Lps>(o, sp, w, bk, in);
-    case Form::PositionAware:
-        return dilatation_span<D, Fracture, Form::PositionAware>(o, sp, w, bk, in);
-    default:
-        if constexpr (D == 2)
-            return dilatation_span<D, Fracture, Form::PositionAwareDeviatoric>(o, sp, w, bk, in);
-        return 0; // refused at set-up (build_model)
+template <int D, bool Fracture, class F>
+static inline long dilatation_span_as(bool linear, const Offset& o, Span sp, double w, uint8_t* bk,
+                                      const DilatationArrays& in) {
+    if constexpr (kLps<F>) {
+        return linear ? dilatation_span<D, Fracture, F, true>(o, sp, w, bk, in)
+                      : dilatation_span<D, Fracture, F>(o, sp, w, bk, in);
+    } else if constexpr (D == 2 || !kDeviatoric<F>) {
+        return dilatation_span<D, Fracture, F>(o, sp, w, bk, in);
+    } else {
+        return 0; // the position-aware deviatoric part is refused in 3D at set-up (build_model)
     }
 }
 
@@ -521,7 +513,7 @@ static long bonds_and_dilatation_d(Model& m) {
     const double dnorm = m.lps.theta_norm;
     long broken = 0;
 #ifdef PERISIF_LPS_SIMD
-    if (form_of(m) == Form::Lps) {
+    if (!m.position_aware()) { // the LPS form
         const Blocks bl = blocks(m);
         const bool fr = m.fracture, lin = m.linear_kinematics;
 #pragma omp parallel for schedule(static) reduction(+ : broken)
@@ -549,7 +541,6 @@ static long bonds_and_dilatation_d(Model& m) {
         const std::size_t p0 = std::size_t(r0) * lat.nx, p1 = std::size_t(r1) * lat.nx;
         for (std::size_t i = p0; i < p1; ++i)
             th[i] = 0;
-        const Form form = form_of(m);
         PositionAwareSums pa;
         double* const* T = pa.T;
         if (m.position_aware())
@@ -557,7 +548,7 @@ static long bonds_and_dilatation_d(Model& m) {
                 pa.T[c] = m.pa->T[c].data();
                 std::fill(pa.T[c] + p0, pa.T[c] + p1, 0.0);
             }
-        const bool dev = form == Form::PositionAwareDeviatoric;
+        const bool dev = m.position_aware_deviatoric();
         if (dev) {
             pa.U1 = m.pa->U[1].data();
             pa.U2 = m.pa->U[2].data();
@@ -567,15 +558,18 @@ static long bonds_and_dilatation_d(Model& m) {
         const double* U1 = pa.U1;
         const double* U2 = pa.U2;
         const DilatationArrays in{ux, uy, uz, s0, th, pa};
-        for (std::size_t k = 0; k < m.stencil.offsets.size(); ++k) {
-            const Offset& o = m.stencil.offsets[k];
-            uint8_t* bk = m.bond.data() + k * N;
-            const double w = o.omega * o.length * o.beta * V;
-            for_each_span(lat, o, r0, r1, [&](Span sp) {
-                broken += fracture ? dilatation_span_as<D, true>(form, linear, o, sp, w, bk, in)
-                                   : dilatation_span_as<D, false>(form, linear, o, sp, w, bk, in);
-            });
-        }
+        with_form(m, [&](const auto form) {
+            using F = std::decay_t<decltype(form)>;
+            for (std::size_t k = 0; k < m.stencil.offsets.size(); ++k) {
+                const Offset& o = m.stencil.offsets[k];
+                uint8_t* bk = m.bond.data() + k * N;
+                const double w = o.omega * o.length * o.beta * V;
+                for_each_span(lat, o, r0, r1, [&](Span sp) {
+                    broken += fracture ? dilatation_span_as<D, true, F>(linear, o, sp, w, bk, in)
+                                       : dilatation_span_as<D, false, F>(linear, o, sp, w, bk, in);
+                });
+            }
+        });
         const double* mv = m.mvol.data();
         const double* cdil = m.coef_dil.data();
         const double* cdev = m.coef_dev.data();
@@ -614,7 +608,7 @@ static long bonds_and_dilatation_d(Model& m) {
 
 const char* kernel_path(const Model& m) {
 #ifdef PERISIF_LPS_SIMD
-    if (form_of(m) == Form::Lps) return S::path;
+    if (!m.position_aware()) return S::path; // the LPS form
 #endif
     return "span loops";
 }
@@ -648,7 +642,7 @@ static inline void force_span(const Offset& o, Span sp, const ForceInputs& in, c
     const double* __restrict ux = in.ux;
     const double* __restrict uy = in.uy;
     const double* __restrict uz = in.uz;
-    static_assert(!Linear || std::is_same_v<FormT, LpsForm>, "linear kinematics: the LPS form only");
+    static_assert(!Linear || kLps<FormT>, "linear kinematics: the LPS form only");
     const typename FormT::At at = form.at(o);
     const double xi0 = o.xi[0], xi1 = o.xi[1], xi2 = o.xi[2], x = o.length;
     const double n0 = xi0 / x, n1 = xi1 / x, n2 = xi2 / x;
@@ -678,7 +672,7 @@ static void internal_force_d(Model& m) {
     const Lattice& lat = m.lat;
     const std::size_t N = m.size();
 #ifdef PERISIF_LPS_SIMD
-    if (form_of(m) == Form::Lps) {
+    if (!m.position_aware()) { // the LPS form
         const Blocks bl = blocks(m);
         const bool lin = m.linear_kinematics;
 #pragma omp parallel for schedule(static)
@@ -710,13 +704,13 @@ static void internal_force_d(Model& m) {
                 const Offset& o = m.stencil.offsets[k];
                 const uint8_t* bk = m.bond.data() + k * N;
                 for_each_span(lat, o, r0, r1, [&](Span sp) {
-                    if constexpr (std::is_same_v<F, LpsForm>) {
+                    if constexpr (kLps<F>) {
                         if (linear) {
                             force_span<D, F, true>(o, sp, in, form, bk, out);
                             return;
                         }
                     }
-                    if constexpr (D == 2 || !std::is_same_v<F, PositionAwareDeviatoricForm>)
+                    if constexpr (D == 2 || !kDeviatoric<F>)
                         force_span<D, F>(o, sp, in, form, bk, out);
                     // (the position-aware deviatoric part is refused in 3D at set-up, build_model)
                 });

@@ -12,6 +12,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <fmt/format.h>
@@ -190,58 +191,28 @@ public:
     }
     std::vector<double> numbers(const std::string& k, std::optional<std::vector<double>> def,
                                 std::size_t min_len, std::size_t max_len) {
-        mark(k);
-        std::vector<double> v;
-        if (!has(k)) {
-            if (!def) missing(k, "an array of numbers");
-            v = *def;
-        } else {
-            const toml::array* a = in_->get(k)->as_array();
-            if (!a)
-                fail(k, fmt::format("expected an array of numbers, got {}", type_of(*in_->get(k))));
-            for (const auto& e : *a) {
-                if (auto d = e.value_exact<double>())
-                    v.push_back(*d);
-                else if (auto i = e.value_exact<int64_t>())
-                    v.push_back(static_cast<double>(*i));
-                else
-                    fail(k, fmt::format("expected an array of numbers, found {}", type_of(e)));
-                if (!std::isfinite(v.back())) fail(k, "expected finite numbers");
-            }
-        }
-        check_length(k, v.size(), min_len, max_len, "numbers");
-        toml::array arr;
-        for (double x : v)
-            arr.push_back(x);
-        out_.insert_or_assign(k, std::move(arr));
-        return v;
+        return array<double>(k, std::move(def), min_len, max_len, "numbers", [&](const toml::node& e) {
+            double x;
+            if (auto d = e.value_exact<double>())
+                x = *d;
+            else if (auto i = e.value_exact<int64_t>())
+                x = static_cast<double>(*i);
+            else
+                fail(k, fmt::format("expected an array of numbers, found {}", type_of(e)));
+            if (!std::isfinite(x)) fail(k, "expected finite numbers");
+            return x;
+        });
     }
     /// A non-empty array of integers, each in [lo, hi].
     std::vector<long> integers(const std::string& k, std::optional<std::vector<long>> def, long lo,
                                long hi) {
-        mark(k);
-        std::vector<long> v;
-        if (!has(k)) {
-            if (!def) missing(k, "an array of integers");
-            v = *def;
-        } else {
-            const toml::array* a = in_->get(k)->as_array();
-            if (!a)
-                fail(k, fmt::format("expected an array of integers, got {}", type_of(*in_->get(k))));
-            for (const auto& e : *a) {
-                auto i = e.value_exact<int64_t>();
-                if (!i) fail(k, fmt::format("expected an array of integers, found {}", type_of(e)));
-                if (*i < lo || *i > hi)
-                    fail(k, fmt::format("expected integers in [{}, {}], got {}", lo, hi, *i));
-                v.push_back(static_cast<long>(*i));
-            }
-        }
-        check_length(k, v.size(), 1, std::size_t(-1), "integers");
-        toml::array arr;
-        for (long x : v)
-            arr.push_back(static_cast<int64_t>(x));
-        out_.insert_or_assign(k, std::move(arr));
-        return v;
+        return array<long>(k, std::move(def), 1, std::size_t(-1), "integers", [&](const toml::node& e) {
+            auto i = e.value_exact<int64_t>();
+            if (!i) fail(k, fmt::format("expected an array of integers, found {}", type_of(e)));
+            if (*i < lo || *i > hi)
+                fail(k, fmt::format("expected integers in [{}, {}], got {}", lo, hi, *i));
+            return static_cast<long>(*i);
+        });
     }
     std::vector<std::string> strings(const std::string& k, std::vector<std::string> def) {
         mark(k);
@@ -334,6 +305,35 @@ public:
     }
 
 private:
+    /// An array of `what`: the default when the key is absent, else each element read by
+    /// `element` (which fails on a wrong type or value); its length checked; written out.
+    template <class T, class Element>
+    std::vector<T> array(const std::string& k, std::optional<std::vector<T>> def,
+                         std::size_t min_len, std::size_t max_len, const char* what,
+                         Element&& element) {
+        mark(k);
+        std::vector<T> v;
+        if (!has(k)) {
+            if (!def) missing(k, fmt::format("an array of {}", what));
+            v = std::move(*def);
+        } else {
+            const toml::array* a = in_->get(k)->as_array();
+            if (!a)
+                fail(k, fmt::format("expected an array of {}, got {}", what, type_of(*in_->get(k))));
+            for (const auto& e : *a)
+                v.push_back(element(e));
+        }
+        check_length(k, v.size(), min_len, max_len, what);
+        toml::array arr;
+        for (const T& x : v) {
+            if constexpr (std::is_integral_v<T>)
+                arr.push_back(static_cast<int64_t>(x));
+            else
+                arr.push_back(x);
+        }
+        out_.insert_or_assign(k, std::move(arr));
+        return v;
+    }
     void check_length(const std::string& k, std::size_t n, std::size_t min_len, std::size_t max_len,
                       const char* what) const {
         if (n >= min_len && n <= max_len) return;
