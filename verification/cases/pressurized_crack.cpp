@@ -17,11 +17,14 @@ namespace {
 struct Pressurized {
     std::string scene = "pressurized_crack.toml";
     /// The static K and the early K(t) in 2D (elastic: 2D stands for the slab there); the
-    /// fracture findings in the paper's model, the 3D slab.
-    double quick_dx = 0.1, full_dx = 0.05;
+    /// fracture findings in the paper's model, the 3D slab. The same 2D spacing in quick and
+    /// full: the K_I(t) error against deal.II falls at first order in dx (study
+    /// pressurized_k_convergence), and 0.1 m leaves it above the check's 3 % (4.8 % under the
+    /// t0 = 10 ms ramp), 0.05 m below (2.6 %).
+    double dx_2d = 0.05;
     /// The quick campaign's second 2D resolution (static and dynamic), for its accuracy against
-    /// cost; the checks read quick_dx.
-    double quick_coarser_dx = 0.2;
+    /// cost; the checks read dx_2d.
+    double quick_coarser_dx = 0.1;
     double quick_slab_dx = 0.1;
     /// The rate study in both models at three resolutions each; its claims are checked in the
     /// slab's finest.
@@ -49,7 +52,6 @@ struct Pressurized {
     /// PD K_I(t) against deal.II's before the first broken bond: the static check's 3 %.
     double dynamic_k_tolerance = 0.03;
 
-    double dx(Level l) const { return l == Level::Quick ? quick_dx : full_dx; }
     static double rate(double t0) { return 10e6 / t0 / 1e9; } ///< P0/t0 in MPa/ms (P0 = 10 MPa)
 };
 const Pressurized kPc;
@@ -367,7 +369,7 @@ Case pressurized_crack() {
     c.description =
         "Centre crack 3 m in a 30 m box, faces pressurised, ramp to 10 MPa (docs/scenes.md §3)";
     c.runs = [](Level level) {
-        const double dx = kPc.dx(level);
+        const double dx = kPc.dx_2d;
         std::vector<RunSpec> r{pressurized_dynamic_run(PdModel::PlaneStrain, dx)};
         if (level == Level::Quick) {
             r.push_back(pressurized_dynamic_run(PdModel::Slab, kPc.quick_slab_dx));
@@ -401,7 +403,7 @@ Case pressurized_crack() {
     };
     c.checks = [](const Runs& runs, Level level) {
         std::vector<Check> out;
-        const double dx = kPc.dx(level);
+        const double dx = kPc.dx_2d;
         // The paper's t0 = 10 ms findings, in the slab (quick: its own run to 4 ms; full: the
         // rate study's t0 = 10 ms run at the slab's finest spacing).
         const std::string paper_run =
@@ -480,7 +482,7 @@ Case pressurized_crack() {
             std::vector<double> ldx, lerr;
             std::string values;
             std::vector<double> hs = kPc.static_dx_coarser;
-            hs.push_back(kPc.full_dx);
+            hs.push_back(kPc.dx_2d);
             for (double h : hs)
                 if (const RunOutcome* r = get(runs, pd_name("pc_static", h, 3)); r && fs) {
                     const double rel =
@@ -530,8 +532,8 @@ Case pressurized_crack() {
     c.cost_points = [](const Runs& runs, Level level) {
         std::vector<CostPoint> out;
         const std::vector<double> static_dxs =
-            level == Level::Quick ? std::vector<double>{kPc.quick_coarser_dx, kPc.quick_dx}
-                                  : std::vector<double>{kPc.static_dx_coarser[0], kPc.static_dx_coarser[1], kPc.full_dx};
+            level == Level::Quick ? std::vector<double>{kPc.quick_coarser_dx, kPc.dx_2d}
+                                  : std::vector<double>{kPc.static_dx_coarser[0], kPc.static_dx_coarser[1], kPc.dx_2d};
         if (const RunOutcome* fs = get(runs, kPressurizedFemStatic)) {
             const auto& final = fs->result["final"];
             const std::string q = "pressurized crack static K_I/p";
@@ -571,10 +573,10 @@ Case pressurized_crack() {
             std::vector<std::pair<PdModel, double>> dyn;
             if (level == Level::Quick)
                 dyn = {{PdModel::PlaneStrain, kPc.quick_coarser_dx},
-                       {PdModel::PlaneStrain, kPc.quick_dx},
+                       {PdModel::PlaneStrain, kPc.dx_2d},
                        {PdModel::Slab, kPc.quick_slab_dx}};
             else
-                dyn = {{PdModel::PlaneStrain, kPc.full_dx}};
+                dyn = {{PdModel::PlaneStrain, kPc.dx_2d}};
             std::vector<std::pair<std::string, std::string>> named; // run, family
             for (auto [model, h] : dyn)
                 named.push_back({pressurized_dynamic_run(model, h).name,
