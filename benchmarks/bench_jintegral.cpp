@@ -57,6 +57,9 @@ void BM_JEvaluation(benchmark::State& st) {
 /// edge-crack plate at 300 × 300 particles (dx = 200 mm / 300, the three contours). Each
 /// iteration times one force evaluation and one J evaluation back to back, so that both see
 /// the same machine load; the counter j_over_force is the ratio of their summed times.
+/// inertia:0 is the scene's own J (quasi-static: the static J, fields on the contour lines
+/// only); inertia:1 adds the kinetic and area terms, as a dynamic scene's evaluation does
+/// (fields over the whole window).
 void BM_JCostRatio(benchmark::State& st) {
     omp_set_num_threads(int(st.range(0)));
     const Scene scene =
@@ -70,6 +73,7 @@ void BM_JCostRatio(benchmark::State& st) {
     fs.max_iterations = 200;
     fire_minimize(m, loads, fs);
     jint::Evaluator ev(m, scene);
+    ev.contour_options().inertia = st.range(1) != 0;
     ev.evaluate(m, m.time); // warm-up
     double t_force = 0, t_j = 0;
     using clock = std::chrono::steady_clock;
@@ -89,17 +93,17 @@ void BM_JCostRatio(benchmark::State& st) {
     st.counters["j_over_force"] = t_j / t_force;
     st.counters["particles"] = double(m.size());
     st.counters["threads"] = omp_get_max_threads();
-    st.SetLabel(fmt::format("edge_crack 300x300 N={} threads={}", m.size(),
-                            omp_get_max_threads()));
+    st.counters["inertia"] = double(st.range(1));
+    st.SetLabel(fmt::format("edge_crack 300x300 N={} threads={} {}", m.size(),
+                            omp_get_max_threads(), st.range(1) ? "dynamic J" : "static J"));
 }
 
 } // namespace
 
 void register_jintegral_benchmarks() {
     benchmark::RegisterBenchmark("BM_JCostRatio/edge_crack_300x300", BM_JCostRatio)
-        ->ArgNames({"threads"})
-        ->Arg(1)
-        ->Arg(2)
+        ->ArgNames({"threads", "inertia"})
+        ->ArgsProduct({{1, 2}, {0, 1}})
         ->UseRealTime()
         ->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark("BM_JEvaluation/edge_crack", BM_JEvaluation)

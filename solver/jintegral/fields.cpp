@@ -214,8 +214,9 @@ struct RowGradients {
 
 #ifdef PERISIF_FIELDS_SIMD
 /// gradient_row with AVX-512 intrinsics: the chunk's sums in registers, the same operations in
-/// the same order per site as the scalar form (so the same bits).
-void gradient_row(const Model& m, int i0, int i1, int j, int k, RowGradients& g) {
+/// the same order per site as the scalar form (so the same bits). prefetch: request the next
+/// row's bond states (a pass over whole rows reads them next).
+void gradient_row(const Model& m, int i0, int i1, int j, int k, RowGradients& g, bool prefetch) {
     const Lattice& lat = m.lat;
     const std::size_t N = m.size();
     const double V = lat.volume;
@@ -230,7 +231,7 @@ void gradient_row(const Model& m, int i0, int i1, int j, int k, RowGradients& g)
     };
     // The bond states of the next row, one stream per offset (more streams than the hardware
     // prefetcher follows): requested now, read by the next call.
-    if (j + 1 < lat.ny)
+    if (prefetch && j + 1 < lat.ny)
         for (std::size_t q = 0; q < m.stencil.offsets.size(); ++q)
             for (int c = i0; c < i1 + 64; c += 64)
                 __builtin_prefetch(m.bond.data() + q * N + row + lat.nx + std::min(c, i1 - 1));
@@ -303,7 +304,7 @@ void gradient_row(const Model& m, int i0, int i1, int j, int k, RowGradients& g)
 }
 #else
 /// gradient_row, one site at a time (the same operations in the same order as the vector form).
-void gradient_row(const Model& m, int i0, int i1, int j, int k, RowGradients& g) {
+void gradient_row(const Model& m, int i0, int i1, int j, int k, RowGradients& g, bool) {
     const Lattice& lat = m.lat;
     const std::size_t N = m.size();
     const double V = lat.volume;
@@ -401,11 +402,12 @@ static void compute_window(const Model& m, const FieldOptions& opt, const Window
                            ParticleFields& f, const std::vector<std::size_t>* stress_sites) {
     f.window = w;
     const std::size_t n = w.size();
-    // σ and W start at zero (sites that are deleted, or not asked for, keep it); the row pass
-    // below writes every other field at every site, so those only take the window's size.
+    // σ and W: with a list of sites, written there only (zero at a deleted one; the other
+    // sites are left as they were); otherwise zero where they are not formed. The row pass
+    // writes the other fields at every site, so those only take the window's size.
     for (auto& c : f.stress)
-        c.assign(n, 0.0);
-    f.W.assign(n, 0.0);
+        stress_sites ? c.resize(n) : c.assign(n, 0.0);
+    stress_sites ? f.W.resize(n) : f.W.assign(n, 0.0);
     for (auto* group : {&f.grad_u, &f.grad_v})
         for (auto& c : *group)
             c.resize(n);
@@ -415,67 +417,102 @@ static void compute_window(const Model& m, const FieldOptions& opt, const Window
     const int dim = m.dim();
     const int rows = (w.j1 - w.j0) * (w.k1 - w.k0);
     if (w.i1 <= w.i0) return;
+    // Gradients, velocities and accelerations at the listed sites only (the static J: no area
+    // term); the damage and the bond ratio everywhere (the crack checks read them).
+    const bool sites_only = stress_sites && !opt.gradients_everywhere;
+    const std::size_t N = m.size();
 #pragma omp parallel
     {
         RowGradients g;
         SiteBonds sb;
+        std::vector<int> intact(std::size_t(w.i1 - w.i0));
 #pragma omp for schedule(dynamic, 4)
         for (int r = 0; r < rows; ++r) {
             const int j = w.j0 + r % (w.j1 - w.j0), k = w.k0 + r / (w.j1 - w.j0);
-            gradient_row(m, w.i0, w.i1, j, k, g);
-            // σ and W of the row's sites that are asked for, while its bonds are in cache (the
-            // skin correction reads the bond ratio, which the row loop below also writes).
+            const std::size_t p0 = m.lat.index(w.i0, j, k), l0 = w.local(w.i0, j, k);
+            const int n_row = w.i1 - w.i0;
+            // The listed sites of this row, [first, last) of stress_sites.
+            auto first = stress_sites ? std::lower_bound(stress_sites->begin(), stress_sites->end(), l0)
+                                      : std::vector<std::size_t>::const_iterator{};
+            auto last = stress_sites ? std::lower_bound(first, stress_sites->end(), l0 + std::size_t(n_row))
+                                     : first;
+            const uint8_t* __restrict ex = m.exists.data() + p0;
+            const int* __restrict b0 = m.bonds0.data() + p0;
+            double* __restrict dmg = f.damage.data() + l0;
+            double* __restrict ratio = f.bond_ratio.data() + l0;
+            // The intact bonds of the row's sites: the gradient pass counts them, or (sites
+            // only) a pass over the bond states alone (an intact bond always has its partner).
+            if (sites_only) {
+                std::fill(intact.begin(), intact.end(), 0);
+                int* __restrict n = intact.data();
+                for (std::size_t q = 0; q < m.stencil.offsets.size(); ++q) {
+                    const uint8_t* __restrict b = m.bond.data() + q * N + p0;
+                    for (int c = 0; c < n_row; ++c)
+                        n[c] += b[c];
+                }
+            } else {
+                gradient_row(m, w.i0, w.i1, j, k, g, true);
+                std::copy(g.intact.begin(), g.intact.end(), intact.begin());
+            }
+            // φ = 1 − intact/bonds0 and the bond ratio (the skin correction reads it); deleted
+            // particles keep zeros.
+            for (int c = 0; c < n_row; ++c) {
+                const double phi = 1.0 - double(intact[c]) / b0[c];
+                dmg[c] = b0[c] > 0 ? phi : 0.0;
+                ratio[c] = intact[c] / bulk_bonds;
+            }
+            for (int c = 0; c < n_row; ++c)
+                if (!ex[c]) dmg[c] = ratio[c] = 0.0;
+            // σ and W of the row's sites that are asked for, while its bonds are in cache.
             auto elastic_at = [&](int i) {
                 const std::size_t p = m.lat.index(i, j, k), l = w.local(i, j, k);
-                if (!m.exists[p]) return;
-                f.bond_ratio[l] = g.intact[i - w.i0] / bulk_bonds;
-                store_elastic(m, opt, i, j, k, l, f, sb);
+                if (m.exists[p]) {
+                    store_elastic(m, opt, i, j, k, l, f, sb);
+                } else {
+                    for (auto& c : f.stress)
+                        c[l] = 0.0;
+                    f.W[l] = 0.0;
+                }
             };
             if (stress_sites) {
-                const std::size_t l0 = w.local(w.i0, j, k);
-                auto it = std::lower_bound(stress_sites->begin(), stress_sites->end(), l0);
-                for (; it != stress_sites->end() && *it < l0 + std::size_t(w.i1 - w.i0); ++it)
+                for (auto it = first; it != last; ++it)
                     elastic_at(w.i0 + int(*it - l0));
             } else if (opt.stress_and_energy) {
                 for (int i = w.i0; i < w.i1; ++i)
                     elastic_at(i);
             }
-            // The row's sites are consecutive in the window and in the lattice: one vectorisable
-            // loop (deleted particles keep their zeros).
-            const std::size_t p0 = m.lat.index(w.i0, j, k), l0 = w.local(w.i0, j, k);
-            const uint8_t* __restrict ex = m.exists.data() + p0;
-            const int* __restrict b0 = m.bonds0.data() + p0;
-            const double* __restrict v0 = m.v[0].data() + p0;
-            const double* __restrict v1 = m.v[1].data() + p0;
-            const double* __restrict v2 = m.v[2].data() + p0;
-            const double* __restrict f0 = m.f[0].data() + p0;
-            const double* __restrict f1 = m.f[1].data() + p0;
-            const double* __restrict bf0 = m.b[0].data() + p0;
-            const double* __restrict bf1 = m.b[1].data() + p0;
-            double* __restrict gu[4] = {f.grad_u[0].data() + l0, f.grad_u[1].data() + l0,
-                                        f.grad_u[2].data() + l0, f.grad_u[3].data() + l0};
-            double* __restrict gv[4] = {f.grad_v[0].data() + l0, f.grad_v[1].data() + l0,
-                                        f.grad_v[2].data() + l0, f.grad_v[3].data() + l0};
-            double* __restrict kin = f.kinetic.data() + l0;
-            double* __restrict a0 = f.accel[0].data() + l0;
-            double* __restrict a1 = f.accel[1].data() + l0;
-            double* __restrict dmg = f.damage.data() + l0;
-            double* __restrict ratio = f.bond_ratio.data() + l0;
-            const double rho = m.rho;
-            const int n_row = w.i1 - w.i0;
-            const double* __restrict gK[3] = {g.K[0].data(), g.K[1].data(), g.K[2].data()};
-            const double* __restrict gNu[4] = {g.Nu[0].data(), g.Nu[1].data(), g.Nu[2].data(),
-                                               g.Nu[3].data()};
-            const double* __restrict gNv[4] = {g.Nv[0].data(), g.Nv[1].data(), g.Nv[2].data(),
-                                               g.Nv[3].data()};
-            const int* __restrict g_intact = g.intact.data();
-            auto row_fields = [&](auto three_d) {
+            // ∇u, ∇u̇, ½ρv·v and a of the sites [ia, ib) of the row, whose sums g holds from
+            // g's site 0 on: one vectorisable loop (the sites are consecutive in the window
+            // and in the lattice; deleted particles get zeros).
+            auto row_fields = [&](int ia, int ib, auto three_d) {
+                const std::size_t o = std::size_t(ia - w.i0);
+                const uint8_t* __restrict exo = ex + o;
+                const double* __restrict v0 = m.v[0].data() + p0 + o;
+                const double* __restrict v1 = m.v[1].data() + p0 + o;
+                const double* __restrict v2 = m.v[2].data() + p0 + o;
+                const double* __restrict f0 = m.f[0].data() + p0 + o;
+                const double* __restrict f1 = m.f[1].data() + p0 + o;
+                const double* __restrict bf0 = m.b[0].data() + p0 + o;
+                const double* __restrict bf1 = m.b[1].data() + p0 + o;
+                double* __restrict gu[4] = {f.grad_u[0].data() + l0 + o, f.grad_u[1].data() + l0 + o,
+                                            f.grad_u[2].data() + l0 + o, f.grad_u[3].data() + l0 + o};
+                double* __restrict gv[4] = {f.grad_v[0].data() + l0 + o, f.grad_v[1].data() + l0 + o,
+                                            f.grad_v[2].data() + l0 + o, f.grad_v[3].data() + l0 + o};
+                double* __restrict kin = f.kinetic.data() + l0 + o;
+                double* __restrict a0 = f.accel[0].data() + l0 + o;
+                double* __restrict a1 = f.accel[1].data() + l0 + o;
+                const double rho = m.rho;
+                const int n = ib - ia;
+                const double* __restrict gK[3] = {g.K[0].data(), g.K[1].data(), g.K[2].data()};
+                const double* __restrict gNu[4] = {g.Nu[0].data(), g.Nu[1].data(), g.Nu[2].data(),
+                                                   g.Nu[3].data()};
+                const double* __restrict gNv[4] = {g.Nv[0].data(), g.Nv[1].data(), g.Nv[2].data(),
+                                                   g.Nv[3].data()};
 #pragma GCC ivdep
-                for (int c = 0; c < n_row; ++c) {
+                for (int c = 0; c < n; ++c) {
                     const double K[3] = {gK[0][c], gK[1][c], gK[2][c]};
                     const double Nu[4] = {gNu[0][c], gNu[1][c], gNu[2][c], gNu[3][c]};
                     const double Nv[4] = {gNv[0][c], gNv[1][c], gNv[2][c], gNv[3][c]};
-                    const int intact = g_intact[c];
                     double Gu[4], Gv[4];
                     solve_gradient(Nu, K, Gu);
                     solve_gradient(Nv, K, Gv);
@@ -490,25 +527,35 @@ static void compute_window(const Model& m, const FieldOptions& opt, const Window
                     kin[c] = 0.5 * rho * vv;
                     a0[c] = (f0[c] + bf0[c]) / rho;
                     a1[c] = (f1[c] + bf1[c]) / rho;
-                    ratio[c] = intact / bulk_bonds;
                 }
-                // φ = 1 − intact/bonds0 in a loop of its own: its guarded division keeps the
-                // loop above from vectorising (g++ does not if-convert it).
-                for (int c = 0; c < n_row; ++c) {
-                    const double phi = 1.0 - double(g_intact[c]) / b0[c];
-                    dmg[c] = b0[c] > 0 ? phi : 0.0;
-                }
+                for (int c = 0; c < n; ++c)
+                    if (!exo[c]) {
+                        for (int q = 0; q < 4; ++q)
+                            gu[q][c] = gv[q][c] = 0.0;
+                        kin[c] = a0[c] = a1[c] = 0.0;
+                    }
             };
-            if (dim == 3)
-                row_fields(std::true_type{});
-            else
-                row_fields(std::false_type{});
-            for (int c = 0; c < w.i1 - w.i0; ++c) // deleted particles: zeros
-                if (!ex[c]) {
-                    for (int q = 0; q < 4; ++q)
-                        gu[q][c] = gv[q][c] = 0.0;
-                    kin[c] = a0[c] = a1[c] = dmg[c] = ratio[c] = 0.0;
-                }
+            auto fields_of = [&](int ia, int ib) {
+                if (dim == 3)
+                    row_fields(ia, ib, std::true_type{});
+                else
+                    row_fields(ia, ib, std::false_type{});
+            };
+            if (!sites_only) {
+                fields_of(w.i0, w.i1);
+                continue;
+            }
+            // Sites only: each run of consecutive listed sites in one gradient pass (a
+            // contour's horizontal line is one run; its vertical lines give one site a row).
+            for (auto it = first; it != last;) {
+                auto e = it + 1;
+                while (e != last && *e == *(e - 1) + 1)
+                    ++e;
+                const int ia = w.i0 + int(*it - l0), ib = w.i0 + int(*(e - 1) - l0) + 1;
+                gradient_row(m, ia, ib, j, k, g, false);
+                fields_of(ia, ib);
+                it = e;
+            }
         }
     }
 }

@@ -63,6 +63,11 @@ struct FieldOptions {
     /// list of sites it reads them at instead: the contour lines and the crack faces, not the
     /// area, whose integrand needs the gradients, velocities and accelerations only.)
     bool stress_and_energy = true;
+    /// ∇u, ∇u̇, ½ρv·v and a at every site of the window (the area term's integrand). False,
+    /// with a list of σ/W sites: at the listed sites only (the static J reads nothing else);
+    /// the damage and the bond ratio are still formed everywhere, the other fields elsewhere are
+    /// left as they were.
+    bool gradients_everywhere = true;
 };
 /// Every site of the lattice (the writers' use).
 ParticleFields compute_fields(const Model& m, const FieldOptions& opt);
@@ -73,7 +78,9 @@ ParticleFields compute_fields(const Model& m, const FieldOptions& opt, const Win
 void compute_fields(const Model& m, const FieldOptions& opt, const Window& w, ParticleFields& f);
 /// The same with σ and W at the given sites of w only (window indices, ascending, no
 /// repeats: a site out of order is skipped; opt.stress_and_energy is not read), each formed in
-/// the pass over its row while the row's bonds and partners are in cache.
+/// the pass over its row while the row's bonds and partners are in cache; with
+/// opt.gradients_everywhere false, the gradients there only too. Fields not formed at a site
+/// are left as f held them (zero in a new ParticleFields).
 void compute_fields(const Model& m, const FieldOptions& opt, const Window& w, ParticleFields& f,
                     const std::vector<std::size_t>& stress_sites);
 

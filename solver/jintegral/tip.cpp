@@ -239,6 +239,10 @@ Evaluator::Evaluator(const Model& m, const Scene& scene) : scene_(scene) {
     notch_direction_ = {(notch_tip_[0] - from[0]) / len, (notch_tip_[1] - from[1]) / len};
     field_opt_.skin_correction = scene.jintegral.skin_correction;
     contour_opt_.align_with_crack = scene.jintegral.align_with_crack;
+    // A quasi-static state has no inertia: its J is the static ∮(W n1 − t·u,1) ds. FIRE's
+    // velocities and its residual forces are those of the minimiser, not of the body, so
+    // neither the kinetic energy nor the area term reads them.
+    contour_opt_.inertia = scene.solver.mode == Solver::Mode::Dynamic;
     path_.push_back(notch_tip_);
     for (const Load& l : scene.loads) {
         const ParticleSet* s = scene.find_set(l.set);
@@ -384,8 +388,15 @@ Evaluation Evaluator::evaluate(const Model& m, double time) {
     std::sort(sites.begin(), sites.end());
     sites.erase(std::unique(sites.begin(), sites.end()), sites.end());
     ParticleFields& f = fields_;
-    compute_fields(m, field_opt_, w, f, sites);
-    for (double side : scene_.jintegral.contours) {
+    FieldOptions fo = field_opt_;
+    fo.gradients_everywhere = contour_opt_.inertia; // only the area term reads them off the lines
+    compute_fields(m, fo, w, f, sites);
+    // The contours are independent of one another: one thread each.
+    const std::vector<double>& sides = scene_.jintegral.contours;
+    ev.contours.resize(sides.size());
+#pragma omp parallel for schedule(dynamic, 1) if (sides.size() > 1)
+    for (std::size_t c = 0; c < sides.size(); ++c) {
+        const double side = sides[c];
         ContourResult r = evaluate_contour(m, f, frame, side, contour_opt_);
         if (r.valid) {
             // Other cracks inside the square: damaged particles not in the tracked crack,
@@ -434,7 +445,7 @@ Evaluation Evaluator::evaluate(const Model& m, double time) {
                 }
             }
         }
-        ev.contours.push_back(r);
+        ev.contours[c] = std::move(r);
     }
     history_.push_back(ev);
     return ev;

@@ -859,6 +859,7 @@ TEST(Evaluator, LocalFieldsGiveTheWholeLatticeResultsBitForBit) {
     // and faces: every tip, J and K must equal those from the whole lattice's damage and fields
     // (find_crack on fracture::damage, compute_fields everywhere), bit for bit, on a running
     // crack (area term, faces, moving-crack relations), lattice-aligned and rotated squares.
+    // Without inertia (the static J) it forms the gradients on the lines and faces only too.
     const std::string extra = R"([fracture]
 enabled = true
 critical_stretch = "given"
@@ -898,12 +899,15 @@ reference_point = [0.0, 0.02]
     const Scene sc = plate_scene(spec);
     const Model m = build_model(sc);
     const LoadSet loads = bind_loads(m, sc);
-    for (bool rotated : {false, true}) {
+    for (int variant = 0; variant < 4; ++variant) {
+        const bool rotated = variant % 2, inertia = variant < 2;
         Model mr = m;
         Verlet vr(mr, loads, 0.7 * stable_time_step(mr, loads).dt_limit);
         vr.initialize();
         Evaluator ev(mr, sc);
+        ASSERT_TRUE(ev.contour_options().inertia); // a dynamic scene
         ev.contour_options().align_with_crack = rotated;
+        ev.contour_options().inertia = inertia;
         int compared = 0;
         for (int s = 1; s <= 200; ++s) {
             ASSERT_TRUE(vr.step());
@@ -938,9 +942,46 @@ reference_point = [0.0, 0.02]
                 compared += r.valid;
             }
         }
-        EXPECT_GT(compared, 10) << (rotated ? "rotated" : "aligned");
+        EXPECT_GT(compared, 10) << (rotated ? "rotated" : "aligned") << (inertia ? "" : ", static J");
     }
     omp_set_num_threads(threads);
+}
+
+TEST(Evaluator, AQuasiStaticSceneHasTheStaticJ) {
+    // FIRE's velocities and residual forces are the minimiser's: a quasi-static scene's J has
+    // neither the kinetic term nor the area term, whatever the state's v and f.
+    PlateSpec spec;
+    spec.nx = spec.ny = 40;
+    spec.notch_end_x = 0.02;
+    spec.extra = "[jintegral]\nenabled = true\ncontours = [0.012]\nreference_point = [0.0, 0.02]\n";
+    const Scene dynamic = plate_scene(spec);
+    const Scene quasi_static = parse_scene(plate_toml(spec), "test_jintegral",
+                                           {{"solver.mode", "\"quasi_static\""},
+                                            {"solver.load_steps", "1"},
+                                            {"solver.load_increment", "1.0"}});
+    Model m = build_model(quasi_static);
+    impose_williams(m, {1e6, 0}, {0.02, 0.02});
+    for (std::size_t p = 0; p < m.size(); ++p) { // a velocity field with a gradient
+        const auto x = m.lat.position(p);
+        m.v[0][p] = 0.3 * std::sin(200 * x[1]);
+        m.v[1][p] = 0.2 * std::cos(150 * x[0]);
+    }
+    lps::evaluate(m);
+    Evaluator qs(m, quasi_static), dyn(m, dynamic);
+    EXPECT_FALSE(qs.contour_options().inertia);
+    EXPECT_TRUE(dyn.contour_options().inertia);
+    const ContourResult a = qs.evaluate(m, 0).contours.at(0), b = dyn.evaluate(m, 0).contours.at(0);
+    ASSERT_TRUE(a.valid && b.valid);
+    EXPECT_EQ(a.area_term, 0.0);
+    EXPECT_NE(b.area_term, 0.0);
+    // The static J does not see v: the same with v = 0.
+    for (auto& c : m.v)
+        std::fill(c.begin(), c.end(), 0.0);
+    Evaluator qs0(m, quasi_static);
+    const ContourResult z = qs0.evaluate(m, 0).contours.at(0);
+    EXPECT_EQ(a.J1, z.J1);
+    EXPECT_EQ(a.K_I, z.K_I);
+    EXPECT_NE(a.J1, b.J1);
 }
 
 } // namespace
