@@ -3,6 +3,11 @@
 //   the small box's times, over the peak |K_I(30 m)| in the window; also over the window
 //   before the 30 m box's initiation (the deterministic, elastic part).
 //   Cost fraction: wall time (and particles) of the small box over the 30 m box's.
+//   First reflection: the earliest time a dilatational wave from the loaded faces can come back
+//   to the tip from the box's edge. The shortest path runs along the crack line: from the
+//   loaded part's end (b from the centre) out to the ±x face (L/2) and back to the tip (a):
+//   t_refl = (L − a − b) / c_d. A box whose t_refl lies after the window cannot differ from a
+//   larger one within it, layers or not.
 #include <algorithm>
 #include <cmath>
 
@@ -23,7 +28,16 @@ struct Box {
                          : fmt::format("pc_box{:g}m_free", size);
     }
 };
-const std::vector<Box> kBoxes = {{12, 0}, {12, 2.5}, {20, 0}, {20, 3}};
+const std::vector<Box> kBoxes = {{12, 0}, {12, 2.5}, {18, 0}, {20, 0}, {20, 3}};
+constexpr double kWindowEnd = 4e-3; ///< s, the runs' end time (pressurized_dynamic_run)
+
+/// (L − a − b)/c_d of the run's scene (the header comment).
+double first_reflection(const RunOutcome& r) {
+    const Scene& sc = r.scene();
+    const auto& range = sc.find_set("faces")->range;
+    const double a = 0.5 * notch_length(sc), b = 0.5 * ((*range)[1] - (*range)[0]);
+    return (sc.geometry.size[0] - a - b) / elastic(sc).c_d;
+}
 
 RunSpec box_run(const Box& b) {
     const double c = 0.5 * b.size; // the crack stays centred
@@ -57,7 +71,7 @@ KDifference k_difference(const RunOutcome& small, const RunOutcome& big) {
 Case absorbing_box_study() {
     Case c;
     c.name = "absorbing_box";
-    c.description = "Pressurized crack: 12 and 20 m boxes, with and without absorbing layers, "
+    c.description = "Pressurized crack: 12, 18 and 20 m boxes, with and without absorbing layers, "
                     "against the 30 m box (K(t) over 0–4 ms and cost)";
     c.levels = {Level::Full};
     c.runs = [](Level) {
@@ -85,7 +99,30 @@ Case absorbing_box_study() {
                               100 * r->result.value("wall_time_s", NAN) /
                                   big->result.value("wall_time_s", NAN));
         ch.resolution = fmt::format("2D plane strain, dx = {:g} m, m = 3", kDx);
-        return std::vector<Check>{ch};
+        // Causality: the 18 m box without layers (36 % of the particles), whose first
+        // reflection reaches the tip after the window, must give the 30 m box's K(t).
+        const Box& f = kBoxes[2];
+        const std::string fn = pd_name(f.base(), kDx, 3);
+        const What fwhat{"k_difference_18m_free",
+                         "K(t) difference 0–4 ms / peak, 18 m box without layers (no reflection "
+                         "reaches the tip in the window)",
+                         CheckKind::Consistency, fn};
+        const RunOutcome* fr = get(runs, fn);
+        if (!fr) return std::vector<Check>{ch, missing(fwhat, fn)};
+        Check cf = at_most(fwhat, k_difference(*fr, *big).window, 0.01,
+                           "the 30 m box, same scene and resolution",
+                           "no wave from the box's edge reaches the tip before the window ends, so "
+                           "the two boxes solve the same problem there: 1 %, the target a small box "
+                           "must meet");
+        cf.note = fmt::format("first reflection at the tip {:.2f} ms (window {:g} ms); cost {:.0f} % "
+                              "of the 30 m box's wall time, {:.0f} % of its particles",
+                              1e3 * first_reflection(*fr), 1e3 * kWindowEnd,
+                              100 * fr->result.value("wall_time_s", NAN) /
+                                  big->result.value("wall_time_s", NAN),
+                              100 * fr->result["model"].value("particles", NAN) /
+                                  big->result["model"].value("particles", NAN));
+        cf.resolution = ch.resolution;
+        return std::vector<Check>{ch, cf};
     };
     c.tables = [](const Runs& runs, Level) {
         StudyTable t{"absorbing_box",
@@ -93,7 +130,8 @@ Case absorbing_box_study() {
                      "PD absorbing layers",
                      "box, layer (m)",
                      {"particles / 30 m box", "wall time / 30 m box",
-                      "K(t) difference 0–4 ms / peak (%)", "before initiation (%)"},
+                      "K(t) difference 0–4 ms / peak (%)", "before initiation (%)",
+                      "first reflection at the tip (ms)", "t_i − t_i(30 m) (ms)"},
                      {},
                      "K(t) within 2 % of the 30 m box over the window"};
         const RunOutcome* big = get(runs, pd_name("pc_t0_10ms", kDx, 3));
@@ -107,10 +145,13 @@ Case absorbing_box_study() {
                                   big->result["model"].value("particles", NAN),
                               r->result.value("wall_time_s", NAN) /
                                   big->result.value("wall_time_s", NAN),
-                              100 * d.window, 100 * d.before_initiation};
+                              100 * d.window, 100 * d.before_initiation,
+                              1e3 * first_reflection(*r),
+                              1e3 * (pressurized_metrics(*r, kDx).t_init -
+                                     pressurized_metrics(*big, kDx).t_init)};
                 row.works = d.window < 0.02;
             } else {
-                row.values.assign(4, NAN);
+                row.values.assign(6, NAN);
                 row.note = "run missing or failed";
             }
             t.rows.push_back(row);
