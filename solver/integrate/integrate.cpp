@@ -127,32 +127,49 @@ Damping absorbing_layers(const Model& m, const Absorbing& a) {
     if (!a.enabled) return d;
     const Lattice& lat = m.lat;
     const double L = a.thickness;
+    const bool graded = a.profile == Absorbing::Profile::Graded;
     // A viscous layer attenuates a wave's amplitude by exp(−∫ c/(2 c_d) dx) each way: the
     // round trip through the band gives R = exp(−∫₀ᴸ c dx / c_d) = exp(−c_max L / (3 c_d)).
     const double c_max = 3 * m.elastic.c_d * std::log(1 / a.reflection) / L;
+    const double c_normal = m.elastic.c_d / L, c_tangent = m.elastic.c_s / L;
     const double lo[2] = {lat.origin[0], lat.origin[1]};
     const double hi[2] = {lat.origin[0] + lat.nx * lat.dx, lat.origin[1] + lat.ny * lat.dx};
     for (std::size_t p = 0; p < m.size(); ++p) {
         const auto x = lat.position(p);
-        double depth = 0; // into the band, m (≤ 0: outside every band)
+        std::array<double, 3> c{0, 0, 0};
+        bool inside = false;
         for (const auto& f : a.faces) {
             const int axis = f[1] == 'x' ? 0 : 1;
             const double to_face = f[0] == '-' ? x[axis] - lo[axis] : hi[axis] - x[axis];
-            depth = std::max(depth, L - to_face);
+            const double depth = L - to_face; // into the band, m (≤ 0: outside it)
+            if (depth <= 0) continue;
+            inside = true;
+            for (int k = 0; k < 3; ++k) {
+                const double q = std::min(depth / L, 1.0);
+                const double ck = graded ? c_max * q * q : (k == axis ? c_normal : c_tangent);
+                c[k] = std::max(c[k], ck);
+            }
         }
-        if (depth > 0) {
-            const double q = std::min(depth / L, 1.0);
+        if (inside) {
             d.particles.push_back(p);
-            d.rate.push_back(c_max * q * q);
+            d.rate.push_back(c);
         }
     }
     return d;
 }
 
+double Damping::max_rate() const {
+    double c = 0;
+    for (const auto& r : rate)
+        c = std::max({c, r[0], r[1], r[2]});
+    return c;
+}
+
 Verlet::Verlet(Model& m, const LoadSet& loads, double dt, Damping damping)
     : m_(m), loads_(loads), dt_(dt), damping_(std::move(damping)) {
-    for (double c : damping_.rate)
-        decay_.push_back(std::exp(-c * 0.5 * dt));
+    for (const auto& c : damping_.rate)
+        decay_.push_back({std::exp(-c[0] * 0.5 * dt), std::exp(-c[1] * 0.5 * dt),
+                          std::exp(-c[2] * 0.5 * dt)});
     // Only particles with a body force or a prescribed component do external work.
     std::vector<uint8_t> tracked(m.size(), 0);
     for (std::size_t i = 0; i < m.size(); ++i)
@@ -176,9 +193,9 @@ void Verlet::damp() {
     double removed = 0;
     for (std::size_t q = 0; q < n; ++q) {
         const std::size_t i = damping_.particles[q];
-        const double k = decay_[q];
         for (int c = 0; c < D; ++c) {
             if (loads_.constrained[c][i]) continue;
+            const double k = decay_[q][c];
             const double v = m_.v[c][i];
             removed += v * v * (1 - k * k);
             m_.v[c][i] = v * k;

@@ -1,6 +1,7 @@
 #pragma once
 // Time integration: the stable step from the operator itself, velocity Verlet for dynamics and
 // FIRE 2.0 for quasi-static load steps. The update order of a step is written once, here.
+#include <array>
 #include <string>
 
 #include "loads/loads.hpp"
@@ -30,14 +31,20 @@ struct Energies {
     double dissipated() const { return external_work - kinetic - strain - absorbed; }
 };
 
-/// Absorbing layers (scene [absorbing]): the damped particles and their damping rates c (1/s),
-/// c = c_max (depth/thickness)² with c_max = 3 c_d ln(1/R) / thickness (R: the amplitude ratio
-/// of a normal-incidence wave after its round trip through the band); depth is measured
-/// from the inner edge of the band towards the face, and the largest over the faces counts at
-/// corners.
+/// Absorbing layers (scene [absorbing]): the damped particles and their damping rates c (1/s)
+/// per component x, y, z.
+/// - graded: c = c_max (depth/thickness)² on every component, with c_max = 3 c_d ln(1/R) /
+///   thickness (R: the amplitude ratio of a normal-incidence wave after its round trip through
+///   the band); depth is measured from the inner edge of the band towards the face.
+/// - impedance: c = c_d/thickness on the component normal to the face, c_s/thickness on the
+///   others, uniform over the band: for waves much longer than the band, the band's damping
+///   force per unit area, ∫ ρ c v dx = ρ c_d v_n (ρ c_s v_t), is Lysmer & Kuhlemeyer's viscous
+///   boundary, which takes a normal-incidence wave of any frequency, slow ones included.
+/// The largest over the faces counts at corners, per component.
 struct Damping {
     std::vector<std::size_t> particles;
-    std::vector<double> rate;
+    std::vector<std::array<double, 3>> rate;
+    double max_rate() const; ///< over particles and components (0 when none)
 };
 Damping absorbing_layers(const Model& m, const Absorbing& a);
 
@@ -65,7 +72,7 @@ private:
     double work_ = 0, absorbed_ = 0;
     long broken_ = 0;
     Damping damping_;
-    std::vector<double> decay_; ///< exp(−c Δt/2) per damped particle
+    std::vector<std::array<double, 3>> decay_; ///< exp(−c Δt/2) per damped particle and component
     /// v ← v exp(−c Δt/2) on the damped particles (exact for dv/dt = −c v over a half step,
     /// so the layers never limit the stable step), on each side of the drift; adds the kinetic
     /// energy removed to absorbed_.

@@ -604,12 +604,19 @@ void read_absorbing(Section& top, Scene& sc) {
             smallest = std::min(smallest, g.size[f[1] == 'x' ? 0 : 1]);
         }
         a.thickness = s.number("thickness", std::nullopt, 0, 0.5 * smallest, true, "m");
-        if (a.thickness < 2 * d.delta)
+        if (a.thickness < 2 * d.delta * (1 - 1e-12)) // 2δ itself, whatever its last bit
             s.fail("thickness", fmt::format("expected at least 2δ = {} m (a thinner band "
                                             "reflects like a step), got {} m",
                                             2 * d.delta, a.thickness));
-        a.reflection = s.number("reflection", a.reflection, 0, 1, true);
-        if (a.reflection >= 1) s.fail("reflection", "expected a value below 1");
+        using P = Absorbing::Profile;
+        a.profile = s.choice<P>("profile", "graded", {{"graded", P::Graded}, {"impedance", P::Impedance}});
+        if (a.profile == Absorbing::Profile::Graded) {
+            a.reflection = s.number("reflection", a.reflection, 0, 1, true);
+            if (a.reflection >= 1) s.fail("reflection", "expected a value below 1");
+        } else if (s.has("reflection")) {
+            s.fail("reflection", "an impedance band is sized by the wave speeds, not by a "
+                                 "reflection target: remove the key or use profile = \"graded\"");
+        }
     }
     s.finish();
 }

@@ -161,9 +161,14 @@ struct JIntegral {
 /// Tsogka 2001). The material in the band stays elastic: the box stays finite for statics.
 struct Absorbing {
     bool enabled = false;
+    /// graded: c = c_max (depth/thickness)², the same for every component, sized by
+    /// `reflection`; impedance: a uniform band whose integrated damping is the elastic
+    /// impedance, c = c_d/thickness on the component normal to the face and c_s/thickness on
+    /// the others (Lysmer & Kuhlemeyer's viscous boundary, spread over the band).
+    enum class Profile { Graded, Impedance } profile = Profile::Graded;
     double thickness = 0;                                   ///< m
     std::vector<std::string> faces{"-x", "+x", "-y", "+y"}; ///< in-plane faces only
-    double reflection = 1e-3;
+    double reflection = 1e-3;                               ///< graded only
 };
 
 struct Output {

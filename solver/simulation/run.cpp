@@ -299,8 +299,7 @@ void Simulation::setup() {
 
     const Damping damping = absorbing_layers(model_, scene_.absorbing);
     damped_particles_ = damping.particles.size();
-    damping_max_ =
-        damping.rate.empty() ? 0.0 : *std::max_element(damping.rate.begin(), damping.rate.end());
+    damping_max_ = damping.max_rate();
     if (comm_.distributed()) {
         dec_.emplace(model_, scene_, *loads_, damping, comm_);
         verlet_.emplace(dec_->local(), dec_->loads(), dt_, dec_->damping());

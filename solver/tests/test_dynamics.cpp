@@ -115,7 +115,9 @@ struct PulseResult {
     double E0 = 0;
     std::size_t damped = 0;
 };
-PulseResult pulse(bool layers, double time, double safety = 0.7) {
+/// The absorbing bands of the pulse tests ([absorbing] keys after enabled = true and the faces).
+const std::string kGradedLayers = "thickness = 0.06\nreflection = 1e-3\n";
+PulseResult pulse(const std::string& absorbing, double time, double safety = 0.7, double w = 8e-3) {
     // u_y = 0 on the long edges: a one-dimensional (uniaxial-strain) wave without the slow
     // lateral modes of a free strip, so what stays in the body is what the layers reflect.
     std::string extra = R"([[set]]
@@ -137,14 +139,13 @@ set = "bottom"
 kind = "symmetry"
 component = "y"
 )";
-    if (layers)
-        extra += "[absorbing]\nenabled = true\nthickness = 0.06\nfaces = [\"-x\", \"+x\"]\n"
-                 "reflection = 1e-3\n";
+    if (!absorbing.empty())
+        extra += "[absorbing]\nenabled = true\nfaces = [\"-x\", \"+x\"]\n" + absorbing;
     const Scene scene = test::scene_from(test::block_scene(2, 300, 10, 1, 1e-3, 3.0, extra));
     Model m = build_model(scene);
     const LoadSet loads = bind_loads(m, scene);
     for (std::size_t i = 0; i < m.size(); ++i) {
-        const double x = m.lat.position(i)[0] - 0.15, w = 8e-3;
+        const double x = m.lat.position(i)[0] - 0.15;
         m.u[0][i] = 1e-6 * std::exp(-x * x / (2 * w * w));
     }
     Damping damping = absorbing_layers(m, scene.absorbing);
@@ -159,6 +160,32 @@ component = "y"
     return r;
 }
 
+TEST(Dynamics, AnImpedanceBandTakesAWaveLongerThanItself) {
+    // A pulse 25 mm wide (its fronts about 100 mm long) against 10 mm bands: the graded layer,
+    // much thinner than the wave, acts on it as one over-damped dashpot (∫ρc dx = ρ c_d
+    // ln(1/R) = 6.9 ρ c_d) and sends most of it back; the impedance band, ∫ρc dx = ρ c_d, is the
+    // matched dashpot for normal incidence at every frequency (Lysmer & Kuhlemeyer).
+    const int threads = omp_get_max_threads();
+    omp_set_num_threads(1);
+    const double w = 25e-3;
+    const PulseResult free = pulse("", 80e-6, 0.7, w),
+                      graded = pulse("thickness = 0.01\nreflection = 1e-3\n", 80e-6, 0.7, w),
+                      impedance = pulse("thickness = 0.01\nprofile = \"impedance\"\n", 80e-6, 0.7, w);
+    omp_set_num_threads(threads);
+    const auto left = [](const PulseResult& r) { return (r.end.kinetic + r.end.strain) / r.E0; };
+    EXPECT_EQ(impedance.damped, 2u * 10 * 10);
+    std::printf("long pulse energy left after 80 us: free %.4f, graded 10 mm %.4f, impedance 10 mm "
+                "%.4f\n",
+                left(free), left(graded), left(impedance));
+    EXPECT_NEAR(left(free), 1.0, 2e-2);
+    EXPECT_LT(left(impedance), 0.05);
+    EXPECT_LT(left(impedance), 0.2 * left(graded));
+    // Its energy is accounted for too.
+    EXPECT_LT(std::abs((impedance.end.kinetic + impedance.end.strain + impedance.end.absorbed) /
+                           impedance.E0 - 1),
+              0.02);
+}
+
 TEST(Dynamics, AbsorbingLayersTakeTheWaveOutAndKeepTheEnergyBalance) {
     // The fronts (c_d = 5654 m/s for this steel) reach the inner edge of the 60 mm bands after
     // 90 mm (16 µs) and the faces after 150 mm (27 µs); by 80 µs a plain strip has reflected them
@@ -168,7 +195,7 @@ TEST(Dynamics, AbsorbingLayersTakeTheWaveOutAndKeepTheEnergyBalance) {
     // here a team of two on shared cores costs more than the whole step).
     const int threads = omp_get_max_threads();
     omp_set_num_threads(1);
-    const PulseResult free = pulse(false, 80e-6), damped = pulse(true, 80e-6);
+    const PulseResult free = pulse("", 80e-6), damped = pulse(kGradedLayers, 80e-6);
     EXPECT_EQ(free.damped, 0u);
     EXPECT_EQ(damped.damped, 2u * 60 * 10); // two bands of 60 columns × 10 rows
     const double left_free = (free.end.kinetic + free.end.strain) / free.E0;
@@ -182,7 +209,7 @@ TEST(Dynamics, AbsorbingLayersTakeTheWaveOutAndKeepTheEnergyBalance) {
     const auto balance = [](const PulseResult& r) {
         return (r.end.kinetic + r.end.strain + r.end.absorbed) / r.E0 - 1;
     };
-    const PulseResult fine = pulse(true, 80e-6, 0.35);
+    const PulseResult fine = pulse(kGradedLayers, 80e-6, 0.35);
     EXPECT_LT(std::abs(balance(damped)), 0.02);
     EXPECT_LT(std::abs(balance(fine)), 0.4 * std::abs(balance(damped)));
     std::printf("pulse energy left after 80 us: free %.4f, with layers %.4f; balance error %+.4f "

@@ -369,6 +369,8 @@ std::string pressurized_rate_name(const PressurizedRun& r) {
     return pd_name_in(r.model, rate_base(r), r.dx, 3);
 }
 
+const std::vector<double> kPressurizedRateT0 = {100e-3, 50e-3, 20e-3, 10e-3, 5e-3, 4e-3, 2e-3, 1e-3};
+
 RunSpec pressurized_rate_run(const PressurizedRun& r) {
     std::vector<Override> o = {{"load[0].t0", fmt::format("{:g}", r.t0)},
                                {"solver.end_time", fmt::format("{:g}", 0.3 * r.t0 + 3e-3)},

@@ -173,6 +173,9 @@ struct PressurizedRun {
     std::string variant;
     std::vector<Override> extra;
 };
+/// The loading-rate study's ramp times t0 (paper Fig. 18, Table 2: P0/t0 = 0.1 … 10 MPa/ms),
+/// slowest first; the deal.II ramps of the scene's [fem.dynamic] ramp_times are the same.
+extern const std::vector<double> kPressurizedRateT0;
 RunSpec pressurized_rate_run(const PressurizedRun& r);
 /// Its run name: "<variant or pc_rate>_t0_<t0 in ms>ms[_3d]_dx<dx in mm>mm_m3".
 std::string pressurized_rate_name(const PressurizedRun& r);

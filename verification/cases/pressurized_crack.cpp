@@ -35,7 +35,7 @@ struct Pressurized {
     double paper_first_bond = 2.0e-3, paper_t_init = 2.3e-3, paper_K_Icr = 1.53e6,
            paper_K_Id = 1.35e6, paper_speed = 880, paper_scatter = 0.10;
     /// The rate study (paper Fig. 18, Table 2): t0 = 100 … 1 ms, P0/t0 = 0.1 … 10 MPa/ms.
-    std::vector<double> rate_t0 = {100e-3, 50e-3, 20e-3, 10e-3, 5e-3, 4e-3, 2e-3, 1e-3};
+    const std::vector<double>& rate_t0 = kPressurizedRateT0;
     /// "Insensitive to rate" over t0 ≥ 10 ms (t_i ≈ 2.3 ms and more in the paper): a spread of at
     /// most 5 %, a quarter of the +21 % the paper reports at 1 MPa/ms over the quasi-static K_f
     /// (1.53 against 1.26 MPa√m).

@@ -22,13 +22,39 @@ namespace perisif::verification {
 namespace {
 constexpr double kDx = 0.05; // the full campaign's 2D spacing of the pressurized crack
 struct Box {
-    double size, layer; ///< m; layer 0: no absorbing layers
+    double size, layer;     ///< m; layer 0: no absorbing layers
+    bool impedance = false; ///< the layer's profile: graded (false) or impedance (true)
     std::string base() const {
-        return layer > 0 ? fmt::format("pc_box{:g}m_layer{:g}m", size, layer)
-                         : fmt::format("pc_box{:g}m_free", size);
+        if (layer <= 0) return fmt::format("pc_box{:g}m_free", size);
+        return fmt::format("pc_box{:g}m_{}{:g}m", size, impedance ? "impedance" : "layer", layer);
+    }
+    std::string label() const {
+        return layer > 0 ? fmt::format("{:g}, {:g} {}", size, layer, impedance ? "impedance" : "graded")
+                         : fmt::format("{:g}, none", size);
+    }
+    std::vector<Override> overrides() const {
+        const double c = 0.5 * size; // the crack stays centred
+        std::vector<Override> o = {{"geometry.size", fmt::format("[{:g}, {:g}]", size, size)},
+                                   {"geometry.notch[0].start", fmt::format("[{:g}, {:g}]", c - 1.5, c)},
+                                   {"geometry.notch[0].end", fmt::format("[{:g}, {:g}]", c + 1.5, c)},
+                                   {"jintegral.reference_point", fmt::format("[{:g}, {:g}]", c, c)}};
+        if (layer > 0) {
+            o.push_back({"absorbing.enabled", "true"});
+            o.push_back({"absorbing.thickness", fmt::format("{:g}", layer)});
+            if (impedance) o.push_back({"absorbing.profile", "\"impedance\""});
+        }
+        return o;
     }
 };
-const std::vector<Box> kBoxes = {{12, 0}, {12, 2.5}, {18, 0}, {20, 0}, {20, 3}};
+/// Every box the study runs under the t0 = 10 ms ramp to 4 ms: graded layers, impedance bands
+/// of 0.4 – 1 m (8 – 20 dx), and boxes without layers.
+const std::vector<Box> kBoxes = {{12, 0},          {12, 2.5},       {12, 0.4, true}, {12, 0.5, true},
+                                 {12, 0.75, true}, {12, 1, true},   {15, 0},         {15, 0.5, true},
+                                 {18, 0},          {18, 0.5, true}, {20, 0},         {20, 3}};
+const Box kGraded12{12, 2.5}, kImpedance15{15, 0.5, true}, kFree15{15, 0}, kFree18{18, 0};
+/// The boxes run again at every rate of the rate study (to 0.3 t0 + 3 ms).
+const std::vector<Box> kRateBoxes = {kImpedance15, kFree15, kFree18};
+constexpr double kTarget = 0.01; ///< K(t) within 1 % of the 30 m box's
 constexpr double kWindowEnd = 4e-3; ///< s, the runs' end time (pressurized_dynamic_run)
 
 /// (L − a − b)/c_d of the run's scene (the header comment).
@@ -40,16 +66,13 @@ double first_reflection(const RunOutcome& r) {
 }
 
 RunSpec box_run(const Box& b) {
-    const double c = 0.5 * b.size; // the crack stays centred
-    std::vector<Override> o = {{"geometry.size", fmt::format("[{:g}, {:g}]", b.size, b.size)},
-                               {"geometry.notch[0].start", fmt::format("[{:g}, {:g}]", c - 1.5, c)},
-                               {"geometry.notch[0].end", fmt::format("[{:g}, {:g}]", c + 1.5, c)},
-                               {"jintegral.reference_point", fmt::format("[{:g}, {:g}]", c, c)}};
-    if (b.layer > 0) {
-        o.push_back({"absorbing.enabled", "true"});
-        o.push_back({"absorbing.thickness", fmt::format("{:g}", b.layer)});
-    }
-    return pressurized_dynamic_run(PdModel::PlaneStrain, kDx, o, b.base());
+    return pressurized_dynamic_run(PdModel::PlaneStrain, kDx, b.overrides(), b.base());
+}
+PressurizedRun rate_box_run(const Box& b, double t0) {
+    return {PdModel::PlaneStrain, kDx, t0, b.base(), b.overrides()};
+}
+PressurizedRun rate_reference_run(double t0) {
+    return {PdModel::PlaneStrain, kDx, t0, "", {}};
 }
 
 struct KDifference {
@@ -61,9 +84,10 @@ KDifference k_difference(const RunOutcome& small, const RunOutcome& big) {
     KDifference d;
     d.window = rms_difference(ks, kb, {});
     // Before the 30 m box's initiation (t < t_i; every sample when it does not initiate); an
-    // invalid sample anywhere voids both, as the window's does.
+    // invalid sample in it voids it (one after it, as a branched crack gives, voids the window
+    // only).
     const double before = std::isfinite(t_init) ? std::nextafter(t_init, -INFINITY) : INFINITY;
-    if (std::isfinite(d.window)) d.before_initiation = rms_difference(ks, kb, {-INFINITY, before});
+    d.before_initiation = rms_difference(ks, kb, {-INFINITY, before});
     return d;
 }
 } // namespace
@@ -71,13 +95,18 @@ KDifference k_difference(const RunOutcome& small, const RunOutcome& big) {
 Case absorbing_box_study() {
     Case c;
     c.name = "absorbing_box";
-    c.description = "Pressurized crack: 12, 18 and 20 m boxes, with and without absorbing layers, "
-                    "against the 30 m box (K(t) over 0–4 ms and cost)";
+    c.description = "Pressurized crack: 12 – 20 m boxes with graded or impedance layers or none, "
+                    "against the 30 m box (K(t) over 0–4 ms and at every rate, and cost)";
     c.levels = {Level::Full};
     c.runs = [](Level) {
         std::vector<RunSpec> r{pressurized_dynamic_run(PdModel::PlaneStrain, kDx)};
         for (const Box& b : kBoxes)
             r.push_back(box_run(b));
+        for (double t0 : kPressurizedRateT0) {
+            r.push_back(pressurized_rate_run(rate_reference_run(t0)));
+            for (const Box& b : kRateBoxes)
+                r.push_back(pressurized_rate_run(rate_box_run(b, t0)));
+        }
         return r;
     };
     c.checks = [](const Runs& runs, Level) {
@@ -85,7 +114,7 @@ Case absorbing_box_study() {
         const RunOutcome* big = get(runs, big_name);
         // The claim: the smallest box with layers that the study offers (12 m, 16 % of the
         // particles) reproduces K(t) within 2 %; the 20 m box is reported in the table.
-        const Box& b = kBoxes[1];
+        const Box& b = kGraded12;
         const std::string n = pd_name(b.base(), kDx, 3);
         const RunOutcome* r = get(runs, n);
         const What what{"k_difference_12m_layers", "K(t) difference 0–4 ms / peak, 12 m box with 2.5 m layers",
@@ -101,7 +130,7 @@ Case absorbing_box_study() {
         ch.resolution = fmt::format("2D plane strain, dx = {:g} m, m = 3", kDx);
         // Causality: the 18 m box without layers (36 % of the particles), whose first
         // reflection reaches the tip after the window, must give the 30 m box's K(t).
-        const Box& f = kBoxes[2];
+        const Box& f = kFree18;
         const std::string fn = pd_name(f.base(), kDx, 3);
         const What fwhat{"k_difference_18m_free",
                          "K(t) difference 0–4 ms / peak, 18 m box without layers (no reflection "
@@ -122,7 +151,29 @@ Case absorbing_box_study() {
                               100 * fr->result["model"].value("particles", NAN) /
                                   big->result["model"].value("particles", NAN));
         cf.resolution = ch.resolution;
-        return std::vector<Check>{ch, cf};
+        std::vector<Check> out{ch, cf};
+        // The impedance band: the 15 m box (25 % of the particles), whose first reflection
+        // reaches the tip at 3.35 ms, inside the window.
+        const std::string in = pd_name(kImpedance15.base(), kDx, 3);
+        const What iwhat{"k_difference_15m_impedance",
+                         "K(t) difference 0–4 ms / peak, 15 m box with a 0.5 m impedance band",
+                         CheckKind::Consistency, in};
+        if (const RunOutcome* ir = get(runs, in)) {
+            Check ci = at_most(iwhat, k_difference(*ir, *big).window, kTarget,
+                               "the 30 m box, same scene and resolution",
+                               "1 %: the target a small box must meet to stand for the 30 m one");
+            ci.note = fmt::format("first reflection at the tip {:.2f} ms; cost {:.0f} % of the 30 m "
+                                  "box's wall time; the band (10 dx) as measured best on the 12 m "
+                                  "box among 0.4 – 1 m, with 0.4 m",
+                                  1e3 * first_reflection(*ir),
+                                  100 * ir->result.value("wall_time_s", NAN) /
+                                      big->result.value("wall_time_s", NAN));
+            ci.resolution = ch.resolution;
+            out.push_back(ci);
+        } else {
+            out.push_back(missing(iwhat, in));
+        }
+        return out;
     };
     c.tables = [](const Runs& runs, Level) {
         StudyTable t{"absorbing_box",
@@ -137,7 +188,7 @@ Case absorbing_box_study() {
         const RunOutcome* big = get(runs, pd_name("pc_t0_10ms", kDx, 3));
         for (const Box& b : kBoxes) {
             const std::string n = pd_name(b.base(), kDx, 3);
-            StudyTable::Row row{fmt::format("{:g}, {:g}", b.size, b.layer), {}, false, ""};
+            StudyTable::Row row{b.label(), {}, false, ""};
             const RunOutcome* r = get(runs, n);
             if (r && big) {
                 const KDifference d = k_difference(*r, *big);
@@ -156,7 +207,44 @@ Case absorbing_box_study() {
             }
             t.rows.push_back(row);
         }
-        return std::vector<StudyTable>{t};
+        // Every rate, against the 30 m box's rate run: K(t) up to the 30 m box's initiation
+        // (what t_i and K_Icr are read from; after it the cracks may branch and the contours
+        // lose their validity) and t_i itself.
+        std::vector<std::string> cols;
+        for (const Box& b : kRateBoxes) {
+            cols.push_back(fmt::format("{}: K(t) difference before t_i / peak (%)", b.label()));
+            cols.push_back(fmt::format("{}: t_i / t_i(30 m) − 1 (%)", b.label()));
+        }
+        cols.push_back("t_i(30 m) (ms)");
+        StudyTable rt{"absorbing_box_rates",
+                      "Smaller boxes against the 30 m box at every rate of the rate study (2D, dx = 0.05 m)",
+                      "PD absorbing layers",
+                      "P0/t0 (MPa/ms)",
+                      cols,
+                      {},
+                      "K(t) before initiation and t_i within 1 % of the 30 m box's, every box of the row"};
+        for (double t0 : kPressurizedRateT0) {
+            StudyTable::Row row{fmt::format("{:g}", 10e6 / t0 / 1e9), {}, true, ""};
+            const RunOutcome* ref = get(runs, pressurized_rate_name(rate_reference_run(t0)));
+            for (const Box& b : kRateBoxes) {
+                const RunOutcome* r = get(runs, pressurized_rate_name(rate_box_run(b, t0)));
+                if (r && ref) {
+                    const KDifference d = k_difference(*r, *ref);
+                    const double ti = pressurized_metrics(*r, kDx).t_init /
+                                          pressurized_metrics(*ref, kDx).t_init - 1;
+                    row.values.push_back(100 * d.before_initiation);
+                    row.values.push_back(100 * ti);
+                    row.works = row.works && d.before_initiation < kTarget && std::abs(ti) < kTarget;
+                } else {
+                    row.values.insert(row.values.end(), {NAN, NAN});
+                    row.works = false;
+                    row.note = "run missing or failed";
+                }
+            }
+            row.values.push_back(ref ? 1e3 * pressurized_metrics(*ref, kDx).t_init : NAN);
+            rt.rows.push_back(row);
+        }
+        return std::vector<StudyTable>{t, rt};
     };
     return c;
 }
