@@ -130,8 +130,13 @@ std::string pd_name_in(PdModel model, const std::string& base, double dx, double
 RunSpec pd_in(PdModel model, const std::string& base, const std::string& scene, double dx, double m,
               std::vector<Override> extra) {
     if (model == PdModel::PlaneStrain) return pd(base, scene, dx, m, std::move(extra));
+    // The slab's keys come from the scene as `extra` leaves it (a box size or a set bound in
+    // extra is in them, given the z extent): extra's own value of such a key is dropped.
     std::vector<Override> o = slab_overrides(scene, dx, m, extra);
-    o.insert(o.end(), extra.begin(), extra.end());
+    const std::size_t slab_keys = o.size();
+    for (const Override& e : extra)
+        if (std::none_of(o.begin(), o.begin() + slab_keys, [&](const Override& s) { return s.key == e.key; }))
+            o.push_back(e);
     return pd(base + "_3d", scene, dx, m, o);
 }
 

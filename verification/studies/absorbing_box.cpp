@@ -32,6 +32,7 @@ struct Box {
         return layer > 0 ? fmt::format("{:g}, {:g} {}", size, layer, impedance ? "impedance" : "graded")
                          : fmt::format("{:g}, none", size);
     }
+    /// The in-plane scene (pd_in makes the slab of it).
     std::vector<Override> overrides() const {
         const double c = 0.5 * size; // the crack stays centred
         std::vector<Override> o = {{"geometry.size", fmt::format("[{:g}, {:g}]", size, size)},
@@ -54,6 +55,9 @@ const std::vector<Box> kBoxes = {{12, 0},          {12, 2.5},       {12, 0.4, tr
 const Box kGraded12{12, 2.5}, kImpedance15{15, 0.5, true}, kFree15{15, 0}, kFree18{18, 0};
 /// The boxes run again at every rate of the rate study (to 0.3 t0 + 3 ms).
 const std::vector<Box> kRateBoxes = {kImpedance15, kFree15, kFree18};
+/// The paper's model, the 3D slab, at its quick spacing 0.1 m (the band's 2δ is then 0.6 m).
+constexpr double kSlabDx = 0.1;
+const std::vector<Box> kSlabBoxes = {{15, 0}, {15, 0.6, true}, {18, 0}};
 constexpr double kTarget = 0.01; ///< K(t) within 1 % of the 30 m box's
 constexpr double kWindowEnd = 4e-3; ///< s, the runs' end time (pressurized_dynamic_run)
 
@@ -65,8 +69,8 @@ double first_reflection(const RunOutcome& r) {
     return (sc.geometry.size[0] - a - b) / elastic(sc).c_d;
 }
 
-RunSpec box_run(const Box& b) {
-    return pressurized_dynamic_run(PdModel::PlaneStrain, kDx, b.overrides(), b.base());
+RunSpec box_run(const Box& b, PdModel model = PdModel::PlaneStrain, double dx = kDx) {
+    return pressurized_dynamic_run(model, dx, b.overrides(), b.base());
 }
 PressurizedRun rate_box_run(const Box& b, double t0) {
     return {PdModel::PlaneStrain, kDx, t0, b.base(), b.overrides()};
@@ -80,7 +84,7 @@ struct KDifference {
 };
 KDifference k_difference(const RunOutcome& small, const RunOutcome& big) {
     const KHistory ks = pd_k(small, "K_I", 0), kb = pd_k(big, "K_I", 0);
-    const double t_init = pressurized_metrics(big, kDx).t_init;
+    const double t_init = pressurized_metrics(big, big.scene().discretization.dx).t_init;
     KDifference d;
     d.window = rms_difference(ks, kb, {});
     // Before the 30 m box's initiation (t < t_i; every sample when it does not initiate); an
@@ -89,6 +93,40 @@ KDifference k_difference(const RunOutcome& small, const RunOutcome& big) {
     const double before = std::isfinite(t_init) ? std::nextafter(t_init, -INFINITY) : INFINITY;
     d.before_initiation = rms_difference(ks, kb, {-INFINITY, before});
     return d;
+}
+/// The boxes of one model against its 30 m box under the t0 = 10 ms ramp, 0–4 ms.
+StudyTable box_table(const Runs& runs, PdModel model, double dx, const std::vector<Box>& boxes) {
+    const bool slab = model == PdModel::Slab;
+    StudyTable t{slab ? "absorbing_box_3d" : "absorbing_box",
+                 fmt::format("Smaller boxes against the 30 m box (t0 = 10 ms, 0–4 ms, {}, dx = {:g} m)",
+                             model_name(model), dx),
+                 "PD absorbing layers",
+                 "box, layer (m)",
+                 {"particles / 30 m box", "wall time / 30 m box",
+                  "K(t) difference 0–4 ms / peak (%)", "before initiation (%)",
+                  "first reflection at the tip (ms)", "t_i − t_i(30 m) (ms)"},
+                 {},
+                 "K(t) within 2 % of the 30 m box over the window"};
+    const RunOutcome* big = get(runs, pd_name_in(model, "pc_t0_10ms", dx, 3));
+    for (const Box& b : boxes) {
+        const std::string n = pd_name_in(model, b.base(), dx, 3);
+        StudyTable::Row row{b.label(), {}, false, ""};
+        const RunOutcome* r = get(runs, n);
+        if (r && big) {
+            const KDifference d = k_difference(*r, *big);
+            row.values = {r->result["model"].value("particles", NAN) /
+                              big->result["model"].value("particles", NAN),
+                          r->result.value("wall_time_s", NAN) / big->result.value("wall_time_s", NAN),
+                          100 * d.window, 100 * d.before_initiation, 1e3 * first_reflection(*r),
+                          1e3 * (pressurized_metrics(*r, dx).t_init - pressurized_metrics(*big, dx).t_init)};
+            row.works = d.window < 0.02;
+        } else {
+            row.values.assign(6, NAN);
+            row.note = "run missing or failed";
+        }
+        t.rows.push_back(row);
+    }
+    return t;
 }
 } // namespace
 
@@ -102,6 +140,9 @@ Case absorbing_box_study() {
         std::vector<RunSpec> r{pressurized_dynamic_run(PdModel::PlaneStrain, kDx)};
         for (const Box& b : kBoxes)
             r.push_back(box_run(b));
+        r.push_back(pressurized_dynamic_run(PdModel::Slab, kSlabDx));
+        for (const Box& b : kSlabBoxes)
+            r.push_back(box_run(b, PdModel::Slab, kSlabDx));
         for (double t0 : kPressurizedRateT0) {
             r.push_back(pressurized_rate_run(rate_reference_run(t0)));
             for (const Box& b : kRateBoxes)
@@ -176,37 +217,8 @@ Case absorbing_box_study() {
         return out;
     };
     c.tables = [](const Runs& runs, Level) {
-        StudyTable t{"absorbing_box",
-                     "Smaller boxes against the 30 m box (t0 = 10 ms, 0–4 ms, dx = 0.05 m)",
-                     "PD absorbing layers",
-                     "box, layer (m)",
-                     {"particles / 30 m box", "wall time / 30 m box",
-                      "K(t) difference 0–4 ms / peak (%)", "before initiation (%)",
-                      "first reflection at the tip (ms)", "t_i − t_i(30 m) (ms)"},
-                     {},
-                     "K(t) within 2 % of the 30 m box over the window"};
-        const RunOutcome* big = get(runs, pd_name("pc_t0_10ms", kDx, 3));
-        for (const Box& b : kBoxes) {
-            const std::string n = pd_name(b.base(), kDx, 3);
-            StudyTable::Row row{b.label(), {}, false, ""};
-            const RunOutcome* r = get(runs, n);
-            if (r && big) {
-                const KDifference d = k_difference(*r, *big);
-                row.values = {r->result["model"].value("particles", NAN) /
-                                  big->result["model"].value("particles", NAN),
-                              r->result.value("wall_time_s", NAN) /
-                                  big->result.value("wall_time_s", NAN),
-                              100 * d.window, 100 * d.before_initiation,
-                              1e3 * first_reflection(*r),
-                              1e3 * (pressurized_metrics(*r, kDx).t_init -
-                                     pressurized_metrics(*big, kDx).t_init)};
-                row.works = d.window < 0.02;
-            } else {
-                row.values.assign(6, NAN);
-                row.note = "run missing or failed";
-            }
-            t.rows.push_back(row);
-        }
+        StudyTable t = box_table(runs, PdModel::PlaneStrain, kDx, kBoxes);
+        StudyTable ts = box_table(runs, PdModel::Slab, kSlabDx, kSlabBoxes);
         // Every rate, against the 30 m box's rate run: K(t) up to the 30 m box's initiation
         // (what t_i and K_Icr are read from; after it the cracks may branch and the contours
         // lose their validity) and t_i itself.
@@ -244,7 +256,7 @@ Case absorbing_box_study() {
             row.values.push_back(ref ? 1e3 * pressurized_metrics(*ref, kDx).t_init : NAN);
             rt.rows.push_back(row);
         }
-        return std::vector<StudyTable>{t, rt};
+        return std::vector<StudyTable>{t, ts, rt};
     };
     return c;
 }
