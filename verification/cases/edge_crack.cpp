@@ -151,155 +151,165 @@ RunSpec edge_crack_fem_run(Level level) {
     return {kEdgeCrackFem, RunSpec::Method::FemEdgeCrack, kEdge.scene, o, 0, 0};
 }
 
+namespace {
+
+std::vector<RunSpec> edge_runs(Level level) {
+    std::vector<RunSpec> r;
+    for (double dx : kEdge.dx(level))
+        r.push_back(edge_crack_run(PdModel::PlaneStrain, dx, level));
+    for (double dx : kEdge.dx(level))
+        r.push_back(edge_crack_linear_run(dx, level));
+    r.push_back(edge_crack_run(PdModel::Slab, kEdge.initiation_dx, level));
+    r.push_back(edge_crack_fem_run(level));
+    return r;
+}
+
+std::vector<Check> edge_checks(const Runs& runs, Level level) {
+    std::vector<Check> out;
+    const RunOutcome* fem = get(runs, kEdgeCrackFem);
+    const double dx = kEdge.dx(level).back(); // the finest of the level
+    const std::string run = pd_run(dx);
+    const RunOutcome* r = get(runs, run);
+    if (!fem) out.push_back(missing({"fem", "deal.II reference", CheckKind::Computed}, kEdgeCrackFem));
+    // K_Icr, from the slab run (independent of the 2D run's checks below).
+    const std::string slab_run = edge_crack_run(PdModel::Slab, kEdge.initiation_dx, level).name;
+    const RunOutcome* sr = get(runs, slab_run);
+    const Check ki = sr ? k_icr_check(*sr, slab_run)
+                        : missing({"k_icr_over_k_f", "K_Icr at the initiation step (MPa√m)",
+                                   CheckKind::Computed},
+                                  slab_run);
+    if (!r) {
+        out.push_back(missing({"k_over_sigma", "K_I/σ", CheckKind::Computed}, run));
+        out.push_back(ki);
+        return out;
+    }
+    const Scene& sc = r->scene();
+    const double sigma_unit = load_value(sc, Load::Kind::Traction); // σ at load factor 1
+    const std::string res = fmt::format("2D plane strain, dx = {:g} mm, m = 3", dx * 1e3);
+    const Reference ref{fem ? fem->result["final"]["K_I_over_sigma"].get<double>() : NAN,
+                        "deal.II, same plate, finest level (" + kEdgeCrackFem + ")"};
+    std::vector<double> ratios;
+    const auto sides = contour_sides(*r);
+    for (std::size_t k = 0; k < sides.size(); ++k) {
+        const double ratio = k_over_sigma(*r, k, sigma_unit);
+        ratios.push_back(ratio);
+        const std::string side = fmt::format("{:g}", sides[k] * 1e3);
+        Check ch = relative({"k_over_sigma.2r" + side + "mm", "K_I/σ, 2r = " + side + " mm",
+                             CheckKind::Computed, run},
+                            ratio, ref, kEdge.k_tolerance,
+                            "twice the largest error measured at dx = 2 mm (−0.53 %, 2r = 20 "
+                            "mm; −0.29 % at 1 mm): a doubled discretisation error fails");
+        ch.resolution = res;
+        ch.figure = "k_vs_load";
+        ch.primary = k == kEdge.k_contour;
+        out.push_back(ch);
+    }
+    const auto [lo, hi] = std::minmax_element(ratios.begin(), ratios.end());
+    const double mean = std::accumulate(ratios.begin(), ratios.end(), 0.0) / ratios.size();
+    Check spread = at_most({"contour_spread", "contour spread of K_I/σ", CheckKind::Consistency, run},
+                           (*hi - *lo) / std::abs(mean), kEdge.spread_tolerance,
+                           "path independence: J does not depend on the contour",
+                           "measured 0.24 % at dx = 2 mm and 0.07 % at 1 mm; the exact "
+                           "Williams field spreads ≤ 0.2 % (mode I) over 2r = 2δ … 12δ");
+    spread.resolution = res;
+    spread.figure = "path_independence";
+    out.push_back(spread);
+
+    out.push_back(ki);
+    if (fem) {
+        // The reference itself: its change between the two finest levels bounds its own
+        // error, and must stay below a tenth of the PD tolerance it supports.
+        Check conv = at_most(
+            {"fem_convergence", "deal.II F change between the two finest levels",
+             CheckKind::Consistency, kEdgeCrackFem},
+            std::abs(fem->result["final"].value("F_change_from_previous_level", NAN)),
+            0.1 * kEdge.k_tolerance, "mesh convergence of the reference",
+            "a tenth of the K/σ tolerance it supports (1 %)");
+        out.push_back(conv);
+    }
+    return out;
+}
+
+std::vector<CostPoint> edge_cost_points(const Runs& runs, Level level) {
+    std::vector<CostPoint> out;
+    const RunOutcome* fem = get(runs, kEdgeCrackFem);
+    std::vector<double> dxs = kEdge.dx(level);
+    if (level == Level::Full) dxs.push_back(2e-3); // the slab's (model equivalence)
+    // (run name, family): the default model in 2D and in the slab, and 2D with linear
+    // kinematics.
+    std::vector<std::pair<std::string, std::string>> pd_runs;
+    auto add = [&](const std::string& name, const std::string& family) {
+        for (const auto& p : pd_runs)
+            if (p.first == name) return;
+        pd_runs.push_back({name, family});
+    };
+    for (PdModel model : {PdModel::PlaneStrain, PdModel::Slab})
+        for (double dx : dxs)
+            add(edge_crack_run(model, dx, level).name, fmt::format("PD {}", model_name(model)));
+    for (double dx : kEdge.dx(level))
+        add(edge_crack_linear_run(dx, level).name,
+            fmt::format("PD {}, linear kinematics", model_name(PdModel::PlaneStrain)));
+    // K_Icr against LEFM's K_f (the scene's input toughness), contour 2r = 40 mm: its error
+    // includes the one load step by which K at the initiation step overestimates it.
+    const std::string qk = "edge crack K_Icr / K_f";
+    for (const auto& [name, family] : pd_runs) {
+        const RunOutcome* r = get(runs, name);
+        if (!r) continue;
+        const double sigma_unit = load_value(r->scene(), Load::Kind::Traction);
+        const auto sides = contour_sides(*r);
+        if (sides.size() <= kEdge.k_contour) continue;
+        const double K_f = r->scene().material.K_f;
+        const InitiationK ik = initiation_k(*r, k_over_sigma(*r, kEdge.k_contour, sigma_unit), sigma_unit);
+        CostPoint p{qk, name, family + ", m = 3", ik.K / K_f - 1,
+                    {K_f, "LEFM: initiation at K_I = K_f, the scene's input toughness"}, NAN};
+        p.options["contour 2r"] = fmt::format("{:g} mm", sides[kEdge.k_contour] * 1e3);
+        out.push_back(p);
+    }
+    if (!fem) return out;
+    const auto& final = fem->result["final"];
+    const Reference ref{final["K_I_over_sigma"].get<double>(),
+                        "deal.II, same plate, finest level (" + kEdgeCrackFem + ")"};
+    const double ref_error = std::abs(final.value("F_change_from_previous_level", NAN));
+    const std::string q = "edge crack K_I/σ";
+    // Every contour of every run: the contour size is a variant (one family per 2r).
+    for (const auto& [name, family] : pd_runs) {
+        const RunOutcome* r = get(runs, name);
+        if (!r) continue;
+        const double sigma_unit = load_value(r->scene(), Load::Kind::Traction);
+        const auto sides = contour_sides(*r);
+        for (std::size_t k = 0; k < sides.size(); ++k) {
+            const std::string side = fmt::format("{:g} mm", sides[k] * 1e3);
+            CostPoint p{q, name, fmt::format("{}, m = 3, 2r = {}", family, side),
+                        std::abs(k_over_sigma(*r, k, sigma_unit) / ref.value - 1), ref, ref_error};
+            p.options["contour 2r"] = side;
+            out.push_back(p);
+        }
+    }
+    // The deal.II levels against the finest (which is the reference itself).
+    const double F_ref = final["F"].get<double>();
+    for (const auto& l : fem->result["levels"]) {
+        const bool finest = l["level"] == final["level"];
+        CostPoint p{q, kEdgeCrackFem, "deal.II Q2, tip-graded",
+                    finest ? NAN : std::abs(l["F"].get<double>() / F_ref - 1), ref, ref_error};
+        p.level = fmt::format("level {}", l["level"].get<int>());
+        p.size = l["n_dofs"].get<double>();
+        p.wall_time_s = l["seconds"].get<double>();
+        p.is_reference = finest;
+        out.push_back(p);
+    }
+    return out;
+}
+
+} // namespace
+
 Case edge_crack() {
     Case c;
     c.name = "edge_crack";
     c.description =
         "Quasi-static edge crack, 200 × 200 mm, a = 40 mm (docs/scenes.md §1, paper Fig. 5)";
-    c.runs = [](Level level) {
-        std::vector<RunSpec> r;
-        for (double dx : kEdge.dx(level))
-            r.push_back(edge_crack_run(PdModel::PlaneStrain, dx, level));
-        for (double dx : kEdge.dx(level))
-            r.push_back(edge_crack_linear_run(dx, level));
-        r.push_back(edge_crack_run(PdModel::Slab, kEdge.initiation_dx, level));
-        r.push_back(edge_crack_fem_run(level));
-        return r;
-    };
-    c.checks = [](const Runs& runs, Level level) {
-        std::vector<Check> out;
-        const RunOutcome* fem = get(runs, kEdgeCrackFem);
-        const double dx = kEdge.dx(level).back(); // the finest of the level
-        const std::string run = pd_run(dx);
-        const RunOutcome* r = get(runs, run);
-        if (!fem) out.push_back(missing({"fem", "deal.II reference", CheckKind::Computed}, kEdgeCrackFem));
-        // K_Icr, from the slab run (independent of the 2D run's checks below).
-        const std::string slab_run = edge_crack_run(PdModel::Slab, kEdge.initiation_dx, level).name;
-        const RunOutcome* sr = get(runs, slab_run);
-        const Check ki = sr ? k_icr_check(*sr, slab_run)
-                            : missing({"k_icr_over_k_f", "K_Icr at the initiation step (MPa√m)",
-                                       CheckKind::Computed},
-                                      slab_run);
-        if (!r) {
-            out.push_back(missing({"k_over_sigma", "K_I/σ", CheckKind::Computed}, run));
-            out.push_back(ki);
-            return out;
-        }
-        const Scene& sc = r->scene();
-        const double sigma_unit = load_value(sc, Load::Kind::Traction); // σ at load factor 1
-        const std::string res = fmt::format("2D plane strain, dx = {:g} mm, m = 3", dx * 1e3);
-        const Reference ref{fem ? fem->result["final"]["K_I_over_sigma"].get<double>() : NAN,
-                            "deal.II, same plate, finest level (" + kEdgeCrackFem + ")"};
-        std::vector<double> ratios;
-        const auto sides = contour_sides(*r);
-        for (std::size_t k = 0; k < sides.size(); ++k) {
-            const double ratio = k_over_sigma(*r, k, sigma_unit);
-            ratios.push_back(ratio);
-            const std::string side = fmt::format("{:g}", sides[k] * 1e3);
-            Check ch = relative({"k_over_sigma.2r" + side + "mm", "K_I/σ, 2r = " + side + " mm",
-                                 CheckKind::Computed, run},
-                                ratio, ref, kEdge.k_tolerance,
-                                "twice the largest error measured at dx = 2 mm (−0.53 %, 2r = 20 "
-                                "mm; −0.29 % at 1 mm): a doubled discretisation error fails");
-            ch.resolution = res;
-            ch.figure = "k_vs_load";
-            ch.primary = k == kEdge.k_contour;
-            out.push_back(ch);
-        }
-        const auto [lo, hi] = std::minmax_element(ratios.begin(), ratios.end());
-        const double mean = std::accumulate(ratios.begin(), ratios.end(), 0.0) / ratios.size();
-        Check spread = at_most({"contour_spread", "contour spread of K_I/σ", CheckKind::Consistency, run},
-                               (*hi - *lo) / std::abs(mean), kEdge.spread_tolerance,
-                               "path independence: J does not depend on the contour",
-                               "measured 0.24 % at dx = 2 mm and 0.07 % at 1 mm; the exact "
-                               "Williams field spreads ≤ 0.2 % (mode I) over 2r = 2δ … 12δ");
-        spread.resolution = res;
-        spread.figure = "path_independence";
-        out.push_back(spread);
-
-        out.push_back(ki);
-        if (fem) {
-            // The reference itself: its change between the two finest levels bounds its own
-            // error, and must stay below a tenth of the PD tolerance it supports.
-            Check conv = at_most(
-                {"fem_convergence", "deal.II F change between the two finest levels",
-                 CheckKind::Consistency, kEdgeCrackFem},
-                std::abs(fem->result["final"].value("F_change_from_previous_level", NAN)),
-                0.1 * kEdge.k_tolerance, "mesh convergence of the reference",
-                "a tenth of the K/σ tolerance it supports (1 %)");
-            out.push_back(conv);
-        }
-        return out;
-    };
-    c.cost_points = [](const Runs& runs, Level level) {
-        std::vector<CostPoint> out;
-        const RunOutcome* fem = get(runs, kEdgeCrackFem);
-        std::vector<double> dxs = kEdge.dx(level);
-        if (level == Level::Full) dxs.push_back(2e-3); // the slab's (model equivalence)
-        // (run name, family): the default model in 2D and in the slab, and 2D with linear
-        // kinematics.
-        std::vector<std::pair<std::string, std::string>> pd_runs;
-        auto add = [&](const std::string& name, const std::string& family) {
-            for (const auto& p : pd_runs)
-                if (p.first == name) return;
-            pd_runs.push_back({name, family});
-        };
-        for (PdModel model : {PdModel::PlaneStrain, PdModel::Slab})
-            for (double dx : dxs)
-                add(edge_crack_run(model, dx, level).name, fmt::format("PD {}", model_name(model)));
-        for (double dx : kEdge.dx(level))
-            add(edge_crack_linear_run(dx, level).name,
-                fmt::format("PD {}, linear kinematics", model_name(PdModel::PlaneStrain)));
-        // K_Icr against LEFM's K_f (the scene's input toughness), contour 2r = 40 mm: its error
-        // includes the one load step by which K at the initiation step overestimates it.
-        const std::string qk = "edge crack K_Icr / K_f";
-        for (const auto& [name, family] : pd_runs) {
-            const RunOutcome* r = get(runs, name);
-            if (!r) continue;
-            const double sigma_unit = load_value(r->scene(), Load::Kind::Traction);
-            const auto sides = contour_sides(*r);
-            if (sides.size() <= kEdge.k_contour) continue;
-            const double K_f = r->scene().material.K_f;
-            const InitiationK ik = initiation_k(*r, k_over_sigma(*r, kEdge.k_contour, sigma_unit), sigma_unit);
-            CostPoint p{qk, name, family + ", m = 3", ik.K / K_f - 1,
-                        {K_f, "LEFM: initiation at K_I = K_f, the scene's input toughness"}, NAN};
-            p.options["contour 2r"] = fmt::format("{:g} mm", sides[kEdge.k_contour] * 1e3);
-            out.push_back(p);
-        }
-        if (!fem) return out;
-        const auto& final = fem->result["final"];
-        const Reference ref{final["K_I_over_sigma"].get<double>(),
-                            "deal.II, same plate, finest level (" + kEdgeCrackFem + ")"};
-        const double ref_error = std::abs(final.value("F_change_from_previous_level", NAN));
-        const std::string q = "edge crack K_I/σ";
-        // Every contour of every run: the contour size is a variant (one family per 2r).
-        for (const auto& [name, family] : pd_runs) {
-            const RunOutcome* r = get(runs, name);
-            if (!r) continue;
-            const double sigma_unit = load_value(r->scene(), Load::Kind::Traction);
-            const auto sides = contour_sides(*r);
-            for (std::size_t k = 0; k < sides.size(); ++k) {
-                const std::string side = fmt::format("{:g} mm", sides[k] * 1e3);
-                CostPoint p{q, name, fmt::format("{}, m = 3, 2r = {}", family, side),
-                            std::abs(k_over_sigma(*r, k, sigma_unit) / ref.value - 1), ref, ref_error};
-                p.options["contour 2r"] = side;
-                out.push_back(p);
-            }
-        }
-        // The deal.II levels against the finest (which is the reference itself).
-        const double F_ref = final["F"].get<double>();
-        for (const auto& l : fem->result["levels"]) {
-            const bool finest = l["level"] == final["level"];
-            CostPoint p{q, kEdgeCrackFem, "deal.II Q2, tip-graded",
-                        finest ? NAN : std::abs(l["F"].get<double>() / F_ref - 1), ref, ref_error};
-            p.level = fmt::format("level {}", l["level"].get<int>());
-            p.size = l["n_dofs"].get<double>();
-            p.wall_time_s = l["seconds"].get<double>();
-            p.is_reference = finest;
-            out.push_back(p);
-        }
-        return out;
-    };
+    c.runs = edge_runs;
+    c.checks = edge_checks;
+    c.cost_points = edge_cost_points;
     return c;
 }
 

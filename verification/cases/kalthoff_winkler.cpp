@@ -205,227 +205,240 @@ RunSpec kalthoff_fem_run(Level level) {
     return {kKalthoffFem, RunSpec::Method::FemKalthoff, kKw.sif_scene, o, 0, 0};
 }
 
+namespace {
+
+/// The runs of each level: the impact in the slab and in 2D, the SIF scene in 2D, deal.II.
+std::vector<RunSpec> kw_runs(Level level) {
+    std::vector<RunSpec> r;
+    if (level == Level::Quick) {
+        r.push_back(kKw.impact(PdModel::Slab, kKw.quick_slab_dx, 3));
+        for (double dx : kKw.quick_dxs)
+            r.push_back(kKw.impact(PdModel::PlaneStrain, dx, 3));
+    } else {
+        for (double dx : kKw.slab_dxs)
+            r.push_back(kKw.impact(PdModel::Slab, dx, 3));
+        for (auto [dx, m] : kKw.path_runs)
+            r.push_back(kKw.impact(PdModel::PlaneStrain, dx, m));
+    }
+    // K_II(t) of the stationary crack: 2D suffices (the model-equivalence table).
+    for (double dx : kKw.dx_of(level))
+        r.push_back(kKw.sif(PdModel::PlaneStrain, dx));
+    r.push_back(kalthoff_fem_run(level));
+    r.push_back(kalthoff_impact_fem_run(level));
+    return r;
+}
+
+std::vector<Check> kw_checks(const Runs& runs, Level level) {
+    std::vector<Check> out;
+    const double dx = kKw.dx_of(level).back(); // the finest of the level
+    const double slab_dx = level == Level::Quick ? kKw.quick_slab_dx : kKw.slab_dxs.back();
+    const std::string imp = pd_name_in(PdModel::Slab, "kw_impact", slab_dx, 3),
+                      sif = pd_name("kw_sif", dx, 3);
+    const RunOutcome* ifem = get(runs, kKalthoffImpactFem);
+    if (const RunOutcome* r = get(runs, imp)) {
+        for (Check& ch : path_checks(*r, imp))
+            out.push_back(ch);
+        if (ifem)
+            for (Check& ch : lefm_impact_checks(*r, imp, *ifem))
+                out.push_back(ch);
+        else
+            out.push_back(missing({"lefm", "impact against LEFM", CheckKind::Computed},
+                                  kKalthoffImpactFem));
+    } else {
+        out.push_back(missing({"crack_path", "crack path", CheckKind::Paper}, imp));
+    }
+    const RunOutcome* fem = get(runs, kKalthoffFem);
+    const RunOutcome* ps = get(runs, sif);
+    if (!fem || !ps) {
+        out.push_back(missing({"kii_error", "K_II(t) against deal.II", CheckKind::Computed},
+                              !fem ? kKalthoffFem : sif));
+        return out;
+    }
+    const auto sides = contour_sides(*ps);
+    const double tol = kKw.kii_tolerance.at(dx);
+    for (std::size_t k = 0; k < sides.size(); ++k) {
+        const std::string side = fmt::format("{:g}", sides[k] * 1e3);
+        Check ck = at_most(
+            {"kii_error.2r" + side + "mm", "RMS |K_II| error 10–25 µs / peak, 2r = " + side + " mm",
+             CheckKind::Computed, sif},
+            kalthoff_kii_error(*ps, *fem, k), tol,
+            "deal.II elastodynamic, same half model, finest mesh (" + kKalthoffFem + ")",
+            fmt::format("{:.1f} %: the error measured at dx = {:g} mm, one refinement coarser "
+                        "(full campaign, 15 mm contour)",
+                        100 * tol, 2 * dx * 1e3));
+        ck.resolution = fmt::format("2D plane strain, dx = {:g} mm, m = 3", dx * 1e3);
+        ck.figure = "k_vs_time";
+        ck.primary = k == 0;
+        out.push_back(ck);
+    }
+    if (level != Level::Full) return out;
+    // δ-convergence of K_II(t) (m = 3): the error on the 15 mm contour (valid at every dx);
+    // the observed order is the least-squares slope of log error against log dx.
+    std::vector<double> ldx, lerr;
+    std::string values;
+    for (double h : kKw.dxs)
+        if (const RunOutcome* r = get(runs, pd_name("kw_sif", h, 3))) {
+            const double e = kalthoff_kii_error(*r, *fem, contour_sides(*r).size() - 1);
+            values += fmt::format("{}dx {:g} mm: {:.2f} %", values.empty() ? "" : "; ", h * 1e3,
+                                  100 * e);
+            if (std::isfinite(e) && e > 0) ldx.push_back(std::log(h)), lerr.push_back(std::log(e));
+        }
+    Check cr = at_least({"kii_error_order", "observed order of the K_II(t) error in dx (2r = 15 mm)",
+                         CheckKind::Consistency},
+                        ldx.size() == kKw.dxs.size() ? slope(ldx, lerr, false) : NAN,
+                        kKw.min_order, "deal.II finest mesh; kw_sif at dx = 2, 1, 0.5, 0.25 mm",
+                        "the error falls at least as dx^0.5 (measured 0.81): a stalled "
+                        "convergence fails");
+    cr.note = values;
+    out.push_back(cr);
+    return out;
+}
+
+std::vector<StudyTable> kw_tables(const Runs& runs, Level level) {
+    if (level != Level::Full) return std::vector<StudyTable>{};
+    StudyTable t{"kalthoff_convergence",
+                 "Kalthoff–Winkler δ- and m-convergence: crack path and K_II(t)",
+                 "PD crack path",
+                 "model, dx (mm), m",
+                 {"δ (mm)", "initiation (µs)", "angle (°)", "speed / c_R", "branched",
+                  "K_II error, 2r = 15 mm (%)"},
+                 {},
+                 "every path check of the case passes (the paper's findings)"};
+    const RunOutcome* fem = get(runs, kKalthoffFem);
+    std::vector<std::tuple<PdModel, double, double>> rows;
+    for (double dx : kKw.slab_dxs)
+        rows.push_back({PdModel::Slab, dx, 3});
+    for (auto [dx, m] : kKw.path_runs)
+        rows.push_back({PdModel::PlaneStrain, dx, m});
+    for (auto [model, dx, m] : rows) {
+        StudyTable::Row row{fmt::format("{}, {:g}, {:g}", model == PdModel::Slab ? "3D" : "2D",
+                                        dx * 1e3, m),
+                            {m * dx * 1e3},
+                            false,
+                            ""};
+        const std::string name = pd_name_in(model, "kw_impact", dx, m);
+        if (const RunOutcome* r = get(runs, name)) {
+            const CrackPath p = kalthoff_path(*r, dx);
+            row.values.insert(row.values.end(),
+                              {p.t_init * 1e6, p.angle_deg, p.speed / elastic(r->scene()).c_R,
+                               p.branched ? 1.0 : 0.0});
+            row.works = true;
+            for (const Check& ch : path_checks(*r, name))
+                row.works = row.works && ch.pass;
+            row.note = p.branched ? "second front" : "";
+        } else {
+            row.values.insert(row.values.end(), {NAN, NAN, NAN, NAN});
+            row.note = "run missing or failed";
+        }
+        const RunOutcome* s =
+            m == 3 && model == PdModel::PlaneStrain ? get(runs, pd_name("kw_sif", dx, 3)) : nullptr;
+        row.values.push_back(
+            s && fem ? 100 * kalthoff_kii_error(*s, *fem, contour_sides(*s).size() - 1) : NAN);
+        t.rows.push_back(row);
+    }
+    return std::vector<StudyTable>{t};
+}
+
+std::vector<CostPoint> kw_cost_points(const Runs& runs, Level level) {
+    std::vector<CostPoint> out;
+    // The crack-path runs' initiation time against LEFM's: deal.II's stationary crack under
+    // the same impact, maximum hoop stress reaching K_f. PD initiates later (the paper's
+    // Δt_f); the relative delay is charted as the error.
+    if (const RunOutcome* ifem = get(runs, kKalthoffImpactFem)) {
+        const auto& init = ifem->result["initiation"];
+        const std::string q = "Kalthoff–Winkler initiation time against LEFM";
+        const Reference ref{lefm_initiation(*ifem).t,
+                            "deal.II elastodynamic, stationary crack, maximum hoop stress = K_f, finest "
+                            "mesh (" + kKalthoffImpactFem + ")"};
+        const double ref_error = std::abs(init.value("t_init_change_from_previous_mesh", NAN));
+        std::vector<std::tuple<PdModel, double, double>> impacts;
+        if (level == Level::Quick) {
+            impacts.push_back({PdModel::Slab, kKw.quick_slab_dx, 3});
+            for (double dx : kKw.quick_dxs)
+                impacts.push_back({PdModel::PlaneStrain, dx, 3});
+        } else {
+            for (double dx : kKw.slab_dxs)
+                impacts.push_back({PdModel::Slab, dx, 3});
+            for (auto [dx, m] : kKw.path_runs)
+                impacts.push_back({PdModel::PlaneStrain, dx, m});
+        }
+        for (auto [model, dx, m] : impacts) {
+            const std::string name = kKw.impact(model, dx, m).name;
+            if (const RunOutcome* r = get(runs, name))
+                out.push_back({q, name, fmt::format("PD {}, m = {:g}", model_name(model), m),
+                               kalthoff_path(*r, dx).t_init / ref.value - 1, ref, ref_error});
+        }
+        // deal.II's meshes (and its Δt/2 rerun) against its finest mesh.
+        const auto& fr = ifem->result["runs"];
+        const std::string final_label = ifem->result["final"]["label"];
+        for (const auto& l : init["runs"]) {
+            const std::string label = l["label"];
+            const auto mesh = std::find_if(fr.begin(), fr.end(),
+                                           [&](const auto& x) { return x["label"] == label; });
+            if (mesh == fr.end()) continue;
+            const bool finest = label == final_label;
+            CostPoint p{q, kKalthoffImpactFem, "deal.II Q2, uniform",
+                        finest ? NAN : l["t_init"].get<double>() / ref.value - 1, ref, ref_error};
+            p.level = label;
+            p.size = (*mesh).value("n_dofs", NAN);
+            p.wall_time_s = (*mesh).value("seconds", NAN);
+            p.is_reference = finest;
+            out.push_back(p);
+        }
+    }
+    const RunOutcome* fem = get(runs, kKalthoffFem);
+    if (!fem) return out;
+    const Reference ref{NAN, "deal.II elastodynamic, finest mesh (" + kKalthoffFem + ")"};
+    const std::string q = "Kalthoff–Winkler K_II(t), RMS 10–25 µs / peak";
+    // The reference's own error: its finest mesh against the one before it.
+    const KHistory finest = fem_kii(*fem);
+    double ref_error = NAN;
+    const auto& fr = fem->result["runs"];
+    const std::string label = fem->result["final"]["label"];
+    for (std::size_t i = 1; i < fr.size(); ++i)
+        if (fr[i]["label"] == label) {
+            KHistory prev{fr[i - 1]["t"].get<std::vector<double>>(),
+                          fr[i - 1]["K_II"][0].get<std::vector<double>>(), {}};
+            ref_error = rms_difference(prev, finest, kKalthoffWindow);
+        }
+    // Every contour of every run: the contour size is a variant (one family per 2r).
+    for (PdModel model : {PdModel::PlaneStrain, PdModel::Slab})
+        for (double dx : kKw.dx_of(level))
+            if (const RunOutcome* r = get(runs, kKw.sif(model, dx).name)) {
+                const auto sides = contour_sides(*r);
+                for (std::size_t k = 0; k < sides.size(); ++k) {
+                    const std::string side = fmt::format("{:g} mm", sides[k] * 1e3);
+                    CostPoint p{q, kKw.sif(model, dx).name,
+                                fmt::format("PD {}, m = 3, 2r = {}", model_name(model), side),
+                                kalthoff_kii_error(*r, *fem, k), ref, ref_error};
+                    p.options["contour 2r"] = side;
+                    out.push_back(p);
+                }
+            }
+    for (const auto& run : fr) {
+        KHistory h{run["t"].get<std::vector<double>>(), run["K_II"][0].get<std::vector<double>>(), {}};
+        const bool is_finest = run["label"] == label;
+        CostPoint p{q, kKalthoffFem, "deal.II Q2, uniform",
+                    is_finest ? NAN : rms_difference(h, finest, kKalthoffWindow), ref, ref_error};
+        p.level = run["label"].get<std::string>();
+        p.size = run.value("n_dofs", NAN);
+        p.wall_time_s = run.value("seconds", NAN);
+        p.is_reference = is_finest;
+        out.push_back(p);
+    }
+    return out;
+}
+
+} // namespace
+
 Case kalthoff_winkler() {
     Case c;
     c.name = "kalthoff_winkler";
     c.description = "Kalthoff–Winkler half model: crack path (16.5 m/s) and SIFs (200 MPa step)";
-    c.runs = [](Level level) {
-        std::vector<RunSpec> r;
-        if (level == Level::Quick) {
-            r.push_back(kKw.impact(PdModel::Slab, kKw.quick_slab_dx, 3));
-            for (double dx : kKw.quick_dxs)
-                r.push_back(kKw.impact(PdModel::PlaneStrain, dx, 3));
-        } else {
-            for (double dx : kKw.slab_dxs)
-                r.push_back(kKw.impact(PdModel::Slab, dx, 3));
-            for (auto [dx, m] : kKw.path_runs)
-                r.push_back(kKw.impact(PdModel::PlaneStrain, dx, m));
-        }
-        // K_II(t) of the stationary crack: 2D suffices (the model-equivalence table).
-        for (double dx : kKw.dx_of(level))
-            r.push_back(kKw.sif(PdModel::PlaneStrain, dx));
-        r.push_back(kalthoff_fem_run(level));
-        r.push_back(kalthoff_impact_fem_run(level));
-        return r;
-    };
-    c.checks = [](const Runs& runs, Level level) {
-        std::vector<Check> out;
-        const double dx = kKw.dx_of(level).back(); // the finest of the level
-        const double slab_dx = level == Level::Quick ? kKw.quick_slab_dx : kKw.slab_dxs.back();
-        const std::string imp = pd_name_in(PdModel::Slab, "kw_impact", slab_dx, 3),
-                          sif = pd_name("kw_sif", dx, 3);
-        const RunOutcome* ifem = get(runs, kKalthoffImpactFem);
-        if (const RunOutcome* r = get(runs, imp)) {
-            for (Check& ch : path_checks(*r, imp))
-                out.push_back(ch);
-            if (ifem)
-                for (Check& ch : lefm_impact_checks(*r, imp, *ifem))
-                    out.push_back(ch);
-            else
-                out.push_back(missing({"lefm", "impact against LEFM", CheckKind::Computed},
-                                      kKalthoffImpactFem));
-        } else {
-            out.push_back(missing({"crack_path", "crack path", CheckKind::Paper}, imp));
-        }
-        const RunOutcome* fem = get(runs, kKalthoffFem);
-        const RunOutcome* ps = get(runs, sif);
-        if (!fem || !ps) {
-            out.push_back(missing({"kii_error", "K_II(t) against deal.II", CheckKind::Computed},
-                                  !fem ? kKalthoffFem : sif));
-            return out;
-        }
-        const auto sides = contour_sides(*ps);
-        const double tol = kKw.kii_tolerance.at(dx);
-        for (std::size_t k = 0; k < sides.size(); ++k) {
-            const std::string side = fmt::format("{:g}", sides[k] * 1e3);
-            Check ck = at_most(
-                {"kii_error.2r" + side + "mm", "RMS |K_II| error 10–25 µs / peak, 2r = " + side + " mm",
-                 CheckKind::Computed, sif},
-                kalthoff_kii_error(*ps, *fem, k), tol,
-                "deal.II elastodynamic, same half model, finest mesh (" + kKalthoffFem + ")",
-                fmt::format("{:.1f} %: the error measured at dx = {:g} mm, one refinement coarser "
-                            "(full campaign, 15 mm contour)",
-                            100 * tol, 2 * dx * 1e3));
-            ck.resolution = fmt::format("2D plane strain, dx = {:g} mm, m = 3", dx * 1e3);
-            ck.figure = "k_vs_time";
-            ck.primary = k == 0;
-            out.push_back(ck);
-        }
-        if (level != Level::Full) return out;
-        // δ-convergence of K_II(t) (m = 3): the error on the 15 mm contour (valid at every dx);
-        // the observed order is the least-squares slope of log error against log dx.
-        std::vector<double> ldx, lerr;
-        std::string values;
-        for (double h : kKw.dxs)
-            if (const RunOutcome* r = get(runs, pd_name("kw_sif", h, 3))) {
-                const double e = kalthoff_kii_error(*r, *fem, contour_sides(*r).size() - 1);
-                values += fmt::format("{}dx {:g} mm: {:.2f} %", values.empty() ? "" : "; ", h * 1e3,
-                                      100 * e);
-                if (std::isfinite(e) && e > 0) ldx.push_back(std::log(h)), lerr.push_back(std::log(e));
-            }
-        Check cr = at_least({"kii_error_order", "observed order of the K_II(t) error in dx (2r = 15 mm)",
-                             CheckKind::Consistency},
-                            ldx.size() == kKw.dxs.size() ? slope(ldx, lerr, false) : NAN,
-                            kKw.min_order, "deal.II finest mesh; kw_sif at dx = 2, 1, 0.5, 0.25 mm",
-                            "the error falls at least as dx^0.5 (measured 0.81): a stalled "
-                            "convergence fails");
-        cr.note = values;
-        out.push_back(cr);
-        return out;
-    };
-    c.tables = [](const Runs& runs, Level level) {
-        if (level != Level::Full) return std::vector<StudyTable>{};
-        StudyTable t{"kalthoff_convergence",
-                     "Kalthoff–Winkler δ- and m-convergence: crack path and K_II(t)",
-                     "PD crack path",
-                     "model, dx (mm), m",
-                     {"δ (mm)", "initiation (µs)", "angle (°)", "speed / c_R", "branched",
-                      "K_II error, 2r = 15 mm (%)"},
-                     {},
-                     "every path check of the case passes (the paper's findings)"};
-        const RunOutcome* fem = get(runs, kKalthoffFem);
-        std::vector<std::tuple<PdModel, double, double>> rows;
-        for (double dx : kKw.slab_dxs)
-            rows.push_back({PdModel::Slab, dx, 3});
-        for (auto [dx, m] : kKw.path_runs)
-            rows.push_back({PdModel::PlaneStrain, dx, m});
-        for (auto [model, dx, m] : rows) {
-            StudyTable::Row row{fmt::format("{}, {:g}, {:g}", model == PdModel::Slab ? "3D" : "2D",
-                                            dx * 1e3, m),
-                                {m * dx * 1e3},
-                                false,
-                                ""};
-            const std::string name = pd_name_in(model, "kw_impact", dx, m);
-            if (const RunOutcome* r = get(runs, name)) {
-                const CrackPath p = kalthoff_path(*r, dx);
-                row.values.insert(row.values.end(),
-                                  {p.t_init * 1e6, p.angle_deg, p.speed / elastic(r->scene()).c_R,
-                                   p.branched ? 1.0 : 0.0});
-                row.works = true;
-                for (const Check& ch : path_checks(*r, name))
-                    row.works = row.works && ch.pass;
-                row.note = p.branched ? "second front" : "";
-            } else {
-                row.values.insert(row.values.end(), {NAN, NAN, NAN, NAN});
-                row.note = "run missing or failed";
-            }
-            const RunOutcome* s =
-                m == 3 && model == PdModel::PlaneStrain ? get(runs, pd_name("kw_sif", dx, 3)) : nullptr;
-            row.values.push_back(
-                s && fem ? 100 * kalthoff_kii_error(*s, *fem, contour_sides(*s).size() - 1) : NAN);
-            t.rows.push_back(row);
-        }
-        return std::vector<StudyTable>{t};
-    };
-    c.cost_points = [](const Runs& runs, Level level) {
-        std::vector<CostPoint> out;
-        // The crack-path runs' initiation time against LEFM's: deal.II's stationary crack under
-        // the same impact, maximum hoop stress reaching K_f. PD initiates later (the paper's
-        // Δt_f); the relative delay is charted as the error.
-        if (const RunOutcome* ifem = get(runs, kKalthoffImpactFem)) {
-            const auto& init = ifem->result["initiation"];
-            const std::string q = "Kalthoff–Winkler initiation time against LEFM";
-            const Reference ref{lefm_initiation(*ifem).t,
-                                "deal.II elastodynamic, stationary crack, maximum hoop stress = K_f, finest "
-                                "mesh (" + kKalthoffImpactFem + ")"};
-            const double ref_error = std::abs(init.value("t_init_change_from_previous_mesh", NAN));
-            std::vector<std::tuple<PdModel, double, double>> impacts;
-            if (level == Level::Quick) {
-                impacts.push_back({PdModel::Slab, kKw.quick_slab_dx, 3});
-                for (double dx : kKw.quick_dxs)
-                    impacts.push_back({PdModel::PlaneStrain, dx, 3});
-            } else {
-                for (double dx : kKw.slab_dxs)
-                    impacts.push_back({PdModel::Slab, dx, 3});
-                for (auto [dx, m] : kKw.path_runs)
-                    impacts.push_back({PdModel::PlaneStrain, dx, m});
-            }
-            for (auto [model, dx, m] : impacts) {
-                const std::string name = kKw.impact(model, dx, m).name;
-                if (const RunOutcome* r = get(runs, name))
-                    out.push_back({q, name, fmt::format("PD {}, m = {:g}", model_name(model), m),
-                                   kalthoff_path(*r, dx).t_init / ref.value - 1, ref, ref_error});
-            }
-            // deal.II's meshes (and its Δt/2 rerun) against its finest mesh.
-            const auto& fr = ifem->result["runs"];
-            const std::string final_label = ifem->result["final"]["label"];
-            for (const auto& l : init["runs"]) {
-                const std::string label = l["label"];
-                const auto mesh = std::find_if(fr.begin(), fr.end(),
-                                               [&](const auto& x) { return x["label"] == label; });
-                if (mesh == fr.end()) continue;
-                const bool finest = label == final_label;
-                CostPoint p{q, kKalthoffImpactFem, "deal.II Q2, uniform",
-                            finest ? NAN : l["t_init"].get<double>() / ref.value - 1, ref, ref_error};
-                p.level = label;
-                p.size = (*mesh).value("n_dofs", NAN);
-                p.wall_time_s = (*mesh).value("seconds", NAN);
-                p.is_reference = finest;
-                out.push_back(p);
-            }
-        }
-        const RunOutcome* fem = get(runs, kKalthoffFem);
-        if (!fem) return out;
-        const Reference ref{NAN, "deal.II elastodynamic, finest mesh (" + kKalthoffFem + ")"};
-        const std::string q = "Kalthoff–Winkler K_II(t), RMS 10–25 µs / peak";
-        // The reference's own error: its finest mesh against the one before it.
-        const KHistory finest = fem_kii(*fem);
-        double ref_error = NAN;
-        const auto& fr = fem->result["runs"];
-        const std::string label = fem->result["final"]["label"];
-        for (std::size_t i = 1; i < fr.size(); ++i)
-            if (fr[i]["label"] == label) {
-                KHistory prev{fr[i - 1]["t"].get<std::vector<double>>(),
-                              fr[i - 1]["K_II"][0].get<std::vector<double>>(), {}};
-                ref_error = rms_difference(prev, finest, kKalthoffWindow);
-            }
-        // Every contour of every run: the contour size is a variant (one family per 2r).
-        for (PdModel model : {PdModel::PlaneStrain, PdModel::Slab})
-            for (double dx : kKw.dx_of(level))
-                if (const RunOutcome* r = get(runs, kKw.sif(model, dx).name)) {
-                    const auto sides = contour_sides(*r);
-                    for (std::size_t k = 0; k < sides.size(); ++k) {
-                        const std::string side = fmt::format("{:g} mm", sides[k] * 1e3);
-                        CostPoint p{q, kKw.sif(model, dx).name,
-                                    fmt::format("PD {}, m = 3, 2r = {}", model_name(model), side),
-                                    kalthoff_kii_error(*r, *fem, k), ref, ref_error};
-                        p.options["contour 2r"] = side;
-                        out.push_back(p);
-                    }
-                }
-        for (const auto& run : fr) {
-            KHistory h{run["t"].get<std::vector<double>>(), run["K_II"][0].get<std::vector<double>>(), {}};
-            const bool is_finest = run["label"] == label;
-            CostPoint p{q, kKalthoffFem, "deal.II Q2, uniform",
-                        is_finest ? NAN : rms_difference(h, finest, kKalthoffWindow), ref, ref_error};
-            p.level = run["label"].get<std::string>();
-            p.size = run.value("n_dofs", NAN);
-            p.wall_time_s = run.value("seconds", NAN);
-            p.is_reference = is_finest;
-            out.push_back(p);
-        }
-        return out;
-    };
+    c.runs = kw_runs;
+    c.checks = kw_checks;
+    c.tables = kw_tables;
+    c.cost_points = kw_cost_points;
     return c;
 }
 

@@ -363,273 +363,319 @@ RunSpec pressurized_fem_ramps_run(Level level) {
     return {kPressurizedFemRamps, RunSpec::Method::FemPressurizedRamps, kPc.scene, o, 0, 0};
 }
 
+namespace {
+
+/// The runs of each level: 2D and slab runs to 4 ms (quick), the rate study in both models
+/// (full), the static runs and the deal.II references.
+std::vector<RunSpec> pressurized_runs(Level level) {
+    const double dx = kPc.dx_2d;
+    std::vector<RunSpec> r{pressurized_dynamic_run(PdModel::PlaneStrain, dx)};
+    if (level == Level::Quick) {
+        r.push_back(pressurized_dynamic_run(PdModel::Slab, kPc.quick_slab_dx));
+        r.push_back(pressurized_dynamic_run(PdModel::PlaneStrain, kPc.quick_coarser_dx));
+        r.push_back(static_run(kPc.quick_coarser_dx));
+    }
+    if (level == Level::Full) {
+        for (double h : kPc.rate_dx_slab)
+            for (double t0 : kPc.rate_t0)
+                r.push_back(pressurized_rate_run(rate_run(PdModel::Slab, h, t0)));
+        for (double h : kPc.rate_dx_2d)
+            for (double t0 : kPc.rate_t0)
+                r.push_back(pressurized_rate_run(rate_run(PdModel::PlaneStrain, h, t0)));
+    }
+    r.push_back(static_run(dx));
+    if (level == Level::Full)
+        for (double h : kPc.static_dx_coarser)
+            r.push_back(static_run(h));
+    r.push_back(pressurized_fem_static_run(level));
+    r.push_back(pressurized_fem_ramps_run(level));
+    return r;
+}
+
+/// The full campaign's rate-study tables, one per model and spacing.
+std::vector<StudyTable> pressurized_tables(const Runs& runs, Level level) {
+    std::vector<StudyTable> t;
+    if (level != Level::Full) return t;
+    for (double h : kPc.rate_dx_slab)
+        t.push_back(rate_table(runs, PdModel::Slab, h));
+    for (double h : kPc.rate_dx_2d)
+        t.push_back(rate_table(runs, PdModel::PlaneStrain, h));
+    return t;
+}
+
+/// The sign of K_I(t) under the ramp: its dip before the Rayleigh arrival and its value at the
+/// end (reported).
+void k_sign_checks(const Runs& runs, const std::string& dyn, std::vector<Check>& out) {
+    if (const RunOutcome* r = get(runs, dyn)) {
+        const Scene& sc = r->scene();
+        const Elastic el = elastic(sc);
+        // The loaded part of the faces ends 0.75 m before the tip (the set's range): the
+        // Rayleigh wave from there arrives at t_R.
+        const double tR = 0.75 / el.c_R;
+        const auto t = col(*r, "time"), J = col(*r, "J/contour0/J1"),
+                   K = col(*r, "J/contour0/K_I");
+        double kmin = INFINITY, kmin_old = INFINITY;
+        for (std::size_t i = 0; i < t.size(); ++i)
+            if (t[i] > 0 && t[i] < tR) {
+                kmin = std::min(kmin, std::copysign(std::sqrt(el.E_prime * std::abs(J[i])), J[i]));
+                kmin_old = std::min(kmin_old, K[i]);
+            }
+        // The sign alone says little: a verdict on the dip needs the deal.II K(t) of the
+        // same ramp.
+        Check dip = report_only(
+            {"k_dip", "min sgn(J) sqrt(E'|J|) before the Rayleigh arrival (MPa√m)",
+             CheckKind::Info, dyn},
+            kmin / 1e6, "paper §4: K first dips negative (the bulge of the loaded faces)",
+            "a sign, not a magnitude: reported until a computed K(t) of the ramp stands beside it");
+        dip.note = fmt::format("t_R = {:.3g} ms", tR * 1e3);
+        dip.alternatives.push_back({"min K_I of contour 0 before t_R (MPa√m), the first "
+                                    "definition",
+                                    kmin_old / 1e6});
+        dip.resolution = resolution(sc);
+        dip.figure = "k_vs_time";
+        out.push_back(dip);
+        Check end = report_only({"k_end", "K_I at the end of the run (MPa√m)", CheckKind::Info, dyn},
+                                K.back() / 1e6, "paper §4: K rises after the Rayleigh arrival",
+                                "a sign, not a magnitude");
+        end.resolution = resolution(sc);
+        out.push_back(end);
+    } else {
+        out.push_back(missing({"k_dip", "K_I(t) dip", CheckKind::Info}, dyn));
+    }
+}
+
+/// The static K_I/p against deal.II's of the same box, and (full) the observed order of its
+/// error in dx.
+void static_checks(const Runs& runs, Level level, std::vector<Check>& out) {
+    const double dx = kPc.dx_2d;
+    const std::string st = pd_name("pc_static", dx, 3);
+    if (const RunOutcome* r = get(runs, st)) {
+        const Scene& sc = r->scene();
+        const auto& range = sc.find_set("faces")->range;
+        const double a = 0.5 * notch_length(sc), b = 0.5 * ((*range)[1] - (*range)[0]);
+        const double K_inf = analytical::partially_pressurised_K({a, b, 1.0});
+        // The reference is deal.II's K_I/p of the same finite box; the infinite plate's
+        // (the box's 2a/W = 0.1 is not in it) is shown beside it.
+        const RunOutcome* fs = get(runs, kPressurizedFemStatic);
+        const double K_fem = fs ? fs->result["final"]["K_I_over_p"].get<double>() : NAN;
+        Check cs = relative({"static_k_over_p", "static K_I / p (m^½)", CheckKind::Computed, st},
+                            static_k_over_p(*r),
+                            {K_fem, "deal.II quarter model of the same box, finest level (" +
+                                        kPressurizedFemStatic + ")"},
+                            0.03, "the J-integral's 3 % for a centre crack");
+        cs.resolution = resolution(sc);
+        cs.primary = true;
+        cs.alternatives.push_back({"K_I / p of the infinite plate, 2p sqrt(a/π) arcsin(b/a) "
+                                   "(the reference first used)",
+                                   K_inf});
+        out.push_back(cs);
+    } else {
+        out.push_back(missing({"static_k_over_p", "static K_I/p", CheckKind::Computed}, st));
+    }
+    // The static error against deal.II in dx (full): its observed order.
+    if (level == Level::Full) {
+        const RunOutcome* fs = get(runs, kPressurizedFemStatic);
+        std::vector<double> ldx, lerr;
+        std::string values;
+        std::vector<double> hs = kPc.static_dx_coarser;
+        hs.push_back(kPc.dx_2d);
+        for (double h : hs)
+            if (const RunOutcome* r = get(runs, pd_name("pc_static", h, 3)); r && fs) {
+                const double rel =
+                    static_k_over_p(*r) / fs->result["final"]["K_I_over_p"].get<double>() - 1,
+                             e = std::abs(rel);
+                values += fmt::format("{}dx {:g} m: {:+.2f} %", values.empty() ? "" : "; ", h,
+                                      100 * rel);
+                if (std::isfinite(e) && e > 0) ldx.push_back(std::log(h)), lerr.push_back(std::log(e));
+            }
+        Check co = at_least({"static_k_error_order", "observed order of the static K_I/p error in dx",
+                             CheckKind::Consistency},
+                            ldx.size() == hs.size() ? slope(ldx, lerr, false) : NAN,
+                            kPc.min_static_order,
+                            "deal.II, same box (" + kPressurizedFemStatic + "); pc_static at dx = 0.2, 0.1, 0.05 m",
+                            "the error falls at least as dx^0.5, as the Kalthoff–Winkler K_II error's order "
+                            "is required to: an error that grows as dx falls fails");
+        co.note = values;
+        out.push_back(co);
+    }
+}
+
+/// PD against LEFM: the dynamic runs of both models against deal.II's K_I(t).
+void lefm_checks(const Runs& runs, Level level, const std::string& dyn, std::vector<Check>& out) {
+    if (const RunOutcome* fem = get(runs, kPressurizedFemRamps)) {
+        std::vector<std::pair<std::string, std::string>> lefm_runs = {{dyn, ""}};
+        if (level == Level::Quick)
+            lefm_runs.push_back({pd_name_in(PdModel::Slab, "pc_t0_10ms", kPc.quick_slab_dx, 3), "_3d"});
+        else
+            for (double t0 : kPc.rate_t0)
+                lefm_runs.push_back(
+                    {pressurized_rate_name(rate_run(PdModel::Slab, kPc.rate_dx_slab.back(), t0)),
+                     fmt::format(".t0_{:g}ms_3d", t0 * 1e3)});
+        for (const auto& [name, suffix] : lefm_runs)
+            if (const RunOutcome* r = get(runs, name))
+                for (Check& ch : lefm_ramp_checks(*r, name, *fem, suffix))
+                    out.push_back(ch);
+            else
+                out.push_back(missing({"lefm.k_before_first_bond" + suffix, "K_I(t) against deal.II",
+                                       CheckKind::Computed},
+                                      name));
+    } else {
+        out.push_back(missing({"lefm", "K_I(t) against deal.II", CheckKind::Computed},
+                              kPressurizedFemRamps));
+    }
+}
+
+std::vector<Check> pressurized_checks(const Runs& runs, Level level) {
+    std::vector<Check> out;
+    const double dx = kPc.dx_2d;
+    // The paper's t0 = 10 ms findings, in the slab (quick: its own run to 4 ms; full: the
+    // rate study's t0 = 10 ms run at the slab's finest spacing).
+    const std::string paper_run =
+        level == Level::Quick
+            ? pd_name_in(PdModel::Slab, "pc_t0_10ms", kPc.quick_slab_dx, 3)
+            : pressurized_rate_name(rate_run(PdModel::Slab, kPc.rate_dx_slab.back(), 10e-3));
+    if (const RunOutcome* r = get(runs, paper_run))
+        for (Check& ch : paper_t0_10ms_checks(*r, paper_run))
+            out.push_back(ch);
+    else
+        out.push_back(missing({"t0_10ms", "the paper's t0 = 10 ms findings", CheckKind::Paper}, paper_run));
+    const std::string dyn = pd_name("pc_t0_10ms", dx, 3);
+    k_sign_checks(runs, dyn, out);
+    static_checks(runs, level, out);
+    lefm_checks(runs, level, dyn, out);
+    if (level == Level::Full)
+        for (Check& ch : rate_checks(runs, PdModel::Slab, kPc.rate_dx_slab.back()))
+            out.push_back(ch);
+    return out;
+}
+
+
+
+/// The static K_I/p of the PD runs and of every deal.II level.
+void static_cost_points(const Runs& runs, Level level, std::vector<CostPoint>& out) {
+    const std::vector<double> static_dxs =
+        level == Level::Quick ? std::vector<double>{kPc.quick_coarser_dx, kPc.dx_2d}
+                              : std::vector<double>{kPc.static_dx_coarser[0], kPc.static_dx_coarser[1], kPc.dx_2d};
+    if (const RunOutcome* fs = get(runs, kPressurizedFemStatic)) {
+        const auto& final = fs->result["final"];
+        const std::string q = "pressurized crack static K_I/p";
+        const Reference ref{final["K_I_over_p"].get<double>(),
+                            "deal.II quarter model of the same box, finest level (" +
+                                kPressurizedFemStatic + ")"};
+        const double ref_error = std::abs(final.value("K_I_change_from_previous_level", NAN));
+        for (double h : static_dxs)
+            if (const RunOutcome* r = get(runs, pd_name("pc_static", h, 3)))
+                out.push_back({q, pd_name("pc_static", h, 3), "PD 2D plane strain, m = 3",
+                               std::abs(static_k_over_p(*r) / ref.value - 1), ref, ref_error});
+        for (const auto& l : fs->result["levels"]) {
+            const bool finest = l["level"] == final["level"];
+            CostPoint p{q, kPressurizedFemStatic, "deal.II Q2, tip-graded",
+                        finest ? NAN : std::abs(l["K_I_over_p"].get<double>() / ref.value - 1), ref,
+                        ref_error};
+            p.level = fmt::format("level {}", l["level"].get<int>());
+            p.size = l["n_dofs"].get<double>();
+            p.wall_time_s = l["seconds"].get<double>();
+            p.is_reference = finest;
+            out.push_back(p);
+        }
+    }
+}
+
+/// K_I(t) under the t0 = 10 ms ramp before the first broken bond (lefm_ramp_checks), PD
+/// runs and deal.II meshes.
+void ramp_cost_points(const Runs& runs, Level level, const RunOutcome* fem, std::vector<CostPoint>& out) {
+    const double t0 = 10e-3;
+    const std::string q = "pressurized crack K_I(t), t0 = 10 ms, RMS before the first bond / peak";
+    const nlohmann::json* summary = fem_ramp_summary(*fem, t0);
+    const double ref_error =
+        summary ? std::abs(summary->value("rms_change_from_previous_mesh", NAN)) : NAN;
+    const double window_end = summary ? (*summary)["window_end"].get<double>() : NAN;
+    const Reference ref{NAN, fmt::format("deal.II elastodynamic quarter model, t0 = 10 ms ramp, "
+                                         "finest mesh ({})",
+                                         kPressurizedFemRamps)};
+    std::vector<std::pair<PdModel, double>> dyn;
+    if (level == Level::Quick)
+        dyn = {{PdModel::PlaneStrain, kPc.quick_coarser_dx},
+               {PdModel::PlaneStrain, kPc.dx_2d},
+               {PdModel::Slab, kPc.quick_slab_dx}};
+    else
+        dyn = {{PdModel::PlaneStrain, kPc.dx_2d}};
+    std::vector<std::pair<std::string, std::string>> named; // run, family
+    for (auto [model, h] : dyn)
+        named.push_back({pressurized_dynamic_run(model, h).name,
+                         fmt::format("PD {}, m = 3, to 4 ms", model_name(model))});
+    if (level == Level::Full) {
+        for (double h : kPc.rate_dx_slab)
+            named.push_back({pressurized_rate_name(rate_run(PdModel::Slab, h, t0)),
+                             fmt::format("PD {}, m = 3, rate study", model_name(PdModel::Slab))});
+        for (double h : kPc.rate_dx_2d)
+            named.push_back({pressurized_rate_name(rate_run(PdModel::PlaneStrain, h, t0)),
+                             fmt::format("PD {}, m = 3, rate study", model_name(PdModel::PlaneStrain))});
+    }
+    for (const auto& [name, family] : named)
+        if (const RunOutcome* r = get(runs, name))
+            out.push_back({q, name, family, ramp_k_error(*r, *fem).error, ref, ref_error});
+    // Each mesh's K_I(t) against the finest's over the same window, ring nearest 0.75 m.
+    const std::size_t ring = fem_ring_near(*fem, 0.75);
+    const KHistory finest = fem_ramp_k(*fem, t0, ring);
+    const std::string label = fem->result["final"]["label"];
+    for (const auto& run : fem->result["runs"])
+        for (const auto& ramp : run["ramps"])
+            if (std::abs(ramp["t0"].get<double>() - t0) <= 1e-9 * t0 && ring < ramp["K_I"].size()) {
+                const bool is_finest = run["label"] == label;
+                const KHistory h{ramp["t"].get<std::vector<double>>(),
+                                 ramp["K_I"][ring].get<std::vector<double>>(), {}};
+                CostPoint p{q, kPressurizedFemRamps, "deal.II Q2, tip-graded",
+                            is_finest ? NAN
+                                      : rms_difference(h, finest,
+                                                       RmsWindow{0, window_end, window_end, false}),
+                            ref, ref_error};
+                p.level = run["label"].get<std::string>();
+                p.size = run.value("n_dofs", NAN);
+                p.wall_time_s = run.value("seconds", NAN);
+                p.is_reference = is_finest;
+                out.push_back(p);
+            }
+}
+
+/// K_Icr at the slowest rate (0.1 MPa/ms, quasi-static: LEFM initiates at K_f), full campaign.
+void kicr_cost_points(const Runs& runs, const RunOutcome* fem, std::vector<CostPoint>& out) {
+    const double t0 = kPc.rate_t0.front(), K_f = fem->result["K_f"].get<double>();
+    const std::string q = "pressurized crack K_Icr / K_f at 0.1 MPa/ms";
+    const Reference ref{K_f, "LEFM: initiation at K_I = K_f = sqrt(E' G_c)"};
+    for (auto [model, hs] : {std::pair{PdModel::Slab, kPc.rate_dx_slab},
+                             std::pair{PdModel::PlaneStrain, kPc.rate_dx_2d}})
+        for (double h : hs) {
+            const std::string name = pressurized_rate_name(rate_run(model, h, t0));
+            if (const RunOutcome* r = get(runs, name))
+                out.push_back({q, name, fmt::format("PD {}, m = 3", model_name(model)),
+                               pressurized_metrics(*r, h).K_Icr / K_f - 1, ref, NAN});
+        }
+}
+
+/// Accuracy against cost: the static K_I/p, K_I(t) under the t0 = 10 ms ramp, and (full) K_Icr
+/// at the slowest rate, for every PD run and deal.II level that has them.
+std::vector<CostPoint> pressurized_cost_points(const Runs& runs, Level level) {
+    std::vector<CostPoint> out;
+    static_cost_points(runs, level, out);
+    const RunOutcome* fem = get(runs, kPressurizedFemRamps);
+    if (!fem) return out;
+    ramp_cost_points(runs, level, fem, out);
+    if (level == Level::Full) kicr_cost_points(runs, fem, out);
+    return out;
+}
+
+} // namespace
+
 Case pressurized_crack() {
     Case c;
     c.name = "pressurized_crack";
     c.description =
         "Centre crack 3 m in a 30 m box, faces pressurised, ramp to 10 MPa (docs/scenes.md §3)";
-    c.runs = [](Level level) {
-        const double dx = kPc.dx_2d;
-        std::vector<RunSpec> r{pressurized_dynamic_run(PdModel::PlaneStrain, dx)};
-        if (level == Level::Quick) {
-            r.push_back(pressurized_dynamic_run(PdModel::Slab, kPc.quick_slab_dx));
-            r.push_back(pressurized_dynamic_run(PdModel::PlaneStrain, kPc.quick_coarser_dx));
-            r.push_back(static_run(kPc.quick_coarser_dx));
-        }
-        if (level == Level::Full) {
-            for (double h : kPc.rate_dx_slab)
-                for (double t0 : kPc.rate_t0)
-                    r.push_back(pressurized_rate_run(rate_run(PdModel::Slab, h, t0)));
-            for (double h : kPc.rate_dx_2d)
-                for (double t0 : kPc.rate_t0)
-                    r.push_back(pressurized_rate_run(rate_run(PdModel::PlaneStrain, h, t0)));
-        }
-        r.push_back(static_run(dx));
-        if (level == Level::Full)
-            for (double h : kPc.static_dx_coarser)
-                r.push_back(static_run(h));
-        r.push_back(pressurized_fem_static_run(level));
-        r.push_back(pressurized_fem_ramps_run(level));
-        return r;
-    };
-    c.tables = [](const Runs& runs, Level level) {
-        std::vector<StudyTable> t;
-        if (level != Level::Full) return t;
-        for (double h : kPc.rate_dx_slab)
-            t.push_back(rate_table(runs, PdModel::Slab, h));
-        for (double h : kPc.rate_dx_2d)
-            t.push_back(rate_table(runs, PdModel::PlaneStrain, h));
-        return t;
-    };
-    c.checks = [](const Runs& runs, Level level) {
-        std::vector<Check> out;
-        const double dx = kPc.dx_2d;
-        // The paper's t0 = 10 ms findings, in the slab (quick: its own run to 4 ms; full: the
-        // rate study's t0 = 10 ms run at the slab's finest spacing).
-        const std::string paper_run =
-            level == Level::Quick
-                ? pd_name_in(PdModel::Slab, "pc_t0_10ms", kPc.quick_slab_dx, 3)
-                : pressurized_rate_name(rate_run(PdModel::Slab, kPc.rate_dx_slab.back(), 10e-3));
-        if (const RunOutcome* r = get(runs, paper_run))
-            for (Check& ch : paper_t0_10ms_checks(*r, paper_run))
-                out.push_back(ch);
-        else
-            out.push_back(missing({"t0_10ms", "the paper's t0 = 10 ms findings", CheckKind::Paper}, paper_run));
-        const std::string dyn = pd_name("pc_t0_10ms", dx, 3);
-        if (const RunOutcome* r = get(runs, dyn)) {
-            const Scene& sc = r->scene();
-            const Elastic el = elastic(sc);
-            // The loaded part of the faces ends 0.75 m before the tip (the set's range): the
-            // Rayleigh wave from there arrives at t_R.
-            const double tR = 0.75 / el.c_R;
-            const auto t = col(*r, "time"), J = col(*r, "J/contour0/J1"),
-                       K = col(*r, "J/contour0/K_I");
-            double kmin = INFINITY, kmin_old = INFINITY;
-            for (std::size_t i = 0; i < t.size(); ++i)
-                if (t[i] > 0 && t[i] < tR) {
-                    kmin = std::min(kmin, std::copysign(std::sqrt(el.E_prime * std::abs(J[i])), J[i]));
-                    kmin_old = std::min(kmin_old, K[i]);
-                }
-            // The sign alone says little: a verdict on the dip needs the deal.II K(t) of the
-            // same ramp.
-            Check dip = report_only(
-                {"k_dip", "min sgn(J) sqrt(E'|J|) before the Rayleigh arrival (MPa√m)",
-                 CheckKind::Info, dyn},
-                kmin / 1e6, "paper §4: K first dips negative (the bulge of the loaded faces)",
-                "a sign, not a magnitude: reported until a computed K(t) of the ramp stands beside it");
-            dip.note = fmt::format("t_R = {:.3g} ms", tR * 1e3);
-            dip.alternatives.push_back({"min K_I of contour 0 before t_R (MPa√m), the first "
-                                        "definition",
-                                        kmin_old / 1e6});
-            dip.resolution = resolution(sc);
-            dip.figure = "k_vs_time";
-            out.push_back(dip);
-            Check end = report_only({"k_end", "K_I at the end of the run (MPa√m)", CheckKind::Info, dyn},
-                                    K.back() / 1e6, "paper §4: K rises after the Rayleigh arrival",
-                                    "a sign, not a magnitude");
-            end.resolution = resolution(sc);
-            out.push_back(end);
-        } else {
-            out.push_back(missing({"k_dip", "K_I(t) dip", CheckKind::Info}, dyn));
-        }
-        const std::string st = pd_name("pc_static", dx, 3);
-        if (const RunOutcome* r = get(runs, st)) {
-            const Scene& sc = r->scene();
-            const auto& range = sc.find_set("faces")->range;
-            const double a = 0.5 * notch_length(sc), b = 0.5 * ((*range)[1] - (*range)[0]);
-            const double K_inf = analytical::partially_pressurised_K({a, b, 1.0});
-            // The reference is deal.II's K_I/p of the same finite box; the infinite plate's
-            // (the box's 2a/W = 0.1 is not in it) is shown beside it.
-            const RunOutcome* fs = get(runs, kPressurizedFemStatic);
-            const double K_fem = fs ? fs->result["final"]["K_I_over_p"].get<double>() : NAN;
-            Check cs = relative({"static_k_over_p", "static K_I / p (m^½)", CheckKind::Computed, st},
-                                static_k_over_p(*r),
-                                {K_fem, "deal.II quarter model of the same box, finest level (" +
-                                            kPressurizedFemStatic + ")"},
-                                0.03, "the J-integral's 3 % for a centre crack");
-            cs.resolution = resolution(sc);
-            cs.primary = true;
-            cs.alternatives.push_back({"K_I / p of the infinite plate, 2p sqrt(a/π) arcsin(b/a) "
-                                       "(the reference first used)",
-                                       K_inf});
-            out.push_back(cs);
-        } else {
-            out.push_back(missing({"static_k_over_p", "static K_I/p", CheckKind::Computed}, st));
-        }
-        // The static error against deal.II in dx (full): its observed order.
-        if (level == Level::Full) {
-            const RunOutcome* fs = get(runs, kPressurizedFemStatic);
-            std::vector<double> ldx, lerr;
-            std::string values;
-            std::vector<double> hs = kPc.static_dx_coarser;
-            hs.push_back(kPc.dx_2d);
-            for (double h : hs)
-                if (const RunOutcome* r = get(runs, pd_name("pc_static", h, 3)); r && fs) {
-                    const double rel =
-                        static_k_over_p(*r) / fs->result["final"]["K_I_over_p"].get<double>() - 1,
-                                 e = std::abs(rel);
-                    values += fmt::format("{}dx {:g} m: {:+.2f} %", values.empty() ? "" : "; ", h,
-                                          100 * rel);
-                    if (std::isfinite(e) && e > 0) ldx.push_back(std::log(h)), lerr.push_back(std::log(e));
-                }
-            Check co = at_least({"static_k_error_order", "observed order of the static K_I/p error in dx",
-                                 CheckKind::Consistency},
-                                ldx.size() == hs.size() ? slope(ldx, lerr, false) : NAN,
-                                kPc.min_static_order,
-                                "deal.II, same box (" + kPressurizedFemStatic + "); pc_static at dx = 0.2, 0.1, 0.05 m",
-                                "the error falls at least as dx^0.5, as the Kalthoff–Winkler K_II error's order "
-                                "is required to: an error that grows as dx falls fails");
-            co.note = values;
-            out.push_back(co);
-        }
-        // PD against LEFM: the dynamic runs of both models against deal.II's K_I(t).
-        if (const RunOutcome* fem = get(runs, kPressurizedFemRamps)) {
-            std::vector<std::pair<std::string, std::string>> lefm_runs = {{dyn, ""}};
-            if (level == Level::Quick)
-                lefm_runs.push_back({pd_name_in(PdModel::Slab, "pc_t0_10ms", kPc.quick_slab_dx, 3), "_3d"});
-            else
-                for (double t0 : kPc.rate_t0)
-                    lefm_runs.push_back(
-                        {pressurized_rate_name(rate_run(PdModel::Slab, kPc.rate_dx_slab.back(), t0)),
-                         fmt::format(".t0_{:g}ms_3d", t0 * 1e3)});
-            for (const auto& [name, suffix] : lefm_runs)
-                if (const RunOutcome* r = get(runs, name))
-                    for (Check& ch : lefm_ramp_checks(*r, name, *fem, suffix))
-                        out.push_back(ch);
-                else
-                    out.push_back(missing({"lefm.k_before_first_bond" + suffix, "K_I(t) against deal.II",
-                                           CheckKind::Computed},
-                                          name));
-        } else {
-            out.push_back(missing({"lefm", "K_I(t) against deal.II", CheckKind::Computed},
-                                  kPressurizedFemRamps));
-        }
-        if (level == Level::Full)
-            for (Check& ch : rate_checks(runs, PdModel::Slab, kPc.rate_dx_slab.back()))
-                out.push_back(ch);
-        return out;
-    };
-    c.cost_points = [](const Runs& runs, Level level) {
-        std::vector<CostPoint> out;
-        const std::vector<double> static_dxs =
-            level == Level::Quick ? std::vector<double>{kPc.quick_coarser_dx, kPc.dx_2d}
-                                  : std::vector<double>{kPc.static_dx_coarser[0], kPc.static_dx_coarser[1], kPc.dx_2d};
-        if (const RunOutcome* fs = get(runs, kPressurizedFemStatic)) {
-            const auto& final = fs->result["final"];
-            const std::string q = "pressurized crack static K_I/p";
-            const Reference ref{final["K_I_over_p"].get<double>(),
-                                "deal.II quarter model of the same box, finest level (" +
-                                    kPressurizedFemStatic + ")"};
-            const double ref_error = std::abs(final.value("K_I_change_from_previous_level", NAN));
-            for (double h : static_dxs)
-                if (const RunOutcome* r = get(runs, pd_name("pc_static", h, 3)))
-                    out.push_back({q, pd_name("pc_static", h, 3), "PD 2D plane strain, m = 3",
-                                   std::abs(static_k_over_p(*r) / ref.value - 1), ref, ref_error});
-            for (const auto& l : fs->result["levels"]) {
-                const bool finest = l["level"] == final["level"];
-                CostPoint p{q, kPressurizedFemStatic, "deal.II Q2, tip-graded",
-                            finest ? NAN : std::abs(l["K_I_over_p"].get<double>() / ref.value - 1), ref,
-                            ref_error};
-                p.level = fmt::format("level {}", l["level"].get<int>());
-                p.size = l["n_dofs"].get<double>();
-                p.wall_time_s = l["seconds"].get<double>();
-                p.is_reference = finest;
-                out.push_back(p);
-            }
-        }
-        const RunOutcome* fem = get(runs, kPressurizedFemRamps);
-        if (!fem) return out;
-        // K_I(t) under the t0 = 10 ms ramp before the first broken bond (lefm_ramp_checks).
-        {
-            const double t0 = 10e-3;
-            const std::string q = "pressurized crack K_I(t), t0 = 10 ms, RMS before the first bond / peak";
-            const nlohmann::json* summary = fem_ramp_summary(*fem, t0);
-            const double ref_error =
-                summary ? std::abs(summary->value("rms_change_from_previous_mesh", NAN)) : NAN;
-            const double window_end = summary ? (*summary)["window_end"].get<double>() : NAN;
-            const Reference ref{NAN, fmt::format("deal.II elastodynamic quarter model, t0 = 10 ms ramp, "
-                                                 "finest mesh ({})",
-                                                 kPressurizedFemRamps)};
-            std::vector<std::pair<PdModel, double>> dyn;
-            if (level == Level::Quick)
-                dyn = {{PdModel::PlaneStrain, kPc.quick_coarser_dx},
-                       {PdModel::PlaneStrain, kPc.dx_2d},
-                       {PdModel::Slab, kPc.quick_slab_dx}};
-            else
-                dyn = {{PdModel::PlaneStrain, kPc.dx_2d}};
-            std::vector<std::pair<std::string, std::string>> named; // run, family
-            for (auto [model, h] : dyn)
-                named.push_back({pressurized_dynamic_run(model, h).name,
-                                 fmt::format("PD {}, m = 3, to 4 ms", model_name(model))});
-            if (level == Level::Full) {
-                for (double h : kPc.rate_dx_slab)
-                    named.push_back({pressurized_rate_name(rate_run(PdModel::Slab, h, t0)),
-                                     fmt::format("PD {}, m = 3, rate study", model_name(PdModel::Slab))});
-                for (double h : kPc.rate_dx_2d)
-                    named.push_back({pressurized_rate_name(rate_run(PdModel::PlaneStrain, h, t0)),
-                                     fmt::format("PD {}, m = 3, rate study", model_name(PdModel::PlaneStrain))});
-            }
-            for (const auto& [name, family] : named)
-                if (const RunOutcome* r = get(runs, name))
-                    out.push_back({q, name, family, ramp_k_error(*r, *fem).error, ref, ref_error});
-            // Each mesh's K_I(t) against the finest's over the same window, ring nearest 0.75 m.
-            const std::size_t ring = fem_ring_near(*fem, 0.75);
-            const KHistory finest = fem_ramp_k(*fem, t0, ring);
-            const std::string label = fem->result["final"]["label"];
-            for (const auto& run : fem->result["runs"])
-                for (const auto& ramp : run["ramps"])
-                    if (std::abs(ramp["t0"].get<double>() - t0) <= 1e-9 * t0 && ring < ramp["K_I"].size()) {
-                        const bool is_finest = run["label"] == label;
-                        const KHistory h{ramp["t"].get<std::vector<double>>(),
-                                         ramp["K_I"][ring].get<std::vector<double>>(), {}};
-                        CostPoint p{q, kPressurizedFemRamps, "deal.II Q2, tip-graded",
-                                    is_finest ? NAN
-                                              : rms_difference(h, finest,
-                                                               RmsWindow{0, window_end, window_end, false}),
-                                    ref, ref_error};
-                        p.level = run["label"].get<std::string>();
-                        p.size = run.value("n_dofs", NAN);
-                        p.wall_time_s = run.value("seconds", NAN);
-                        p.is_reference = is_finest;
-                        out.push_back(p);
-                    }
-        }
-        // K_Icr at the slowest rate (0.1 MPa/ms, quasi-static: LEFM initiates at K_f).
-        if (level == Level::Full) {
-            const double t0 = kPc.rate_t0.front(), K_f = fem->result["K_f"].get<double>();
-            const std::string q = "pressurized crack K_Icr / K_f at 0.1 MPa/ms";
-            const Reference ref{K_f, "LEFM: initiation at K_I = K_f = sqrt(E' G_c)"};
-            for (auto [model, hs] : {std::pair{PdModel::Slab, kPc.rate_dx_slab},
-                                     std::pair{PdModel::PlaneStrain, kPc.rate_dx_2d}})
-                for (double h : hs) {
-                    const std::string name = pressurized_rate_name(rate_run(model, h, t0));
-                    if (const RunOutcome* r = get(runs, name))
-                        out.push_back({q, name, fmt::format("PD {}, m = 3", model_name(model)),
-                                       pressurized_metrics(*r, h).K_Icr / K_f - 1, ref, NAN});
-                }
-        }
-        return out;
-    };
+    c.runs = pressurized_runs;
+    c.tables = pressurized_tables;
+    c.checks = pressurized_checks;
+    c.cost_points = pressurized_cost_points;
     return c;
 }
 
