@@ -438,8 +438,9 @@ static void compute_window(const Model& m, const FieldOptions& opt, const Window
                                      : first;
             const uint8_t* __restrict ex = m.exists.data() + p0;
             const int* __restrict b0 = m.bonds0.data() + p0;
-            double* __restrict dmg = f.damage.data() + l0;
-            double* __restrict ratio = f.bond_ratio.data() + l0;
+            // Not restrict: store_elastic reads the bond ratio through f (the skin correction).
+            double* dmg = f.damage.data() + l0;
+            double* ratio = f.bond_ratio.data() + l0;
             // The intact bonds of the row's sites: the gradient pass counts them, or (sites
             // only) a pass over the bond states alone (an intact bond always has its partner).
             if (sites_only) {

@@ -391,7 +391,9 @@ Evaluation Evaluator::evaluate(const Model& m, double time) {
     FieldOptions fo = field_opt_;
     fo.gradients_everywhere = contour_opt_.inertia; // only the area term reads them off the lines
     compute_fields(m, fo, w, f, sites);
-    // The contours are independent of one another: one thread each.
+    // The contours are independent of one another: one thread each. (Nothing in the body may
+    // throw out of the parallel loop: the running-crack functions' domain error cannot arise,
+    // split_modes keeping the speed below c_R.)
     const std::vector<double>& sides = scene_.jintegral.contours;
     ev.contours.resize(sides.size());
 #pragma omp parallel for schedule(dynamic, 1) if (sides.size() > 1)

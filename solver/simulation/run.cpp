@@ -670,12 +670,15 @@ RunSummary Simulation::write() {
                    {"absorbed", en.absorbed},
                    {"dissipated", en.dissipated()}};
     r["bonds_broken"] = model_.bonds_broken;
-    if (scene_.absorbing.enabled)
-        r["absorbing"] = {{"thickness", scene_.absorbing.thickness},
+    if (scene_.absorbing.enabled) {
+        const bool graded = scene_.absorbing.profile == Absorbing::Profile::Graded;
+        r["absorbing"] = {{"profile", graded ? "graded" : "impedance"},
+                          {"thickness", scene_.absorbing.thickness},
                           {"faces", scene_.absorbing.faces},
-                          {"reflection", scene_.absorbing.reflection},
                           {"damped_particles", damped_particles_},
                           {"max_rate_per_s", damping_max_}};
+        if (graded) r["absorbing"]["reflection"] = scene_.absorbing.reflection;
+    }
     if (!quasi_static_)
         r["energy_bound"] = fmt::format(
             "kinetic + strain <= (1 + {}) x external work + initial energy, from step {}",

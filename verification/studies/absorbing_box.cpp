@@ -87,11 +87,11 @@ KDifference k_difference(const RunOutcome& small, const RunOutcome& big) {
     const double t_init = pressurized_metrics(big, big.scene().discretization.dx).t_init;
     KDifference d;
     d.window = rms_difference(ks, kb, {});
-    // Before the 30 m box's initiation (t < t_i; every sample when it does not initiate); an
-    // invalid sample in it voids it (one after it, as a branched crack gives, voids the window
-    // only).
+    // Before the 30 m box's initiation (t < t_i; every sample when it does not initiate), over
+    // the peak in that window; an invalid sample in it voids it (one after it, as a branched
+    // crack gives, voids the window only).
     const double before = std::isfinite(t_init) ? std::nextafter(t_init, -INFINITY) : INFINITY;
-    d.before_initiation = rms_difference(ks, kb, {-INFINITY, before});
+    d.before_initiation = rms_difference(ks, kb, {-INFINITY, before, before});
     return d;
 }
 /// The boxes of one model against its 30 m box under the t0 = 10 ms ramp, 0–4 ms.
