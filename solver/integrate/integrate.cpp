@@ -144,11 +144,9 @@ Damping absorbing_layers(const Model& m, const Absorbing& a) {
             const double depth = L - to_face; // into the band, m (≤ 0: outside it)
             if (depth <= 0) continue;
             inside = true;
-            for (int k = 0; k < 3; ++k) {
-                const double q = std::min(depth / L, 1.0);
-                const double ck = graded ? c_max * q * q : (k == axis ? c_normal : c_tangent);
-                c[k] = std::max(c[k], ck);
-            }
+            const double q = std::min(depth / L, 1.0);
+            for (int k = 0; k < 3; ++k)
+                c[k] = std::max(c[k], graded ? c_max * q * q : (k == axis ? c_normal : c_tangent));
         }
         if (inside) {
             d.particles.push_back(p);

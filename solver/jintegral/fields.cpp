@@ -425,7 +425,7 @@ static void compute_window(const Model& m, const FieldOptions& opt, const Window
     {
         RowGradients g;
         SiteBonds sb;
-        std::vector<int> intact(std::size_t(w.i1 - w.i0));
+        std::vector<int> intact(sites_only ? std::size_t(w.i1 - w.i0) : 0); // sites only
 #pragma omp for schedule(dynamic, 4)
         for (int r = 0; r < rows; ++r) {
             const int j = w.j0 + r % (w.j1 - w.j0), k = w.k0 + r / (w.j1 - w.j0);
@@ -443,6 +443,7 @@ static void compute_window(const Model& m, const FieldOptions& opt, const Window
             double* ratio = f.bond_ratio.data() + l0;
             // The intact bonds of the row's sites: the gradient pass counts them, or (sites
             // only) a pass over the bond states alone (an intact bond always has its partner).
+            const int* counts = g.intact.data();
             if (sites_only) {
                 std::fill(intact.begin(), intact.end(), 0);
                 int* __restrict n = intact.data();
@@ -451,16 +452,17 @@ static void compute_window(const Model& m, const FieldOptions& opt, const Window
                     for (int c = 0; c < n_row; ++c)
                         n[c] += b[c];
                 }
+                counts = intact.data();
             } else {
                 gradient_row(m, w.i0, w.i1, j, k, g, true);
-                std::copy(g.intact.begin(), g.intact.end(), intact.begin());
+                counts = g.intact.data();
             }
             // φ = 1 − intact/bonds0 and the bond ratio (the skin correction reads it); deleted
             // particles keep zeros.
             for (int c = 0; c < n_row; ++c) {
-                const double phi = 1.0 - double(intact[c]) / b0[c];
+                const double phi = 1.0 - double(counts[c]) / b0[c];
                 dmg[c] = b0[c] > 0 ? phi : 0.0;
-                ratio[c] = intact[c] / bulk_bonds;
+                ratio[c] = counts[c] / bulk_bonds;
             }
             for (int c = 0; c < n_row; ++c)
                 if (!ex[c]) dmg[c] = ratio[c] = 0.0;

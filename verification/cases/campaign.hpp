@@ -96,6 +96,16 @@ struct CostPoint {
     bool is_reference = false;
     /// Variant options beyond the run's overrides, e.g. {"contour 2r", "40 mm"}.
     std::map<std::string, std::string> options;
+    /// This point as one level of a reference run (a deal.II mesh): its label, dofs and wall
+    /// time; the finest level is the reference itself, so its error is null.
+    CostPoint at_level(std::string label, double dofs, double seconds, bool finest) && {
+        level = std::move(label);
+        size = dofs;
+        wall_time_s = seconds;
+        is_reference = finest;
+        if (finest) error = NAN;
+        return std::move(*this);
+    }
 };
 
 struct Case {

@@ -289,13 +289,10 @@ std::vector<CostPoint> edge_cost_points(const Runs& runs, Level level) {
     const double F_ref = final["F"].get<double>();
     for (const auto& l : fem->result["levels"]) {
         const bool finest = l["level"] == final["level"];
-        CostPoint p{q, kEdgeCrackFem, "deal.II Q2, tip-graded",
-                    finest ? NAN : std::abs(l["F"].get<double>() / F_ref - 1), ref, ref_error};
-        p.level = fmt::format("level {}", l["level"].get<int>());
-        p.size = l["n_dofs"].get<double>();
-        p.wall_time_s = l["seconds"].get<double>();
-        p.is_reference = finest;
-        out.push_back(p);
+        out.push_back(CostPoint{q, kEdgeCrackFem, "deal.II Q2, tip-graded",
+                                std::abs(l["F"].get<double>() / F_ref - 1), ref, ref_error}
+                          .at_level(fmt::format("level {}", l["level"].get<int>()),
+                                    l["n_dofs"].get<double>(), l["seconds"].get<double>(), finest));
     }
     return out;
 }

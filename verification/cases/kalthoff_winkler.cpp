@@ -377,13 +377,10 @@ std::vector<CostPoint> kw_cost_points(const Runs& runs, Level level) {
                                            [&](const auto& x) { return x["label"] == label; });
             if (mesh == fr.end()) continue;
             const bool finest = label == final_label;
-            CostPoint p{q, kKalthoffImpactFem, "deal.II Q2, uniform",
-                        finest ? NAN : l["t_init"].get<double>() / ref.value - 1, ref, ref_error};
-            p.level = label;
-            p.size = (*mesh).value("n_dofs", NAN);
-            p.wall_time_s = (*mesh).value("seconds", NAN);
-            p.is_reference = finest;
-            out.push_back(p);
+            out.push_back(CostPoint{q, kKalthoffImpactFem, "deal.II Q2, uniform",
+                                    l["t_init"].get<double>() / ref.value - 1, ref, ref_error}
+                              .at_level(label, (*mesh).value("n_dofs", NAN),
+                                        (*mesh).value("seconds", NAN), finest));
         }
     }
     const RunOutcome* fem = get(runs, kKalthoffFem);
@@ -418,13 +415,10 @@ std::vector<CostPoint> kw_cost_points(const Runs& runs, Level level) {
     for (const auto& run : fr) {
         KHistory h{run["t"].get<std::vector<double>>(), run["K_II"][0].get<std::vector<double>>(), {}};
         const bool is_finest = run["label"] == label;
-        CostPoint p{q, kKalthoffFem, "deal.II Q2, uniform",
-                    is_finest ? NAN : rms_difference(h, finest, kKalthoffWindow), ref, ref_error};
-        p.level = run["label"].get<std::string>();
-        p.size = run.value("n_dofs", NAN);
-        p.wall_time_s = run.value("seconds", NAN);
-        p.is_reference = is_finest;
-        out.push_back(p);
+        out.push_back(CostPoint{q, kKalthoffFem, "deal.II Q2, uniform",
+                                rms_difference(h, finest, kKalthoffWindow), ref, ref_error}
+                          .at_level(run["label"].get<std::string>(), run.value("n_dofs", NAN),
+                                    run.value("seconds", NAN), is_finest));
     }
     return out;
 }

@@ -569,14 +569,11 @@ void static_cost_points(const Runs& runs, Level level, std::vector<CostPoint>& o
                                std::abs(static_k_over_p(*r) / ref.value - 1), ref, ref_error});
         for (const auto& l : fs->result["levels"]) {
             const bool finest = l["level"] == final["level"];
-            CostPoint p{q, kPressurizedFemStatic, "deal.II Q2, tip-graded",
-                        finest ? NAN : std::abs(l["K_I_over_p"].get<double>() / ref.value - 1), ref,
-                        ref_error};
-            p.level = fmt::format("level {}", l["level"].get<int>());
-            p.size = l["n_dofs"].get<double>();
-            p.wall_time_s = l["seconds"].get<double>();
-            p.is_reference = finest;
-            out.push_back(p);
+            out.push_back(CostPoint{q, kPressurizedFemStatic, "deal.II Q2, tip-graded",
+                                    std::abs(l["K_I_over_p"].get<double>() / ref.value - 1), ref,
+                                    ref_error}
+                              .at_level(fmt::format("level {}", l["level"].get<int>()),
+                                        l["n_dofs"].get<double>(), l["seconds"].get<double>(), finest));
         }
     }
 }
@@ -625,16 +622,12 @@ void ramp_cost_points(const Runs& runs, Level level, const RunOutcome* fem, std:
                 const bool is_finest = run["label"] == label;
                 const KHistory h{ramp["t"].get<std::vector<double>>(),
                                  ramp["K_I"][ring].get<std::vector<double>>(), {}};
-                CostPoint p{q, kPressurizedFemRamps, "deal.II Q2, tip-graded",
-                            is_finest ? NAN
-                                      : rms_difference(h, finest,
-                                                       RmsWindow{0, window_end, window_end, false}),
-                            ref, ref_error};
-                p.level = run["label"].get<std::string>();
-                p.size = run.value("n_dofs", NAN);
-                p.wall_time_s = run.value("seconds", NAN);
-                p.is_reference = is_finest;
-                out.push_back(p);
+                out.push_back(
+                    CostPoint{q, kPressurizedFemRamps, "deal.II Q2, tip-graded",
+                              rms_difference(h, finest, RmsWindow{0, window_end, window_end, false}),
+                              ref, ref_error}
+                        .at_level(run["label"].get<std::string>(), run.value("n_dofs", NAN),
+                                  run.value("seconds", NAN), is_finest));
             }
 }
 
