@@ -40,13 +40,12 @@ RampCurve ramp_curve(const DynamicRunResult& r, double interval, double t0, doub
     return c;
 }
 
-json ramps_json(const PressurizedDynamicSetup& ps, const DynamicResult& result) {
-    const DynamicSetup& setup = ps.setup;
-    const DynamicProblem& p = setup.problem;
-    const DynamicOptions& o = setup.options;
+/// The scene's part of the result: geometry, material, loads and the FE discretisation.
+json setup_json(const PressurizedDynamicSetup& ps) {
+    const DynamicProblem& p = ps.setup.problem;
+    const DynamicOptions& o = ps.setup.options;
     const SlitRectangle& g = p.geometry;
     const PressurizedCrack& c = ps.crack;
-    const double P0 = c.pressure, K_f = c.K_f, dt_s = o.sample_interval;
     json j;
     j["case"] = "elastodynamic_crack";
     j["model"] = "pressurized_centre_crack_ramps";
@@ -58,8 +57,8 @@ json ramps_json(const PressurizedDynamicSetup& ps, const DynamicResult& result) 
                      {"symmetry", "quarter model: u_x = 0 on x = x_c, u_y = 0 on the ligament; "
                                   "K_I from twice the upper half of each ring, K_II = 0"}};
     j["material"] = material_json(p.material);
-    j["K_f"] = K_f;
-    j["P0"] = P0;
+    j["K_f"] = c.K_f;
+    j["P0"] = c.pressure;
     j["ramp_times"] = ps.ramp_times;
     j["superposition"] = "K(t) = (P0/t0) [R(t) - R(t - t0)], R = K_I under the unit-rate ramp "
                          "p(t) = t (runs[].R_I, Pa m^0.5 per Pa/s)";
@@ -78,128 +77,150 @@ json ramps_json(const PressurizedDynamicSetup& ps, const DynamicResult& result) 
         {"ring_width", p.rings.ring_width},
         {"mesh", "tensor grid graded toward the tip, refined globally per level"},
         {"time_integration", "central differences (velocity Verlet), lumped Gauss-Lobatto mass"}};
+    return j;
+}
 
-    // Every run's curve for every ramp.
-    std::vector<std::vector<RampCurve>> curves; // [run][ramp]
+/// Every run's K_I(t) under every ramp: curves[run][ramp].
+using RampCurves = std::vector<std::vector<RampCurve>>;
+
+/// The convergence figures of the whole result: the largest changes over the ramps.
+struct Worst {
+    double rms = 0, at_times = 0, dt = 0;
+};
+
+/// One ramp: its window (up to window_factor × t_f of the finest mesh), t_f per run, K_I at the
+/// report times, the ring spread and the finest mesh's change from the one before and from Δt/2.
+json ramp_json(const PressurizedDynamicSetup& ps, const DynamicResult& result,
+               const RampCurves& curves, std::size_t k, Worst& worst) {
+    const DynamicOptions& o = ps.setup.options;
+    const double dt_s = o.sample_interval, t0 = ps.ramp_times[k];
+    const std::size_t n_mesh = o.levels.size(), finest = n_mesh - 1;
+    const DynamicRunResult& ref = result.runs[finest];
+    const RampCurve& fine = curves[finest][k];
+    const double t_f = fine.t_f;
+    const double t_w = std::isfinite(t_f) ? std::min(o.end_time, ps.window_factor * t_f) : o.end_time;
+    json jr = {{"t0", t0},
+               {"rate", ps.crack.pressure / t0},
+               {"t_f", t_f},
+               {"window_end", t_w},
+               {"reaches_K_f", std::isfinite(t_f)}};
+    json tf_runs = json::array();
+    for (std::size_t i = 0; i < result.runs.size(); ++i)
+        tf_runs.push_back({{"label", result.runs[i].label}, {"t_f", curves[i][k].t_f}});
+    jr["t_f_by_run"] = tf_runs;
+    // Report times: half t_f, t_f and the window's end (of the finest mesh).
+    std::vector<double> times;
+    if (std::isfinite(t_f)) times = {0.5 * t_f, t_f};
+    times.push_back(t_w);
+    jr["report_times"] = times;
+    json at = json::object();
+    for (std::size_t i = 0; i < result.runs.size(); ++i) {
+        json v = json::array();
+        for (const double t : times)
+            v.push_back(lefm::at_time(result.runs[i].t, curves[i][k].mean, t));
+        at[result.runs[i].label] = v;
+    }
+    jr["K_I_at"] = at;
+    // Ring spread at the report times (finest).
+    json spread = json::array();
+    for (const double t : times)
+        spread.push_back(ring_spread(fine.K, std::lround(t / dt_s)));
+    jr["ring_spread"] = spread;
+    const auto compare = [&](const RampCurve& other, const char* name) {
+        double peak = 0;
+        for (std::size_t s = 0; s < ref.t.size() && ref.t[s] <= t_w * (1 + 1e-12); ++s)
+            peak = std::max(peak, std::abs(fine.mean[s]));
+        const double rms = lefm::rms_change(ref.t, fine.mean, other.mean, t_w);
+        json d = json::array();
+        double largest = 0;
+        for (const double t : times) {
+            const double x =
+                (lefm::at_time(ref.t, fine.mean, t) - lefm::at_time(ref.t, other.mean, t)) / peak;
+            d.push_back(x);
+            largest = std::max(largest, std::abs(x));
+        }
+        jr[std::string("rms_change_") + name] = rms;
+        jr[std::string("change_at_report_times_") + name] = d;
+        jr[std::string("t_f_change_") + name] = (t_f - other.t_f) / t_f;
+        return std::pair{rms, largest};
+    };
+    if (n_mesh > 1) {
+        const auto [rms, at_t] = compare(curves[finest - 1][k], "from_previous_mesh");
+        worst.rms = std::max(worst.rms, rms);
+        worst.at_times = std::max(worst.at_times, at_t);
+    }
+    if (o.dt_halving) {
+        const auto [rms, at_t] = compare(curves.back()[k], "with_dt_half");
+        worst.dt = std::max({worst.dt, rms, at_t});
+    }
+    return jr;
+}
+
+/// One run (mesh level, or the Δt/2 rerun): its mesh, time step, energies, the unit-rate
+/// response and each ramp's K_I(t) up to that ramp's window end.
+json run_json(const PressurizedDynamicSetup& ps, const DynamicRunResult& r,
+              const std::vector<RampCurve>& curves, const std::vector<double>& window_end) {
+    const double dt_s = ps.setup.options.sample_interval;
+    const std::size_t n = r.t.size();
+    json per_ramp = json::array();
+    for (std::size_t k = 0; k < ps.ramp_times.size(); ++k) {
+        // Up to the window's end only: the part the comparisons use.
+        const std::size_t m = std::min<std::size_t>(n, std::lround(window_end[k] / dt_s) + 1);
+        std::vector<double> t(r.t.begin(), r.t.begin() + m);
+        json K = json::array();
+        for (const auto& ring : curves[k].K)
+            K.push_back(std::vector<double>(ring.begin(), ring.begin() + m));
+        per_ramp.push_back({{"t0", ps.ramp_times[k]}, {"t_f", curves[k].t_f}, {"t", t}, {"K_I", K}});
+    }
+    return {{"label", r.label},
+            {"level", r.level},
+            {"h", r.h},
+            {"h_min", r.h_min},
+            {"h_max", r.h_max},
+            {"dt", r.dt},
+            {"dt_stable", r.dt_stable},
+            {"n_cells", r.n_cells},
+            {"n_dofs", r.n_dofs},
+            {"n_steps", r.n_steps},
+            {"seconds", r.seconds},
+            {"energy_balance_error",
+             r.work[n - 1] != 0 ? (r.kinetic[n - 1] + r.strain[n - 1] - r.work[n - 1]) / r.work[n - 1]
+                                : 0.0},
+            {"t", r.t},
+            {"R_I", r.K_I},
+            // Energies under the unit-rate ramp (quarter model, J/m per (Pa/s)^2): for t <= t0 a
+            // ramp-hold run's are (P0/t0)^2 times these.
+            {"work", r.work},
+            {"kinetic", r.kinetic},
+            {"strain", r.strain},
+            {"ramps", per_ramp}};
+}
+
+json ramps_json(const PressurizedDynamicSetup& ps, const DynamicResult& result) {
+    const DynamicOptions& o = ps.setup.options;
+    const double P0 = ps.crack.pressure, K_f = ps.crack.K_f, dt_s = o.sample_interval;
+    json j = setup_json(ps);
+    RampCurves curves;
     for (const auto& r : result.runs) {
         std::vector<RampCurve> per;
         for (const double t0 : ps.ramp_times)
             per.push_back(ramp_curve(r, dt_s, t0, P0, K_f));
         curves.push_back(std::move(per));
     }
-    const std::size_t n_mesh = o.levels.size();
-    const std::size_t finest = n_mesh - 1;
+    const std::size_t n_mesh = o.levels.size(), finest = n_mesh - 1;
     const DynamicRunResult& ref = result.runs[finest];
 
-    // Per ramp: the window, t_f per run, the convergence figures.
     json ramps = json::array();
-    std::vector<double> window_end(ps.ramp_times.size(), o.end_time);
-    double worst_rms = 0, worst_at = 0, worst_dt = 0;
+    std::vector<double> window_end;
+    Worst worst;
     for (std::size_t k = 0; k < ps.ramp_times.size(); ++k) {
-        const double t0 = ps.ramp_times[k];
-        const RampCurve& fine = curves[finest][k];
-        const double t_f = fine.t_f;
-        const double t_w =
-            std::isfinite(t_f) ? std::min(o.end_time, ps.window_factor * t_f) : o.end_time;
-        window_end[k] = t_w;
-        json jr = {{"t0", t0},
-                   {"rate", P0 / t0},
-                   {"t_f", t_f},
-                   {"window_end", t_w},
-                   {"reaches_K_f", std::isfinite(t_f)}};
-        json tf_runs = json::array();
-        for (std::size_t i = 0; i < result.runs.size(); ++i)
-            tf_runs.push_back({{"label", result.runs[i].label}, {"t_f", curves[i][k].t_f}});
-        jr["t_f_by_run"] = tf_runs;
-        // Report times: half t_f, t_f and the window's end (of the finest mesh).
-        std::vector<double> times;
-        if (std::isfinite(t_f)) times = {0.5 * t_f, t_f};
-        times.push_back(t_w);
-        jr["report_times"] = times;
-        json at = json::object();
-        for (std::size_t i = 0; i < result.runs.size(); ++i) {
-            json v = json::array();
-            for (const double t : times)
-                v.push_back(lefm::at_time(result.runs[i].t, curves[i][k].mean, t));
-            at[result.runs[i].label] = v;
-        }
-        jr["K_I_at"] = at;
-        // Ring spread at the report times (finest).
-        json spread = json::array();
-        for (const double t : times)
-            spread.push_back(ring_spread(fine.K, std::lround(t / dt_s)));
-        jr["ring_spread"] = spread;
-        const auto compare = [&](const RampCurve& other, const char* name) {
-            double peak = 0;
-            for (std::size_t s = 0; s < ref.t.size() && ref.t[s] <= t_w * (1 + 1e-12); ++s)
-                peak = std::max(peak, std::abs(fine.mean[s]));
-            const double rms = lefm::rms_change(ref.t, fine.mean, other.mean, t_w);
-            json d = json::array();
-            double worst = 0;
-            for (const double t : times) {
-                const double x =
-                    (lefm::at_time(ref.t, fine.mean, t) - lefm::at_time(ref.t, other.mean, t)) /
-                    peak;
-                d.push_back(x);
-                worst = std::max(worst, std::abs(x));
-            }
-            jr[std::string("rms_change_") + name] = rms;
-            jr[std::string("change_at_report_times_") + name] = d;
-            jr[std::string("t_f_change_") + name] = (t_f - other.t_f) / t_f;
-            return std::pair{rms, worst};
-        };
-        if (n_mesh > 1) {
-            const auto [rms, at_t] = compare(curves[finest - 1][k], "from_previous_mesh");
-            worst_rms = std::max(worst_rms, rms);
-            worst_at = std::max(worst_at, at_t);
-        }
-        if (o.dt_halving) {
-            const auto [rms, at_t] = compare(curves.back()[k], "with_dt_half");
-            worst_dt = std::max({worst_dt, rms, at_t});
-        }
-        ramps.push_back(jr);
+        ramps.push_back(ramp_json(ps, result, curves, k, worst));
+        window_end.push_back(ramps.back()["window_end"].get<double>());
     }
     j["ramps"] = ramps;
-
     json runs = json::array();
-    for (std::size_t i = 0; i < result.runs.size(); ++i) {
-        const auto& r = result.runs[i];
-        const std::size_t n = r.t.size();
-        json per_ramp = json::array();
-        for (std::size_t k = 0; k < ps.ramp_times.size(); ++k) {
-            // Up to the window's end only: the part the comparisons use.
-            const std::size_t m = std::min<std::size_t>(n, std::lround(window_end[k] / dt_s) + 1);
-            std::vector<double> t(r.t.begin(), r.t.begin() + m);
-            json K = json::array();
-            for (const auto& ring : curves[i][k].K)
-                K.push_back(std::vector<double>(ring.begin(), ring.begin() + m));
-            per_ramp.push_back(
-                {{"t0", ps.ramp_times[k]}, {"t_f", curves[i][k].t_f}, {"t", t}, {"K_I", K}});
-        }
-        runs.push_back({{"label", r.label},
-                        {"level", r.level},
-                        {"h", r.h},
-                        {"h_min", r.h_min},
-                        {"h_max", r.h_max},
-                        {"dt", r.dt},
-                        {"dt_stable", r.dt_stable},
-                        {"n_cells", r.n_cells},
-                        {"n_dofs", r.n_dofs},
-                        {"n_steps", r.n_steps},
-                        {"seconds", r.seconds},
-                        {"energy_balance_error",
-                         r.work[n - 1] != 0
-                             ? (r.kinetic[n - 1] + r.strain[n - 1] - r.work[n - 1]) / r.work[n - 1]
-                             : 0.0},
-                        {"t", r.t},
-                        {"R_I", r.K_I},
-                        // Energies under the unit-rate ramp (quarter model, J/m per (Pa/s)^2):
-                        // for t <= t0 a ramp-hold run's are (P0/t0)^2 times these.
-                        {"work", r.work},
-                        {"kinetic", r.kinetic},
-                        {"strain", r.strain},
-                        {"ramps", per_ramp}});
-    }
+    for (std::size_t i = 0; i < result.runs.size(); ++i)
+        runs.push_back(run_json(ps, result.runs[i], curves[i], window_end));
     j["runs"] = runs;
 
     json fin = {{"label", ref.label}, {"n_dofs", ref.n_dofs}, {"seconds", ref.seconds}};
@@ -208,10 +229,10 @@ json ramps_json(const PressurizedDynamicSetup& ps, const DynamicResult& result) 
         tf.push_back(curves[finest][k].t_f);
     fin["t_f"] = tf;
     if (n_mesh > 1) {
-        fin["max_rms_change_from_previous_mesh"] = worst_rms;
-        fin["max_change_at_report_times_from_previous_mesh"] = worst_at;
+        fin["max_rms_change_from_previous_mesh"] = worst.rms;
+        fin["max_change_at_report_times_from_previous_mesh"] = worst.at_times;
     }
-    if (o.dt_halving) fin["max_change_with_dt_half"] = worst_dt;
+    if (o.dt_halving) fin["max_change_with_dt_half"] = worst.dt;
     j["final"] = fin;
     j["wall_time_solve_s"] = result.seconds;
 

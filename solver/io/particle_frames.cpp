@@ -164,11 +164,15 @@ bool LammpsDumpReader::next(ParticleFrame& f) {
         if (current_ >= files_.size()) return false;
     }
     f.file = name_;
-    long natoms = -1, step_line = 0;
-    bool have_step = false;
-    std::array<bool, 3> periodic{};
-    std::array<double, 3> box_len{};
-    std::vector<std::string> cols;
+    const Header h = read_header(f, s);
+    read_atoms(f, h);
+    last_step_ = f.step;
+    last_file_ = name_;
+    return true;
+}
+
+LammpsDumpReader::Header LammpsDumpReader::read_header(ParticleFrame& f, std::string& s) {
+    Header h;
     for (;;) {
         const std::string item = trim(s);
         if (item.rfind("ITEM:", 0) != 0)
@@ -184,8 +188,8 @@ bool LammpsDumpReader::next(ParticleFrame& f) {
         if (what == "TIMESTEP") {
             if (!parse_long(value_line("the timestep"), f.step))
                 fail("ITEM: TIMESTEP: expected an integer timestep");
-            have_step = true;
-            step_line = line_;
+            h.have_step = true;
+            h.step_line = line_;
         } else if (what == "TIME") {
             double t;
             if (!parse_double(value_line("the time"), t)) fail("ITEM: TIME: expected a number");
@@ -197,7 +201,7 @@ bool LammpsDumpReader::next(ParticleFrame& f) {
                                  "(units si: m, s, kg, as the scene)",
                                  u));
         } else if (what == "NUMBER OF ATOMS") {
-            if (!parse_long(value_line("the number of atoms"), natoms) || natoms < 0)
+            if (!parse_long(value_line("the number of atoms"), h.natoms) || h.natoms < 0)
                 fail("ITEM: NUMBER OF ATOMS: expected a non-negative integer");
         } else if (what.rfind("BOX BOUNDS", 0) == 0) {
             // "BOX BOUNDS xx yy zz" with pp (periodic), ff, ss, fs...; triclinic adds xy xz yz.
@@ -208,15 +212,15 @@ bool LammpsDumpReader::next(ParticleFrame& f) {
                 double lo, hi;
                 if (v.size() < 2 || !parse_double(v[0], lo) || !parse_double(v[1], hi))
                     fail("ITEM: BOX BOUNDS: expected 'lo hi' on each of three lines");
-                box_len[a] = hi - lo;
+                h.box_len[a] = hi - lo;
                 const std::size_t fi =
                     2 + std::size_t(a) + (flags.size() == 8 ? 3 : 0); // after "xy xz yz"
-                periodic[a] = fi < flags.size() && flags[fi] == "pp";
+                h.periodic[a] = fi < flags.size() && flags[fi] == "pp";
             }
         } else if (what.rfind("ATOMS", 0) == 0) {
             const auto parts = split(what);
             for (std::size_t c = 1; c < parts.size(); ++c)
-                cols.emplace_back(parts[c]);
+                h.cols.emplace_back(parts[c]);
             break;
         } else {
             fail(fmt::format("unknown dump item '{}' (expected TIMESTEP, TIME, UNITS, NUMBER OF "
@@ -227,19 +231,23 @@ bool LammpsDumpReader::next(ParticleFrame& f) {
             fail(fmt::format("the file ends inside a frame header (after '{}'): truncated file",
                              item));
     }
-    const long header_line = line_;
-    f.header_line = header_line;
-    if (!have_step) fail("the frame header has no ITEM: TIMESTEP");
-    if (natoms < 0) fail("the frame header has no ITEM: NUMBER OF ATOMS");
-    if (cols.empty()) fail("ITEM: ATOMS names no column (expected a dump custom file)");
+    f.header_line = line_;
+    if (!h.have_step) fail("the frame header has no ITEM: TIMESTEP");
+    if (h.natoms < 0) fail("the frame header has no ITEM: NUMBER OF ATOMS");
+    if (h.cols.empty()) fail("ITEM: ATOMS names no column (expected a dump custom file)");
     if (f.step <= last_step_)
         throw DataFileError(
-            name_, step_line,
+            name_, h.step_line,
             fmt::format("timestep {} follows timestep {} (of {}): expected each timestep once, "
                         "in increasing order over all files",
                         f.step, last_step_, last_file_));
 
+    return h;
+}
+
+void LammpsDumpReader::read_atoms(ParticleFrame& f, const Header& h) {
     // Which columns hold what (docs/exchange-format.md).
+    const std::vector<std::string>& cols = h.cols;
     const std::string found = fmt::format("the header names: {}", fmt::join(cols, " "));
     const auto ref = find3(cols, DumpColumns::reference);
     const auto disp = find3(cols, DumpColumns::displacement);
@@ -260,23 +268,24 @@ bool LammpsDumpReader::next(ParticleFrame& f) {
                          options_text(DumpColumns::displacement),
                          options_text(DumpColumns::position), found));
     f.has_velocity = vel.has_value();
-    const std::size_t n = std::size_t(natoms);
+    const std::size_t n = std::size_t(h.natoms);
     f.reference.resize(n);
     f.displacement.resize(n);
     f.velocity.assign(n, {0, 0, 0});
     if (dmg >= 0) f.damage.resize(n);
     f.line.resize(n);
+    std::string s;
     std::vector<double> row(cols.size());
     for (std::size_t p = 0; p < n; ++p) {
         if (!read_line(s))
             fail(fmt::format("the frame at timestep {} (header at line {}) ends after {} of {} "
                              "atoms: truncated file",
-                             f.step, header_line, p, natoms));
+                             f.step, f.header_line, p, h.natoms));
         const auto v = split(s);
         if (v.size() < cols.size() && in_.peek() == std::ifstream::traits_type::eof())
             fail(fmt::format("the file ends inside atom {} of {} of the frame at timestep {} "
                              "(expected {} values, found {}): truncated file",
-                             p + 1, natoms, f.step, cols.size(), v.size()));
+                             p + 1, h.natoms, f.step, cols.size(), v.size()));
         if (v.size() != cols.size())
             fail(fmt::format("expected {} values ({}), found {}{}", cols.size(),
                              fmt::join(cols, " "), v.size(),
@@ -296,16 +305,13 @@ bool LammpsDumpReader::next(ParticleFrame& f) {
             if (!disp) {
                 // Current minus reference position, the nearest periodic image.
                 double d = x - f.reference[p][a];
-                if (periodic[a] && box_len[a] > 0) d -= box_len[a] * std::nearbyint(d / box_len[a]);
+                if (h.periodic[a] && h.box_len[a] > 0) d -= h.box_len[a] * std::nearbyint(d / h.box_len[a]);
                 f.displacement[p][a] = d;
             }
             if (vel) f.velocity[p][a] = row[std::size_t((*vel)[a])];
         }
         if (dmg >= 0) f.damage[p] = row[std::size_t(dmg)];
     }
-    last_step_ = f.step;
-    last_file_ = name_;
-    return true;
 }
 
 namespace {

@@ -73,9 +73,22 @@ private:
         std::filesystem::path path;
         long first_step = 0;
     };
+    /// A frame's header: the atom count, the box and the ATOMS columns.
+    struct Header {
+        long natoms = -1, step_line = 0;
+        bool have_step = false;
+        std::array<bool, 3> periodic{};
+        std::array<double, 3> box_len{};
+        std::vector<std::string> cols;
+    };
     bool open_next_file();
     bool read_line(std::string& s);
     [[noreturn]] void fail(const std::string& message) const;
+    /// The header items from `s` (the first, already read) to ITEM: ATOMS; sets the frame's
+    /// step, time and header line.
+    Header read_header(ParticleFrame& f, std::string& s);
+    /// The header's atom rows into the frame.
+    void read_atoms(ParticleFrame& f, const Header& h);
     std::vector<Source> files_;
     std::size_t current_ = 0;
     std::ifstream in_;

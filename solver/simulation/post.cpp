@@ -121,6 +121,82 @@ double load_power(const Model& m, const LoadSet& loads) {
     return p * m.lat.volume;
 }
 
+/// The frame's time (dynamic scenes) or load factor (quasi-static ones).
+struct FrameClock {
+    double time = 0, factor = 1;
+};
+
+/// A dynamic frame's time: its own (LAMMPS' ITEM: TIME, the exchange format's), else its
+/// timestep × the scene's dt. A quasi-static frame's timestep is its load step (the generated
+/// LAMMPS input resets it to n before writing load step n; docs/exchange-format.md).
+FrameClock frame_clock(const io::ParticleFrame& f, const Scene& scene, long step) {
+    FrameClock c;
+    if (scene.solver.mode == Solver::Mode::QuasiStatic)
+        c.factor = double(step) * scene.solver.load_increment;
+    else if (f.time)
+        c.time = *f.time;
+    else if (scene.solver.dt)
+        c.time = double(step) * *scene.solver.dt;
+    else
+        throw io::DataFileError(
+            f.file, f.header_line,
+            "the frame has no time (LAMMPS: dump_modify time yes writes ITEM: TIME) and the "
+            "scene fixes no solver.dt to take it from the timestep");
+    return c;
+}
+
+/// The frame's displacements and velocities on the model's sites (zero where it has none).
+void set_state(Model& model, const io::ParticleFrame& f, const std::vector<std::size_t>& site) {
+    for (auto* v : {&model.u, &model.v})
+        for (auto& c : *v)
+            std::fill(c.begin(), c.end(), 0.0);
+    for (std::size_t p = 0; p < f.size(); ++p)
+        for (int c = 0; c < model.dim(); ++c) {
+            model.u[c][site[p]] = f.displacement[p][c];
+            model.v[c][site[p]] = f.velocity[p][c];
+        }
+}
+
+/// What the frames were: their count, first and last timestep and file, and the largest
+/// difference between the damage they carry and this scene's.
+struct FrameTally {
+    long frames = 0, first_step = -1, last_step = -1;
+    std::string first_file, last_file;
+    double damage_difference = -1; ///< < 0: no frame carried damage
+};
+
+/// result.json's "source": the frames' format and code, and the LAMMPS log's counters.
+nlohmann::json source_json(const PostOptions& opt, const FrameTally& t,
+                           const std::optional<io::LammpsLog>& log) {
+    const bool from_lammps = !opt.lammps_dumps.empty();
+    nlohmann::json src = {{"format", from_lammps ? "lammps_dump" : "exchange_vtu"},
+                          {"code", !opt.code.empty() ? opt.code
+                                   : from_lammps     ? std::string("LAMMPS")
+                                                     : std::string("other")},
+                          {"frames", t.frames},
+                          {"first_step", t.first_step},
+                          {"last_step", t.last_step},
+                          {"first_file", t.first_file},
+                          {"last_file", t.last_file}};
+    if (t.damage_difference >= 0) src["damage_max_difference"] = t.damage_difference;
+    if (!log) return src;
+    src["log"] = {{"file", opt.lammps_log.string()},
+                  {"version", log->version},
+                  {"loop_time_s", log->loop_time_s},
+                  {"procs", log->procs},
+                  {"steps", log->steps},
+                  {"atoms", log->atoms},
+                  {"bonds", log->bonds},
+                  {"runs", log->runs},
+                  {"cpu_use_percent", log->cpu_use_percent}};
+    if (log->loop_time_s > 0 && log->steps > 0) {
+        src["log"]["particle_steps_per_s"] = double(log->atoms) * log->steps / log->loop_time_s;
+        if (log->bonds > 0)
+            src["log"]["bond_updates_per_s"] = double(log->bonds) * log->steps / log->loop_time_s;
+    }
+    return src;
+}
+
 } // namespace
 
 RunSummary post_process(const PostOptions& opt) {
@@ -163,10 +239,10 @@ RunSummary post_process(const PostOptions& opt) {
                    from_lammps ? "LAMMPS dump file(s)" : "field frame(s)");
 
     io::ParticleFrame f;
-    long frames = 0, first_step = -1, last_step = -1;
+    FrameTally tally;
+    long& frames = tally.frames;
     bool last_written = false;
-    double work = 0, power_prev = 0, time_prev = 0, damage_difference = -1;
-    std::string first_file, last_file;
+    double work = 0, power_prev = 0, time_prev = 0;
     const auto t_loop = Clock::now();
     while (from_lammps ? dumps->next(f) : vtus->next(f)) {
         const long line0 = f.header_line;
@@ -178,30 +254,9 @@ RunSummary post_process(const PostOptions& opt) {
                             : "no point array 'velocity' (3 components): a dynamic scene's "
                               "J-integral needs the velocities");
         const std::vector<std::size_t> site = frame_sites(f, model, scene);
-        for (auto* v : {&model.u, &model.v})
-            for (auto& c : *v)
-                std::fill(c.begin(), c.end(), 0.0);
-        for (std::size_t p = 0; p < f.size(); ++p)
-            for (int c = 0; c < model.dim(); ++c) {
-                model.u[c][site[p]] = f.displacement[p][c];
-                model.v[c][site[p]] = f.velocity[p][c];
-            }
+        set_state(model, f, site);
         const long step = f.step >= 0 ? f.step : frames;
-        double time = 0, factor = 1;
-        if (quasi_static) {
-            // A quasi-static dump's timestep is the load step (the generated LAMMPS input
-            // resets it to n before writing load step n; docs/exchange-format.md).
-            factor = double(step) * scene.solver.load_increment;
-        } else if (f.time) {
-            time = *f.time;
-        } else if (scene.solver.dt) {
-            time = double(step) * *scene.solver.dt;
-        } else {
-            throw io::DataFileError(
-                f.file, line0,
-                "the frame has no time (LAMMPS: dump_modify time yes writes ITEM: TIME) and the "
-                "scene fixes no solver.dt to take it from the timestep");
-        }
+        const auto [time, factor] = frame_clock(f, scene, step);
         if (frames > 0 && !quasi_static && !(time > time_prev))
             throw io::DataFileError(f.file, line0,
                                     fmt::format("time {:.9g} s does not follow the previous "
@@ -220,8 +275,8 @@ RunSummary post_process(const PostOptions& opt) {
             Field phi;
             fracture::damage(model, phi);
             for (std::size_t p = 0; p < f.size(); ++p)
-                damage_difference =
-                    std::max(damage_difference, std::abs(phi[site[p]] - f.damage[p]));
+                tally.damage_difference =
+                    std::max(tally.damage_difference, std::abs(phi[site[p]] - f.damage[p]));
         }
         // External work: the loads' power by the trapezoidal rule over the frames.
         const double power = load_power(model, loads);
@@ -242,9 +297,9 @@ RunSummary post_process(const PostOptions& opt) {
         last_written = frames == 0 || !from_lammps ||
                        (scene.output.field_interval > 0 && step % scene.output.field_interval == 0);
         if (last_written) fields.write(model, scene, tip);
-        if (frames == 0) first_step = step, first_file = f.file;
-        last_step = step;
-        last_file = f.file;
+        if (frames == 0) tally.first_step = step, tally.first_file = f.file;
+        tally.last_step = step;
+        tally.last_file = f.file;
         ++frames;
         if (!opt.quiet)
             fmt::print(stderr, "frame {}: step {}, {} = {:.6g}\n", frames, step,
@@ -269,36 +324,9 @@ RunSummary post_process(const PostOptions& opt) {
     r["status"] = "completed";
     r["kind"] = "post";
     r["provenance"] = io::Provenance::collect(threads, io::this_build());
-    nlohmann::json src = {{"format", from_lammps ? "lammps_dump" : "exchange_vtu"},
-                          {"code", !opt.code.empty() ? opt.code
-                                   : from_lammps     ? std::string("LAMMPS")
-                                                     : std::string("other")},
-                          {"frames", frames},
-                          {"first_step", first_step},
-                          {"last_step", last_step},
-                          {"first_file", first_file},
-                          {"last_file", last_file}};
-    if (damage_difference >= 0) src["damage_max_difference"] = damage_difference;
-    if (log) {
-        src["log"] = {{"file", opt.lammps_log.string()},
-                      {"version", log->version},
-                      {"loop_time_s", log->loop_time_s},
-                      {"procs", log->procs},
-                      {"steps", log->steps},
-                      {"atoms", log->atoms},
-                      {"bonds", log->bonds},
-                      {"runs", log->runs},
-                      {"cpu_use_percent", log->cpu_use_percent}};
-        if (log->loop_time_s > 0 && log->steps > 0) {
-            src["log"]["particle_steps_per_s"] = double(log->atoms) * log->steps / log->loop_time_s;
-            if (log->bonds > 0)
-                src["log"]["bond_updates_per_s"] =
-                    double(log->bonds) * log->steps / log->loop_time_s;
-        }
-    }
-    r["source"] = src;
+    r["source"] = source_json(opt, tally, log);
     r["model"] = model_json(model, scene);
-    r["steps"] = last_step;
+    r["steps"] = tally.last_step;
     r["time"] = model.time;
     r["wall_time_s"] = wall;
     r["loop_time_s"] = loop;

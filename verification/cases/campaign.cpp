@@ -584,25 +584,26 @@ nlohmann::json pd_overrides_json(const std::vector<Override>& overrides) {
 }
 } // namespace
 
-int run_campaign(const CampaignOptions& opt) {
-    if (const std::string problem = launcher_problem(opt.launcher);
-        !opt.launcher.empty() && !problem.empty())
-        throw std::invalid_argument("--launcher: " + problem);
-    const auto t0 = std::chrono::steady_clock::now();
+namespace {
+
+/// The campaign's runs in case order, with each run's spec by name.
+struct Plan {
+    std::vector<PlannedRun> runs;
+    std::map<std::string, RunSpec> spec_by_name;
+};
+
+/// Whether the campaign runs case `c`: selected by --case (or none given) and defined for the
+/// level.
+bool selected(const Case& c, const CampaignOptions& opt) {
+    return (opt.only.empty() || std::find(opt.only.begin(), opt.only.end(), c.name) != opt.only.end()) &&
+           std::find(c.levels.begin(), c.levels.end(), opt.level) != c.levels.end();
+}
+
+/// Every selected case's runs, in case order. One registry of runs: a name shared by several
+/// cases (the deal.II references, the base rate runs) must mean one spec and runs once; a
+/// second, different spec under the same name is a bug.
+Plan plan_runs(const CampaignOptions& opt, const fs::path& out) {
     const std::string level = level_name(opt.level);
-    const fs::path out = opt.out.empty() ? fs::path("runs") / ("campaign-" + level) : opt.out;
-    if (opt.threads > 0) omp_set_num_threads(opt.threads);
-    // Every run gets this many threads, whatever opt.jobs is: a run's result never depends on
-    // how many others run beside it.
-    const int threads = omp_get_max_threads();
-    const auto selected = [&](const Case& c) {
-        return (opt.only.empty() ||
-                std::find(opt.only.begin(), opt.only.end(), c.name) != opt.only.end()) &&
-               std::find(c.levels.begin(), c.levels.end(), opt.level) != c.levels.end();
-    };
-    // The plan: every selected case's runs, in case order. One registry of runs: a name shared
-    // by several cases (the deal.II references, the base rate runs) must mean one spec and runs
-    // once; a second, different spec under the same name is a bug.
     std::map<std::string, std::string> spec_of;
     const auto signature = [](const RunSpec& r) {
         std::string s = fmt::format("{}|{}", int(r.method), r.scene);
@@ -610,11 +611,10 @@ int run_campaign(const CampaignOptions& opt) {
             s += "|" + o.key + "=" + o.value;
         return s;
     };
-    std::vector<PlannedRun> plan;
-    std::map<std::string, RunSpec> spec_by_name;
+    Plan plan;
     for (std::size_t ci = 0; ci < cases().size(); ++ci) {
         const Case& c = cases()[ci];
-        if (!selected(c)) continue;
+        if (!selected(c, opt)) continue;
         for (const RunSpec& spec : c.runs(opt.level)) {
             if (const auto it = spec_of.find(spec.name); it != spec_of.end()) {
                 if (it->second != signature(spec))
@@ -629,14 +629,162 @@ int run_campaign(const CampaignOptions& opt) {
             if (s.method == RunSpec::Method::PD)
                 s.overrides.insert(s.overrides.end(), opt.pd_overrides.begin(),
                                    opt.pd_overrides.end());
-            spec_by_name[s.name] = s;
-            plan.push_back({ci, s, fs::absolute(out / "runs" / s.name)});
+            plan.spec_by_name[s.name] = s;
+            plan.runs.push_back({ci, s, fs::absolute(out / "runs" / s.name)});
         }
     }
+    return plan;
+}
+
+/// What the finished runs give: their outcomes by name, the summary's run list, the checks and
+/// the study tables.
+struct Verdicts {
+    Runs runs;
+    nlohmann::json run_list = nlohmann::json::array();
+    std::vector<std::string> other_builds; ///< completed runs of another results fingerprint
+    std::vector<Check> checks;
+    nlohmann::json studies = nlohmann::json::array();
+};
+
+/// The summary's entry of one run.
+nlohmann::json run_entry(const RunSpec& spec, const Case& c, const Executed& ex, int threads) {
+    const nlohmann::json r = ex.outcome.result.is_object() ? ex.outcome.result : nlohmann::json::object();
+    const bool pd = spec.method == RunSpec::Method::PD;
+    const char* method = pd                                         ? "pd"
+                         : spec.method == RunSpec::Method::Computed ? "computed"
+                                                                    : "fem";
+    nlohmann::json size = nullptr;
+    if (pd && r.contains("model"))
+        size = r["model"]["particles"];
+    else if (!pd && r.contains("final") && r["final"].is_object())
+        size = r["final"].value("n_dofs", 0);
+    return {{"name", spec.name},
+            {"case", c.name},
+            {"method", method},
+            {"dir", "runs/" + spec.name},
+            {"dx", spec.dx},
+            {"m", spec.m},
+            {"size", size},
+            {"wall_time_s", r.value("wall_time_s", ex.seconds)},
+            {"threads", r.value("threads", threads)},
+            {"ok", ex.outcome.ok},
+            {"failure", ex.error}};
+}
+
+/// The checks case by case, as the runs were defined: a case's checks see its own runs and
+/// those of the cases before it.
+Verdicts judge(const Plan& plan, const std::vector<Executed>& executed, const CampaignOptions& opt,
+               const fs::path& out, int threads) {
+    Verdicts v;
+    std::size_t p = 0;
+    for (std::size_t ci = 0; ci < cases().size(); ++ci) {
+        const Case& c = cases()[ci];
+        if (!selected(c, opt)) continue;
+        for (; p < plan.runs.size() && plan.runs[p].case_index == ci; ++p) {
+            const RunSpec& spec = plan.runs[p].spec;
+            const Executed& ex = executed[p];
+            RunOutcome outcome = ex.outcome;
+            outcome.dir = out / "runs" / spec.name;
+            v.runs[spec.name] = outcome;
+            v.run_list.push_back(run_entry(spec, c, ex, threads));
+            // A run not written by this build (only --no-run takes one): its verdicts are that
+            // build's, and the summary says so.
+            const nlohmann::json& r = ex.outcome.result;
+            const std::string fp =
+                r.is_object() && r.contains("provenance") && r["provenance"].is_object()
+                    ? r["provenance"].value("results_fingerprint", "")
+                    : "";
+            if (ex.outcome.ok && spec.method != RunSpec::Method::Computed &&
+                fp != build_info::results_fingerprint)
+                v.other_builds.push_back(spec.name);
+        }
+        for (Check& ch : c.checks(v.runs, opt.level)) {
+            ch.case_name = c.name;
+            ch.id = c.name + "." + ch.id;
+            v.checks.push_back(std::move(ch));
+        }
+        if (c.tables)
+            for (const StudyTable& t : c.tables(v.runs, opt.level)) {
+                nlohmann::json j = to_json(t);
+                j["case"] = c.name;
+                v.studies.push_back(std::move(j));
+            }
+    }
+    // Each run's error for the accuracy-against-cost chart: the relative error of its primary
+    // check.
+    for (auto& entry : v.run_list)
+        for (const Check& c : v.checks)
+            if (c.primary && c.run == entry["name"] && std::isfinite(c.value) &&
+                std::isfinite(c.reference.value) && c.reference.value != 0)
+                entry["rel_error"] = c.tolerance.kind == Tolerance::Kind::AtMost
+                                         ? c.value
+                                         : std::abs(c.value - c.reference.value) /
+                                               std::abs(c.reference.value);
+    return v;
+}
+
+/// The accuracy-against-cost points, once every run is done: a case may chart runs that a later
+/// case defines (the 3D slab runs of the model-equivalence study).
+nlohmann::json cost_points_json(const Plan& plan, const Runs& runs, const CampaignOptions& opt) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const Case& c : cases())
+        if (c.cost_points && selected(c, opt))
+            for (const CostPoint& p : c.cost_points(runs, opt.level))
+                out.push_back(cost_point_json(p, plan.spec_by_name, runs));
+    return out;
+}
+
+/// The checks as summary.json lists them, with the counts of those that pass and that count.
+struct CheckCounts {
+    nlohmann::json list = nlohmann::json::array();
+    std::size_t passed = 0, counted = 0;
+};
+CheckCounts checks_json(const std::vector<Check>& checks, const std::string& level) {
+    CheckCounts out;
+    std::set<std::string> ids;
+    for (const Check& c : checks) {
+        if (!ids.insert(c.id).second)
+            throw std::logic_error(fmt::format("campaign {}: two checks share the id {}", level, c.id));
+        out.list.push_back(to_json(c));
+        out.counted += c.counted();
+        out.passed += c.counted() && c.pass;
+    }
+    return out;
+}
+
+/// The verdicts on stderr, one line per check.
+void print_verdicts(const Verdicts& v, const CheckCounts& n, const std::string& level, double wall) {
+    if (!v.other_builds.empty())
+        fmt::print(stderr,
+                   "\ncampaign {}: {} of its runs were written by another build (results "
+                   "fingerprint): their checks are that build's, not this one's\n",
+                   level, v.other_builds.size());
+    fmt::print(stderr, "\ncampaign {}: {} of {} checks pass, {} reported ({:.0f} s)\n", level,
+               n.passed, n.counted, v.checks.size() - n.counted, wall);
+    for (const Check& c : v.checks)
+        fmt::print(stderr, "  {} {:<11} {:<56} value {:<12.5g} reference {:<12.5g} ({})\n",
+                   c.verdict(), kind_name(c.kind), c.id, c.value, c.reference.value,
+                   c.reference.source);
+}
+
+} // namespace
+
+int run_campaign(const CampaignOptions& opt) {
+    if (const std::string problem = launcher_problem(opt.launcher);
+        !opt.launcher.empty() && !problem.empty())
+        throw std::invalid_argument("--launcher: " + problem);
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::string level = level_name(opt.level);
+    const fs::path out = opt.out.empty() ? fs::path("runs") / ("campaign-" + level) : opt.out;
+    if (opt.threads > 0) omp_set_num_threads(opt.threads);
+    // Every run gets this many threads, whatever opt.jobs is: a run's result never depends on
+    // how many others run beside it.
+    const int threads = omp_get_max_threads();
+    const Plan plan = plan_runs(opt, out);
     // --set overrides name scene keys: a bad one is a scene error (exit 2) before anything is
     // written, not a failure of every PD run.
     if (!opt.pd_overrides.empty())
-        for (const PlannedRun& pr : plan)
+        for (const PlannedRun& pr : plan.runs)
             if (pr.spec.method == RunSpec::Method::PD) {
                 (void)load_scene(scenes_dir() / pr.spec.scene, pr.spec.overrides);
                 break;
@@ -651,13 +799,13 @@ int run_campaign(const CampaignOptions& opt) {
     {
         const CampaignProcess process;
         bool stopped = false;
-        executed = execute_all(plan, opt, threads, stopped);
+        executed = execute_all(plan.runs, opt, threads, stopped);
         // An interrupted run (SIGINT/SIGTERM) stops the campaign: the same command resumes it,
         // skipping the completed runs.
         if (stopped) {
             std::vector<std::string> names;
-            for (std::size_t i = 0; i < plan.size(); ++i)
-                if (executed[i].interrupted) names.push_back(plan[i].spec.name);
+            for (std::size_t i = 0; i < plan.runs.size(); ++i)
+                if (executed[i].interrupted) names.push_back(plan.runs[i].spec.name);
             fmt::print(stderr,
                        "campaign {}: interrupted{}; run the same command again to resume "
                        "(completed runs are kept and skipped)\n",
@@ -666,98 +814,9 @@ int run_campaign(const CampaignOptions& opt) {
         }
     }
 
-    // The checks case by case, as the runs were defined: a case's checks see its own runs and
-    // those of the cases before it.
-    Runs runs;
-    nlohmann::json run_list = nlohmann::json::array();
-    std::vector<std::string> other_builds; ///< completed runs of another results fingerprint
-    std::vector<Check> checks;
-    nlohmann::json studies = nlohmann::json::array();
-    std::vector<CostPoint> points;
-    std::size_t p = 0;
-    for (std::size_t ci = 0; ci < cases().size(); ++ci) {
-        const Case& c = cases()[ci];
-        if (!selected(c)) continue;
-        for (; p < plan.size() && plan[p].case_index == ci; ++p) {
-            const RunSpec& spec = plan[p].spec;
-            const Executed& ex = executed[p];
-            RunOutcome outcome = ex.outcome;
-            outcome.dir = out / "runs" / spec.name;
-            runs[spec.name] = outcome;
-            const nlohmann::json r =
-                ex.outcome.result.is_object() ? ex.outcome.result : nlohmann::json::object();
-            const bool pd = spec.method == RunSpec::Method::PD;
-            const char* method = pd                                         ? "pd"
-                                 : spec.method == RunSpec::Method::Computed ? "computed"
-                                                                            : "fem";
-            nlohmann::json size = nullptr;
-            if (pd && r.contains("model"))
-                size = r["model"]["particles"];
-            else if (!pd && r.contains("final") && r["final"].is_object())
-                size = r["final"].value("n_dofs", 0);
-            run_list.push_back({{"name", spec.name},
-                                {"case", c.name},
-                                {"method", method},
-                                {"dir", "runs/" + spec.name},
-                                {"dx", spec.dx},
-                                {"m", spec.m},
-                                {"size", size},
-                                {"wall_time_s", r.value("wall_time_s", ex.seconds)},
-                                {"threads", r.value("threads", threads)},
-                                {"ok", ex.outcome.ok},
-                                {"failure", ex.error}});
-            // A run not written by this build (only --no-run takes one): its verdicts are that
-            // build's, and the summary says so.
-            const std::string fp = r.contains("provenance") && r["provenance"].is_object()
-                                       ? r["provenance"].value("results_fingerprint", "")
-                                       : "";
-            if (ex.outcome.ok && spec.method != RunSpec::Method::Computed &&
-                fp != build_info::results_fingerprint)
-                other_builds.push_back(spec.name);
-        }
-        for (Check& ch : c.checks(runs, opt.level)) {
-            ch.case_name = c.name;
-            ch.id = c.name + "." + ch.id;
-            checks.push_back(std::move(ch));
-        }
-        if (c.tables)
-            for (const StudyTable& t : c.tables(runs, opt.level)) {
-                nlohmann::json j = to_json(t);
-                j["case"] = c.name;
-                studies.push_back(std::move(j));
-            }
-    }
-    // Each run's error for the accuracy-against-cost chart: the relative error of its primary
-    // check.
-    for (auto& entry : run_list)
-        for (const Check& c : checks)
-            if (c.primary && c.run == entry["name"] && std::isfinite(c.value) &&
-                std::isfinite(c.reference.value) && c.reference.value != 0)
-                entry["rel_error"] = c.tolerance.kind == Tolerance::Kind::AtMost
-                                         ? c.value
-                                         : std::abs(c.value - c.reference.value) /
-                                               std::abs(c.reference.value);
-
-    // The cost points once every run is done: a case may chart runs that a later case defines
-    // (the 3D slab runs of the model-equivalence study).
-    for (const Case& c : cases())
-        if (c.cost_points && selected(c))
-            for (CostPoint& p : c.cost_points(runs, opt.level))
-                points.push_back(std::move(p));
-    nlohmann::json cost_json = nlohmann::json::array();
-    for (const CostPoint& p : points)
-        cost_json.push_back(cost_point_json(p, spec_by_name, runs));
-
-    nlohmann::json checks_json = nlohmann::json::array();
-    std::size_t passed = 0, counted = 0;
-    std::set<std::string> ids;
-    for (const Check& c : checks) {
-        if (!ids.insert(c.id).second)
-            throw std::logic_error(fmt::format("campaign {}: two checks share the id {}", level, c.id));
-        checks_json.push_back(to_json(c));
-        counted += c.counted();
-        passed += c.counted() && c.pass;
-    }
+    const Verdicts v = judge(plan, executed, opt, out, threads);
+    nlohmann::json cost_json = cost_points_json(plan, v.runs, opt);
+    const CheckCounts n = checks_json(v.checks, level);
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const io::Provenance prov = io::Provenance::collect(omp_get_max_threads(), io::this_build());
@@ -766,25 +825,15 @@ int run_campaign(const CampaignOptions& opt) {
         {"results_fingerprint", prov.results_fingerprint},
         {"date_utc", prov.date_utc}, {"machine", prov.cpu_model + " (" + prov.hostname + ")"},
         {"threads", prov.threads},   {"wall_time_s", wall},
-        {"checks", checks_json},     {"runs", run_list},
-        {"studies", studies},        {"accuracy_cost", cost_json},
+        {"checks", n.list},          {"runs", v.run_list},
+        {"studies", v.studies},      {"accuracy_cost", std::move(cost_json)},
         {"pd_overrides", pd_overrides_json(opt.pd_overrides)},
-        {"no_run", opt.no_run},      {"runs_of_other_builds", other_builds},
-        {"passed", passed},
-        {"total", counted},          {"reported", checks.size() - counted}};
+        {"no_run", opt.no_run},      {"runs_of_other_builds", v.other_builds},
+        {"passed", n.passed},
+        {"total", n.counted},        {"reported", v.checks.size() - n.counted}};
     io::write_json_atomic(out / "summary.json", summary);
 
-    if (!other_builds.empty())
-        fmt::print(stderr,
-                   "\ncampaign {}: {} of its runs were written by another build (results "
-                   "fingerprint): their checks are that build's, not this one's\n",
-                   level, other_builds.size());
-    fmt::print(stderr, "\ncampaign {}: {} of {} checks pass, {} reported ({:.0f} s)\n", level,
-               passed, counted, checks.size() - counted, wall);
-    for (const Check& c : checks)
-        fmt::print(stderr, "  {} {:<11} {:<56} value {:<12.5g} reference {:<12.5g} ({})\n",
-                   c.verdict(), kind_name(c.kind), c.id, c.value, c.reference.value,
-                   c.reference.source);
+    print_verdicts(v, n, level, wall);
     if (opt.report) {
         if (make_report(out / "report", {out}) == 0)
             fmt::print(stderr, "report: {}\n", (out / "report" / "index.html").string());
@@ -792,8 +841,8 @@ int run_campaign(const CampaignOptions& opt) {
             fmt::print(stderr, "report: the generator failed (summary.json is complete)\n");
     }
     // The plain closing line (also read by CI's log reader).
-    fmt::print("{} passed, {} failed\n", passed, counted - passed);
-    return passed == counted && counted > 0 ? 0 : 1;
+    fmt::print("{} passed, {} failed\n", n.passed, n.counted - n.passed);
+    return n.passed == n.counted && n.counted > 0 ? 0 : 1;
 }
 
 } // namespace perisif::verification
