@@ -155,6 +155,26 @@ std::vector<double> contour_sides(const RunOutcome& r) {
     return s;
 }
 
+void append(std::vector<CostPoint>& out, std::vector<CostPoint> more) {
+    for (CostPoint& p : more)
+        out.push_back(std::move(p));
+}
+
+std::vector<CostPoint> contour_points(const RunOutcome& r, const std::string& run,
+                                      const std::string& quantity, const std::string& family,
+                                      const Reference& ref, double ref_error,
+                                      const std::function<double(std::size_t)>& error_of) {
+    std::vector<CostPoint> out;
+    const auto sides = contour_sides(r);
+    for (std::size_t k = 0; k < sides.size(); ++k) {
+        const std::string side = fmt::format("{:g} mm", sides[k] * 1e3);
+        CostPoint p{quantity, run, fmt::format("{}, 2r = {}", family, side), error_of(k), ref, ref_error};
+        p.options["contour 2r"] = side;
+        out.push_back(p);
+    }
+    return out;
+}
+
 double k_over_sigma(const RunOutcome& r, std::size_t k, double sigma_unit) {
     const auto lf = col(r, "load_factor"), broken = col(r, "bonds_broken");
     const auto K = col(r, fmt::format("J/contour{}/K_I", k));

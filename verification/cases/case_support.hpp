@@ -2,6 +2,7 @@
 // What the case definitions (cases.cpp) and the studies (verification/studies/) share: run
 // naming and lookup, and every metric written once (initiation, K/σ, crack path angle and
 // speed, the K_II(t) error against deal.II). docs/verification.md repeats the definitions.
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -62,6 +63,15 @@ std::optional<std::size_t> initiation_row(const RunOutcome& r, double dx);
 
 /// The contour sides 2r (m) of a run, in history order (contour0, contour1, …).
 std::vector<double> contour_sides(const RunOutcome& r);
+
+/// `more` appended to `out`.
+void append(std::vector<CostPoint>& out, std::vector<CostPoint> more);
+/// One accuracy-against-cost point per contour of run `run`: family + ", 2r = <side>", the
+/// contour as the point's option, the error error_of(k) of contour k.
+std::vector<CostPoint> contour_points(const RunOutcome& r, const std::string& run,
+                                      const std::string& quantity, const std::string& family,
+                                      const Reference& ref, double ref_error,
+                                      const std::function<double(std::size_t)>& error_of);
 
 /// Quasi-static edge crack: K_I/σ of contour k, the least-squares slope through the origin of
 /// K_I against σ = load_factor × sigma_unit over the valid load steps before any bond breaks.

@@ -147,7 +147,7 @@ RunSpec edge_crack_linear_run(double dx, Level level) {
 
 RunSpec edge_crack_fem_run(Level level) {
     std::vector<Override> o;
-    if (level == Level::Quick) o = {{"fem.levels", "[0, 1]"}};
+    if (level == Level::Quick) o = {{"fem.levels", "[0, 1, 2]"}};
     return {kEdgeCrackFem, RunSpec::Method::FemEdgeCrack, kEdge.scene, o, 0, 0};
 }
 
@@ -162,6 +162,13 @@ std::vector<RunSpec> edge_runs(Level level) {
     r.push_back(edge_crack_run(PdModel::Slab, kEdge.initiation_dx, level));
     r.push_back(edge_crack_fem_run(level));
     return r;
+}
+
+/// deal.II's K_I/σ of the same plate, finest level: the reference of every PD K_I/σ (NaN
+/// without the run).
+Reference edge_k_reference(const RunOutcome* fem) {
+    return {fem ? fem->result["final"]["K_I_over_sigma"].get<double>() : NAN,
+            "deal.II, same plate, finest level (" + kEdgeCrackFem + ")"};
 }
 
 std::vector<Check> edge_checks(const Runs& runs, Level level) {
@@ -186,8 +193,7 @@ std::vector<Check> edge_checks(const Runs& runs, Level level) {
     const Scene& sc = r->scene();
     const double sigma_unit = load_value(sc, Load::Kind::Traction); // σ at load factor 1
     const std::string res = fmt::format("2D plane strain, dx = {:g} mm, m = 3", dx * 1e3);
-    const Reference ref{fem ? fem->result["final"]["K_I_over_sigma"].get<double>() : NAN,
-                        "deal.II, same plate, finest level (" + kEdgeCrackFem + ")"};
+    const Reference ref = edge_k_reference(fem);
     std::vector<double> ratios;
     const auto sides = contour_sides(*r);
     for (std::size_t k = 0; k < sides.size(); ++k) {
@@ -232,7 +238,6 @@ std::vector<Check> edge_checks(const Runs& runs, Level level) {
 
 std::vector<CostPoint> edge_cost_points(const Runs& runs, Level level) {
     std::vector<CostPoint> out;
-    const RunOutcome* fem = get(runs, kEdgeCrackFem);
     std::vector<double> dxs = kEdge.dx(level);
     if (level == Level::Full) dxs.push_back(2e-3); // the slab's (model equivalence)
     // (run name, family): the default model in 2D and in the slab, and 2D with linear
@@ -265,39 +270,46 @@ std::vector<CostPoint> edge_cost_points(const Runs& runs, Level level) {
         p.options["contour 2r"] = fmt::format("{:g} mm", sides[kEdge.k_contour] * 1e3);
         out.push_back(p);
     }
+    for (const auto& [name, family] : pd_runs)
+        append(out, edge_k_points(runs, name, family + ", m = 3"));
+    append(out, edge_fem_points(runs));
+    return out;
+}
+
+} // namespace
+
+std::vector<CostPoint> edge_k_points(const Runs& runs, const std::string& run,
+                                     const std::string& family, const std::string& quantity) {
+    const RunOutcome* fem = get(runs, kEdgeCrackFem);
+    const RunOutcome* r = get(runs, run);
+    if (!fem || !r) return {};
+    const Reference ref = edge_k_reference(fem);
+    const double ref_error =
+        std::abs(fem->result["final"].value("F_change_from_previous_level", NAN));
+    const double sigma_unit = load_value(r->scene(), Load::Kind::Traction);
+    return contour_points(*r, run, quantity, family, ref, ref_error, [&](std::size_t k) {
+        return std::abs(k_over_sigma(*r, k, sigma_unit) / ref.value - 1);
+    });
+}
+
+std::vector<CostPoint> edge_fem_points(const Runs& runs) {
+    std::vector<CostPoint> out;
+    const RunOutcome* fem = get(runs, kEdgeCrackFem);
     if (!fem) return out;
     const auto& final = fem->result["final"];
-    const Reference ref{final["K_I_over_sigma"].get<double>(),
-                        "deal.II, same plate, finest level (" + kEdgeCrackFem + ")"};
+    const Reference ref = edge_k_reference(fem);
     const double ref_error = std::abs(final.value("F_change_from_previous_level", NAN));
-    const std::string q = "edge crack K_I/σ";
-    // Every contour of every run: the contour size is a variant (one family per 2r).
-    for (const auto& [name, family] : pd_runs) {
-        const RunOutcome* r = get(runs, name);
-        if (!r) continue;
-        const double sigma_unit = load_value(r->scene(), Load::Kind::Traction);
-        const auto sides = contour_sides(*r);
-        for (std::size_t k = 0; k < sides.size(); ++k) {
-            const std::string side = fmt::format("{:g} mm", sides[k] * 1e3);
-            CostPoint p{q, name, fmt::format("{}, m = 3, 2r = {}", family, side),
-                        std::abs(k_over_sigma(*r, k, sigma_unit) / ref.value - 1), ref, ref_error};
-            p.options["contour 2r"] = side;
-            out.push_back(p);
-        }
-    }
-    // The deal.II levels against the finest (which is the reference itself).
+    // K/σ is F σ√(πa): the levels' K/σ errors are their F errors.
     const double F_ref = final["F"].get<double>();
     for (const auto& l : fem->result["levels"]) {
         const bool finest = l["level"] == final["level"];
-        out.push_back(CostPoint{q, kEdgeCrackFem, "deal.II Q2, tip-graded",
+        out.push_back(CostPoint{kEdgeKQuantity, kEdgeCrackFem, "deal.II Q2, tip-graded",
                                 std::abs(l["F"].get<double>() / F_ref - 1), ref, ref_error}
                           .at_level(fmt::format("level {}", l["level"].get<int>()),
                                     l["n_dofs"].get<double>(), l["seconds"].get<double>(), finest));
     }
     return out;
 }
-
-} // namespace
 
 Case edge_crack() {
     Case c;

@@ -188,7 +188,7 @@ std::vector<Check> lefm_impact_checks(const RunOutcome& r, const std::string& ru
 
 RunSpec kalthoff_impact_fem_run(Level level) {
     std::vector<Override> o;
-    if (level != Level::Full) o = {{"fem.cell_sizes", "[1e-3, 5e-4]"}, {"fem.dt_halving", "false"}};
+    if (level != Level::Full) o = {{"fem.cell_sizes", "[2.5e-3, 1e-3, 5e-4]"}, {"fem.dt_halving", "false"}};
     return {kKalthoffImpactFem, RunSpec::Method::FemKalthoff, kKw.impact_scene, o, 0, 0};
 }
 
@@ -201,7 +201,7 @@ RunSpec kalthoff_sif_run(PdModel model, double dx) {
 
 RunSpec kalthoff_fem_run(Level level) {
     std::vector<Override> o;
-    if (level != Level::Full) o = {{"fem.cell_sizes", "[1e-3, 5e-4]"}, {"fem.dt_halving", "false"}};
+    if (level != Level::Full) o = {{"fem.cell_sizes", "[2.5e-3, 1e-3, 5e-4]"}, {"fem.dt_halving", "false"}};
     return {kKalthoffFem, RunSpec::Method::FemKalthoff, kKw.sif_scene, o, 0, 0};
 }
 
@@ -339,91 +339,127 @@ std::vector<StudyTable> kw_tables(const Runs& runs, Level level) {
     return std::vector<StudyTable>{t};
 }
 
+/// A reference value with its own error (its finest mesh against the one before).
+struct ChartReference {
+    Reference ref;
+    double error = NAN;
+};
+
+/// LEFM's initiation time under the impact: deal.II's stationary crack, maximum hoop stress
+/// reaching K_f, finest mesh.
+ChartReference kw_initiation_reference(const RunOutcome& ifem) {
+    return {{lefm_initiation(ifem).t,
+             "deal.II elastodynamic, stationary crack, maximum hoop stress = K_f, finest mesh (" +
+                 kKalthoffImpactFem + ")"},
+            std::abs(ifem.result["initiation"].value("t_init_change_from_previous_mesh", NAN))};
+}
+
+/// deal.II's K_II(t) of the 200 MPa step, finest mesh; its error is the RMS difference from
+/// the mesh before it.
+ChartReference kw_kii_reference(const RunOutcome& fem) {
+    ChartReference c{{NAN, "deal.II elastodynamic, finest mesh (" + kKalthoffFem + ")"}, NAN};
+    const KHistory finest = fem_kii(fem);
+    const auto& fr = fem.result["runs"];
+    const std::string label = fem.result["final"]["label"];
+    for (std::size_t i = 1; i < fr.size(); ++i)
+        if (fr[i]["label"] == label) {
+            KHistory prev{fr[i - 1]["t"].get<std::vector<double>>(),
+                          fr[i - 1]["K_II"][0].get<std::vector<double>>(), {}};
+            c.error = rms_difference(prev, finest, kKalthoffWindow);
+        }
+    return c;
+}
+
 std::vector<CostPoint> kw_cost_points(const Runs& runs, Level level) {
     std::vector<CostPoint> out;
     // The crack-path runs' initiation time against LEFM's: deal.II's stationary crack under
     // the same impact, maximum hoop stress reaching K_f. PD initiates later (the paper's
     // Δt_f); the relative delay is charted as the error.
-    if (const RunOutcome* ifem = get(runs, kKalthoffImpactFem)) {
-        const auto& init = ifem->result["initiation"];
-        const std::string q = "Kalthoff–Winkler initiation time against LEFM";
-        const Reference ref{lefm_initiation(*ifem).t,
-                            "deal.II elastodynamic, stationary crack, maximum hoop stress = K_f, finest "
-                            "mesh (" + kKalthoffImpactFem + ")"};
-        const double ref_error = std::abs(init.value("t_init_change_from_previous_mesh", NAN));
-        std::vector<std::tuple<PdModel, double, double>> impacts;
-        if (level == Level::Quick) {
-            impacts.push_back({PdModel::Slab, kKw.quick_slab_dx, 3});
-            for (double dx : kKw.quick_dxs)
-                impacts.push_back({PdModel::PlaneStrain, dx, 3});
-        } else {
-            for (double dx : kKw.slab_dxs)
-                impacts.push_back({PdModel::Slab, dx, 3});
-            for (auto [dx, m] : kKw.path_runs)
-                impacts.push_back({PdModel::PlaneStrain, dx, m});
-        }
-        for (auto [model, dx, m] : impacts) {
-            const std::string name = kKw.impact(model, dx, m).name;
-            if (const RunOutcome* r = get(runs, name))
-                out.push_back({q, name, fmt::format("PD {}, m = {:g}", model_name(model), m),
-                               kalthoff_path(*r, dx).t_init / ref.value - 1, ref, ref_error});
-        }
-        // deal.II's meshes (and its Δt/2 rerun) against its finest mesh.
-        const auto& fr = ifem->result["runs"];
-        const std::string final_label = ifem->result["final"]["label"];
-        for (const auto& l : init["runs"]) {
-            const std::string label = l["label"];
-            const auto mesh = std::find_if(fr.begin(), fr.end(),
-                                           [&](const auto& x) { return x["label"] == label; });
-            if (mesh == fr.end()) continue;
-            const bool finest = label == final_label;
-            out.push_back(CostPoint{q, kKalthoffImpactFem, "deal.II Q2, uniform",
-                                    l["t_init"].get<double>() / ref.value - 1, ref, ref_error}
-                              .at_level(label, (*mesh).value("n_dofs", NAN),
-                                        (*mesh).value("seconds", NAN), finest));
-        }
+    std::vector<std::tuple<PdModel, double, double>> impacts;
+    if (level == Level::Quick) {
+        impacts.push_back({PdModel::Slab, kKw.quick_slab_dx, 3});
+        for (double dx : kKw.quick_dxs)
+            impacts.push_back({PdModel::PlaneStrain, dx, 3});
+    } else {
+        for (double dx : kKw.slab_dxs)
+            impacts.push_back({PdModel::Slab, dx, 3});
+        for (auto [dx, m] : kKw.path_runs)
+            impacts.push_back({PdModel::PlaneStrain, dx, m});
     }
-    const RunOutcome* fem = get(runs, kKalthoffFem);
-    if (!fem) return out;
-    const Reference ref{NAN, "deal.II elastodynamic, finest mesh (" + kKalthoffFem + ")"};
-    const std::string q = "Kalthoff–Winkler K_II(t), RMS 10–25 µs / peak";
-    // The reference's own error: its finest mesh against the one before it.
-    const KHistory finest = fem_kii(*fem);
-    double ref_error = NAN;
-    const auto& fr = fem->result["runs"];
-    const std::string label = fem->result["final"]["label"];
-    for (std::size_t i = 1; i < fr.size(); ++i)
-        if (fr[i]["label"] == label) {
-            KHistory prev{fr[i - 1]["t"].get<std::vector<double>>(),
-                          fr[i - 1]["K_II"][0].get<std::vector<double>>(), {}};
-            ref_error = rms_difference(prev, finest, kKalthoffWindow);
-        }
+    for (auto [model, dx, m] : impacts)
+        append(out, kw_initiation_points(runs, kKw.impact(model, dx, m).name, dx,
+                                    fmt::format("PD {}, m = {:g}", model_name(model), m)));
+    append(out, kw_initiation_fem_points(runs));
     // Every contour of every run: the contour size is a variant (one family per 2r).
     for (PdModel model : {PdModel::PlaneStrain, PdModel::Slab})
         for (double dx : kKw.dx_of(level))
-            if (const RunOutcome* r = get(runs, kKw.sif(model, dx).name)) {
-                const auto sides = contour_sides(*r);
-                for (std::size_t k = 0; k < sides.size(); ++k) {
-                    const std::string side = fmt::format("{:g} mm", sides[k] * 1e3);
-                    CostPoint p{q, kKw.sif(model, dx).name,
-                                fmt::format("PD {}, m = 3, 2r = {}", model_name(model), side),
-                                kalthoff_kii_error(*r, *fem, k), ref, ref_error};
-                    p.options["contour 2r"] = side;
-                    out.push_back(p);
-                }
-            }
-    for (const auto& run : fr) {
+            append(out, kw_kii_points(runs, kKw.sif(model, dx).name,
+                                 fmt::format("PD {}, m = 3", model_name(model))));
+    append(out, kw_kii_fem_points(runs));
+    return out;
+}
+
+} // namespace
+
+std::vector<CostPoint> kw_initiation_points(const Runs& runs, const std::string& run, double dx,
+                                            const std::string& family) {
+    const RunOutcome* ifem = get(runs, kKalthoffImpactFem);
+    const RunOutcome* r = get(runs, run);
+    if (!ifem || !r) return {};
+    const auto [ref, ref_error] = kw_initiation_reference(*ifem);
+    return {CostPoint{kKwInitiationQuantity, run, family,
+                      kalthoff_path(*r, dx).t_init / ref.value - 1, ref, ref_error}};
+}
+
+std::vector<CostPoint> kw_kii_points(const Runs& runs, const std::string& run,
+                                     const std::string& family) {
+    const RunOutcome* fem = get(runs, kKalthoffFem);
+    const RunOutcome* r = get(runs, run);
+    if (!fem || !r) return {};
+    const auto [ref, ref_error] = kw_kii_reference(*fem);
+    return contour_points(*r, run, kKwKiiQuantity, family, ref, ref_error,
+                          [&](std::size_t k) { return kalthoff_kii_error(*r, *fem, k); });
+}
+
+std::vector<CostPoint> kw_initiation_fem_points(const Runs& runs) {
+    std::vector<CostPoint> out;
+    const RunOutcome* ifem = get(runs, kKalthoffImpactFem);
+    if (!ifem) return out;
+    const auto [ref, ref_error] = kw_initiation_reference(*ifem);
+    // deal.II's meshes (and its Δt/2 rerun) against its finest mesh.
+    const auto& fr = ifem->result["runs"];
+    const std::string final_label = ifem->result["final"]["label"];
+    for (const auto& l : ifem->result["initiation"]["runs"]) {
+        const std::string label = l["label"];
+        const auto mesh =
+            std::find_if(fr.begin(), fr.end(), [&](const auto& x) { return x["label"] == label; });
+        if (mesh == fr.end()) continue;
+        const bool finest = label == final_label;
+        out.push_back(CostPoint{kKwInitiationQuantity, kKalthoffImpactFem, "deal.II Q2, uniform",
+                                l["t_init"].get<double>() / ref.value - 1, ref, ref_error}
+                          .at_level(label, (*mesh).value("n_dofs", NAN),
+                                    (*mesh).value("seconds", NAN), finest));
+    }
+    return out;
+}
+
+std::vector<CostPoint> kw_kii_fem_points(const Runs& runs) {
+    std::vector<CostPoint> out;
+    const RunOutcome* fem = get(runs, kKalthoffFem);
+    if (!fem) return out;
+    const auto [ref, ref_error] = kw_kii_reference(*fem);
+    const KHistory finest = fem_kii(*fem);
+    const std::string label = fem->result["final"]["label"];
+    for (const auto& run : fem->result["runs"]) {
         KHistory h{run["t"].get<std::vector<double>>(), run["K_II"][0].get<std::vector<double>>(), {}};
         const bool is_finest = run["label"] == label;
-        out.push_back(CostPoint{q, kKalthoffFem, "deal.II Q2, uniform",
+        out.push_back(CostPoint{kKwKiiQuantity, kKalthoffFem, "deal.II Q2, uniform",
                                 rms_difference(h, finest, kKalthoffWindow), ref, ref_error}
                           .at_level(run["label"].get<std::string>(), run.value("n_dofs", NAN),
                                     run.value("seconds", NAN), is_finest));
     }
     return out;
 }
-
-} // namespace
 
 Case kalthoff_winkler() {
     Case c;

@@ -349,14 +349,14 @@ std::vector<Check> lefm_ramp_checks(const RunOutcome& r, const std::string& run,
 
 RunSpec pressurized_fem_static_run(Level level) {
     std::vector<Override> o;
-    if (level != Level::Full) o = {{"fem.static.levels", "[0, 1]"}};
+    if (level != Level::Full) o = {{"fem.static.levels", "[0, 1, 2]"}};
     return {kPressurizedFemStatic, RunSpec::Method::FemPressurized, kPc.scene, o, 0, 0};
 }
 
 RunSpec pressurized_fem_ramps_run(Level level) {
     std::vector<Override> o;
     if (level != Level::Full)
-        o = {{"fem.dynamic.levels", "[0, 1]"},
+        o = {{"fem.dynamic.levels", "[0, 1, 2]"},
              {"fem.dynamic.dt_halving", "false"},
              {"fem.dynamic.ramp_times", "[10e-3]"},
              {"fem.dynamic.end_time", "4e-3"}};

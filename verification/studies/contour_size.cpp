@@ -1,4 +1,4 @@
-// Contour size 2r/δ = 1 … 12 (m = 3).
+// Contour size 2r/δ = 1 … 12 (m = 3; the edge crack also at m = 2, 4, 6 for the (2r/δ, m) map).
 //   Williams field: the exact mode I, mode II and mixed (K_II/K_I = 0.5) fields imposed on a
 //   120 × 120 lattice (dx = 1 mm, steel), error max(|ΔK_I|, |ΔK_II|)/|K|;
 //   edge crack: K/σ (dx = 1 mm) against deal.II. Works: within 2 %.
@@ -18,6 +18,16 @@ namespace perisif::verification {
 
 namespace {
 const std::vector<double> kContourRatios = {1, 2, 3, 4, 5, 6, 8, 10, 12};
+/// The edge crack's contour sweep at dx = 1 mm: m = 3 is the table's; the others chart the
+/// (2r/δ, m) map.
+constexpr double kContourEdgeDx = 1e-3;
+const std::vector<double> kContourEdgeM = {2, 3, 4, 6};
+std::vector<double> contour_sides_for(double m) {
+    std::vector<double> sides;
+    for (double q : kContourRatios)
+        sides.push_back(q * m * kContourEdgeDx);
+    return sides;
+}
 
 /// The Williams-field evaluations, one row per 2r/δ and three mode mixes per row.
 nlohmann::json williams_contour_sweep() {
@@ -91,13 +101,12 @@ Case stability_contour_size() {
     c.description = "The smallest contour 2r/δ that still gives K within 2 % (m = 3)";
     c.levels = kStabilityLevels;
     c.runs = [](Level) {
-        std::vector<double> sides;
-        for (double q : kContourRatios)
-            sides.push_back(q * 3e-3);
         RunSpec w{"williams_contour_sweep", RunSpec::Method::Computed, "", {}, 1e-3, 3};
         w.compute = williams_contour_sweep;
-        return std::vector<RunSpec>{edge_crack_fem_run(Level::Stability), w,
-                                    edge_elastic("cs_edge", 1e-3, 3, sides, 1.0)};
+        std::vector<RunSpec> r{edge_crack_fem_run(Level::Stability), w};
+        for (double m : kContourEdgeM)
+            r.push_back(edge_elastic("cs_edge", kContourEdgeDx, m, contour_sides_for(m), 1.0));
+        return r;
     };
     c.checks = [](const Runs& runs, Level) {
         // Theory: J is path independent once the contour's particles see no bond across the tip
@@ -131,7 +140,7 @@ Case stability_contour_size() {
                      "every K within 2 % of its reference (exact Williams field; deal.II)"};
         const RunOutcome* w = get(runs, "williams_contour_sweep");
         const RunOutcome* fem = get(runs, kEdgeCrackFem);
-        const std::string edge = pd_name("cs_edge", 1e-3, 3);
+        const std::string edge = pd_name("cs_edge", kContourEdgeDx, 3);
         const RunOutcome* e = get(runs, edge);
         const double ref = fem ? fem->result["final"]["K_I_over_sigma"].get<double>() : NAN;
         for (std::size_t i = 0; i < kContourRatios.size(); ++i) {
@@ -152,6 +161,20 @@ Case stability_contour_size() {
             t.rows.push_back(row);
         }
         return std::vector<StudyTable>{t};
+    };
+    // Every contour of every m on the accuracy-against-cost chart: one family per 2r/δ, m
+    // growing along it (a contour that leaves the plate has no K and is not drawn).
+    c.cost_points = [](const Runs& runs, Level) {
+        std::vector<CostPoint> out;
+        for (double m : kContourEdgeM) {
+            std::vector<CostPoint> points = edge_k_points(runs, pd_name("cs_edge", kContourEdgeDx, m), "");
+            for (std::size_t k = 0; k < points.size() && k < kContourRatios.size(); ++k) {
+                points[k].family = fmt::format("PD 2D plane strain, Δx = {:g} mm, 2r/δ = {:g}",
+                                               kContourEdgeDx * 1e3, kContourRatios[k]);
+                out.push_back(std::move(points[k]));
+            }
+        }
+        return out;
     };
     return c;
 }

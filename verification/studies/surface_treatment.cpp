@@ -144,6 +144,16 @@ Case stability_surface() {
         }
         return std::vector<StudyTable>{t};
     };
+    // The surface treatment as a variant on the edge crack's K_I/σ chart (dx = 1 mm, m = 3),
+    // on the case's own contour (2r = 40 mm).
+    c.cost_points = [](const Runs& runs, Level) {
+        std::vector<CostPoint> out;
+        for (const SurfaceConfig& sc : surface_configs())
+            for (CostPoint& p : edge_k_points(runs, surface_edge_run(sc),
+                                              "PD 2D plane strain, " + sc.label + ", m = 3"))
+                if (p.options["contour 2r"] == "40 mm") out.push_back(std::move(p));
+        return out;
+    };
     return c;
 }
 
