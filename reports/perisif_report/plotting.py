@@ -114,7 +114,7 @@ def tidy_log(ax) -> None:
             g = math.sqrt(10.5 / (hi / lo))
             set_(lo / g, hi * g)
             lo, hi = get()
-        if lo > 0 and hi / lo < 100:  # under two decades: label some minor ticks too
+        if lo > 0 and hi / lo < 30:  # under 1.5 decades: label some minor ticks too (more overlap)
             from matplotlib.ticker import LogFormatterSciNotation
 
             axis.set_minor_formatter(LogFormatterSciNotation(labelOnlyBase=False, minor_thresholds=(2, 0.5)))

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import html
 import math
+import re
 
 from . import plotting as P
 from .build import FigureRecord
@@ -267,39 +268,82 @@ def rate_map(grid) -> Plot:
                 notes=[f"works = {criterion}"])
 
 
-def contour_grid(points):
-    """{quantity: {(2r/δ, Δx): |error|}} of the accuracy_cost points that name their contour."""
-    out: dict = {}
+def contour_variant(family: str) -> str:
+    """The family's name without its contour part (", 2r = 15 mm", ", 2r/δ = 4"): the variant
+    that a contour map holds fixed, so that two variants never share a cell."""
+    return re.sub(r",\s*2r(/δ)?\s*=\s*[^,]*", "", family).strip()
+
+
+def _contour_points(points):
+    """(point, 2r/δ) for every PD point that names its contour and has an error."""
     for p in points:
         side = p.options.get("contour 2r")
         if p.method != "pd" or not side or p.dx is None or p.m is None or p.error is None:
             continue
         value, unit = side.split()
         metres = float(value) * {"mm": 1e-3, "m": 1.0, "µm": 1e-6}[unit]
-        ratio = round(metres / (p.m * p.dx), 3)
-        out.setdefault((p.quantity, p.dimension, p.m), {})[(ratio, p.dx * 1e3)] = p.error
-    # A contour study needs more than one contour size.
-    return {k: cells for k, cells in out.items() if len({r for r, _ in cells}) > 1}
+        yield p, round(metres / (p.m * p.dx), 3)
+
+
+def _grid_of(points, key, cell):
+    out: dict = {}
+    for p, ratio in _contour_points(points):
+        out.setdefault(key(p), {})[(ratio, cell(p))] = p.error
+    # A map needs more than one contour size and more than one value of the other parameter.
+    return {k: c for k, c in out.items() if len({r for r, _ in c}) > 1 and len({y for _, y in c}) > 1}
+
+
+def contour_grid(points):
+    """{(quantity, variant, m): {(2r/δ, Δx mm): |error|}}: the contour sizes of each variant run at
+    several Δx (variant: the family without its contour, contour_variant)."""
+    return _grid_of(points, lambda p: (p.quantity, contour_variant(p.family), p.m), lambda p: p.dx * 1e3)
+
+
+def contour_m_grid(points):
+    """{(quantity, variant, Δx mm): {(2r/δ, m): |error|}}: the contour sizes of each variant run at
+    several m = δ/Δx at one Δx."""
+    return _grid_of(points, lambda p: (p.quantity, contour_variant(p.family), p.dx * 1e3), lambda p: p.m)
+
+
+def _contour_panels(grid, ylabel, y_descending, title):
+    keys = sorted(grid, key=str)
+    ncols = min(len(keys), 3)
+    nrows = -(-len(keys) // ncols)
+    fig, ax = P.figure(nrows, ncols, w=5.2 * ncols + 0.6, h=3.3 * nrows + 0.4)
+    for a in ax.flat[len(keys):]:
+        a.set_visible(False)
+    for a, key in zip(ax.flat, keys):
+        quantity, variant, _ = key
+        cells = {k: (error_colour(e), f"{abs(e) * 100:.2g} %" if abs(e) <= 10 else "> 1000 %")
+                 for k, e in grid[key].items()}
+        xs = sorted({k[0] for k in cells})
+        ys = sorted({k[1] for k in cells}, reverse=y_descending)
+        draw_grid(a, cells, xs, ys, "2r/δ", ylabel)
+        a.set_title(f"{quantity}\n{title(key)}", fontsize=7.5)
+    return fig, keys
+
+
+CONTOUR_CAPTION = ("Each cell is one contour of one run (summary.json accuracy_cost, the points that name their "
+                   "contour 2r): its |relative error| against the quantity's reference. Colour by the thresholds: "
+                   "green ≤ 1 %, amber 1–5 %, red > 5 % ({bands}). δ = m Δx. One panel per quantity and variant "
+                   "(the family without its contour); grey: no such contour.")
+
+
+def _contour_plot(grid, ylabel, y_descending, over) -> Plot:
+    fig, _ = _contour_panels(grid, ylabel, y_descending, lambda k: f"{k[1]}")
+    fig.suptitle(f"Contour size: the J-integral's |error| over {over}", fontsize=9)
+    fig.tight_layout()
+    bands = ", ".join(label for _, _, label in ERROR_BANDS)
+    return Plot(fig, f"Map: contour size over {over}", CONTOUR_CAPTION.format(bands=bands),
+                notes=["thresholds: 1 % and 5 % of the reference, as in the accuracy-against-cost table"])
 
 
 def contour_map(grid) -> Plot:
-    keys = sorted(grid, key=str)
-    fig, ax = P.figure(1, len(keys), w=4.8 * len(keys) + 0.6, h=3.4)
-    for a, key in zip(ax[0], keys):
-        quantity, dim, m = key
-        cells = {k: (error_colour(e), f"{abs(e) * 100:.2g} %") for k, e in grid[key].items()}
-        xs = sorted({k[0] for k in cells})
-        ys = sorted({k[1] for k in cells}, reverse=True)
-        draw_grid(a, cells, xs, ys, "2r/δ", "Δx (mm)")
-        a.set_title(f"{quantity}\n{dim}D, m = {m:g}", fontsize=7.5)
-    fig.suptitle("Contour size: the J-integral's |error| over (2r/δ, Δx)", fontsize=9)
-    fig.tight_layout()
-    bands = ", ".join(f"{label}" for _, _, label in ERROR_BANDS)
-    return Plot(fig, "Map: contour size over (2r/δ, Δx)",
-                "Each cell is one contour of one run (summary.json accuracy_cost, the points that name their contour "
-                "2r): its |relative error| against the quantity's reference. Colour by the thresholds: green ≤ 1 %, "
-                f"amber 1–5 %, red > 5 % ({bands}). δ = m Δx.",
-                notes=["thresholds: 1 % and 5 % of the reference, as in the accuracy-against-cost table"])
+    return _contour_plot(grid, "Δx (mm)", True, "(2r/δ, Δx)")
+
+
+def contour_m_map(grid) -> Plot:
+    return _contour_plot(grid, "m = δ/Δx", False, "(2r/δ, m)")
 
 
 def in_grid_map(table) -> bool:
@@ -309,13 +353,15 @@ def in_grid_map(table) -> bool:
 
 
 def draw_grid_maps(ctx, tables) -> list:
-    """The (Δx, m), (rate, Δx) and (2r/δ, Δx) maps for what the inputs hold."""
+    """The (Δx, m), (rate, Δx), (2r/δ, Δx) and (2r/δ, m) maps for what the inputs hold."""
     from .accuracy import points_of
 
     records = []
+    points = points_of(ctx.inputs)
     jobs = [("kalthoff_winkler/map_dx_m", "kalthoff_winkler", kw_grid(tables), kw_map),
             ("pressurized_crack/map_rate_dx", "pressurized_crack", rate_grid(tables), rate_map),
-            ("contour_size/map_contour_dx", "contour_size", contour_grid(points_of(ctx.inputs)), contour_map)]
+            ("contour_size/map_contour_dx", "contour_size", contour_grid(points), contour_map),
+            ("contour_size/map_contour_m", "contour_size", contour_m_grid(points), contour_m_map)]
     for key, case, grid, fn in jobs:
         if not grid:
             continue

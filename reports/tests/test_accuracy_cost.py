@@ -160,6 +160,29 @@ class Analysis(unittest.TestCase):
         finally:
             P.close(plot.fig)
 
+    def test_off_scale_point_and_legend_below(self):
+        # A diverged run (|error| 3e10) is drawn at 1000 % and labelled with its value, so that the
+        # rest of the chart keeps its scale; the legend sits below the axes, over no point.
+        from perisif_report import plotting as P
+        from perisif_report.figures.accuracy import OFF_SCALE, accuracy_vs_wall_time
+
+        raw = json.loads(json.dumps(SUMMARY["accuracy_cost"]))
+        raw.append(pd(EDGE, "edge_diverged", "PD 2D plane strain, m = 1", 2e-3, 0.5, 3e10, 10000, 4e-4))
+        q = next(q for q in A.by_quantity(A.parse_points(raw)) if q.name == EDGE)
+        plot = accuracy_vs_wall_time(None, q.name, q.points)
+        try:
+            ax = plot.fig.axes[0]
+            lines = {l.get_gid() or l.get_label(): l for l in ax.get_lines()}
+            self.assertEqual(list(lines["PD 2D plane strain, m = 1"].get_ydata()), [OFF_SCALE])
+            self.assertLessEqual(ax.get_ylim()[1], 2 * OFF_SCALE)
+            self.assertIn("Δx=2 mm (off scale: 3e+12 %)", [t.get_text() for t in ax.texts])
+            legend = ax.get_legend()
+            plot.fig.canvas.draw()
+            box = legend.get_window_extent()
+            self.assertLess(box.y1, ax.get_window_extent().y0)  # wholly below the axes
+        finally:
+            P.close(plot.fig)
+
     def test_size_and_work_panels(self):
         from perisif_report import plotting as P
         from perisif_report.figures.accuracy import accuracy_vs_size

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The works/fails maps over two parameters (reports/perisif_report/studies.py) on hand-made
 tables and points (TEST DATA, not results): the Kalthoff–Winkler (Δx, m) grid, the rate study's
-(rate, Δx) grid, the contour (2r/δ, Δx) grid, the colour of an error against 1 % and 5 %, and
+(rate, Δx) grid, the contour (2r/δ, Δx) and (2r/δ, m) grids, the colour of an error against 1 % and 5 %, and
 the cells of the (Δx, m) map. test_report.py imports these tests, so ctest report.generator runs
 them.
 
@@ -68,9 +68,38 @@ class Grids(unittest.TestCase):
                               # one contour only: no contour study, left out
                               point("Kc", 2e-3, 3.0, "40 mm", 0.04)])
         g = S.contour_grid(pts)
-        self.assertEqual(list(g), [("K", 2, 3.0)])
+        self.assertEqual(list(g), [("K", "PD 2D", 3.0)])
         # 2r/δ = 7.5 / 3 and 15 / 3 at dx = 1 mm; 15 / 1.5 at 0.5 mm.
-        self.assertEqual(g[("K", 2, 3.0)], {(2.5, 1.0): 0.04, (5.0, 1.0): 0.045, (10.0, 0.5): 0.008})
+        self.assertEqual(g[("K", "PD 2D", 3.0)], {(2.5, 1.0): 0.04, (5.0, 1.0): 0.045, (10.0, 0.5): 0.008})
+        self.assertEqual(S.contour_m_grid(pts), {})  # one m only
+
+    def test_contour_grid_keeps_variants_apart(self):
+        # The same (2r/δ, Δx) cell in two variants (say, linear kinematics) must not overwrite
+        # each other: each variant is its own panel.
+        lin = [dict(point("K", dx, 3.0, side, e), family=f"PD 2D, linear, 2r = {side}")
+               for dx, side, e in ((1e-3, "7.5 mm", 0.03), (5e-4, "15 mm", 0.007))]
+        pts = A.parse_points([point("K", 1e-3, 3.0, "7.5 mm", 0.04), point("K", 5e-4, 3.0, "15 mm", 0.008)] + lin)
+        g = S.contour_grid(pts)
+        self.assertEqual(sorted(g), [("K", "PD 2D", 3.0), ("K", "PD 2D, linear", 3.0)])
+        self.assertEqual(g[("K", "PD 2D, linear", 3.0)], {(2.5, 1.0): 0.03, (10.0, 0.5): 0.007})
+
+    def test_contour_m_grid(self):
+        # A contour study over m at one Δx: 2r/δ = 2 and 4 at m = 2 and 3 (δ = 2, 3 mm).
+        pts = A.parse_points([dict(point("K", 1e-3, m, f"{q * m:g} mm", e), family=f"PD 2D, Δx = 1 mm, 2r/δ = {q}")
+                              for m, q, e in ((2.0, 2, 0.03), (2.0, 4, 0.01), (3.0, 2, 0.02), (3.0, 4, 0.005))])
+        self.assertEqual(S.contour_variant("PD 2D, Δx = 1 mm, 2r/δ = 4"), "PD 2D, Δx = 1 mm")
+        g = S.contour_m_grid(pts)
+        self.assertEqual(list(g), [("K", "PD 2D, Δx = 1 mm", 1.0)])
+        self.assertEqual(g[("K", "PD 2D, Δx = 1 mm", 1.0)],
+                         {(2.0, 2.0): 0.03, (4.0, 2.0): 0.01, (2.0, 3.0): 0.02, (4.0, 3.0): 0.005})
+        self.assertEqual(S.contour_grid(pts), {})  # one Δx only
+        plot = S.contour_m_map(g)
+        try:
+            a = plot.fig.axes[0]
+            self.assertEqual([t.get_text() for t in a.get_yticklabels()], ["2", "3"])
+            self.assertIn("0.5 %", [t.get_text() for t in a.texts])
+        finally:
+            P.close(plot.fig)
 
     def test_error_colour(self):
         self.assertEqual(S.error_colour(0.008), S.WORKS)

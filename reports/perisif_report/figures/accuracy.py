@@ -45,13 +45,18 @@ def _reference_errors(points):
     return out
 
 
+# |error| above this (1000 %: a diverged or meaningless run) is drawn at it, marked off scale,
+# so that one such point does not flatten the rest of the chart.
+OFF_SCALE = 10.0
+
+
 def draw_panel(a, points, axis):
     """One log-log panel of |error| against the cost `axis`; returns {family label: slope}."""
     slopes = {}
     for method, prefix in (("pd", "PD"), ("fem", "deal.II")):
         for i, (fam, ps) in enumerate(_families(points, method, axis).items()):
             xs = [cost(p, axis) for p in ps]
-            ys = [abs(p.error) for p in ps]
+            ys = [min(abs(p.error), OFF_SCALE) for p in ps]
             s = slope_against(ps, axis)
             label = _label(fam, prefix)
             slopes[label] = s
@@ -63,16 +68,19 @@ def draw_panel(a, points, axis):
                          label=legend, gid=label)
             mixed_m = len({p.m for p in ps}) > 1
             for p, x, y in zip(ps, xs, ys):
-                a.annotate(_point_label(p, mixed_m), (x, y), textcoords="offset points",
+                text = _point_label(p, mixed_m)
+                if abs(p.error) > OFF_SCALE:
+                    text += f" (off scale: {abs(p.error) * 100:.2g} %)"
+                a.annotate(text, (x, y), textcoords="offset points",
                            xytext=(4, 3) if method == "pd" else (4, -9), fontsize=6.5)
     front = pareto_front(points, axis)
     if len(front) > 1:
-        a.step([cost(p, axis) for p in front], [abs(p.error) for p in front], where="post", color="#999999",
+        a.step([cost(p, axis) for p in front], [min(abs(p.error), OFF_SCALE) for p in front], where="post", color="#999999",
                lw=4, alpha=0.35, zorder=0, label="Pareto front", gid="Pareto front")
     for t in THRESHOLDS:
         a.axhline(t, label=f"{t * 100:g} %", **THRESHOLD_STYLE[t])
     ref_errors = _reference_errors(points)
-    ys = [abs(p.error) for p in points if p.drawn] + list(THRESHOLDS) + ref_errors
+    ys = [min(abs(p.error), OFF_SCALE) for p in points if p.drawn] + list(THRESHOLDS) + ref_errors
     lo, hi = min(ys) / 3, max(ys) * 2
     for r in ref_errors:
         a.axhline(r, color=P.REF_COLOR, ls="--", lw=1.1, label=f"reference's own error {r:.2g}")
@@ -105,21 +113,40 @@ COMMON = ("Each family (one variant held, the resolution varied) is joined in or
           "points or more). Grey steps: the Pareto front, the least error any variant reaches for the cost. "
           "Solid lines: 1 % and 5 %. Dashed line and shaded band: the reference's own error (its finest level "
           "against the one before), below which a PD error is not resolved. Dotted vertical: the cost of the "
-          "reference itself.")
+          "reference itself. An |error| above 1000 % is drawn at 1000 % and labelled off scale.")
 
 
 def _drawable(quantity, points):
     return any(p.drawn for p in points)
 
 
+LEGEND_ROW_INCHES = 0.14
+
+
+def _legend_rows(points, ncol):
+    """The number of legend rows the families and the fixed lines need (an upper bound)."""
+    families = {(p.method, p.family) for p in points if p.drawn}
+    fixed = 2 + 1 + len(_reference_errors(points)) + sum(1 for p in points if p.is_reference)
+    return -(-(len(families) + fixed) // ncol)
+
+
+def _legend_below(fig, axes, ncol, fontsize):
+    """Each panel's legend below it, so that it hides no point (a panel's slopes are its own).
+    The figure's height was made for the rows (_legend_rows)."""
+    for a in axes:
+        if a.get_legend_handles_labels()[0]:
+            a.legend(loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=ncol, fontsize=fontsize,
+                     frameon=False)
+    fig.tight_layout()
+
+
 @quantity_figure("accuracy_vs_wall_time", when=_drawable, order=10)
 def accuracy_vs_wall_time(ctx, quantity, points):
-    fig, ax = P.figure(1, 1, w=8.4, h=5.2)
+    fig, ax = P.figure(1, 1, w=9.0, h=4.6 + _legend_rows(points, 2) * LEGEND_ROW_INCHES)
     a = ax[0][0]
     draw_panel(a, points, "wall")
     a.set_title(quantity, fontsize=9)
-    a.legend(loc="best", fontsize=6.5)
-    fig.tight_layout()
+    _legend_below(fig, [a], 2, 6.5)
     threads = sorted({str(p.threads) for p in points if p.drawn and p.threads is not None})
     cap = (f"|Relative error| of {quantity} against its reference, against wall time (threads: "
            f"{', '.join(threads) or '?'}). " + COMMON)
@@ -144,19 +171,18 @@ def _has_size(quantity, points):
 
 @quantity_figure("accuracy_vs_size", when=_has_size, order=11)
 def accuracy_vs_size(ctx, quantity, points):
-    fig, ax = P.figure(1, 2, w=12.5, h=5.0)
+    fig, ax = P.figure(1, 2, w=12.5, h=4.4 + _legend_rows(points, 2) * LEGEND_ROW_INCHES)
     notes = []
     for a, axis in zip(ax[0], ("size", "work")):
         if any(p.drawn and cost(p, axis) is not None for p in points):
             draw_panel(a, points, axis)
-            a.legend(loc="best", fontsize=6)
         else:
             a.text(0.5, 0.5, f"no point has {AXIS_LABEL[axis]}", transform=a.transAxes, ha="center", va="center",
                    fontsize=8, color="#777777")
             a.set_xlabel(AXIS_LABEL[axis])
             notes.append(f"no point has {AXIS_LABEL[axis]}")
     fig.suptitle(quantity, fontsize=9)
-    fig.tight_layout()
+    _legend_below(fig, list(ax[0]), 2, 6)
     cap = (f"|Relative error| of {quantity} against its reference, against the problem size (left: particles "
            f"for PD, dofs for deal.II) and the PD work (right: bonds × time or load steps; deal.II levels have "
            f"no bonds and are left out there). " + COMMON)
