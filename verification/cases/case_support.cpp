@@ -155,6 +155,23 @@ std::vector<double> contour_sides(const RunOutcome& r) {
     return s;
 }
 
+std::vector<Override> edge_row_sets(const std::string& scene, double dx) {
+    const Scene s = load_scene(std::filesystem::path(build_info::source_dir) / "verification" / "scenes" / scene,
+                               {{"discretization.dx", fmt::format("{:.17g}", dx)}});
+    const double y0 = s.geometry.origin[1], y1 = y0 + s.geometry.size[1];
+    std::vector<Override> o;
+    for (std::size_t i = 0; i < s.sets.size(); ++i) {
+        const ParticleSet& ps = s.sets[i];
+        if (ps.kind != ParticleSet::Kind::Box) continue;
+        // (a row on a box face is inside it, as the scene selects it)
+        if (ps.max[1] >= y1 && y1 - dx / 2 < ps.min[1] - 1e-6 * dx) // the top edge's box misses its row
+            o.push_back({fmt::format("set[{}].min", i), fmt::format("[{:.17g}, {:.17g}]", ps.min[0], y1 - 0.75 * dx)});
+        if (ps.min[1] <= y0 && y0 + dx / 2 > ps.max[1] + 1e-6 * dx) // the bottom edge's
+            o.push_back({fmt::format("set[{}].max", i), fmt::format("[{:.17g}, {:.17g}]", ps.max[0], y0 + 0.75 * dx)});
+    }
+    return o;
+}
+
 void append(std::vector<CostPoint>& out, std::vector<CostPoint> more) {
     for (CostPoint& p : more)
         out.push_back(std::move(p));

@@ -64,6 +64,13 @@ std::optional<std::size_t> initiation_row(const RunOutcome& r, double dx);
 /// The contour sides 2r (m) of a run, in history order (contour0, contour1, …).
 std::vector<double> contour_sides(const RunOutcome& r);
 
+/// The overrides that keep a scene's loaded edge rows at a coarser dx: its boxes reach a little
+/// way into the plate (1 mm for the edge crack, 0.1 mm for the centre crack), which holds the
+/// outermost particle row (half a spacing in) up to some dx. Beyond it each box on the top or
+/// bottom edge whose row falls outside it is moved in to hold that row, three quarters of a
+/// spacing deep, so that the same edge row carries the traction.
+std::vector<Override> edge_row_sets(const std::string& scene, double dx);
+
 /// `more` appended to `out`.
 void append(std::vector<CostPoint>& out, std::vector<CostPoint> more);
 /// One accuracy-against-cost point per contour of run `run`: family + ", 2r = <side>", the

@@ -10,13 +10,10 @@
 //               step's ΔK = (K/σ) Δσ.
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <numeric>
 #include <optional>
 
 #include <fmt/format.h>
-
-#include "perisif/build_info.hpp"
 
 #include "verification/cases/case_support.hpp"
 #include "verification/cases/cases.hpp"
@@ -108,30 +105,9 @@ Check k_icr_check(const RunOutcome& r, const std::string& run) {
 
 } // namespace
 
-/// The loaded edges' sets at dx: the scene's boxes reach 1 mm into the plate, which holds the
-/// outermost particle row (half a spacing in) for dx ≤ 2 mm. At a coarser dx each box whose row
-/// falls outside it is moved in to hold that row, three quarters of a spacing deep, so that the
-/// same edge row carries the traction.
-std::vector<Override> edge_rows(double dx) {
-    const Scene s = load_scene(std::filesystem::path(build_info::source_dir) / "verification" / "scenes" / kEdge.scene,
-                               {{"discretization.dx", fmt::format("{:.17g}", dx)}});
-    const double y0 = s.geometry.origin[1], y1 = y0 + s.geometry.size[1];
-    std::vector<Override> o;
-    for (std::size_t i = 0; i < s.sets.size(); ++i) {
-        const ParticleSet& ps = s.sets[i];
-        if (ps.kind != ParticleSet::Kind::Box) continue;
-        // (a row on a box face is inside it, as the scene selects it)
-        if (ps.max[1] >= y1 && y1 - dx / 2 < ps.min[1] - 1e-6 * dx) // the top edge's box misses its row
-            o.push_back({fmt::format("set[{}].min", i), fmt::format("[{:.17g}, {:.17g}]", ps.min[0], y1 - 0.75 * dx)});
-        if (ps.min[1] <= y0 && y0 + dx / 2 > ps.max[1] + 1e-6 * dx) // the bottom edge's
-            o.push_back({fmt::format("set[{}].max", i), fmt::format("[{:.17g}, {:.17g}]", ps.max[0], y0 + 0.75 * dx)});
-    }
-    return o;
-}
-
 RunSpec edge_crack_run(PdModel model, double dx, Level level) {
     std::vector<Override> o = kEdge.load_stepping(level);
-    for (const Override& r : edge_rows(dx))
+    for (const Override& r : edge_row_sets(kEdge.scene, dx))
         o.push_back(r);
     return pd_in(model, "edge_crack", kEdge.scene, dx, 3, o);
 }
