@@ -245,6 +245,7 @@ private:
     /// values is: compute_fields writes every entry it is read for).
     ParticleFields fields_;
     std::vector<std::size_t> stress_sites_; ///< the window sites whose σ and W are read (reused)
+    std::vector<Vec2> stray_damage_; ///< damaged window sites outside the tracked crack (reused)
 };
 
 } // namespace perisif::jint

@@ -365,12 +365,16 @@ Evaluation Evaluator::evaluate(const Model& m, double time) {
     // crack needs to cross 10δ at c_R), at least the last three.
     {
         const double tau = 10 * delta / m.elastic.c_R;
+        // The evaluations are in time order: those within τ are a suffix of the history (found
+        // by bisection, so that a long run's evaluation does not grow with its history), and
+        // the last two join it.
+        const std::size_t H = history_.size();
+        const auto recent = std::partition_point(history_.begin(), history_.end(),
+                                                 [&](const Evaluation& e) { return e.time < time - tau; });
+        const std::size_t first = std::min(std::size_t(recent - history_.begin()), H >= 2 ? H - 2 : 0);
         std::vector<std::array<double, 2>> ty;
-        for (std::size_t i = 0; i < history_.size(); ++i) {
-            const auto& e = history_[i];
-            if (e.time >= time - tau || i + 2 >= history_.size())
-                ty.push_back({e.time, e.tip.length});
-        }
+        for (std::size_t i = first; i < H; ++i)
+            ty.push_back({history_[i].time, history_[i].tip.length});
         ty.push_back({time, tip.length});
         tip.speed = slope(ty);
     }
@@ -396,8 +400,25 @@ Evaluation Evaluator::evaluate(const Model& m, double time) {
     // split_modes keeping the speed below c_R.)
     const std::vector<double>& sides = scene_.jintegral.contours;
     ev.contours.resize(sides.size());
+    // Damage not connected to the tracked crack, the window's once for every contour: damaged
+    // as find_crack decides it (the window's φ is fracture::damage's), not a member of cc.
+    std::vector<Vec2>& stray = stray_damage_;
+    stray.clear();
+    for (int j = w.j0; j < w.j1; ++j)
+        for (int i = w.i0; i < w.i1; ++i) {
+            const std::size_t p = lat.index(i, j, layer);
+            if (m.exists[p] && f.damage[w.local(i, j, layer)] > ts.threshold && !cc.member[p])
+                stray.push_back(pos2(lat, p));
+        }
+    // The largest contour first: with as many threads as contours or fewer, the big one does
+    // not start last (the cost of a contour grows with its side).
+    std::vector<std::size_t> order(sides.size());
+    std::iota(order.begin(), order.end(), std::size_t(0));
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return sides[a] > sides[b]; });
 #pragma omp parallel for schedule(dynamic, 1) if (sides.size() > 1)
-    for (std::size_t c = 0; c < sides.size(); ++c) {
+    for (std::size_t n = 0; n < order.size(); ++n) {
+        const std::size_t c = order[n];
         const double side = sides[c];
         ContourResult r = evaluate_contour(m, f, frame, side, contour_opt_);
         if (r.valid) {
@@ -406,23 +427,11 @@ Evaluation Evaluator::evaluate(const Model& m, double time) {
             const double h = (contour_opt_.align_with_crack ? std::sqrt(2.0) : 1.0) * 0.5 * side;
             const Vec2 lo{tip.position[0] - h, tip.position[1] - h},
                 hi{tip.position[0] + h, tip.position[1] + h};
-            // The window's sites in the square (window_around keeps those on its edges; the
-            // position test below decides).
-            const Window sq = window_around(lat, tip.position, h, layer);
-            for (int j = std::max(sq.j0, w.j0); j < std::min(sq.j1, w.j1) && r.valid; ++j)
-                for (int i = std::max(sq.i0, w.i0); i < std::min(sq.i1, w.i1); ++i) {
-                    const std::size_t p = lat.index(i, j, layer);
-                    const Vec2 x = pos2(lat, p);
-                    // Damaged as find_crack decides it (the window's φ is fracture::damage's).
-                    const bool damaged =
-                        m.exists[p] && f.damage[w.local(i, j, layer)] > ts.threshold;
-                    if (damaged && !cc.member[p] && x[0] >= lo[0] && x[0] <= hi[0] &&
-                        x[1] >= lo[1] && x[1] <= hi[1]) {
-                        r.valid = false;
-                        r.invalid_reason =
-                            "damage not connected to the tracked crack inside the contour";
-                        break;
-                    }
+            for (const Vec2& x : stray)
+                if (x[0] >= lo[0] && x[0] <= hi[0] && x[1] >= lo[1] && x[1] <= hi[1]) {
+                    r.valid = false;
+                    r.invalid_reason = "damage not connected to the tracked crack inside the contour";
+                    break;
                 }
             // Loaded crack faces inside: J = ∮(W n1 − t·u,1) ds misses their work ∫ b·u,1 dA.
             for (const auto& x : loaded_faces_)
