@@ -382,9 +382,9 @@ def table_html(summaries: list, figures: dict) -> str:
                  "<th>|error|</th><th>order against wall time</th><th>order against Δx</th></tr>")
         for s, o in orders:
             h.append(f"<tr><td>{_e(s.quantity.name)}</td><td>{_e(o.family)}</td><td class=num>{len(o.points)}</td>"
-                     f"<td class=num>{_e(', '.join(_dx(p) for p in o.points))}</td>"
-                     f"<td class=num>{_e(', '.join(_g(p.wall_time_s) for p in o.points))}</td>"
-                     f"<td class=num>{_e(', '.join(_pct(p.error) for p in o.points))}</td>"
+                     f"<td class='num list'>{_e(', '.join(_dx(p) for p in o.points))}</td>"
+                     f"<td class='num list'>{_e(', '.join(_g(p.wall_time_s) for p in o.points))}</td>"
+                     f"<td class='num list'>{_e(', '.join(_pct(p.error) for p in o.points))}</td>"
                      f"<td class=num>{_order(o.vs_wall)}</td><td class=num>{_order(o.vs_dx)}</td></tr>")
         h.append("</table>")
     else:

@@ -18,7 +18,7 @@ h1{font-size:1.5em;margin-bottom:.2em} h2{border-bottom:1px solid #ccc;padding-b
 h3{margin-bottom:.3em} table{border-collapse:collapse;font-size:.88em;margin:.5em 0}
 th,td{border:1px solid #ccc;padding:.25em .5em;vertical-align:top;text-align:left}
 th{background:#f0f0f0} td.num{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}
-td.num .small{white-space:normal} td{overflow-wrap:anywhere}
+td.num .small{white-space:normal} td.num.list{white-space:normal} td{overflow-wrap:anywhere}
 td.pass{background:#d7f5d7;color:#125d12;font-weight:bold;text-align:center}
 td.fail{background:#f9d2d2;color:#8b0000;font-weight:bold;text-align:center}
 td.na{background:#eee;color:#555;text-align:center}

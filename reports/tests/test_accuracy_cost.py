@@ -266,6 +266,9 @@ class Report(unittest.TestCase):
         self.assertEqual(rows[0][6:], [f"{ORDER_WALL:.3f}", f"{ORDER_DX:.3f}"])
         self.assertFalse([r for r in md_rows(self.md, EDGE) if r[1] == SLAB])
         self.assertIn(f"<td class=num>{ORDER_WALL:.3f}</td><td class=num>{ORDER_DX:.3f}</td>", self.html)
+        # The lists of Δx, wall times and errors wrap (a family of many points must not widen the
+        # table past the page).
+        self.assertIn("<td class='num list'>2 mm, 1 mm, 250 µm</td>", self.html)
 
     def test_html_table(self):
         sec = self.html.split("<h2 id=accuracy-cost>", 1)[1].split("<h2", 1)[0]

@@ -7,6 +7,10 @@ the example campaign of test_report.py plus the hand-made accuracy_cost of test_
 panel is refused by the core and listed as a figure that could not be drawn.
 
     /usr/bin/python3 reports/tests/test_browser.py
+    /usr/bin/python3 reports/tests/test_browser.py --look REPORT_DIR [SCREENSHOT.png]
+
+The second form runs the same checks on a report that exists (a campaign's) and exits 1 if any
+fails.
 """
 import json
 import os
@@ -174,5 +178,37 @@ class EmptyAxes(unittest.TestCase):
         P.close(fig)
 
 
+def look_at(report_dir, screenshot=None):
+    """The same checks on a report that exists (a campaign's): every image loads, every table
+    fits 1400 px, every figure PNG shows something; optionally a screenshot. Returns the problems
+    found (empty: none)."""
+    tmp = tempfile.mkdtemp()
+    try:
+        page = os.path.join(tmp, "page")
+        shutil.copytree(report_dir, page)
+        res = probe(page, os.path.join(tmp, "profile"))
+        with open(os.path.join(report_dir, "index.html"), encoding="utf-8") as f:
+            text = f.read()
+        problems = [f"broken image {b}" for b in res["broken"]]
+        problems += [f"a table {w} px wide on a {res['body']} px page" for w in res["tables"] if w > res["body"]]
+        pngs = sorted(set(re.findall(r'href="(figures/[^"]+\.png)"', text)))
+        problems += [f"blank figure {p}" for p in pngs if not not_blank(os.path.join(report_dir, p))]
+        print(f"{report_dir}: {res['images']} images, {len(res['tables'])} tables, {len(pngs)} figure PNGs; "
+              f"{len(problems)} problems")
+        if screenshot:
+            chromium(["--window-size=1400,4000", f"--screenshot={os.path.abspath(screenshot)}",
+                      "--virtual-time-budget=20000", "file://" + os.path.join(page, "index.html")],
+                     os.path.join(tmp, "profile"))
+        return problems
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
 if __name__ == "__main__":
+    # test_browser.py --look REPORT_DIR [SCREENSHOT.png]: the checks on an existing report.
+    if len(sys.argv) >= 3 and sys.argv[1] == "--look":
+        found = look_at(sys.argv[2], sys.argv[3] if len(sys.argv) > 3 else None)
+        for p in found:
+            print("  " + p)
+        sys.exit(1 if found else 0)
     unittest.main()
