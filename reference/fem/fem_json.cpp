@@ -18,6 +18,12 @@ json ring_json(const RingResult& r) {
             {"K_I_face_term", r.K_I_face}};
 }
 
+double energy_balance_error(const DynamicRunResult& r) {
+    const std::size_t n = r.t.size();
+    return r.work[n - 1] != 0 ? (r.kinetic[n - 1] + r.strain[n - 1] - r.work[n - 1]) / r.work[n - 1]
+                              : 0.0;
+}
+
 json material_json(const ElasticMaterial& m) {
     return {{"E", m.E},
             {"nu", m.nu},

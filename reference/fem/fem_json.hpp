@@ -15,6 +15,9 @@ nlohmann::json ring_json(const RingResult& r);
 /// E, ν, ρ, the plane, E' and the wave speeds of the 2D problem.
 nlohmann::json material_json(const ElasticMaterial& m);
 
+/// The run's energy balance at its last sample: (kinetic + strain − work)/work, 0 without work.
+double energy_balance_error(const DynamicRunResult& r);
+
 /// Ring mean of K[ring][sample] at every sample.
 std::vector<double> ring_mean(const std::vector<std::vector<double>>& K);
 

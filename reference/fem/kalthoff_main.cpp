@@ -111,10 +111,7 @@ json kalthoff_json(const DynamicSetup& setup, const DynamicResult& result) {
     json runs = json::array(), table = json::array();
     for (const auto& r : result.runs) {
         const std::size_t n = r.t.size();
-        const double energy_error =
-            r.work[n - 1] != 0
-                ? (r.kinetic[n - 1] + r.strain[n - 1] - r.work[n - 1]) / r.work[n - 1]
-                : 0;
+        const double energy_error = energy_balance_error(r);
         json K_I_rings = r.K_I, K_II_rings = r.K_II;
         runs.push_back({{"label", r.label},
                         {"h", r.h},

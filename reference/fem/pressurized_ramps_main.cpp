@@ -183,9 +183,7 @@ json run_json(const PressurizedDynamicSetup& ps, const DynamicRunResult& r,
             {"n_dofs", r.n_dofs},
             {"n_steps", r.n_steps},
             {"seconds", r.seconds},
-            {"energy_balance_error",
-             r.work[n - 1] != 0 ? (r.kinetic[n - 1] + r.strain[n - 1] - r.work[n - 1]) / r.work[n - 1]
-                                : 0.0},
+            {"energy_balance_error", energy_balance_error(r)},
             {"t", r.t},
             {"R_I", r.K_I},
             // Energies under the unit-rate ramp (quarter model, J/m per (Pa/s)^2): for t <= t0 a

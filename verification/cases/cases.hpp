@@ -41,6 +41,11 @@ inline const std::string kPressurizedFemRamps = "pc_fem_ramps";
 RunSpec pressurized_fem_static_run(Level level);
 RunSpec pressurized_fem_ramps_run(Level level);
 
+/// The deal.II reference of the centre crack: the pressurised-crack program on the centre
+/// crack's plate with σ on the faces (superposition); levels 0–2 (quick), 0–3 (full).
+inline const std::string kCentreCrackFem = "centre_crack_fem";
+RunSpec centre_crack_fem_run(Level level);
+
 /// The Kalthoff–Winkler PD runs, one definition each: the impact (16.5 m/s, fracture on, to 90 µs)
 /// and the SIF run (200 MPa step, fracture off, to 30 µs), in either model.
 RunSpec kalthoff_impact_run(PdModel model, double dx, double m);

@@ -103,7 +103,6 @@ StudyTable horizon_edge_table(const Runs& runs) {
         edge.rows.push_back(row);
     }
     return edge;
-
 }
 
 /// Kalthoff–Winkler K_II(t) per m against deal.II, smallest and largest contour.
@@ -134,7 +133,6 @@ StudyTable horizon_sif_table(const Runs& runs) {
         sif.rows.push_back(row);
     }
     return sif;
-
 }
 
 /// The Kalthoff–Winkler crack path per m: initiation, angle, speed, branching.
