@@ -114,7 +114,9 @@ def tidy_log(ax) -> None:
             g = math.sqrt(10.5 / (hi / lo))
             set_(lo / g, hi * g)
             lo, hi = get()
-        if lo > 0 and hi / lo < 30:  # under 1.5 decades: label some minor ticks too (more overlap)
+        # Fewer than two labelled decades: label some minor ticks too (with two or more, the
+        # minor labels only crowd them).
+        if lo > 0 and math.floor(math.log10(hi)) - math.ceil(math.log10(lo)) + 1 < 2:
             from matplotlib.ticker import LogFormatterSciNotation
 
             axis.set_minor_formatter(LogFormatterSciNotation(labelOnlyBase=False, minor_thresholds=(2, 0.5)))
