@@ -24,6 +24,19 @@ double energy_balance_error(const DynamicRunResult& r) {
                               : 0.0;
 }
 
+json dynamic_run_json(const DynamicRunResult& r) {
+    return {{"label", r.label},
+            {"h", r.h},
+            {"dt", r.dt},
+            {"dt_stable", r.dt_stable},
+            {"n_cells", r.n_cells},
+            {"n_dofs", r.n_dofs},
+            {"n_steps", r.n_steps},
+            {"seconds", r.seconds},
+            {"energy_balance_error", energy_balance_error(r)},
+            {"t", r.t}};
+}
+
 json material_json(const ElasticMaterial& m) {
     return {{"E", m.E},
             {"nu", m.nu},

@@ -18,6 +18,10 @@ nlohmann::json material_json(const ElasticMaterial& m);
 /// The run's energy balance at its last sample: (kinetic + strain − work)/work, 0 without work.
 double energy_balance_error(const DynamicRunResult& r);
 
+/// What every elastodynamic run writes of itself: its label, mesh and time step, cost, energy
+/// balance and sample times (each program adds its K histories).
+nlohmann::json dynamic_run_json(const DynamicRunResult& r);
+
 /// Ring mean of K[ring][sample] at every sample.
 std::vector<double> ring_mean(const std::vector<std::vector<double>>& K);
 

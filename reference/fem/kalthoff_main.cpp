@@ -111,20 +111,9 @@ json kalthoff_json(const DynamicSetup& setup, const DynamicResult& result) {
     json runs = json::array(), table = json::array();
     for (const auto& r : result.runs) {
         const std::size_t n = r.t.size();
-        const double energy_error = energy_balance_error(r);
-        json K_I_rings = r.K_I, K_II_rings = r.K_II;
-        runs.push_back({{"label", r.label},
-                        {"h", r.h},
-                        {"dt", r.dt},
-                        {"dt_stable", r.dt_stable},
-                        {"n_cells", r.n_cells},
-                        {"n_dofs", r.n_dofs},
-                        {"n_steps", r.n_steps},
-                        {"seconds", r.seconds},
-                        {"energy_balance_error", energy_error},
-                        {"t", r.t},
-                        {"K_I", K_I_rings},
-                        {"K_II", K_II_rings}});
+        runs.push_back(dynamic_run_json(r));
+        runs.back()["K_I"] = r.K_I;
+        runs.back()["K_II"] = r.K_II;
         if (setup.K_f > 0) runs.back()["K_eq"] = initiation(r, setup.K_f, false).K_eq;
         // Ring spread at the report times: (max − min)/|mean|.
         json spread_I = json::array(), spread_II = json::array();

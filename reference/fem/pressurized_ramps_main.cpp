@@ -172,26 +172,18 @@ json run_json(const PressurizedDynamicSetup& ps, const DynamicRunResult& r,
             K.push_back(std::vector<double>(ring.begin(), ring.begin() + m));
         per_ramp.push_back({{"t0", ps.ramp_times[k]}, {"t_f", curves[k].t_f}, {"t", t}, {"K_I", K}});
     }
-    return {{"label", r.label},
-            {"level", r.level},
-            {"h", r.h},
-            {"h_min", r.h_min},
-            {"h_max", r.h_max},
-            {"dt", r.dt},
-            {"dt_stable", r.dt_stable},
-            {"n_cells", r.n_cells},
-            {"n_dofs", r.n_dofs},
-            {"n_steps", r.n_steps},
-            {"seconds", r.seconds},
-            {"energy_balance_error", energy_balance_error(r)},
-            {"t", r.t},
-            {"R_I", r.K_I},
-            // Energies under the unit-rate ramp (quarter model, J/m per (Pa/s)^2): for t <= t0 a
-            // ramp-hold run's are (P0/t0)^2 times these.
-            {"work", r.work},
-            {"kinetic", r.kinetic},
-            {"strain", r.strain},
-            {"ramps", per_ramp}};
+    json j = dynamic_run_json(r);
+    j["level"] = r.level;
+    j["h_min"] = r.h_min;
+    j["h_max"] = r.h_max;
+    j["R_I"] = r.K_I;
+    // Energies under the unit-rate ramp (quarter model, J/m per (Pa/s)^2): for t <= t0 a
+    // ramp-hold run's are (P0/t0)^2 times these.
+    j["work"] = r.work;
+    j["kinetic"] = r.kinetic;
+    j["strain"] = r.strain;
+    j["ramps"] = per_ramp;
+    return j;
 }
 
 json ramps_json(const PressurizedDynamicSetup& ps, const DynamicResult& result) {

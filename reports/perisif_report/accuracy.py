@@ -18,6 +18,9 @@ from dataclasses import dataclass, field
 from typing import Optional
 
 THRESHOLDS = (0.01, 0.05)  # |relative error| within which a variant counts as accurate
+# |error| above this (1000 %: a diverged or meaningless run) is drawn at it and marked off scale,
+# so that one such point does not flatten the rest of a chart or crowd a map's cell.
+OFF_SCALE = 10.0
 MIN_ORDER_POINTS = 2  # points a family needs before an observed order is fitted (two: their slope)
 
 # The cost axes of the charts: (key, axis label). "size" is particles for PD and dofs for

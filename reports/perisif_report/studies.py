@@ -9,6 +9,7 @@ import math
 import re
 
 from . import plotting as P
+from .accuracy import OFF_SCALE
 from .build import FigureRecord
 from .registry import Plot
 
@@ -305,7 +306,7 @@ def contour_m_grid(points):
     return _grid_of(points, lambda p: (p.quantity, contour_variant(p.family), p.dx * 1e3), lambda p: p.m)
 
 
-def _contour_panels(grid, ylabel, y_descending, title):
+def _contour_panels(grid, ylabel, y_descending):
     keys = sorted(grid, key=str)
     ncols = min(len(keys), 3)
     nrows = -(-len(keys) // ncols)
@@ -314,13 +315,13 @@ def _contour_panels(grid, ylabel, y_descending, title):
         a.set_visible(False)
     for a, key in zip(ax.flat, keys):
         quantity, variant, _ = key
-        cells = {k: (error_colour(e), f"{abs(e) * 100:.2g} %" if abs(e) <= 10 else "> 1000 %")
+        cells = {k: (error_colour(e), f"{abs(e) * 100:.2g} %" if abs(e) <= OFF_SCALE else f"> {OFF_SCALE * 100:g} %")
                  for k, e in grid[key].items()}
         xs = sorted({k[0] for k in cells})
         ys = sorted({k[1] for k in cells}, reverse=y_descending)
         draw_grid(a, cells, xs, ys, "2r/δ", ylabel)
-        a.set_title(f"{quantity}\n{title(key)}", fontsize=7.5)
-    return fig, keys
+        a.set_title(f"{quantity}\n{variant}", fontsize=7.5)
+    return fig
 
 
 CONTOUR_CAPTION = ("Each cell is one contour of one run (summary.json accuracy_cost, the points that name their "
@@ -330,7 +331,7 @@ CONTOUR_CAPTION = ("Each cell is one contour of one run (summary.json accuracy_c
 
 
 def _contour_plot(grid, ylabel, y_descending, over) -> Plot:
-    fig, _ = _contour_panels(grid, ylabel, y_descending, lambda k: f"{k[1]}")
+    fig = _contour_panels(grid, ylabel, y_descending)
     fig.suptitle(f"Contour size: the J-integral's |error| over {over}", fontsize=9)
     fig.tight_layout()
     bands = ", ".join(label for _, _, label in ERROR_BANDS)

@@ -246,6 +246,7 @@ private:
     ParticleFields fields_;
     std::vector<std::size_t> stress_sites_; ///< the window sites whose σ and W are read (reused)
     std::vector<Vec2> stray_damage_; ///< damaged window sites outside the tracked crack (reused)
+    std::vector<std::size_t> contour_order_; ///< the contours by falling side (evaluated so)
 };
 
 } // namespace perisif::jint

@@ -244,6 +244,13 @@ Evaluator::Evaluator(const Model& m, const Scene& scene) : scene_(scene) {
     // neither the kinetic energy nor the area term reads them.
     contour_opt_.inertia = scene.solver.mode == Solver::Mode::Dynamic;
     path_.push_back(notch_tip_);
+    // The largest contour first: with as many threads as contours or fewer, the big one does
+    // not start last (the cost of a contour grows with its side).
+    const std::vector<double>& sides = scene.jintegral.contours;
+    contour_order_.resize(sides.size());
+    std::iota(contour_order_.begin(), contour_order_.end(), std::size_t(0));
+    std::stable_sort(contour_order_.begin(), contour_order_.end(),
+                     [&](std::size_t a, std::size_t b) { return sides[a] > sides[b]; });
     for (const Load& l : scene.loads) {
         const ParticleSet* s = scene.find_set(l.set);
         if ((l.kind == Load::Kind::Pressure || l.kind == Load::Kind::Traction) && s &&
@@ -410,15 +417,9 @@ Evaluation Evaluator::evaluate(const Model& m, double time) {
             if (m.exists[p] && f.damage[w.local(i, j, layer)] > ts.threshold && !cc.member[p])
                 stray.push_back(pos2(lat, p));
         }
-    // The largest contour first: with as many threads as contours or fewer, the big one does
-    // not start last (the cost of a contour grows with its side).
-    std::vector<std::size_t> order(sides.size());
-    std::iota(order.begin(), order.end(), std::size_t(0));
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::size_t a, std::size_t b) { return sides[a] > sides[b]; });
 #pragma omp parallel for schedule(dynamic, 1) if (sides.size() > 1)
-    for (std::size_t n = 0; n < order.size(); ++n) {
-        const std::size_t c = order[n];
+    for (std::size_t n = 0; n < contour_order_.size(); ++n) {
+        const std::size_t c = contour_order_[n];
         const double side = sides[c];
         ContourResult r = evaluate_contour(m, f, frame, side, contour_opt_);
         if (r.valid) {

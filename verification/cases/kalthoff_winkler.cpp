@@ -50,6 +50,22 @@ struct Kalthoff {
     std::vector<double> dx_of(Level l) const {
         return l == Level::Quick ? quick_dxs : dxs;
     }
+    /// The impact runs of a level as (model, dx, m): quick, the slab at quick_slab_dx and 2D at
+    /// quick_dxs; else the slab's δ-convergence and 2D's path runs.
+    std::vector<std::tuple<PdModel, double, double>> impacts(Level l) const {
+        std::vector<std::tuple<PdModel, double, double>> out;
+        if (l == Level::Quick) {
+            out.push_back({PdModel::Slab, quick_slab_dx, 3});
+            for (double dx : quick_dxs)
+                out.push_back({PdModel::PlaneStrain, dx, 3});
+        } else {
+            for (double dx : slab_dxs)
+                out.push_back({PdModel::Slab, dx, 3});
+            for (auto [dx, m] : path_runs)
+                out.push_back({PdModel::PlaneStrain, dx, m});
+        }
+        return out;
+    }
     std::string contour_list(double dx, double m) const {
         std::string c;
         for (double side : contours)
@@ -210,16 +226,8 @@ namespace {
 /// The runs of each level: the impact in the slab and in 2D, the SIF scene in 2D, deal.II.
 std::vector<RunSpec> kw_runs(Level level) {
     std::vector<RunSpec> r;
-    if (level == Level::Quick) {
-        r.push_back(kKw.impact(PdModel::Slab, kKw.quick_slab_dx, 3));
-        for (double dx : kKw.quick_dxs)
-            r.push_back(kKw.impact(PdModel::PlaneStrain, dx, 3));
-    } else {
-        for (double dx : kKw.slab_dxs)
-            r.push_back(kKw.impact(PdModel::Slab, dx, 3));
-        for (auto [dx, m] : kKw.path_runs)
-            r.push_back(kKw.impact(PdModel::PlaneStrain, dx, m));
-    }
+    for (auto [model, dx, m] : kKw.impacts(level))
+        r.push_back(kKw.impact(model, dx, m));
     // K_II(t) of the stationary crack: 2D suffices (the model-equivalence table).
     for (double dx : kKw.dx_of(level))
         r.push_back(kKw.sif(PdModel::PlaneStrain, dx));
@@ -305,12 +313,7 @@ std::vector<StudyTable> kw_tables(const Runs& runs, Level level) {
                  {},
                  "every path check of the case passes (the paper's findings)"};
     const RunOutcome* fem = get(runs, kKalthoffFem);
-    std::vector<std::tuple<PdModel, double, double>> rows;
-    for (double dx : kKw.slab_dxs)
-        rows.push_back({PdModel::Slab, dx, 3});
-    for (auto [dx, m] : kKw.path_runs)
-        rows.push_back({PdModel::PlaneStrain, dx, m});
-    for (auto [model, dx, m] : rows) {
+    for (auto [model, dx, m] : kKw.impacts(Level::Full)) {
         StudyTable::Row row{fmt::format("{}, {:g}, {:g}", model == PdModel::Slab ? "3D" : "2D",
                                         dx * 1e3, m),
                             {m * dx * 1e3},
@@ -375,18 +378,7 @@ std::vector<CostPoint> kw_cost_points(const Runs& runs, Level level) {
     // The crack-path runs' initiation time against LEFM's: deal.II's stationary crack under
     // the same impact, maximum hoop stress reaching K_f. PD initiates later (the paper's
     // Δt_f); the relative delay is charted as the error.
-    std::vector<std::tuple<PdModel, double, double>> impacts;
-    if (level == Level::Quick) {
-        impacts.push_back({PdModel::Slab, kKw.quick_slab_dx, 3});
-        for (double dx : kKw.quick_dxs)
-            impacts.push_back({PdModel::PlaneStrain, dx, 3});
-    } else {
-        for (double dx : kKw.slab_dxs)
-            impacts.push_back({PdModel::Slab, dx, 3});
-        for (auto [dx, m] : kKw.path_runs)
-            impacts.push_back({PdModel::PlaneStrain, dx, m});
-    }
-    for (auto [model, dx, m] : impacts)
+    for (auto [model, dx, m] : kKw.impacts(level))
         append(out, kw_initiation_points(runs, kKw.impact(model, dx, m).name, dx,
                                     fmt::format("PD {}, m = {:g}", model_name(model), m)));
     append(out, kw_initiation_fem_points(runs));

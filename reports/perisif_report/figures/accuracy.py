@@ -6,7 +6,7 @@ reference's own error drawn as a band below which a PD error is not resolved."""
 from __future__ import annotations
 
 from .. import plotting as P
-from ..accuracy import COST_AXES, THRESHOLDS, cost, family_orders, pareto_front, slope_against
+from ..accuracy import COST_AXES, OFF_SCALE, THRESHOLDS, cost, family_orders, pareto_front, slope_against
 from ..inputs import fmt_length
 from ..registry import Plot, quantity_figure
 
@@ -43,11 +43,6 @@ def _reference_errors(points):
         if p.reference_error is not None and p.reference_error > 0 and p.reference_error not in out:
             out.append(p.reference_error)
     return out
-
-
-# |error| above this (1000 %: a diverged or meaningless run) is drawn at it, marked off scale,
-# so that one such point does not flatten the rest of the chart.
-OFF_SCALE = 10.0
 
 
 def draw_panel(a, points, axis):
