@@ -74,14 +74,53 @@ std::array<double, 2> contour_integrand(const SiteValues& s, std::array<double, 
     return F;
 }
 
-/// ρ ü_i u_i,k ∓ ρ u̇_i u̇_i,k (− derived, + the paper's print).
+/// H_k = ρ ü_i u_i,k ∓ ρ u̇_i u̇_i,k (sg = −1 as derived, +1 the paper's print), from ü, the
+/// column k of ∇u (u_1,k, u_2,k), u̇ and the column k of ∇u̇.
+[[gnu::always_inline]] inline double area_integrand_k(double rho, double sg, double a0, double a1,
+                                                      double g0k, double g1k, double v0,
+                                                      double v1, double gv0k, double gv1k) {
+    return rho * (a0 * g0k + a1 * g1k) + sg * rho * (v0 * gv0k + v1 * gv1k);
+}
+
+/// The area integrand of one site, k = 1, 2.
 std::array<double, 2> area_integrand(const Model& m, const SiteValues& s, bool paper_sign) {
     const double sg = paper_sign ? 1.0 : -1.0;
     std::array<double, 2> H;
     for (int k = 0; k < 2; ++k)
-        H[k] = m.rho * (s.a[0] * s.g[0 + k] + s.a[1] * s.g[2 + k]) +
-               sg * m.rho * (s.v[0] * s.gv[0 + k] + s.v[1] * s.gv[2 + k]);
+        H[k] = area_integrand_k(m.rho, sg, s.a[0], s.a[1], s.g[0 + k], s.g[2 + k], s.v[0], s.v[1],
+                                s.gv[0 + k], s.gv[2 + k]);
     return H;
+}
+
+/// Σ w_i wj H_k over the sites [ia, ib) of row j of the square [lo, hi] (H_k: area_integrand_k;
+/// w_i ½ on its sides, 1 inside; deleted particles add nothing), as one vector loop.
+std::array<double, 2> area_row(const Model& m, const ParticleFields& f, const int lo[2],
+                               const int hi[2], int j, int ia, int ib, double wj, bool paper_sign) {
+    if (ib <= ia) return {0, 0};
+    const int k = f.window.k0;
+    const std::size_t p0 = m.lat.index(ia, j, k), l0 = f.window.local(ia, j, k);
+    const uint8_t* __restrict ex = m.exists.data() + p0;
+    const double* __restrict v0 = m.v[0].data() + p0;
+    const double* __restrict v1 = m.v[1].data() + p0;
+    const double* __restrict a0 = f.accel[0].data() + l0;
+    const double* __restrict a1 = f.accel[1].data() + l0;
+    const double* __restrict g[4] = {f.grad_u[0].data() + l0, f.grad_u[1].data() + l0,
+                                     f.grad_u[2].data() + l0, f.grad_u[3].data() + l0};
+    const double* __restrict gv[4] = {f.grad_v[0].data() + l0, f.grad_v[1].data() + l0,
+                                      f.grad_v[2].data() + l0, f.grad_v[3].data() + l0};
+    const double rho = m.rho, sg = paper_sign ? 1.0 : -1.0;
+    double s0 = 0, s1 = 0;
+    const int n = ib - ia;
+#pragma omp simd reduction(+ : s0, s1)
+    for (int c = 0; c < n; ++c) {
+        const int i = ia + c;
+        const double w = ex[c] ? wj * ((i == lo[0] || i == hi[0]) ? 0.5 : 1.0) : 0.0;
+        s0 += w * area_integrand_k(rho, sg, a0[c], a1[c], g[0][c], g[2][c], v0[c], v1[c],
+                                   gv[0][c], gv[2][c]);
+        s1 += w * area_integrand_k(rho, sg, a0[c], a1[c], g[1][c], g[3][c], v0[c], v1[c],
+                                   gv[1][c], gv[3][c]);
+    }
+    return {s0, s1};
 }
 
 /// Lattice coordinates: site i sits at origin + (i + ½) dx.
@@ -309,21 +348,30 @@ ContourResult contour(const Model& m, const ParticleFields& f, const CrackFrame&
                 J[1] += w * F[1];
             }
         }
-        // Ω: trapezoidal weights over the enclosed particles.
-        if (opt.inertia && !Read::recording)
-            for (int j = lo[1]; j <= hi[1]; ++j)
-                for (int i = lo[0]; i <= hi[0]; ++i) {
-                    std::size_t p, l;
-                    if (!site(i, j, p, l)) continue;
-                    if (within(g.x(i, 0) - fr.tip[0], g.x(j, 1) - fr.tip[1],
-                               opt.area_exclusion * delta))
-                        continue;
-                    const double w = dx * dx * ((i == lo[0] || i == hi[0]) ? 0.5 : 1.0) *
-                                     ((j == lo[1] || j == hi[1]) ? 0.5 : 1.0);
-                    const auto H = area_integrand(m, read.area(p, l), opt.paper_area_sign);
-                    A[0] += w * H[0];
-                    A[1] += w * H[1];
+        // Ω: trapezoidal weights over the enclosed particles, row by row; a row's sites
+        // within Ω_ε (an interval of the row: the disc is convex) are left out.
+        if (opt.inertia && !Read::recording) {
+            const double eps = opt.area_exclusion * delta;
+            for (int j = lo[1]; j <= hi[1]; ++j) {
+                const double Y = g.x(j, 1) - fr.tip[1];
+                int ea = hi[0] + 1, eb = hi[0] + 1; // [ea, eb): the sites within Ω_ε
+                if (std::abs(Y) < eps) {
+                    const int i0 = std::max(lo[0], int(std::floor(g.c(fr.tip[0] - eps, 0))));
+                    const int i1 = std::min(hi[0], int(std::ceil(g.c(fr.tip[0] + eps, 0))));
+                    for (int i = i0; i <= i1; ++i)
+                        if (within(g.x(i, 0) - fr.tip[0], Y, eps)) {
+                            ea = std::min(ea, i);
+                            eb = i + 1;
+                        }
                 }
+                const double wj = dx * dx * ((j == lo[1] || j == hi[1]) ? 0.5 : 1.0);
+                const auto H0 = area_row(m, f, lo, hi, j, lo[0], std::min(ea, hi[0] + 1), wj,
+                                         opt.paper_area_sign);
+                const auto H1 = area_row(m, f, lo, hi, j, eb, hi[0] + 1, wj, opt.paper_area_sign);
+                A[0] += H0[0] + H1[0];
+                A[1] += H0[1] + H1[1];
+            }
+        }
     } else {
         // The square in crack axes, sampled at spacing ≈ dx by the particle whose cell holds
         // the sample point (nearest-site interpolation).

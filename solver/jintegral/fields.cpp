@@ -6,9 +6,12 @@
 //   K_i  = Σ ω ξ⊗ξ β V,  ∇u_i = (Σ ω η⊗ξ β V) K_i⁻¹,  ∇u̇_i likewise with u̇_j − u̇_i
 // The in-plane 2×2 blocks are solved: exact for a field that does not vary along z.
 // One pass over the window's rows: K, ∇u, ∇u̇ for every site (row chunks, no square roots), and
-// σ, W for the row's sites where they are read (every site; none with
-// FieldOptions::stress_and_energy = false; or the listed sites: the J-integral's contour lines
-// and crack faces), formed while the row's bonds and partners are in cache.
+// σ, W where they are read (every site; none with FieldOptions::stress_and_energy = false; or the
+// listed sites: the J-integral's contour lines and crack faces). Under the LPS form with AVX-512,
+// σ and W are formed eight sites a vector: a row's sites with its bonds' consecutive loads, the
+// listed sites (a contour's vertical lines give one site a row) with gathered loads after the row
+// pass; each lane's arithmetic is the scalar form's, so a site's bits do not depend on the
+// grouping. Otherwise one site's bonds are gathered first, then its arithmetic runs as one loop.
 #include <algorithm>
 #include <cmath>
 
@@ -17,6 +20,7 @@
 #include <immintrin.h>
 // g++ 12 flags the intrinsics' own _mm512_undefined_pd() placeholders (a known false positive).
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #endif
 
 #include "jintegral/jintegral.hpp"
@@ -202,6 +206,16 @@ ElasticSums elastic_pass(const Model& m, std::size_t i, int ix, int iy, int iz, 
 struct RowGradients {
     std::vector<double> K[3], Nu[4], Nv[4];
     std::vector<int> intact;
+    /// What the vector form reads of each offset whose partner row exists, in stencil order:
+    /// the partner's shift in memory, the sites [lo, hi) of the row whose partner is in the
+    /// lattice, the offset's bond states along the row, ω β V and ξ.
+    struct Offset {
+        std::ptrdiff_t shift;
+        int lo, hi;
+        const uint8_t* bond;
+        double wv, x0, x1, wx0, wx1;
+    };
+    std::vector<Offset> offsets;
     /// n sites, zeroed (the scalar form accumulates into them) or left as they are (the vector
     /// form stores every site's sums whole).
     void resize(int n, bool zeroed) {
@@ -229,12 +243,29 @@ void gradient_row(const Model& m, int i0, int i1, int j, int k, RowGradients& g,
     auto range = [](int a, int b) { // lanes a ≤ l < b of a chunk
         return __mmask8(((1u << b) - 1) & ~((1u << a) - 1));
     };
+    const __m512d one = _mm512_set1_pd(1.0);
     // The bond states of the next row, one stream per offset (more streams than the hardware
     // prefetcher follows): requested now, read by the next call.
     if (prefetch && j + 1 < lat.ny)
         for (std::size_t q = 0; q < m.stencil.offsets.size(); ++q)
             for (int c = i0; c < i1 + 64; c += 64)
                 __builtin_prefetch(m.bond.data() + q * N + row + lat.nx + std::min(c, i1 - 1));
+    // The row's offsets, once for all its chunks.
+    g.offsets.clear();
+    for (std::size_t q = 0; q < m.stencil.offsets.size(); ++q) {
+        const Offset& o = m.stencil.offsets[q];
+        const int jj = j + o.dj;
+        int kk = k + o.dk;
+        if (jj < 0 || jj >= lat.ny) continue;
+        if (kk < 0 || kk >= lat.nz) {
+            if (!lat.periodic_z) continue;
+            kk = (kk + lat.nz) % lat.nz;
+        }
+        const double wv = o.omega * o.beta * V;
+        g.offsets.push_back({std::ptrdiff_t(lat.index(0, jj, kk)) - std::ptrdiff_t(row) + o.di,
+                             -o.di, lat.nx - o.di, m.bond.data() + q * N + row, wv, o.xi[0],
+                             o.xi[1], wv * o.xi[0], wv * o.xi[1]});
+    }
     for (int c = i0; c < i1; c += 8) {
         const int ce = std::min(i1, c + 8);
         const __mmask8 lanes = range(0, ce - c);
@@ -246,51 +277,37 @@ void gradient_row(const Model& m, int i0, int i1, int j, int k, RowGradients& g,
         const __m512d ui1 = _mm512_maskz_loadu_pd(lanes, u1 + c);
         const __m512d vi0 = _mm512_maskz_loadu_pd(lanes, v0 + c);
         const __m512d vi1 = _mm512_maskz_loadu_pd(lanes, v1 + c);
-        for (std::size_t q = 0; q < m.stencil.offsets.size(); ++q) {
-            const Offset& o = m.stencil.offsets[q];
-            const int jj = j + o.dj;
-            int kk = k + o.dk;
-            if (jj < 0 || jj >= lat.ny) continue;
-            if (kk < 0 || kk >= lat.nz) {
-                if (!lat.periodic_z) continue;
-                kk = (kk + lat.nz) % lat.nz;
-            }
-            const int a0 = std::max(c, -o.di), a1 = std::min(ce, lat.nx - o.di);
+        for (const RowGradients::Offset& t : g.offsets) {
+            const int a0 = std::max(c, t.lo), a1 = std::min(ce, t.hi);
             if (a0 >= a1) continue;
-            const std::ptrdiff_t sh =
-                std::ptrdiff_t(lat.index(0, jj, kk)) - std::ptrdiff_t(row) + o.di;
             const __mmask8 in = range(a0 - c, a1 - c);
-            const __m128i bytes =
-                _mm_maskz_loadu_epi8(__mmask16(in), m.bond.data() + q * N + row + c);
+            const __m128i bytes = _mm_maskz_loadu_epi8(__mmask16(in), t.bond + c);
             const __mmask8 alive = __mmask8(_mm_test_epi8_mask(bytes, bytes));
             if (!alive) continue; // adds nothing
-            const __m512d on = _mm512_cvtepi64_pd(_mm512_cvtepu8_epi64(bytes));
-            const double wv = o.omega * o.beta * V, x0 = o.xi[0], x1 = o.xi[1];
-            const __m512d vwv = _mm512_set1_pd(wv), vx0 = _mm512_set1_pd(x0),
-                          vx1 = _mm512_set1_pd(x1);
-            const std::ptrdiff_t cj = std::ptrdiff_t(c) + sh;
+            const __m512d vwv = _mm512_set1_pd(t.wv), vx0 = _mm512_set1_pd(t.x0),
+                          vx1 = _mm512_set1_pd(t.x1);
+            const std::ptrdiff_t cj = std::ptrdiff_t(c) + t.shift;
             const __m512d e0 = _mm512_sub_pd(_mm512_maskz_loadu_pd(alive, u0 + cj), ui0);
             const __m512d e1 = _mm512_sub_pd(_mm512_maskz_loadu_pd(alive, u1 + cj), ui1);
             const __m512d d0 = _mm512_sub_pd(_mm512_maskz_loadu_pd(alive, v0 + cj), vi0);
             const __m512d d1 = _mm512_sub_pd(_mm512_maskz_loadu_pd(alive, v1 + cj), vi1);
-            const __m512d wk0 = _mm512_mul_pd(_mm512_set1_pd(wv * x0), on);
-            const __m512d wk1 = _mm512_mul_pd(_mm512_set1_pd(wv * x1), on);
-            const __m512d we0 = _mm512_mul_pd(_mm512_mul_pd(vwv, e0), on);
-            const __m512d we1 = _mm512_mul_pd(_mm512_mul_pd(vwv, e1), on);
-            const __m512d wd0 = _mm512_mul_pd(_mm512_mul_pd(vwv, d0), on);
-            const __m512d wd1 = _mm512_mul_pd(_mm512_mul_pd(vwv, d1), on);
-            K[0] = _mm512_fmadd_pd(wk0, vx0, K[0]);
-            K[1] = _mm512_fmadd_pd(wk0, vx1, K[1]);
-            K[2] = _mm512_fmadd_pd(wk1, vx1, K[2]);
-            Nu[0] = _mm512_fmadd_pd(we0, vx0, Nu[0]);
-            Nu[1] = _mm512_fmadd_pd(we0, vx1, Nu[1]);
-            Nu[2] = _mm512_fmadd_pd(we1, vx0, Nu[2]);
-            Nu[3] = _mm512_fmadd_pd(we1, vx1, Nu[3]);
-            Nv[0] = _mm512_fmadd_pd(wd0, vx0, Nv[0]);
-            Nv[1] = _mm512_fmadd_pd(wd0, vx1, Nv[1]);
-            Nv[2] = _mm512_fmadd_pd(wd1, vx0, Nv[2]);
-            Nv[3] = _mm512_fmadd_pd(wd1, vx1, Nv[3]);
-            n = _mm512_add_pd(n, on);
+            const __m512d wk0 = _mm512_set1_pd(t.wx0), wk1 = _mm512_set1_pd(t.wx1);
+            const __m512d we0 = _mm512_mul_pd(vwv, e0), we1 = _mm512_mul_pd(vwv, e1);
+            const __m512d wd0 = _mm512_mul_pd(vwv, d0), wd1 = _mm512_mul_pd(vwv, d1);
+            // The intact bonds' lanes only (a broken bond adds nothing; as the scalar form,
+            // which skips it).
+            K[0] = _mm512_mask3_fmadd_pd(wk0, vx0, K[0], alive);
+            K[1] = _mm512_mask3_fmadd_pd(wk0, vx1, K[1], alive);
+            K[2] = _mm512_mask3_fmadd_pd(wk1, vx1, K[2], alive);
+            Nu[0] = _mm512_mask3_fmadd_pd(we0, vx0, Nu[0], alive);
+            Nu[1] = _mm512_mask3_fmadd_pd(we0, vx1, Nu[1], alive);
+            Nu[2] = _mm512_mask3_fmadd_pd(we1, vx0, Nu[2], alive);
+            Nu[3] = _mm512_mask3_fmadd_pd(we1, vx1, Nu[3], alive);
+            Nv[0] = _mm512_mask3_fmadd_pd(wd0, vx0, Nv[0], alive);
+            Nv[1] = _mm512_mask3_fmadd_pd(wd0, vx1, Nv[1], alive);
+            Nv[2] = _mm512_mask3_fmadd_pd(wd1, vx0, Nv[2], alive);
+            Nv[3] = _mm512_mask3_fmadd_pd(wd1, vx1, Nv[3], alive);
+            n = _mm512_mask_add_pd(n, alive, n, one);
         }
         const int r = c - i0;
         for (int a = 0; a < 3; ++a)
@@ -339,9 +356,166 @@ void gradient_row(const Model& m, int i0, int i1, int j, int k, RowGradients& g,
 }
 #endif
 
+#ifdef PERISIF_FIELDS_SIMD
+/// σ and the deviatoric energy of up to eight sites (lanes), each site's sums in stencil order
+/// over its intact bonds: the LPS form's D = c_dil θ_i, B = B_i (per site, not per bond).
+struct ElasticLanes {
+    __m512d S[6], W;
+    __m512d theta, D, B; ///< the sites' own θ, D, B
+    ElasticLanes(__m512d th, __m512d cdil, __m512d cdev)
+        : W(_mm512_setzero_pd()), theta(th), D(_mm512_mul_pd(cdil, th)), B(cdev) {
+        for (auto& s : S)
+            s = _mm512_setzero_pd();
+    }
+};
+
+/// One offset's bonds of the lanes (alive: intact; η = u_j − u_i) into the sums, with the
+/// per-bond operations of bond_arithmetic in its order (each lane's result depends on its own
+/// site only, so a site gives the same bits in any grouping).
+template <bool Linear>
+[[gnu::always_inline]] inline void elastic_offset(const Offset& o, __mmask8 alive, __m512d e0, __m512d e1, __m512d e2,
+                           double V, double inv_d, ElasticLanes& a) {
+    const __m512d x0 = _mm512_set1_pd(o.xi[0]), x1 = _mm512_set1_pd(o.xi[1]),
+                  x2 = _mm512_set1_pd(o.xi[2]), len = _mm512_set1_pd(o.length),
+                  vV = _mm512_set1_pd(V);
+    __m512d y0, y1, y2, y, e;
+    if constexpr (Linear) {
+        y0 = x0, y1 = x1, y2 = x2, y = len;
+        e = _mm512_fmadd_pd(_mm512_set1_pd(o.xi[2] / o.length), e2,
+                            _mm512_fmadd_pd(_mm512_set1_pd(o.xi[1] / o.length), e1,
+                                            _mm512_mul_pd(_mm512_set1_pd(o.xi[0] / o.length), e0)));
+    } else {
+        y0 = _mm512_add_pd(x0, e0), y1 = _mm512_add_pd(x1, e1), y2 = _mm512_add_pd(x2, e2);
+        // (y0² + y1²) + y2², as g++ contracts it in bond_arithmetic and in the kernel.
+        y = _mm512_sqrt_pd(
+            _mm512_fmadd_pd(y2, y2, _mm512_fmadd_pd(y0, y0, _mm512_mul_pd(y1, y1))));
+        e = _mm512_sub_pd(y, len);
+    }
+    // e^d = e − θ_i |ξ| / d, t = ω (D |ξ| + B e^d), s = t β V / y.
+    const __m512d ed = _mm512_fnmadd_pd(_mm512_mul_pd(a.theta, len), _mm512_set1_pd(inv_d), e);
+    const __m512d t =
+        _mm512_mul_pd(_mm512_set1_pd(o.omega), _mm512_fmadd_pd(a.D, len, _mm512_mul_pd(a.B, ed)));
+    // Dead lanes (a broken bond, no partner, no site) divide by 1 and add nothing.
+    const __m512d ys = _mm512_mask_blend_pd(alive, _mm512_set1_pd(1.0), y);
+    const __m512d st = _mm512_div_pd(_mm512_mul_pd(_mm512_mul_pd(t, _mm512_set1_pd(o.beta)), vV), ys);
+    const __m512d s0 = _mm512_mul_pd(st, y0), s1 = _mm512_mul_pd(st, y1), s2 = _mm512_mul_pd(st, y2);
+    a.S[0] = _mm512_mask3_fmadd_pd(s0, x0, a.S[0], alive);
+    a.S[1] = _mm512_mask3_fmadd_pd(s1, x1, a.S[1], alive);
+    a.S[2] = _mm512_mask3_fmadd_pd(s2, x2, a.S[2], alive);
+    a.S[3] = _mm512_mask3_fmadd_pd(s0, x1, a.S[3], alive);
+    a.S[4] = _mm512_mask3_fmadd_pd(s1, x2, a.S[4], alive);
+    a.S[5] = _mm512_mask3_fmadd_pd(s0, x2, a.S[5], alive);
+    // ½ B ω (e^d)² β, times V into the energy sum.
+    const __m512d wq = _mm512_mul_pd(
+        _mm512_mul_pd(
+            _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(0.5), a.B),
+                                        _mm512_set1_pd(o.omega)),
+                          ed),
+            ed),
+        _mm512_set1_pd(o.beta));
+    a.W = _mm512_mask3_fmadd_pd(wq, vV, a.W, alive);
+}
+
+/// The sums of up to eight sites, one array per component (σ xx yy zz xy yz xz, W_dev).
+struct ElasticOut {
+    double sigma[6][8], W_dev[8];
+    void store(const ElasticLanes& a) {
+        for (int c = 0; c < 6; ++c)
+            _mm512_storeu_pd(sigma[c], a.S[c]);
+        _mm512_storeu_pd(W_dev, a.W);
+    }
+};
+
+/// elastic_pass for the sites [c, c + n) (n ≤ 8) of row (j, k) under the LPS form: their bonds
+/// along each offset are consecutive in memory.
+template <bool Linear, bool ThreeD>
+void elastic_row(const Model& m, int c, int n, int j, int k, ElasticOut& out) {
+    const Lattice& lat = m.lat;
+    const std::size_t N = m.size(), row = lat.index(0, j, k);
+    const double* u0 = m.u[0].data() + row;
+    const double* u1 = m.u[1].data() + row;
+    const double* u2 = m.u[2].data() + row;
+    auto range = [](int a, int b) { // lanes a ≤ l < b of a chunk
+        return __mmask8(((1u << b) - 1) & ~((1u << a) - 1));
+    };
+    const __mmask8 lanes = range(0, n);
+    ElasticLanes a(_mm512_maskz_loadu_pd(lanes, m.theta.data() + row + c),
+                   _mm512_maskz_loadu_pd(lanes, m.coef_dil.data() + row + c),
+                   _mm512_maskz_loadu_pd(lanes, m.coef_dev.data() + row + c));
+    const __m512d ui0 = _mm512_maskz_loadu_pd(lanes, u0 + c);
+    const __m512d ui1 = _mm512_maskz_loadu_pd(lanes, u1 + c);
+    const __m512d ui2 = ThreeD ? _mm512_maskz_loadu_pd(lanes, u2 + c) : _mm512_setzero_pd();
+    const double V = lat.volume, inv_d = 1.0 / m.lps.theta_norm;
+    for (std::size_t q = 0; q < m.stencil.offsets.size(); ++q) {
+        const Offset& o = m.stencil.offsets[q];
+        const int jj = j + o.dj;
+        int kk = k + o.dk;
+        if (jj < 0 || jj >= lat.ny) continue;
+        if (kk < 0 || kk >= lat.nz) {
+            if (!lat.periodic_z) continue;
+            kk = (kk + lat.nz) % lat.nz;
+        }
+        const int a0 = std::max(c, -o.di), a1 = std::min(c + n, lat.nx - o.di);
+        if (a0 >= a1) continue;
+        const __mmask8 in = range(a0 - c, a1 - c);
+        const __m128i bytes = _mm_maskz_loadu_epi8(__mmask16(in), m.bond.data() + q * N + row + c);
+        const __mmask8 alive = __mmask8(_mm_test_epi8_mask(bytes, bytes));
+        if (!alive) continue; // adds nothing
+        const std::ptrdiff_t cj =
+            std::ptrdiff_t(c) + std::ptrdiff_t(lat.index(0, jj, kk)) - std::ptrdiff_t(row) + o.di;
+        const __m512d e0 = _mm512_sub_pd(_mm512_maskz_loadu_pd(alive, u0 + cj), ui0);
+        const __m512d e1 = _mm512_sub_pd(_mm512_maskz_loadu_pd(alive, u1 + cj), ui1);
+        const __m512d e2 =
+            ThreeD ? _mm512_sub_pd(_mm512_maskz_loadu_pd(alive, u2 + cj), ui2) : _mm512_setzero_pd();
+        elastic_offset<Linear>(o, alive, e0, e1, e2, V, inv_d, a);
+    }
+    out.store(a);
+}
+
+/// The same for any n ≤ 8 sites p[0 … n) of the z-layer k (a contour's lines: its vertical
+/// lines give one site a row), their values gathered. An intact bond always has its partner,
+/// and its partner's offset in memory is the same for every site of the layer.
+template <bool Linear, bool ThreeD>
+void elastic_sites(const Model& m, const std::size_t* p, int n, int k, ElasticOut& out) {
+    const Lattice& lat = m.lat;
+    const std::size_t N = m.size();
+    const __mmask8 lanes = __mmask8((1u << n) - 1);
+    alignas(64) long long idx[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+    for (int l = 0; l < n; ++l)
+        idx[l] = (long long)p[l];
+    const __m512i vi = _mm512_load_si512(idx);
+    auto at = [&](const Field& f, __mmask8 mask, __m512i index) {
+        return _mm512_mask_i64gather_pd(_mm512_setzero_pd(), mask, index, f.data(), 8);
+    };
+    ElasticLanes a(at(m.theta, lanes, vi), at(m.coef_dil, lanes, vi), at(m.coef_dev, lanes, vi));
+    const __m512d ui0 = at(m.u[0], lanes, vi), ui1 = at(m.u[1], lanes, vi);
+    const __m512d ui2 = ThreeD ? at(m.u[2], lanes, vi) : _mm512_setzero_pd();
+    const double V = lat.volume, inv_d = 1.0 / m.lps.theta_norm;
+    const std::ptrdiff_t layer = std::ptrdiff_t(lat.nx) * lat.ny;
+    for (std::size_t q = 0; q < m.stencil.offsets.size(); ++q) {
+        const uint8_t* bond = m.bond.data() + q * N;
+        unsigned alive = 0;
+        for (int l = 0; l < n; ++l)
+            alive |= unsigned(bond[p[l]] != 0) << l;
+        if (!alive) continue; // adds nothing
+        const Offset& o = m.stencil.offsets[q];
+        int kk = k + o.dk;
+        if (kk < 0 || kk >= lat.nz) kk = (kk + lat.nz) % lat.nz; // intact: periodic in z
+        const std::ptrdiff_t shift = o.di + std::ptrdiff_t(lat.nx) * o.dj + layer * (kk - k);
+        const __m512i vj = _mm512_add_epi64(vi, _mm512_set1_epi64(shift));
+        const __mmask8 live = __mmask8(alive);
+        const __m512d e0 = _mm512_sub_pd(at(m.u[0], live, vj), ui0);
+        const __m512d e1 = _mm512_sub_pd(at(m.u[1], live, vj), ui1);
+        const __m512d e2 = ThreeD ? _mm512_sub_pd(at(m.u[2], live, vj), ui2) : _mm512_setzero_pd();
+        elastic_offset<Linear>(o, live, e0, e1, e2, V, inv_d, a);
+    }
+    out.store(a);
+}
+#endif
+
 /// G = N K⁻¹ for the 2×2 blocks (K symmetric); zero when K is singular (a lone particle).
 /// (K⁻¹ is taken as 0 when singular, so G = N·0 = ±0: no branch, and the loops vectorise.)
-inline void solve_gradient(const double N[4], const double K[3], double G[4]) {
+[[gnu::always_inline]] inline void solve_gradient(const double N[4], const double K[3], double G[4]) {
     const double det = K[0] * K[2] - K[1] * K[1];
     const double scale = K[0] * K[2];
     const bool ok = std::abs(det) > 1e-12 * scale;
@@ -363,19 +537,62 @@ ParticleFields compute_fields(const Model& m, const FieldOptions& opt) {
     return compute_fields(m, opt, whole_lattice(m.lat));
 }
 
-/// σ and W of site (i, j, k) into window index l (the skin correction scales them by the
-/// site's bond ratio, already in f).
+/// σ and W of particle p into window index l from its bond sums (the skin correction scales
+/// them by the site's bond ratio, already in f).
+static void store_sums(const Model& m, const FieldOptions& opt, std::size_t p, std::size_t l,
+                       const double (&sigma)[6], double W_dev, ParticleFields& f) {
+    // The paper's compensation: the particle's elastic response scaled by its bond ratio.
+    const double skin = opt.skin_correction ? f.bond_ratio[l] : 1.0;
+    for (int c = 0; c < 6; ++c)
+        f.stress[c][l] = skin * sigma[c];
+    if (m.dim() == 2) // σ_zz = λ θ in plane strain, 0 in plane stress (as lps::partial_stress)
+        f.stress[2][l] = m.plane_strain ? skin * m.elastic.lambda * m.theta[p] : 0.0;
+    f.W[l] = skin * (W_dev + 0.5 * m.lps.bulk * m.theta[p] * m.theta[p]);
+}
+
+/// φ = 1 − intact/bonds0 and the bond ratio intact/bulk of n consecutive sites; deleted
+/// particles get zeros. (Divided by a selected denominator, so that no division is conditional
+/// and the loop vectorises, as in solve_gradient.)
+static void damage_row(int n, const int* __restrict intact, const int* __restrict bonds0,
+                       const uint8_t* __restrict exists, double bulk_bonds,
+                       double* __restrict damage, double* __restrict ratio) {
+    for (int c = 0; c < n; ++c) {
+        const bool has = bonds0[c] > 0;
+        const double phi = 1.0 - double(intact[c]) / double(has ? bonds0[c] : 1);
+        damage[c] = has && exists[c] ? phi : 0.0;
+        ratio[c] = exists[c] ? intact[c] / bulk_bonds : 0.0;
+    }
+}
+
+/// σ and W of a deleted particle (window index l).
+static void zero_elastic(ParticleFields& f, std::size_t l) {
+    for (auto& c : f.stress)
+        c[l] = 0.0;
+    f.W[l] = 0.0;
+}
+
+#ifdef PERISIF_FIELDS_SIMD
+/// store_sums for the n sites (particles ps, window indices ls) of one ElasticOut.
+static void store_lanes(const Model& m, const FieldOptions& opt, const std::size_t* ps,
+                        const std::size_t* ls, int n, const ElasticOut& out, ParticleFields& f) {
+    for (int r = 0; r < n; ++r) {
+        if (!m.exists[ps[r]]) {
+            zero_elastic(f, ls[r]);
+            continue;
+        }
+        const double sigma[6] = {out.sigma[0][r], out.sigma[1][r], out.sigma[2][r],
+                                 out.sigma[3][r], out.sigma[4][r], out.sigma[5][r]};
+        store_sums(m, opt, ps[r], ls[r], sigma, out.W_dev[r], f);
+    }
+}
+#endif
+
+/// σ and W of site (i, j, k) into window index l, one site's gathered bonds.
 static void store_elastic(const Model& m, const FieldOptions& opt, int i, int j, int k,
                           std::size_t l, ParticleFields& f, SiteBonds& sb) {
     const std::size_t p = m.lat.index(i, j, k);
     const ElasticSums s = elastic_pass(m, p, i, j, k, sb);
-    // The paper's compensation: the particle's elastic response scaled by its bond ratio.
-    const double skin = opt.skin_correction ? f.bond_ratio[l] : 1.0;
-    for (int c = 0; c < 6; ++c)
-        f.stress[c][l] = skin * s.sigma[c];
-    if (m.dim() == 2) // σ_zz = λ θ in plane strain, 0 in plane stress (as lps::partial_stress)
-        f.stress[2][l] = m.plane_strain ? skin * m.elastic.lambda * m.theta[p] : 0.0;
-    f.W[l] = skin * (s.W_dev + 0.5 * m.lps.bulk * m.theta[p] * m.theta[p]);
+    store_sums(m, opt, p, l, s.sigma, s.W_dev, f);
 }
 
 ParticleFields compute_fields(const Model& m, const FieldOptions& opt, const Window& w) {
@@ -394,6 +611,20 @@ void compute_fields(const Model& m, const FieldOptions& opt, const Window& w, Pa
 void compute_fields(const Model& m, const FieldOptions& opt, const Window& w, ParticleFields& f,
                     const std::vector<std::size_t>& stress_sites) {
     compute_window(m, opt, w, f, &stress_sites);
+}
+
+/// Calls fn(ia, ib) for each run of consecutive sites among the listed window indices
+/// [first, last) of one row (l0: the window index of the row's site i0): a contour's
+/// horizontal line is one run, its vertical lines give one site a row.
+template <class It, class Fn>
+static void for_runs(It first, It last, std::size_t l0, int i0, Fn&& fn) {
+    for (auto it = first; it != last;) {
+        auto e = it + 1;
+        while (e != last && *e == *(e - 1) + 1)
+            ++e;
+        fn(i0 + int(*it - l0), i0 + int(*(e - 1) - l0) + 1);
+        it = e;
+    }
 }
 
 /// The row pass of both: σ and W at every site (opt.stress_and_energy, no list), at the listed
@@ -420,6 +651,31 @@ static void compute_window(const Model& m, const FieldOptions& opt, const Window
     // Gradients, velocities and accelerations at the listed sites only (the static J: no area
     // term); the damage and the bond ratio everywhere (the crack checks read them).
     const bool sites_only = stress_sites && !opt.gradients_everywhere;
+    // σ and W eight sites at a time: the LPS form with AVX-512 (otherwise one site's gathered
+    // bonds at a time).
+#ifdef PERISIF_FIELDS_SIMD
+    const bool lanes_form = !m.position_aware() && !m.position_aware_deviatoric();
+    // The four instances of each by kinematics and dimension.
+    const bool lin = m.linear_kinematics, three = dim == 3;
+    auto row_lanes = [&](int c, int nc, int j, int k, ElasticOut& out) {
+        if (three)
+            lin ? elastic_row<true, true>(m, c, nc, j, k, out)
+                : elastic_row<false, true>(m, c, nc, j, k, out);
+        else
+            lin ? elastic_row<true, false>(m, c, nc, j, k, out)
+                : elastic_row<false, false>(m, c, nc, j, k, out);
+    };
+    auto site_lanes = [&](const std::size_t* ps, int nc, int k, ElasticOut& out) {
+        if (three)
+            lin ? elastic_sites<true, true>(m, ps, nc, k, out)
+                : elastic_sites<false, true>(m, ps, nc, k, out);
+        else
+            lin ? elastic_sites<true, false>(m, ps, nc, k, out)
+                : elastic_sites<false, false>(m, ps, nc, k, out);
+    };
+#else
+    constexpr bool lanes_form = false;
+#endif
     const std::size_t N = m.size();
 #pragma omp parallel
     {
@@ -438,7 +694,7 @@ static void compute_window(const Model& m, const FieldOptions& opt, const Window
                                      : first;
             const uint8_t* __restrict ex = m.exists.data() + p0;
             const int* __restrict b0 = m.bonds0.data() + p0;
-            // Not restrict: store_elastic reads the bond ratio through f (the skin correction).
+            // Not restrict here: store_elastic reads the bond ratio through f (the skin correction).
             double* dmg = f.damage.data() + l0;
             double* ratio = f.bond_ratio.data() + l0;
             // The intact bonds of the row's sites: the gradient pass counts them, or (sites
@@ -459,30 +715,37 @@ static void compute_window(const Model& m, const FieldOptions& opt, const Window
             }
             // φ = 1 − intact/bonds0 and the bond ratio (the skin correction reads it); deleted
             // particles keep zeros.
-            for (int c = 0; c < n_row; ++c) {
-                const double phi = 1.0 - double(counts[c]) / b0[c];
-                dmg[c] = b0[c] > 0 ? phi : 0.0;
-                ratio[c] = counts[c] / bulk_bonds;
-            }
-            for (int c = 0; c < n_row; ++c)
-                if (!ex[c]) dmg[c] = ratio[c] = 0.0;
+            damage_row(n_row, counts, b0, ex, bulk_bonds, dmg, ratio);
             // σ and W of the row's sites that are asked for, while its bonds are in cache.
             auto elastic_at = [&](int i) {
                 const std::size_t p = m.lat.index(i, j, k), l = w.local(i, j, k);
-                if (m.exists[p]) {
+                if (m.exists[p])
                     store_elastic(m, opt, i, j, k, l, f, sb);
-                } else {
-                    for (auto& c : f.stress)
-                        c[l] = 0.0;
-                    f.W[l] = 0.0;
-                }
+                else
+                    zero_elastic(f, l);
             };
             if (stress_sites) {
-                for (auto it = first; it != last; ++it)
-                    elastic_at(w.i0 + int(*it - l0));
+                // Under the LPS form with vectors, after the row pass (below).
+                if (!lanes_form)
+                    for (auto it = first; it != last; ++it)
+                        elastic_at(w.i0 + int(*it - l0));
             } else if (opt.stress_and_energy) {
-                for (int i = w.i0; i < w.i1; ++i)
-                    elastic_at(i);
+#ifdef PERISIF_FIELDS_SIMD
+                if (lanes_form) {
+                    std::size_t ps[8], ls[8];
+                    for (int c = w.i0; c < w.i1; c += 8) {
+                        const int nc = std::min(8, w.i1 - c);
+                        for (int l = 0; l < nc; ++l)
+                            ps[l] = m.lat.index(c + l, j, k), ls[l] = w.local(c + l, j, k);
+                        ElasticOut out;
+                        row_lanes(c, nc, j, k, out);
+                        store_lanes(m, opt, ps, ls, nc, out, f);
+                    }
+                }
+#endif
+                if (!lanes_form)
+                    for (int i = w.i0; i < w.i1; ++i)
+                        elastic_at(i);
             }
             // ∇u, ∇u̇, ½ρv·v and a of the sites [ia, ib) of the row, whose sums g holds from
             // g's site 0 on: one vectorisable loop (the sites are consecutive in the window
@@ -550,16 +813,34 @@ static void compute_window(const Model& m, const FieldOptions& opt, const Window
             }
             // Sites only: each run of consecutive listed sites in one gradient pass (a
             // contour's horizontal line is one run; its vertical lines give one site a row).
-            for (auto it = first; it != last;) {
-                auto e = it + 1;
-                while (e != last && *e == *(e - 1) + 1)
-                    ++e;
-                const int ia = w.i0 + int(*it - l0), ib = w.i0 + int(*(e - 1) - l0) + 1;
+            for_runs(first, last, l0, w.i0, [&](int ia, int ib) {
                 gradient_row(m, ia, ib, j, k, g, false);
                 fields_of(ia, ib);
-                it = e;
+            });
+        }
+#ifdef PERISIF_FIELDS_SIMD
+        // The listed sites' σ and W, eight list entries at a time (after the row pass: the
+        // skin correction reads their bond ratios).
+        if (stress_sites && lanes_form) {
+            const std::size_t wx = std::size_t(w.i1 - w.i0), wy = std::size_t(w.j1 - w.j0);
+            const std::size_t chunks = (stress_sites->size() + 7) / 8;
+#pragma omp for schedule(static)
+            for (std::size_t ch = 0; ch < chunks; ++ch) {
+                const std::size_t b = 8 * ch;
+                const int nc = int(std::min<std::size_t>(8, stress_sites->size() - b));
+                std::size_t ps[8], ls[8];
+                for (int l = 0; l < nc; ++l) {
+                    const std::size_t s = (*stress_sites)[b + l];
+                    ls[l] = s;
+                    ps[l] = m.lat.index(w.i0 + int(s % wx), w.j0 + int(s / wx % wy),
+                                        w.k0 + int(s / (wx * wy)));
+                }
+                ElasticOut out;
+                site_lanes(ps, nc, w.k0, out);
+                store_lanes(m, opt, ps, ls, nc, out, f);
             }
         }
+#endif
     }
 }
 

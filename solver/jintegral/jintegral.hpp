@@ -241,6 +241,9 @@ private:
     /// bounding box when aligned with the crack) and 2dx.
     Window contour_window(const Lattice& lat, Vec2 tip, int layer) const;
     std::vector<Vec2> path_; ///< tip path vertices, at least δ apart, from the notch tip
+    /// The tip positions of the past evaluations whose crack had grown (length > 0), in time
+    /// order: the angle fit's candidates, without a walk over the whole history.
+    std::vector<Vec2> grown_tips_;
     /// The last evaluation's fields: their storage is reused by the next one (none of their
     /// values is: compute_fields writes every entry it is read for).
     ParticleFields fields_;

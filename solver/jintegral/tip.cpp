@@ -357,9 +357,8 @@ Evaluation Evaluator::evaluate(const Model& m, double time) {
     {
         std::vector<Vec2> pts;
         if (dist(notch_tip_, tip.position) <= 4 * delta) pts.push_back(notch_tip_);
-        for (const auto& e : history_)
-            if (e.tip.length > 0 && dist(e.tip.position, tip.position) <= 4 * delta)
-                pts.push_back(e.tip.position);
+        for (const Vec2& x : grown_tips_)
+            if (dist(x, tip.position) <= 4 * delta) pts.push_back(x);
         pts.push_back(tip.position);
         double spread = 0;
         for (const auto& p : pts)
@@ -460,6 +459,7 @@ Evaluation Evaluator::evaluate(const Model& m, double time) {
         ev.contours[c] = std::move(r);
     }
     history_.push_back(ev);
+    if (ev.tip.length > 0) grown_tips_.push_back(ev.tip.position);
     return ev;
 }
 
@@ -488,6 +488,7 @@ void Evaluator::restore_state(const std::vector<double>& s) {
         path_.push_back({x, y});
     }
     history_.clear();
+    grown_tips_.clear();
     const std::size_t nh = std::size_t(next());
     for (std::size_t i = 0; i < nh; ++i) {
         Evaluation e;
@@ -500,6 +501,7 @@ void Evaluator::restore_state(const std::vector<double>& s) {
         e.tip.length = next();
         e.tip.branched = next() != 0;
         history_.push_back(e);
+        if (e.tip.length > 0) grown_tips_.push_back(e.tip.position);
     }
 }
 
