@@ -7,11 +7,13 @@
 // The in-plane 2×2 blocks are solved: exact for a field that does not vary along z.
 // One pass over the window's rows: K, ∇u, ∇u̇ for every site (row chunks, no square roots), and
 // σ, W where they are read (every site; none with FieldOptions::stress_and_energy = false; or the
-// listed sites: the J-integral's contour lines and crack faces). Under the LPS form with AVX-512,
-// σ and W are formed eight sites a vector: a row's sites with its bonds' consecutive loads, the
-// listed sites (a contour's vertical lines give one site a row) with gathered loads after the row
-// pass; each lane's arithmetic is the scalar form's, so a site's bits do not depend on the
-// grouping. Otherwise one site's bonds are gathered first, then its arithmetic runs as one loop.
+// listed sites: the J-integral's contour lines and crack faces). The gradient pass runs one loop
+// per offset over a row's sites (AVX-512: eight sites a vector, the sums in registers). Under the
+// LPS form with AVX-512, σ and W are formed eight sites a vector: a row's sites with its bonds'
+// consecutive loads, the listed sites (a contour's vertical lines give one site a row) with
+// gathered loads after the row pass; each lane's arithmetic is the per-site form's, so a site's
+// bits do not depend on the grouping. Otherwise one site's bonds are gathered first, then its
+// arithmetic runs as one loop.
 #include <algorithm>
 #include <cmath>
 
@@ -200,23 +202,47 @@ ElasticSums elastic_pass(const Model& m, std::size_t i, int ix, int iy, int iz, 
     return s;
 }
 
+/// What the row passes read of one offset whose partner row exists: the offset, the partner's
+/// shift in memory, the sites [lo, hi) of the row whose partner is in the lattice, the offset's
+/// bond states along the row, ω β V and ξ.
+struct RowOffset {
+    const Offset* o;
+    std::ptrdiff_t shift;
+    int lo, hi;
+    const uint8_t* bond;
+    double wv, x0, x1, wx0, wx1;
+};
+
+/// The offsets whose partner row exists for row (j, k), in stencil order.
+void row_offsets(const Model& m, int j, int k, std::vector<RowOffset>& out) {
+    const Lattice& lat = m.lat;
+    const std::size_t N = m.size(), row = lat.index(0, j, k);
+    const double V = lat.volume;
+    out.clear();
+    for (std::size_t q = 0; q < m.stencil.offsets.size(); ++q) {
+        const Offset& o = m.stencil.offsets[q];
+        const int jj = j + o.dj;
+        int kk = k + o.dk;
+        if (jj < 0 || jj >= lat.ny) continue;
+        if (kk < 0 || kk >= lat.nz) {
+            if (!lat.periodic_z) continue;
+            kk = (kk + lat.nz) % lat.nz;
+        }
+        const double wv = o.omega * o.beta * V;
+        out.push_back({&o, std::ptrdiff_t(lat.index(0, jj, kk)) - std::ptrdiff_t(row) + o.di,
+                       -o.di, lat.nx - o.di, m.bond.data() + q * N + row, wv, o.xi[0], o.xi[1],
+                       wv * o.xi[0], wv * o.xi[1]});
+    }
+}
+
 /// The shape tensor and the displacement and velocity moments of the sites of one window row,
 /// each site's sums in stencil order: K = Σ ω ξ⊗ξ β V (xx, xy, yy), N_u = Σ ω η⊗ξ β V and N_v
 /// likewise with u̇ (xx, xy, yx, yy), and the intact bonds.
 struct RowGradients {
     std::vector<double> K[3], Nu[4], Nv[4];
     std::vector<int> intact;
-    /// What the vector form reads of each offset whose partner row exists, in stencil order:
-    /// the partner's shift in memory, the sites [lo, hi) of the row whose partner is in the
-    /// lattice, the offset's bond states along the row, ω β V and ξ.
-    struct Offset {
-        std::ptrdiff_t shift;
-        int lo, hi;
-        const uint8_t* bond;
-        double wv, x0, x1, wx0, wx1;
-    };
-    std::vector<Offset> offsets;
-    /// n sites, zeroed (the scalar form accumulates into them) or left as they are (the vector
+    std::vector<RowOffset> offsets; ///< the row's (row_offsets)
+    /// n sites, zeroed (the portable form accumulates into them) or left as they are (the vector
     /// form stores every site's sums whole).
     void resize(int n, bool zeroed) {
         for (auto* g :
@@ -228,12 +254,11 @@ struct RowGradients {
 
 #ifdef PERISIF_FIELDS_SIMD
 /// gradient_row with AVX-512 intrinsics: the chunk's sums in registers, the same operations in
-/// the same order per site as the scalar form (so the same bits). prefetch: request the next
+/// the same order per site as the portable form below (so the same bits). prefetch: request the next
 /// row's bond states (a pass over whole rows reads them next).
 void gradient_row(const Model& m, int i0, int i1, int j, int k, RowGradients& g, bool prefetch) {
     const Lattice& lat = m.lat;
     const std::size_t N = m.size();
-    const double V = lat.volume;
     g.resize(i1 - i0, false);
     const std::size_t row = lat.index(0, j, k);
     const double* u0 = m.u[0].data() + row;
@@ -250,22 +275,7 @@ void gradient_row(const Model& m, int i0, int i1, int j, int k, RowGradients& g,
         for (std::size_t q = 0; q < m.stencil.offsets.size(); ++q)
             for (int c = i0; c < i1 + 64; c += 64)
                 __builtin_prefetch(m.bond.data() + q * N + row + lat.nx + std::min(c, i1 - 1));
-    // The row's offsets, once for all its chunks.
-    g.offsets.clear();
-    for (std::size_t q = 0; q < m.stencil.offsets.size(); ++q) {
-        const Offset& o = m.stencil.offsets[q];
-        const int jj = j + o.dj;
-        int kk = k + o.dk;
-        if (jj < 0 || jj >= lat.ny) continue;
-        if (kk < 0 || kk >= lat.nz) {
-            if (!lat.periodic_z) continue;
-            kk = (kk + lat.nz) % lat.nz;
-        }
-        const double wv = o.omega * o.beta * V;
-        g.offsets.push_back({std::ptrdiff_t(lat.index(0, jj, kk)) - std::ptrdiff_t(row) + o.di,
-                             -o.di, lat.nx - o.di, m.bond.data() + q * N + row, wv, o.xi[0],
-                             o.xi[1], wv * o.xi[0], wv * o.xi[1]});
-    }
+    row_offsets(m, j, k, g.offsets); // once for all the row's chunks
     for (int c = i0; c < i1; c += 8) {
         const int ce = std::min(i1, c + 8);
         const __mmask8 lanes = range(0, ce - c);
@@ -277,7 +287,7 @@ void gradient_row(const Model& m, int i0, int i1, int j, int k, RowGradients& g,
         const __m512d ui1 = _mm512_maskz_loadu_pd(lanes, u1 + c);
         const __m512d vi0 = _mm512_maskz_loadu_pd(lanes, v0 + c);
         const __m512d vi1 = _mm512_maskz_loadu_pd(lanes, v1 + c);
-        for (const RowGradients::Offset& t : g.offsets) {
+        for (const RowOffset& t : g.offsets) {
             const int a0 = std::max(c, t.lo), a1 = std::min(ce, t.hi);
             if (a0 >= a1) continue;
             const __mmask8 in = range(a0 - c, a1 - c);
@@ -294,8 +304,8 @@ void gradient_row(const Model& m, int i0, int i1, int j, int k, RowGradients& g,
             const __m512d wk0 = _mm512_set1_pd(t.wx0), wk1 = _mm512_set1_pd(t.wx1);
             const __m512d we0 = _mm512_mul_pd(vwv, e0), we1 = _mm512_mul_pd(vwv, e1);
             const __m512d wd0 = _mm512_mul_pd(vwv, d0), wd1 = _mm512_mul_pd(vwv, d1);
-            // The intact bonds' lanes only (a broken bond adds nothing; as the scalar form,
-            // which skips it).
+            // The intact bonds' lanes only (a broken bond adds nothing, as its 0 factor does in
+            // the portable form).
             K[0] = _mm512_mask3_fmadd_pd(wk0, vx0, K[0], alive);
             K[1] = _mm512_mask3_fmadd_pd(wk0, vx1, K[1], alive);
             K[2] = _mm512_mask3_fmadd_pd(wk1, vx1, K[2], alive);
@@ -320,37 +330,53 @@ void gradient_row(const Model& m, int i0, int i1, int j, int k, RowGradients& g,
     }
 }
 #else
-/// gradient_row, one site at a time (the same operations in the same order as the vector form).
+/// gradient_row as loops the compiler vectorises for any instruction set: one loop over the
+/// row's sites per offset, the sums in arrays, each site's in stencil order; a broken bond's
+/// terms are multiplied by 0 (adding ±0 leaves a sum as skipping the bond does).
 void gradient_row(const Model& m, int i0, int i1, int j, int k, RowGradients& g, bool) {
-    const Lattice& lat = m.lat;
-    const std::size_t N = m.size();
-    const double V = lat.volume;
+    const std::size_t first = m.lat.index(i0, j, k); // the row's site i0: index r is site i0 + r
     g.resize(i1 - i0, true);
-    for (int i = i0; i < i1; ++i) {
-        const std::size_t p = lat.index(i, j, k);
-        const int r = i - i0;
-        for (std::size_t q = 0; q < m.stencil.offsets.size(); ++q) {
-            if (!m.bond[q * N + p]) continue;
-            const Offset& o = m.stencil.offsets[q];
-            std::size_t pj = 0;
-            partner_of(lat, i, j, k, o, pj); // an intact bond always has its partner
-            const double wv = o.omega * o.beta * V, x0 = o.xi[0], x1 = o.xi[1];
-            const double wx0 = wv * x0, wx1 = wv * x1;
-            const double e0 = m.u[0][pj] - m.u[0][p], e1 = m.u[1][pj] - m.u[1][p];
-            const double d0 = m.v[0][pj] - m.v[0][p], d1 = m.v[1][pj] - m.v[1][p];
-            const double we0 = wv * e0, we1 = wv * e1, wd0 = wv * d0, wd1 = wv * d1;
-            g.K[0][r] = std::fma(wx0, x0, g.K[0][r]);
-            g.K[1][r] = std::fma(wx0, x1, g.K[1][r]);
-            g.K[2][r] = std::fma(wx1, x1, g.K[2][r]);
-            g.Nu[0][r] = std::fma(we0, x0, g.Nu[0][r]);
-            g.Nu[1][r] = std::fma(we0, x1, g.Nu[1][r]);
-            g.Nu[2][r] = std::fma(we1, x0, g.Nu[2][r]);
-            g.Nu[3][r] = std::fma(we1, x1, g.Nu[3][r]);
-            g.Nv[0][r] = std::fma(wd0, x0, g.Nv[0][r]);
-            g.Nv[1][r] = std::fma(wd0, x1, g.Nv[1][r]);
-            g.Nv[2][r] = std::fma(wd1, x0, g.Nv[2][r]);
-            g.Nv[3][r] = std::fma(wd1, x1, g.Nv[3][r]);
-            ++g.intact[r];
+    row_offsets(m, j, k, g.offsets);
+    const double* __restrict u0 = m.u[0].data() + first;
+    const double* __restrict u1 = m.u[1].data() + first;
+    const double* __restrict v0 = m.v[0].data() + first;
+    const double* __restrict v1 = m.v[1].data() + first;
+    double* __restrict K0 = g.K[0].data();
+    double* __restrict K1 = g.K[1].data();
+    double* __restrict K2 = g.K[2].data();
+    double* __restrict N0 = g.Nu[0].data();
+    double* __restrict N1 = g.Nu[1].data();
+    double* __restrict N2 = g.Nu[2].data();
+    double* __restrict N3 = g.Nu[3].data();
+    double* __restrict M0 = g.Nv[0].data();
+    double* __restrict M1 = g.Nv[1].data();
+    double* __restrict M2 = g.Nv[2].data();
+    double* __restrict M3 = g.Nv[3].data();
+    int* __restrict n = g.intact.data();
+    for (const RowOffset& t : g.offsets) {
+        const int r0 = std::max(i0, t.lo) - i0, r1 = std::min(i1, t.hi) - i0;
+        const uint8_t* __restrict b = t.bond + i0;
+        const double* __restrict u0j = u0 + t.shift;
+        const double* __restrict u1j = u1 + t.shift;
+        const double* __restrict v0j = v0 + t.shift;
+        const double* __restrict v1j = v1 + t.shift;
+        const double wv = t.wv, x0 = t.x0, x1 = t.x1, wx0 = t.wx0, wx1 = t.wx1;
+        for (int r = r0; r < r1; ++r) {
+            const double on = b[r];
+            const double we0 = wv * (u0j[r] - u0[r]) * on, we1 = wv * (u1j[r] - u1[r]) * on;
+            const double wd0 = wv * (v0j[r] - v0[r]) * on, wd1 = wv * (v1j[r] - v1[r]) * on;
+            K0[r] = std::fma(wx0 * on, x0, K0[r]);
+            K1[r] = std::fma(wx0 * on, x1, K1[r]);
+            K2[r] = std::fma(wx1 * on, x1, K2[r]);
+            N0[r] = std::fma(we0, x0, N0[r]);
+            N1[r] = std::fma(we0, x1, N1[r]);
+            N2[r] = std::fma(we1, x0, N2[r]);
+            N3[r] = std::fma(we1, x1, N3[r]);
+            M0[r] = std::fma(wd0, x0, M0[r]);
+            M1[r] = std::fma(wd0, x1, M1[r]);
+            M2[r] = std::fma(wd1, x0, M2[r]);
+            M3[r] = std::fma(wd1, x1, M3[r]);
+            n[r] += b[r];
         }
     }
 }
@@ -426,12 +452,13 @@ struct ElasticOut {
     }
 };
 
-/// elastic_pass for the sites [c, c + n) (n ≤ 8) of row (j, k) under the LPS form: their bonds
-/// along each offset are consecutive in memory.
+/// elastic_pass for the sites [c, c + n) (n ≤ 8) of row (j, k) under the LPS form, from the
+/// row's offsets (row_offsets): their bonds along each offset are consecutive in memory.
 template <bool Linear, bool ThreeD>
-void elastic_row(const Model& m, int c, int n, int j, int k, ElasticOut& out) {
+void elastic_row(const Model& m, const std::vector<RowOffset>& offsets, int c, int n, int j, int k,
+                 ElasticOut& out) {
     const Lattice& lat = m.lat;
-    const std::size_t N = m.size(), row = lat.index(0, j, k);
+    const std::size_t row = lat.index(0, j, k);
     const double* u0 = m.u[0].data() + row;
     const double* u1 = m.u[1].data() + row;
     const double* u2 = m.u[2].data() + row;
@@ -446,28 +473,19 @@ void elastic_row(const Model& m, int c, int n, int j, int k, ElasticOut& out) {
     const __m512d ui1 = _mm512_maskz_loadu_pd(lanes, u1 + c);
     const __m512d ui2 = ThreeD ? _mm512_maskz_loadu_pd(lanes, u2 + c) : _mm512_setzero_pd();
     const double V = lat.volume, inv_d = 1.0 / m.lps.theta_norm;
-    for (std::size_t q = 0; q < m.stencil.offsets.size(); ++q) {
-        const Offset& o = m.stencil.offsets[q];
-        const int jj = j + o.dj;
-        int kk = k + o.dk;
-        if (jj < 0 || jj >= lat.ny) continue;
-        if (kk < 0 || kk >= lat.nz) {
-            if (!lat.periodic_z) continue;
-            kk = (kk + lat.nz) % lat.nz;
-        }
-        const int a0 = std::max(c, -o.di), a1 = std::min(c + n, lat.nx - o.di);
+    for (const RowOffset& t : offsets) {
+        const int a0 = std::max(c, t.lo), a1 = std::min(c + n, t.hi);
         if (a0 >= a1) continue;
         const __mmask8 in = range(a0 - c, a1 - c);
-        const __m128i bytes = _mm_maskz_loadu_epi8(__mmask16(in), m.bond.data() + q * N + row + c);
+        const __m128i bytes = _mm_maskz_loadu_epi8(__mmask16(in), t.bond + c);
         const __mmask8 alive = __mmask8(_mm_test_epi8_mask(bytes, bytes));
         if (!alive) continue; // adds nothing
-        const std::ptrdiff_t cj =
-            std::ptrdiff_t(c) + std::ptrdiff_t(lat.index(0, jj, kk)) - std::ptrdiff_t(row) + o.di;
+        const std::ptrdiff_t cj = std::ptrdiff_t(c) + t.shift;
         const __m512d e0 = _mm512_sub_pd(_mm512_maskz_loadu_pd(alive, u0 + cj), ui0);
         const __m512d e1 = _mm512_sub_pd(_mm512_maskz_loadu_pd(alive, u1 + cj), ui1);
         const __m512d e2 =
             ThreeD ? _mm512_sub_pd(_mm512_maskz_loadu_pd(alive, u2 + cj), ui2) : _mm512_setzero_pd();
-        elastic_offset<Linear>(o, alive, e0, e1, e2, V, inv_d, a);
+        elastic_offset<Linear>(*t.o, alive, e0, e1, e2, V, inv_d, a);
     }
     out.store(a);
 }
@@ -657,13 +675,14 @@ static void compute_window(const Model& m, const FieldOptions& opt, const Window
     const bool lanes_form = !m.position_aware() && !m.position_aware_deviatoric();
     // The four instances of each by kinematics and dimension.
     const bool lin = m.linear_kinematics, three = dim == 3;
-    auto row_lanes = [&](int c, int nc, int j, int k, ElasticOut& out) {
+    auto row_lanes = [&](const std::vector<RowOffset>& t, int c, int nc, int j, int k,
+                         ElasticOut& out) {
         if (three)
-            lin ? elastic_row<true, true>(m, c, nc, j, k, out)
-                : elastic_row<false, true>(m, c, nc, j, k, out);
+            lin ? elastic_row<true, true>(m, t, c, nc, j, k, out)
+                : elastic_row<false, true>(m, t, c, nc, j, k, out);
         else
-            lin ? elastic_row<true, false>(m, c, nc, j, k, out)
-                : elastic_row<false, false>(m, c, nc, j, k, out);
+            lin ? elastic_row<true, false>(m, t, c, nc, j, k, out)
+                : elastic_row<false, false>(m, t, c, nc, j, k, out);
     };
     auto site_lanes = [&](const std::size_t* ps, int nc, int k, ElasticOut& out) {
         if (three)
@@ -733,12 +752,13 @@ static void compute_window(const Model& m, const FieldOptions& opt, const Window
 #ifdef PERISIF_FIELDS_SIMD
                 if (lanes_form) {
                     std::size_t ps[8], ls[8];
+                    row_offsets(m, j, k, g.offsets);
                     for (int c = w.i0; c < w.i1; c += 8) {
                         const int nc = std::min(8, w.i1 - c);
                         for (int l = 0; l < nc; ++l)
                             ps[l] = m.lat.index(c + l, j, k), ls[l] = w.local(c + l, j, k);
                         ElasticOut out;
-                        row_lanes(c, nc, j, k, out);
+                        row_lanes(g.offsets, c, nc, j, k, out);
                         store_lanes(m, opt, ps, ls, nc, out, f);
                     }
                 }
