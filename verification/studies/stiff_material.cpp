@@ -1,6 +1,6 @@
 // The stiff material (the paper's Fig. 19b): E = 302 GPa (printed 30.2×10¹⁰; docs/scenes.md §4)
 // against the base 30.2 GPa at t0 = 10 and 1 ms, in the paper's model (the 3D slab, dx = 0.1 m: the
-// checks) and in 2D (dx = 0.05 m, beside it).
+// checks) and in 2D (dx = 0.05 m, beside it), both sampled every step.
 //   "at low loading rates ... the critical SIF is higher for the softer material";
 //   "the characteristic time to fracture decreases as the material stiffness increases": the
 //   rise of K_Icr from t0 = 10 to 1 ms is smaller for the stiff material.
@@ -22,8 +22,12 @@ double kicr_resolution(const RunOutcome& r, const PressurizedMetrics& p, double 
     return i0 && *i0 >= 2 ? std::abs(K[*i0 - 1] - K[*i0 - 2]) / p.K_Icr : NAN;
 }
 
+/// J and the history every step (the rate study samples every 5), so that K_Icr is resolved
+/// to one step's K_I rise.
 PressurizedRun material_run(const VariantModel& vm, bool stiff, double t0) {
-    return stiff ? variant(vm, "stiff", t0, {{"material.E", "302e9"}}) : variant(vm, "", t0);
+    std::vector<Override> o = {{"jintegral.interval", "1"}, {"output.history_interval", "1"}};
+    if (stiff) o.push_back({"material.E", "302e9"});
+    return variant(vm, stiff ? "stiff1" : "base1", t0, o);
 }
 
 } // namespace

@@ -1,7 +1,7 @@
 // S0*/S0 (the paper's Fig. 19a: "as the ratio of the critical stretch at the tip to the bulk
 // material is decreased, both K_Icr and t_i decrease"), at t0 = 10 and 1 ms, in the paper's model
-// (the 3D slab, dx = 0.1 m: the checks) and in 2D (dx = 0.05 m, beside it). J every 2 steps
-// (history interval 2), so that t_i is resolved to 2 steps instead of the rate study's 5.
+// (the 3D slab, dx = 0.1 m: the checks) and in 2D (dx = 0.05 m, beside it). J and the history
+// every step, so that t_i is resolved to one step instead of the rate study's 5.
 #include <algorithm>
 #include <cmath>
 
@@ -15,13 +15,13 @@ namespace {
 
 const std::vector<double> kRatios = {0.3, 0.5, 0.7, 1.0};
 /// The run of ratio q: the scene's own 0.5 keeps the rate study's name and sampling (the same
-/// run); the others sample J and the history every 2 steps.
+/// run, in the tables only); the others sample J and the history every step.
 PressurizedRun ratio_run(const VariantModel& vm, double q, double t0) {
     if (q == 0.5) return variant(vm, "", t0);
-    return variant(vm, fmt::format("tw_{:g}", q), t0,
+    return variant(vm, fmt::format("tw1_{:g}", q), t0,
                    {{"fracture.tip_weakening", fmt::format("{:g}", q)},
-                    {"jintegral.interval", "2"},
-                    {"output.history_interval", "2"}});
+                    {"jintegral.interval", "1"},
+                    {"output.history_interval", "1"}});
 }
 
 } // namespace
@@ -55,9 +55,10 @@ Case tip_weakening_study() {
             values += fmt::format("{}{:g}: K_Icr {:.3f} MPa√m, t_i {:.3f} ms", i ? "; " : "",
                                   kRatios[i], pm[i].K_Icr / 1e6, pm[i].t_init * 1e3);
         // The resolution of a sampled K_Icr and t_i: the K_I rise between the two samples before
-        // initiation, and one history sample; a trend must exceed twice each.
+        // initiation, and one history sample, of the two runs the trend compares (S0*/S0 = 0.3
+        // and 1); a trend must exceed twice each.
         double dK = 0, dt = 0;
-        for (const RunOutcome* r : rs) {
+        for (const RunOutcome* r : {rs.front(), rs.back()}) {
             const auto t = col(*r, "time"), K = col(*r, "J/contour0/K_I");
             const auto i0 = initiation_row(*r, vm.dx);
             if (i0 && *i0 >= 2) dK = std::max(dK, std::abs(K[*i0 - 1] - K[*i0 - 2]));
