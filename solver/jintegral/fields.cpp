@@ -242,8 +242,7 @@ struct RowGradients {
     std::vector<double> K[3], Nu[4], Nv[4];
     std::vector<int> intact;
     std::vector<RowOffset> offsets; ///< the row's (row_offsets)
-    std::vector<int> on;      ///< one offset's bond states along the row (portable form)
-    std::vector<double> on_d; ///< the same as 0/1 factors
+    std::vector<double> on; ///< one offset's bond states along the row as 0/1 (portable form)
     /// n sites, zeroed (the portable form accumulates into them) or left as they are (the vector
     /// form stores every site's sums whole).
     void resize(int n, bool zeroed) {
@@ -256,8 +255,9 @@ struct RowGradients {
 
 #ifdef PERISIF_FIELDS_SIMD
 /// gradient_row with AVX-512 intrinsics: the chunk's sums in registers, the same operations in
-/// the same order per site as the portable form below (so the same bits). prefetch: request the next
-/// row's bond states (a pass over whole rows reads them next).
+/// the same order per site as the portable form below (so the same bits). g.offsets holds row
+/// (j, k)'s (row_offsets). prefetch: request the next row's bond states (a pass over whole rows
+/// reads them next).
 void gradient_row(const Model& m, int i0, int i1, int j, int k, RowGradients& g, bool prefetch) {
     const Lattice& lat = m.lat;
     const std::size_t N = m.size();
@@ -277,7 +277,6 @@ void gradient_row(const Model& m, int i0, int i1, int j, int k, RowGradients& g,
         for (std::size_t q = 0; q < m.stencil.offsets.size(); ++q)
             for (int c = i0; c < i1 + 64; c += 64)
                 __builtin_prefetch(m.bond.data() + q * N + row + lat.nx + std::min(c, i1 - 1));
-    row_offsets(m, j, k, g.offsets); // once for all the row's chunks
     for (int c = i0; c < i1; c += 8) {
         const int ce = std::min(i1, c + 8);
         const __mmask8 lanes = range(0, ce - c);
@@ -336,8 +335,7 @@ void gradient_row(const Model& m, int i0, int i1, int j, int k, RowGradients& g,
 /// bond state, the partner's values at a fixed shift.
 static void gradient_offset(int r0, int r1, const double* __restrict on, const double* __restrict u0,
                             const double* __restrict u1, const double* __restrict v0,
-                            const double* __restrict v1, std::ptrdiff_t shift, const RowOffset& t,
-                            RowGradients& g) {
+                            const double* __restrict v1, const RowOffset& t, RowGradients& g) {
     double* __restrict K0 = g.K[0].data();
     double* __restrict K1 = g.K[1].data();
     double* __restrict K2 = g.K[2].data();
@@ -349,6 +347,7 @@ static void gradient_offset(int r0, int r1, const double* __restrict on, const d
     double* __restrict M1 = g.Nv[1].data();
     double* __restrict M2 = g.Nv[2].data();
     double* __restrict M3 = g.Nv[3].data();
+    const std::ptrdiff_t shift = t.shift;
     const double wv = t.wv, x0 = t.x0, x1 = t.x1, wx0 = t.wx0, wx1 = t.wx1;
     // ivdep: g++ does not take the restrict locals as disjoint and would not vectorise the loop;
     // each site's sums are its own.
@@ -373,28 +372,25 @@ static void gradient_offset(int r0, int r1, const double* __restrict on, const d
 
 /// gradient_row as loops the compiler vectorises for any instruction set: one loop over the
 /// row's sites per offset, the sums in arrays, each site's in stencil order; a broken bond's
-/// terms are multiplied by 0 (adding ±0 leaves a sum as skipping the bond does).
+/// terms are multiplied by 0 (adding ±0 leaves a sum as skipping the bond does). g.offsets holds
+/// row (j, k)'s (row_offsets).
 void gradient_row(const Model& m, int i0, int i1, int j, int k, RowGradients& g, bool) {
     const std::size_t first = m.lat.index(i0, j, k); // the row's site i0: index r is site i0 + r
     g.resize(i1 - i0, true);
-    row_offsets(m, j, k, g.offsets);
     g.on.resize(std::size_t(i1 - i0));
-    g.on_d.resize(std::size_t(i1 - i0));
     for (const RowOffset& t : g.offsets) {
         const int r0 = std::max(i0, t.lo) - i0, r1 = std::min(i1, t.hi) - i0;
         // The bond states counted and widened to 0/1 factors first, so that the sum loop reads
         // doubles only (on AVX2, 15 % faster than with the byte loads in it).
-        int* __restrict ni = g.on.data();
         int* __restrict n = g.intact.data();
-        double* __restrict on = g.on_d.data();
+        double* __restrict on = g.on.data();
         for (int r = r0; r < r1; ++r) {
-            ni[r] = t.bond[i0 + r];
-            n[r] += ni[r];
+            const int b = t.bond[i0 + r];
+            n[r] += b;
+            on[r] = b;
         }
-        for (int r = r0; r < r1; ++r)
-            on[r] = ni[r];
         gradient_offset(r0, r1, on, m.u[0].data() + first, m.u[1].data() + first,
-                        m.v[0].data() + first, m.v[1].data() + first, t.shift, t, g);
+                        m.v[0].data() + first, m.v[1].data() + first, t, g);
     }
 }
 #endif
@@ -723,6 +719,7 @@ static void compute_window(const Model& m, const FieldOptions& opt, const Window
             const int j = w.j0 + r % (w.j1 - w.j0), k = w.k0 + r / (w.j1 - w.j0);
             const std::size_t p0 = m.lat.index(w.i0, j, k), l0 = w.local(w.i0, j, k);
             const int n_row = w.i1 - w.i0;
+            row_offsets(m, j, k, g.offsets); // the row passes' offsets, once for the row
             // The listed sites of this row, [first, last) of stress_sites.
             auto first = stress_sites ? std::lower_bound(stress_sites->begin(), stress_sites->end(), l0)
                                       : std::vector<std::size_t>::const_iterator{};
@@ -730,7 +727,7 @@ static void compute_window(const Model& m, const FieldOptions& opt, const Window
                                      : first;
             const uint8_t* __restrict ex = m.exists.data() + p0;
             const int* __restrict b0 = m.bonds0.data() + p0;
-            // Not restrict here: store_elastic reads the bond ratio through f (the skin correction).
+            // Not restrict: store_elastic reads the bond ratio through f (the skin correction).
             double* dmg = f.damage.data() + l0;
             double* ratio = f.bond_ratio.data() + l0;
             // The intact bonds of the row's sites: the gradient pass counts them, or (sites
@@ -769,7 +766,6 @@ static void compute_window(const Model& m, const FieldOptions& opt, const Window
 #ifdef PERISIF_FIELDS_SIMD
                 if (lanes_form) {
                     std::size_t ps[8], ls[8];
-                    row_offsets(m, j, k, g.offsets);
                     for (int c = w.i0; c < w.i1; c += 8) {
                         const int nc = std::min(8, w.i1 - c);
                         for (int l = 0; l < nc; ++l)
